@@ -1,0 +1,36 @@
+#include "formfinding/capacity_energy.h"
+
+#include "formfinding/error.h"
+
+namespace ff {
+
+CapacityEnergy::CapacityEnergy(const WeightedTriangulation& wt, Eigen::VectorXd targets)
+    : wt_(wt), targets_(std::move(targets)) {
+  if (targets_.size() != wt_.numVertices()) throw Error("capacity targets: one value per vertex is needed");
+}
+
+double CapacityEnergy::value(const Eigen::VectorXd& w) const {
+  const Eigen::MatrixX3d h = wt_.heights(w);
+  const auto& F = wt_.faces();
+  const auto& FE = wt_.faceEdges();
+  const auto& l = wt_.edgeLengths();
+  double cvt = 0;
+  for (int f = 0; f < wt_.numFaces(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(f, (c + 1) % 3), b = F(f, (c + 2) % 3);
+      const double le = l[FE(f, c)];
+      const double dab = (le * le + w[a] - w[b]) / (2 * le), dba = le - dab;
+      const double hc = h(f, c);
+      cvt += (dab * dab * dab + dba * dba * dba) * hc / 4 + le * hc * hc * hc / 12;
+    }
+  }
+  return w.dot(wt_.dualAreas(w) - targets_) - cvt;
+}
+
+Eigen::VectorXd CapacityEnergy::gradient(const Eigen::VectorXd& w) const { return wt_.dualAreas(w) - targets_; }
+
+Eigen::SparseMatrix<double> CapacityEnergy::hessian(const Eigen::VectorXd& w) const {
+  return 0.5 * wt_.laplacian(w);
+}
+
+}  // namespace ff

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per layer; tests mirror the source tree.
+foreach(layer solver formfinding)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  file(GLOB _support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  if(_tests)
+    add_executable(${layer}_tests ${_tests} ${_support})
+    target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${layer}_tests PRIVATE formfinding GTest::gtest_main)
+    target_compile_definitions(${layer}_tests PRIVATE
+      FF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}"
+      FF_FORMFIND="$<TARGET_FILE:formfind>")
+    add_dependencies(${layer}_tests formfind)
+    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()
+
+# End-to-end tests of the command line (shell scripts, one per file).
+file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(t ${_cli_tests})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${t} $<TARGET_FILE:formfind> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt AND FF_BUILD_GUI)
+  add_subdirectory(gui)
+endif()

@@ -38,7 +38,8 @@ CsvTable readCsv(const std::string& path);
 Eigen::VectorXd readVertexValues(const std::string& path, const std::string& value_column, int num_vertices,
                                  bool require_all = true);
 
-// Shortest text that reads back to exactly the same double (%.17g; "nan"/"inf" for non-finite).
+// Text that reads back to exactly the same double (%.17g, locale-independent; "nan"/"inf"/"-inf"
+// for non-finite values).
 std::string formatDouble(double value);
 
 }  // namespace ff

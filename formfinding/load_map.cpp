@@ -2,6 +2,8 @@
 
 #include <png.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <csetjmp>

@@ -231,12 +231,6 @@ void validateOutline(const Outline& outline, const std::string& what) {
                     "; remove the duplicate");
     }
   }
-  for (size_t k = 0; k < polys.size(); ++k) {
-    const std::string name = polygonName(static_cast<int>(k) - 1);
-    const double a = std::abs(signedArea(*polys[k]));
-    if (!(a > 1e-14 * extent * extent))
-      throw Error(what + ": " + name + " has zero area; its points are collinear or it folds onto itself");
-  }
 
   // All segments, swept in order of their smallest x: only pairs whose x ranges overlap are tested.
   struct Seg {
@@ -293,6 +287,12 @@ void validateOutline(const Outline& outline, const std::string& what) {
       }
     }
     active.push_back(s);
+  }
+  for (size_t k = 0; k < polys.size(); ++k) {
+    const std::string name = polygonName(static_cast<int>(k) - 1);
+    const double a = std::abs(signedArea(*polys[k]));
+    if (!(a > 1e-14 * extent * extent))
+      throw Error(what + ": " + name + " has zero area; its points are collinear or it folds onto itself");
   }
   // No crossings: one point decides containment.
   for (size_t k = 0; k < outline.holes.size(); ++k) {

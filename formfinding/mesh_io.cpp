@@ -14,6 +14,8 @@
 #include <string_view>
 #include <unordered_map>
 
+#include <Eigen/Geometry>
+
 #include "formfinding/atomic_file.h"
 #include "formfinding/error.h"
 

@@ -8,6 +8,14 @@ target_link_libraries(formfinding
           TKernel TKMath TKG3d TKBRep TKGeomBase TKGeomAlgo TKTopAlgo TKPrim TKBO TKShHealing
           TKOffset TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKIGES TKBool TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 target_compile_definitions(formfinding PUBLIC _USE_MATH_DEFINES)
+# OCCT's CMake targets carry no include directory; its headers stay private to the export .cpp files.
+target_include_directories(formfinding SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+# For tests that read exported CAD files back (OCCT readers, dxflib): link ff_cad_readback.
+add_library(ff_cad_readback INTERFACE)
+target_include_directories(ff_cad_readback SYSTEM INTERFACE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(ff_cad_readback INTERFACE PkgConfig::DXFLIB
+  TKernel TKMath TKG3d TKBRep TKGeomBase TKGeomAlgo TKTopAlgo TKPrim TKShHealing TKXSBase
+  TKSTEP TKSTEPBase TKIGES TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 ff_warnings(formfinding)
 
 # The formfind executable: every cli/*_command.cpp registers one subcommand.

@@ -9,6 +9,9 @@ foreach(layer solver formfinding)
     add_executable(${layer}_tests ${_tests} ${_support})
     target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${layer}_tests PRIVATE formfinding GTest::gtest_main)
+    if(TARGET ff_cad_readback)
+      target_link_libraries(${layer}_tests PRIVATE ff_cad_readback)  # export tests read CAD files back
+    endif()
     target_compile_definitions(${layer}_tests PRIVATE
       FF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}"
       FF_FORMFIND="$<TARGET_FILE:formfind>")

@@ -1,0 +1,59 @@
+// formfind export DIR --format step|iges|dxf|obj|ply|stl|csv [--thickness T] [--spheres] [--members]
+//                     [--unit m] -o FILE: a result folder to CAD and mesh formats (export.h).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "formfinding/cli/command_registry.h"
+#include "formfinding/export.h"
+#include "formfinding/members_csv.h"
+#include "formfinding/result_folder_reader.h"
+
+namespace {
+
+struct ExportArgs {
+  std::string dir, format, out, unit = "m";
+  double thickness = 0;
+  bool spheres = false, members = false;
+};
+
+ff::cli::CommandRegistrar registrar(
+    "export", "Export a solve or packing result folder to STEP, IGES, DXF, OBJ, PLY, STL or CSV",
+    [](CLI::App& sub) {
+      auto args = std::make_shared<ExportArgs>();
+      sub.add_option("DIR", args->dir, "result folder of formfind solve (or formfind pack)")->required();
+      sub.add_option("--format", args->format,
+                     "step, iges, dxf, obj, ply, stl or csv (default: from the -o extension)");
+      sub.add_option("-o,--output", args->out,
+                     "output file; for csv, FILE.csv gives FILE_members.csv and FILE_supports.csv")
+          ->required();
+      sub.add_option("--thickness", args->thickness,
+                     "step/iges: a closed solid this thick (result units), the shell as its middle surface");
+      sub.add_flag("--spheres", args->spheres, "step/iges/dxf: add the packing's spheres (spheres.csv)");
+      sub.add_flag("--members", args->members, "dxf: one LINE per member on layer MEMBERS");
+      sub.add_option("--unit", args->unit, "length unit stated in the file: m, mm, cm, ft, in (default m)");
+      return [args]() {
+        const auto start = std::chrono::steady_clock::now();
+        ff::ExportOptions options;
+        options.format = args->format.empty() ? ff::exportFormatFromFileName(args->out)
+                                              : ff::parseExportFormat(args->format);
+        options.thickness = args->thickness;
+        options.spheres = args->spheres;
+        options.members = args->members;
+        options.unit = args->unit;
+        options.validate();
+        ff::exportResult(args->dir, options, args->out);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::string written = args->out;
+        if (options.format == ff::ExportFormat::Csv) {
+          const auto [m, s] = ff::membersCsvPaths(args->out);
+          written = m + " and " + s;
+        }
+        std::printf("export: %s%s%s%s -> %s (%.2f s)\n", ff::exportFormatName(options.format).c_str(),
+                    options.thickness > 0 ? (", solid of thickness " + std::to_string(options.thickness)).c_str() : "",
+                    options.spheres ? ", spheres" : "", options.members ? ", members" : "", written.c_str(), seconds);
+        return 0;
+      };
+    });
+
+}  // namespace

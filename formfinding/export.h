@@ -1,0 +1,73 @@
+#pragma once
+// Export of a result folder (see result_folder_reader.h) to CAD and mesh formats: the one entry
+// point the `formfind export` command, the solve's project "export" list and the GUI call.
+//
+//   step, iges  the shell as one B-rep shell of planar faces (one per triangle, edges shared),
+//               or with thickness > 0 one closed solid; with spheres the packing's spheres as
+//               named solids in an assembly "spheres" beside it (step_export.h)
+//   dxf         3DFACEs on layer SHELL, members as LINEs on MEMBERS, spheres as CIRCLEs on
+//               SPHERES (dxf_export.h)
+//   obj, ply, stl  the triangle mesh; PLY with per-vertex properties (mesh_export.h)
+//   csv         FILE_members.csv and FILE_supports.csv for -o FILE.csv (members_csv.h)
+//
+// Lengths are written as they are in the result (the project's unit); `unit` only states that
+// unit in the file (STEP/IGES unit entities, DXF $INSUNITS), nothing is rescaled.
+// Every file is written to a temporary name and renamed, so a failure leaves no partial file
+// and keeps an earlier file of the same name.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace ff {
+
+enum class ExportFormat { Step, Iges, Dxf, Obj, Ply, Stl, Csv };
+
+// "step" (also "stp"), "iges" ("igs"), "dxf", "obj", "ply", "stl", "csv", case-insensitive;
+// throws ff::Error listing the formats otherwise.
+ExportFormat parseExportFormat(const std::string& name);
+std::string exportFormatName(ExportFormat format);   // "step", "iges", ...
+// The format an output file name implies by its extension (.step/.stp, .iges/.igs, .dxf, ...);
+// throws ff::Error when the extension is not one of them.
+ExportFormat exportFormatFromFileName(const std::string& file);
+
+struct ExportOptions {
+  ExportFormat format = ExportFormat::Step;
+  // > 0: a closed solid of this thickness (result length unit), offset by ±thickness/2 along
+  // the vertex normals, the result shell being its middle surface. step and iges only. 0: the
+  // shell surface.
+  double thickness = 0;
+  bool spheres = false;  // the packing's spheres (spheres.csv in the folder): step, iges, dxf
+  bool members = false;  // one LINE per edge on layer MEMBERS: dxf (csv always has members)
+  std::string unit = "m";  // "m", "mm", "cm", "ft", "in": the length unit stated in the file
+
+  // Throws ff::Error naming the option: negative/non-finite thickness, thickness, spheres or
+  // members with a format that cannot carry them, an unknown unit.
+  void validate() const;
+};
+
+// Reads result_dir, checks options against it (e.g. --spheres needs spheres.csv, csv needs a
+// solve folder) and writes output_file (for csv: the two files derived from it, see
+// membersCsvPaths in members_csv.h). The file extension must match the format. Throws ff::Error
+// (one line) on any failure; nothing is left at output_file then.
+void exportResult(const std::string& result_dir, const ExportOptions& options, const std::string& output_file);
+
+// One entry of a project's "export" list:
+//   {"format": "step", "file": "shell.step", "thickness": 0.12, "spheres": false,
+//    "members": false, "unit": "m"}
+// "format" or "file" is required (the other is derived: file = "shell.<format>", format from
+// the file's extension); "unit" defaults to the project's unit.
+struct ExportRequest {
+  ExportOptions options;
+  std::string file;  // relative paths are relative to the result folder
+};
+
+// Parses the "export" list; unknown keys, wrong types and invalid options throw ff::Error
+// naming the entry ("export[2].thickness: ...").
+std::vector<ExportRequest> parseExportList(const nlohmann::json& list, const std::string& default_unit = "m");
+
+// Runs every request on result_dir (relative files resolved against result_dir) and returns
+// the paths written.
+std::vector<std::string> runExports(const std::string& result_dir, const std::vector<ExportRequest>& requests);
+
+}  // namespace ff

@@ -202,7 +202,10 @@ Outline readOutline(const std::string& path) {
     try {
       j = nlohmann::json::parse(in);
     } catch (const nlohmann::json::parse_error& e) {
-      throw Error("outline " + path + " is not valid JSON: " + e.what());
+      std::string what = e.what();  // drop nlohmann's "[json.exception.parse_error.101] "
+      if (what.rfind("[json.exception", 0) == 0 && what.find("] ") != std::string::npos)
+        what = what.substr(what.find("] ") + 2);
+      throw Error("outline " + path + " is not valid JSON: " + what);
     }
     outline = outlineFromJson(j, path);
   } else {

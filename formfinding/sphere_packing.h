@@ -1,0 +1,95 @@
+#pragma once
+// Incircle / sphere packing of a triangle mesh on a reference surface (de Goes et al. 2014, §6.3),
+// and the baseline of Schiftner et al. 2009. Works on open or closed meshes of any genus; vertex
+// order and faces are kept (only positions move).
+//
+// Method DeGoes: minimise E(x) = min_w S_i(x, w) (Eq. 29, see incircle_energy.h) over positions.
+//   The inner minimum over w is one Poisson solve (Eq. 28 with incentres). By default it is
+//   re-solved at every evaluation, and the x-gradient of E is dS_i/dx at w* (envelope theorem);
+//   WeightUpdate::Alternate is the paper's alternation (w fixed during each position round).
+//   Triangle weighting (TriangleWeighting): Fixed (initial areas, default), Uniform, or
+//   CurrentArea (Eq. 29 as printed; measured to collapse triangles from bad starts).
+// Method Schiftner: minimise sum over interior edges ij (faces ijk, jim) of
+//   (l_im + l_jk - l_mj - l_ki)^2, the tangential-quad condition of touching incircles.
+//
+// Shape retention (both methods): each outer iteration linearises the reference at the current
+// vertices (interior vertices move in the tangent plane of their closest reference face, boundary
+// vertices along the tangent of their closest reference boundary segment, fixed vertices not at
+// all), runs L-BFGS over those tangential coordinates, then projects every moved vertex back onto
+// the reference surface / boundary curves (CGAL AABB trees). Evaluations that fold a triangle
+// (normal turned by more than 90 degrees within the round) or make one degenerate return +inf.
+// Outer iterations stop when tangency_max <= tolerance (tangency.h), on stall, or at the limit.
+//
+// Success (converged = true) requires tangency_max <= tolerance, no folded face (orientation
+// flipped against the reference) and no sliver (minimum angle >= sliver_angle_deg). Otherwise
+// converged = false and `message` says why in one line (pinned vertices, folds, stall).
+// Bad input throws ff::Error (one line): non-finite coordinates, unused vertices, a reference that
+// does not cover the mesh (a vertex farther than max_reference_distance * reference diagonal),
+// boundary sliding on a reference without boundary, fixed-vertex ids out of range.
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "formfinding/incircle_energy.h"
+#include "formfinding/mesh.h"
+
+namespace ff {
+
+enum class PackingMethod { DeGoes, Schiftner };
+enum class WeightUpdate { EveryEvaluation, Alternate };
+enum class BoundaryMode { Slide, Fixed, Free };
+const char* toString(PackingMethod m);
+const char* toString(WeightUpdate u);
+
+struct PackingOptions {
+  PackingMethod method = PackingMethod::DeGoes;
+  TriangleWeighting weighting = TriangleWeighting::Fixed;
+  WeightUpdate weight_update = WeightUpdate::EveryEvaluation;
+  TriangleCenter center = TriangleCenter::Incenter;  // Barycenter: well-centring (§6.2, DeGoes only)
+  int max_outer_iterations = 30;    // linearise / minimise / project rounds
+  int max_inner_iterations = 2000;  // L-BFGS iterations per round
+  int lbfgs_memory = 6;
+  double tolerance = 1e-8;          // target tangency_max (Incenter); relative energy change (Barycenter)
+  std::vector<int> fixed_vertices;  // supports / pins: never move
+  BoundaryMode boundary = BoundaryMode::Slide;  // boundary vertices slide on the reference boundary
+  double sliver_angle_deg = 1.0;    // a result with a smaller angle is a failure
+  double max_reference_distance = 1e-2;  // input check, fraction of the reference's bbox diagonal
+  void validate() const;            // throws ff::Error naming the bad option
+};
+
+struct PackingIterate {
+  int outer = 0;           // outer iteration (1-based)
+  int evaluations = 0;     // objective evaluations so far
+  double energy = 0;       // normalised energy (see PackingResult::energy)
+  double tangency_max = 0; // after the projection of the last completed round (-1 before the first)
+  double seconds = 0;
+};
+// Called after every evaluation and every outer iteration; return false to cancel.
+using PackingProgress = std::function<bool(const PackingIterate&)>;
+
+struct PackingResult {
+  TriMesh mesh;                 // the packed mesh (input connectivity, new positions)
+  Eigen::VectorXd weights;      // #V, w*(x) of the final mesh (length^2; DeGoes / well-centring)
+  Eigen::VectorXd radii;        // #V sphere radii = mean corner tangent length (tangency.h)
+  int iterations = 0;           // outer iterations
+  int evaluations = 0;          // energy evaluations (each = one weight solve in DeGoes)
+  double energy = 0;            // S/(h^2 mean beta) (DeGoes) or sum r^2 / h^2 (Schiftner); h = mean edge length
+  double tangency_max = 0, tangency_rms = 0;
+  double hausdorff = 0;         // max vertex distance to the reference / reference bbox diagonal
+  double min_angle_deg = 0;
+  int folded_faces = 0;         // faces whose orientation flipped against the reference
+  double seconds = 0;
+  bool converged = false;
+  bool cancelled = false;
+  std::string message;
+  std::vector<PackingIterate> history;  // one entry per outer iteration
+};
+
+PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const PackingOptions& options = {},
+                       const PackingProgress& progress = {});
+
+// Smallest interior angle in degrees over all faces.
+double minimumAngleDeg(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F);
+
+}  // namespace ff

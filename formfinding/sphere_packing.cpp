@@ -276,7 +276,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
     lo.gradient_tolerance = degoes && options.center == TriangleCenter::Barycenter ? 1e-12 : 1e-4 * options.tolerance;
     auto lbfgs_progress = [&](int, double best) {
       if (!progress) return true;
-      PackingIterate it{outer, evaluations, best, last_tangency, elapsed()};
+      PackingIterate it{outer, evaluations, best, last_tangency, elapsed(), false};
       return progress(it);
     };
     const LbfgsResult lr = ndof > 0 ? minimizeLbfgs(objective, Eigen::VectorXd::Zero(ndof), lo, lbfgs_progress)
@@ -300,7 +300,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
         e_now = scale * schiftnerEnergy(topo, X, nullptr);
       }
     }
-    PackingIterate it{outer, evaluations, e_now, tm.max, elapsed()};
+    PackingIterate it{outer, evaluations, e_now, tm.max, elapsed(), true};
     result.history.push_back(it);
     inner_note = lr.message;
     if (lr.status == LbfgsStatus::Cancelled || (progress && !progress(it))) {

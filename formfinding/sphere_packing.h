@@ -64,6 +64,7 @@ struct PackingIterate {
   double energy = 0;       // normalised energy (see PackingResult::energy)
   double tangency_max = 0; // after the projection of the last completed round (-1 before the first)
   double seconds = 0;
+  bool end_of_round = false;  // true for the call after an outer iteration's projection
 };
 // Called after every evaluation and every outer iteration; return false to cancel.
 using PackingProgress = std::function<bool(const PackingIterate&)>;

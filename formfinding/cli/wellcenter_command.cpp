@@ -1,0 +1,94 @@
+// formfind wellcenter MESH [--reference REF] -o DIR: well-centred mesh (§6.2): dual vertices moved
+// towards the barycentres by weights (Eq. 28) and positions (L-BFGS on S_b), vertices kept on the
+// reference. Writes DIR/wellcentered.obj, DIR/weights.csv (id,weight), DIR/report.json with the
+// number of dual vertices outside their triangles before and after.
+// Exit 0: converged without folds; 2: not converged or folded (files written); 1: bad input.
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "formfinding/atomic_file.h"
+#include "formfinding/cli/command_registry.h"
+#include "formfinding/error.h"
+#include "formfinding/mesh_io.h"
+#include "formfinding/well_centering.h"
+
+namespace {
+
+struct WellArgs {
+  std::string mesh, reference, out, weighting = "fixed", boundary = "slide";
+  int iterations = 30;
+  double tolerance = 1e-8;
+  std::vector<int> pins;
+};
+
+ff::cli::CommandRegistrar registrar(
+    "wellcenter", "Well-centred mesh: dual vertices inside their triangles (de Goes et al. 2014, §6.2)",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<WellArgs>();
+      sub.add_option("MESH", a->mesh, "triangle mesh (OBJ, OFF, PLY, STL)")->required();
+      sub.add_option("--reference", a->reference, "surface the vertices must stay on (default: MESH itself)");
+      sub.add_option("--weighting", a->weighting, "triangle weights of S_b: fixed (default), uniform, current")
+          ->check(CLI::IsMember({"fixed", "uniform", "current"}));
+      sub.add_option("--boundary", a->boundary, "boundary vertices: slide (default), fixed, free")
+          ->check(CLI::IsMember({"slide", "fixed", "free"}));
+      sub.add_option("--iterations", a->iterations, "outer iterations")->check(CLI::PositiveNumber);
+      sub.add_option("--tolerance", a->tolerance, "relative energy change between outer iterations that stops")
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--pin", a->pins, "vertex ids that must not move (comma separated)")->delimiter(',');
+      sub.add_option("-o,--output", a->out, "output folder")->required();
+      return [a]() {
+        ff::prepareOutputFolder(a->out);
+        const ff::TriMesh mesh = ff::loadMesh(a->mesh);
+        const ff::TriMesh reference = a->reference.empty() ? mesh : ff::loadMesh(a->reference);
+        ff::PackingOptions o;
+        o.weighting = a->weighting == "fixed"     ? ff::TriangleWeighting::Fixed
+                      : a->weighting == "uniform" ? ff::TriangleWeighting::Uniform
+                                                  : ff::TriangleWeighting::CurrentArea;
+        o.boundary = a->boundary == "slide" ? ff::BoundaryMode::Slide
+                     : a->boundary == "fixed" ? ff::BoundaryMode::Fixed
+                                              : ff::BoundaryMode::Free;
+        o.max_outer_iterations = a->iterations;
+        o.tolerance = a->tolerance;
+        o.fixed_vertices = a->pins;
+        const ff::WellCenteringResult w = ff::wellCenterMesh(mesh, reference, o);
+        const ff::PackingResult& r = w.optimization;
+        ff::saveMesh(r.mesh, a->out + "/wellcentered.obj");
+        ff::writeFileAtomically(a->out + "/weights.csv", [&](std::ostream& s) {
+          s << "id,weight\n";
+          char line[64];
+          for (Eigen::Index v = 0; v < r.weights.size(); ++v) {
+            std::snprintf(line, sizeof line, "%d,%.17g\n", static_cast<int>(v), r.weights[v]);
+            s << line;
+          }
+        });
+        const bool ok = r.converged;
+        nlohmann::json report = {{"method", "wellcenter"},
+                                 {"weighting", a->weighting},
+                                 {"iterations", r.iterations},
+                                 {"evaluations", r.evaluations},
+                                 {"energy", r.energy},
+                                 {"faces", r.mesh.n_faces()},
+                                 {"outside_before_circumcentric", w.outside_circumcentric},
+                                 {"outside_before_weights_only", w.outside_weights_only},
+                                 {"outside_after", w.outside_after},
+                                 {"hausdorff", r.hausdorff},
+                                 {"min_angle_deg", r.min_angle_deg},
+                                 {"folded_faces", r.folded_faces},
+                                 {"seconds", r.seconds},
+                                 {"converged", ok},
+                                 {"message", r.message}};
+        ff::writeFileAtomically(a->out + "/report.json", [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+        std::printf("wellcenter: %s, dual vertices outside their triangles: %d circumcentric, %d weights only, %d after "
+                    "(of %zu), min angle %.2f deg, %d folded, %.2f s -> %s\n",
+                    ok ? "converged" : "NOT converged", w.outside_circumcentric, w.outside_weights_only,
+                    w.outside_after, r.mesh.n_faces(), r.min_angle_deg, r.folded_faces, r.seconds, a->out.c_str());
+        if (!ok) {
+          std::fprintf(stderr, "formfind wellcenter: %s\n", r.message.c_str());
+          return 2;
+        }
+        return 0;
+      };
+    });
+
+}  // namespace

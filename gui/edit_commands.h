@@ -1,0 +1,80 @@
+#pragma once
+// Every edit a designer makes is one of these QUndoCommands, pushed on the main window's
+// QUndoStack: toggling a support, a brush stroke on the load map, adding/removing a point load,
+// changing H, the target rise or the method. Each stores what it needs to restore the previous
+// state exactly (a brush stroke stores the old and new loads of the vertices it touched only).
+#include <QUndoCommand>
+
+#include <optional>
+#include <vector>
+
+#include "formfinding/load_map.h"
+#include "formfinding/shell_problem.h"
+
+namespace ffgui {
+
+class ProjectDocument;
+
+class ToggleSupportCommand : public QUndoCommand {
+ public:
+  ToggleSupportCommand(ProjectDocument* doc, int vertex);
+  void redo() override;
+  void undo() override;
+
+ private:
+  ProjectDocument* doc_;
+  int vertex_;
+  bool was_support_;
+};
+
+// A brush stroke: the document already holds the new values when the command is pushed (the
+// stroke was applied live while painting), so the first redo() does nothing.
+class PaintLoadsCommand : public QUndoCommand {
+ public:
+  PaintLoadsCommand(ProjectDocument* doc, std::vector<int> vertices, std::vector<double> before,
+                    std::vector<double> after, bool was_painted);
+  void redo() override;
+  void undo() override;
+
+ private:
+  ProjectDocument* doc_;
+  std::vector<int> vertices_;
+  std::vector<double> before_, after_;
+  bool was_painted_;
+  bool first_ = true;
+};
+
+class SetPointLoadsCommand : public QUndoCommand {
+ public:
+  SetPointLoadsCommand(ProjectDocument* doc, std::vector<ff::PointLoad> after, const QString& text);
+  void redo() override;
+  void undo() override;
+
+ private:
+  ProjectDocument* doc_;
+  std::vector<ff::PointLoad> before_, after_;
+};
+
+// H, rise and method. Consecutive changes of the same parameter merge into one undo step (a
+// spin box being stepped is one edit).
+class SetParameterCommand : public QUndoCommand {
+ public:
+  enum Kind { H = 1, Rise = 2, Method = 3 };
+  static SetParameterCommand* setH(ProjectDocument* doc, std::optional<double> value);
+  static SetParameterCommand* setRise(ProjectDocument* doc, std::optional<double> value);
+  static SetParameterCommand* setMethod(ProjectDocument* doc, ff::CompressionMethod method);
+  void redo() override;
+  void undo() override;
+  int id() const override { return 1000 + kind_; }
+  bool mergeWith(const QUndoCommand* other) override;
+
+ private:
+  SetParameterCommand(ProjectDocument* doc, Kind kind);
+  void apply(const std::optional<double>& value, ff::CompressionMethod method);
+  ProjectDocument* doc_;
+  Kind kind_;
+  std::optional<double> before_, after_;
+  ff::CompressionMethod method_before_ = ff::CompressionMethod::Newton, method_after_ = ff::CompressionMethod::Newton;
+};
+
+}  // namespace ffgui

@@ -1,0 +1,568 @@
+#include "gui/main_window.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QUndoStack>
+
+#include <cmath>
+#include <iostream>
+
+#include "formfinding/error.h"
+#include "formfinding/export.h"
+#include "formfinding/outline.h"
+#include "gui/background_job.h"
+#include "gui/colour_map.h"
+#include "gui/export_dialog.h"
+#include "gui/parameters_panel.h"
+#include "gui/plan_view.h"
+#include "gui/project_document.h"
+#include "gui/results_panel.h"
+#include "gui/shell_view.h"
+
+namespace ffgui {
+
+namespace {
+
+const char* kFormats[] = {"step", "iges", "dxf", "obj", "ply", "stl", "csv"};
+const int kMaxRecent = 8;
+
+QString mergeWhy(const QString& message) { return message.isEmpty() ? QObject::tr("unknown error") : message; }
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setObjectName("main_window");
+  doc_ = new ProjectDocument(this);
+  undo_ = new QUndoStack(this);
+  job_ = new BackgroundJob(this);
+
+  plan_ = new PlanView(this);
+  plan_->setObjectName("plan_view");
+  plan_->setUndoStack(undo_);
+  plan_->setDocument(doc_);
+  shell_ = new ShellView(this);
+  shell_->setObjectName("shell_view");
+  splitter_ = new QSplitter(Qt::Horizontal, this);
+  splitter_->addWidget(plan_);
+  splitter_->addWidget(shell_);
+  splitter_->setStretchFactor(0, 1);
+  splitter_->setStretchFactor(1, 1);
+  setCentralWidget(splitter_);
+
+  params_ = new ParametersPanel(doc_, undo_, plan_, this);
+  auto* params_scroll = new QScrollArea(this);
+  params_scroll->setWidget(params_);
+  params_scroll->setWidgetResizable(true);
+  params_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  auto* left = new QDockWidget(tr("Project"), this);
+  left->setObjectName("project_dock");
+  left->setWidget(params_scroll);
+  left->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  left->setMinimumWidth(330);
+  addDockWidget(Qt::LeftDockWidgetArea, left);
+
+  results_ = new ResultsPanel(this);
+  results_->setObjectName("results_panel");
+  auto* results_scroll = new QScrollArea(this);
+  results_scroll->setWidget(results_);
+  results_scroll->setWidgetResizable(true);
+  auto* right = new QDockWidget(tr("Results"), this);
+  right->setObjectName("results_dock");
+  right->setWidget(results_scroll);
+  right->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  right->setMinimumWidth(270);
+  addDockWidget(Qt::RightDockWidgetArea, right);
+
+  status_label_ = new QLabel(this);
+  statusBar()->addWidget(status_label_, 1);
+  connect(plan_, &PlanView::statusMessage, status_label_, &QLabel::setText);
+
+  connect(params_, &ParametersPanel::solveRequested, this, &MainWindow::solve);
+  connect(params_, &ParametersPanel::cancelRequested, this, &MainWindow::cancelJob);
+  connect(job_, &BackgroundJob::succeeded, this, &MainWindow::jobSucceeded);
+  connect(job_, &BackgroundJob::failed, this, &MainWindow::jobFailed);
+  connect(job_, &BackgroundJob::cancelled, this, &MainWindow::jobCancelled);
+  connect(job_, &BackgroundJob::progress, this, &MainWindow::jobProgress);
+  connect(doc_, &ProjectDocument::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(doc_, &ProjectDocument::reset, this, [this] {
+    setOutcome(nullptr);
+    undo_->clear();
+    updateTitle();
+  });
+  auto stale = [this] {
+    if (outcome_) refreshResultsPanel();
+  };
+  connect(doc_, &ProjectDocument::supportsChanged, this, stale);
+  connect(doc_, &ProjectDocument::loadsChanged, this, stale);
+  connect(doc_, &ProjectDocument::parametersChanged, this, stale);
+  connect(undo_, &QUndoStack::cleanChanged, this, [this](bool clean) {
+    if (clean && !doc_->loadsPainted()) doc_->setModified(false);
+  });
+
+  buildMenus();
+  updateTitle();
+  resize(1560, 940);
+}
+
+MainWindow::~MainWindow() {
+  job_->cancel();
+  job_->wait();
+}
+
+void MainWindow::buildMenus() {
+  // --- File ---
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("New from &plan mesh..."), this, &MainWindow::newFromPlan);
+  file->addAction(tr("New from &outline..."), this, &MainWindow::newFromOutline);
+  file->addAction(tr("&Open..."), QKeySequence::Open, this, &MainWindow::openDialog);
+  recent_menu_ = file->addMenu(tr("Open &recent"));
+  file->addSeparator();
+  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { save(); });
+  file->addAction(tr("Save &as..."), QKeySequence::SaveAs, this, [this] { saveAsDialog(); });
+  file->addAction(tr("Save result &folder as..."), this, &MainWindow::saveResultFolderDialog);
+  file->addSeparator();
+  export_menu_ = file->addMenu(tr("&Export"));
+  const char* labels[] = {"STEP (B-rep shell or solid)...", "IGES (B-rep)...", "DXF (3D faces, members, spheres)...",
+                          "OBJ mesh...", "PLY mesh with vertex data...", "STL mesh...", "CSV members and supports..."};
+  for (int k = 0; k < 7; ++k) {
+    const QString format = kFormats[k];
+    QAction* a = export_menu_->addAction(tr(labels[k]), this, [this, format] { exportDialog(format); });
+    a->setObjectName("export_" + format);
+    export_actions_.emplace_back(format, a);
+  }
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  updateRecentMenu();
+
+  // --- Edit ---
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = undo_->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  undo->setObjectName("undo");
+  QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  redo->setObjectName("redo");
+  edit->addAction(undo);
+  edit->addAction(redo);
+
+  // --- View ---
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  QMenu* plan_layers = view->addMenu(tr("Plan &layers"));
+  const std::pair<PlanView::Layer, const char*> layers[] = {
+      {PlanView::Mesh, "Mesh"},     {PlanView::Loads, "Load map"},        {PlanView::Supports, "Supports"},
+      {PlanView::ForceDiagram, "Force diagram (dual)"}, {PlanView::Weights, "Weights (circles of radius √|w|)"},
+      {PlanView::Legend, "Legend"}};
+  for (const auto& [layer, name] : layers) {
+    QAction* a = plan_layers->addAction(tr(name));
+    a->setCheckable(true);
+    a->setChecked(plan_->layer(layer));
+    const PlanView::Layer l = layer;
+    connect(a, &QAction::toggled, this, [this, l](bool on) { plan_->setLayer(l, on); });
+  }
+  QMenu* colour = view->addMenu(tr("3D &colour by"));
+  auto* colour_group = new QActionGroup(this);
+  const std::pair<ShellView::ColourBy, const char*> modes[] = {{ShellView::ColourBy::Height, "Height"},
+                                                               {ShellView::ColourBy::ForceDensity, "Force density"},
+                                                               {ShellView::ColourBy::DualLength, "Dual length"}};
+  for (const auto& [mode, name] : modes) {
+    QAction* a = colour->addAction(tr(name));
+    a->setCheckable(true);
+    a->setChecked(mode == shell_->colourBy());
+    colour_group->addAction(a);
+    const ShellView::ColourBy m = mode;
+    connect(a, &QAction::triggered, this, [this, m] { shell_->setColourBy(m); });
+  }
+  QMenu* shell_items = view->addMenu(tr("3D &items"));
+  const std::pair<void (ShellView::*)(bool), const char*> items[] = {
+      {&ShellView::setShowMembers, "Members (width ∝ axial force)"},
+      {&ShellView::setShowSupports, "Supports"},
+      {&ShellView::setShowReactions, "Reaction arrows"},
+      {&ShellView::setShowSpheres, "Spheres (packing)"},
+      {&ShellView::setShowIncircles, "Incircles (packing)"}};
+  for (const auto& [setter, name] : items) {
+    QAction* a = shell_items->addAction(tr(name));
+    a->setCheckable(true);
+    a->setChecked(true);
+    auto s = setter;
+    connect(a, &QAction::toggled, this, [this, s](bool on) { (shell_->*s)(on); });
+  }
+  view->addSeparator();
+  view->addAction(tr("&Fit views"), this, [this] {
+    plan_->fit();
+    shell_->fit();
+  });
+  view->addAction(tr("Plan and shell"), this, [this] { setViewLayout("both"); });
+  view->addAction(tr("Plan only"), this, [this] { setViewLayout("plan"); });
+  view->addAction(tr("Shell only"), this, [this] { setViewLayout("shell"); });
+
+  // --- Solve ---
+  QMenu* solve = menuBar()->addMenu(tr("&Solve"));
+  solve_action_ = solve->addAction(tr("&Solve"), this, &MainWindow::solve);
+  solve_action_->setShortcut(Qt::Key_F5);
+  solve_action_->setObjectName("solve_action");
+  cancel_action_ = solve->addAction(tr("&Cancel"), this, &MainWindow::cancelJob);
+  cancel_action_->setShortcut(Qt::Key_Escape);
+  cancel_action_->setEnabled(false);
+  solve->addSeparator();
+  pack_action_ = solve->addAction(tr("Sphere &packing of the shell"), this, &MainWindow::runPacking);
+  pack_action_->setObjectName("pack_action");
+  pack_action_->setEnabled(false);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About"), this, [this] {
+    QMessageBox::about(this, tr("About formfind-gui"),
+                       tr("<b>formfind-gui</b><br>Self-supporting shells from weighted triangulations "
+                          "(de Goes, Memari, Mullen, Desbrun 2014, §6.1, §6.3).<br>"
+                          "Loads are forces in kN, lengths in the project's unit."));
+  });
+
+  QToolBar* tools = addToolBar(tr("Main"));
+  tools->setObjectName("main_toolbar");
+  tools->addAction(undo);
+  tools->addAction(redo);
+  tools->addSeparator();
+  tools->addAction(solve_action_);
+  tools->addAction(cancel_action_);
+  tools->addAction(pack_action_);
+}
+
+QAction* MainWindow::exportAction(const QString& format) const {
+  for (const auto& [f, a] : export_actions_)
+    if (f == format) return a;
+  return nullptr;
+}
+
+void MainWindow::setViewLayout(const QString& layout) {
+  plan_->setVisible(layout != "shell");
+  shell_->setVisible(layout != "plan");
+}
+
+void MainWindow::showError(const QString& title, const QString& message) {
+  if (script_mode_) {
+    std::cerr << "formfind-gui: " << title.toStdString() << ": " << message.toStdString() << std::endl;
+    return;
+  }
+  QMessageBox::critical(this, title, message);
+}
+
+void MainWindow::updateTitle() {
+  setWindowTitle(tr("%1[*] - formfind-gui").arg(doc_->displayName()));
+  setWindowModified(doc_->isModified());
+}
+
+void MainWindow::updateRecentMenu() {
+  recent_menu_->clear();
+  const QStringList files = QSettings().value("recentFiles").toStringList();
+  for (const QString& f : files) {
+    QAction* a = recent_menu_->addAction(QFileInfo(f).fileName() + "   (" + QFileInfo(f).absolutePath() + ")");
+    connect(a, &QAction::triggered, this, [this, f] {
+      if (maybeSave()) openProject(f);
+    });
+  }
+  recent_menu_->setEnabled(!files.isEmpty());
+}
+
+void MainWindow::addRecent(const QString& path) {
+  QSettings settings;
+  QStringList files = settings.value("recentFiles").toStringList();
+  const QString abs = QFileInfo(path).absoluteFilePath();
+  files.removeAll(abs);
+  files.prepend(abs);
+  while (files.size() > kMaxRecent) files.removeLast();
+  settings.setValue("recentFiles", files);
+  updateRecentMenu();
+}
+
+bool MainWindow::maybeSave() {
+  if (!doc_->isModified() || script_mode_) return true;
+  const auto answer = QMessageBox::question(this, tr("Unsaved changes"),
+                                            tr("%1 has unsaved changes. Save them?").arg(doc_->displayName()),
+                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (answer == QMessageBox::Save) return save();
+  return answer == QMessageBox::Discard;
+}
+
+bool MainWindow::openProject(const QString& path) {
+  if (job_->isRunning()) {
+    job_->cancel();
+    job_->wait();
+  }
+  try {
+    doc_->open(path);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), QString::fromUtf8(e.what()));
+    return false;
+  }
+  addRecent(path);
+  status_label_->setText(tr("Opened %1").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+void MainWindow::openDialog() {
+  if (!maybeSave()) return;
+  const QString f = QFileDialog::getOpenFileName(this, tr("Open project"), QString(), tr("Projects (*.json)"));
+  if (!f.isEmpty()) openProject(f);
+}
+
+void MainWindow::newFromPlan() {
+  if (!maybeSave()) return;
+  const QString f = QFileDialog::getOpenFileName(this, tr("New project from a plan mesh"), QString(),
+                                                 tr("Plan meshes (*.obj *.off *.ply *.stl)"));
+  if (f.isEmpty()) return;
+  try {
+    doc_->newFromPlanMesh(f);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot use %1").arg(QFileInfo(f).fileName()), QString::fromUtf8(e.what()));
+  }
+}
+
+void MainWindow::newFromOutline() {
+  if (!maybeSave()) return;
+  const QString f = QFileDialog::getOpenFileName(this, tr("New project from an outline"), QString(),
+                                                 tr("Outlines (*.json *.dxf)"));
+  if (f.isEmpty()) return;
+  try {
+    const ff::Outline outline = ff::readOutline(f.toStdString());
+    const double suggestion = std::sqrt(ff::outlineArea(outline) / 800.0);  // about a thousand vertices
+    bool ok = false;
+    const double max_edge = QInputDialog::getDouble(this, tr("Mesh the outline"),
+                                                    tr("Maximum edge length (plan units):"), suggestion, 1e-9, 1e9, 4, &ok);
+    if (!ok) return;
+    doc_->newFromOutline(f, max_edge);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot mesh %1").arg(QFileInfo(f).fileName()), QString::fromUtf8(e.what()));
+  }
+}
+
+bool MainWindow::save() {
+  if (doc_->filePath().isEmpty()) return saveAsDialog();
+  return saveProjectAs(doc_->filePath());
+}
+
+bool MainWindow::saveAsDialog() {
+  if (!doc_->hasPlan()) return false;
+  QString suggestion = doc_->filePath();
+  if (suggestion.isEmpty())
+    suggestion = QDir(QString::fromStdString(doc_->project().base_dir)).filePath("project.json");
+  const QString f = QFileDialog::getSaveFileName(this, tr("Save project as"), suggestion, tr("Projects (*.json)"));
+  if (f.isEmpty()) return false;
+  return saveProjectAs(f);
+}
+
+bool MainWindow::saveProjectAs(const QString& path) {
+  try {
+    doc_->saveAs(path);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot save %1").arg(QFileInfo(path).fileName()), QString::fromUtf8(e.what()));
+    return false;
+  }
+  undo_->setClean();
+  addRecent(path);
+  updateTitle();
+  status_label_->setText(tr("Saved %1").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+QString MainWindow::resultFolder() const { return outcome_ ? outcome_->result_dir : QString(); }
+
+void MainWindow::solve() {
+  if (!doc_->hasPlan()) {
+    showError(tr("Nothing to solve"), tr("Open a project or start a new one first."));
+    emit solveFinished(false, tr("no project"));
+    return;
+  }
+  if (job_->isRunning()) return;
+  ff::ShellProblem problem;
+  try {
+    problem = doc_->problem();
+  } catch (const std::exception& e) {
+    showError(tr("Cannot solve"), QString::fromUtf8(e.what()));
+    emit solveFinished(false, QString::fromUtf8(e.what()));
+    return;
+  }
+  if (!temp_dir_) temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
+  const QString dir = QDir(temp_dir_->path()).filePath(QString("solve-%1").arg(++solve_count_));
+  const int revision = doc_->revision();
+  auto shared = std::make_shared<ff::ShellProblem>(std::move(problem));
+  job_->start("solve", [shared, revision, dir](const BackgroundJob::Report& report) -> std::any {
+    return runSolve(*shared, revision, dir, report);
+  });
+  params_->setSolving(true);
+  solve_action_->setEnabled(false);
+  cancel_action_->setEnabled(true);
+  pack_action_->setEnabled(false);
+  status_label_->setText(tr("Solving (%1)...").arg(ff::toString(doc_->method())));
+}
+
+void MainWindow::runPacking() {
+  if (!outcome_ || job_->isRunning()) return;
+  auto solved = outcome_;
+  job_->start("packing", [solved](const BackgroundJob::Report& report) -> std::any {
+    return std::make_shared<PackingOutcome>(ffgui::runPacking(*solved, 30, report));
+  });
+  params_->setSolving(true);
+  solve_action_->setEnabled(false);
+  cancel_action_->setEnabled(true);
+  pack_action_->setEnabled(false);
+  status_label_->setText(tr("Sphere packing..."));
+}
+
+void MainWindow::cancelJob() {
+  if (job_->isRunning()) {
+    job_->cancel();
+    status_label_->setText(tr("Cancelling..."));
+  }
+}
+
+void MainWindow::jobProgress(const QString& stage, int iteration, double error) {
+  params_->setProgress(stage, iteration, error);
+}
+
+void MainWindow::jobSucceeded() {
+  params_->setSolving(false);
+  solve_action_->setEnabled(true);
+  cancel_action_->setEnabled(false);
+  if (job_->name() == "solve") {
+    auto outcome = std::any_cast<SolveOutcomePtr>(job_->result());
+    setOutcome(outcome);
+    const bool converged = outcome->result.converged;
+    const QString msg = QString::fromStdString(outcome->result.report.value("message", std::string()));
+    params_->setProgress(tr("solved in %1 s").arg(job_->seconds(), 0, 'f', 2), outcome->result.report.value("iterations", 0),
+                         outcome->result.report.value("equilibrium_residual", 0.0));
+    status_label_->setText(converged ? tr("Solved: %1").arg(msg) : tr("Solved, not converged: %1").arg(msg));
+    emit solveFinished(true, msg);
+  } else {
+    auto packing = std::any_cast<std::shared_ptr<PackingOutcome>>(job_->result());
+    pack_action_->setEnabled(true);
+    shell_->setPacking(packing->display);
+    packing_report_ = packing->report;
+    results_->setPackingReport(packing->report);
+    status_label_->setText(packing->converged ? tr("Packing done: %1").arg(packing->message)
+                                              : tr("Packing not converged: %1").arg(packing->message));
+    emit packingFinished(true, packing->message);
+  }
+}
+
+void MainWindow::jobFailed(const QString& message) {
+  params_->setSolving(false);
+  solve_action_->setEnabled(true);
+  cancel_action_->setEnabled(false);
+  pack_action_->setEnabled(outcome_ != nullptr);
+  const bool solving = job_->name() == "solve";
+  params_->setProgress(solving ? tr("solve failed") : tr("packing failed"), 0, 0);
+  status_label_->setText(tr("Failed: %1").arg(message));
+  showError(solving ? tr("The solve failed") : tr("The packing failed"), mergeWhy(message));
+  if (solving) emit solveFinished(false, message);
+  else emit packingFinished(false, message);
+}
+
+void MainWindow::jobCancelled() {
+  params_->setSolving(false);
+  solve_action_->setEnabled(true);
+  cancel_action_->setEnabled(false);
+  pack_action_->setEnabled(outcome_ != nullptr);
+  params_->setProgress(tr("cancelled"), 0, 0);
+  status_label_->setText(tr("Cancelled."));
+  if (job_->name() == "solve") emit solveFinished(false, tr("cancelled"));
+  else emit packingFinished(false, tr("cancelled"));
+}
+
+void MainWindow::setOutcome(SolveOutcomePtr outcome) {
+  outcome_ = std::move(outcome);
+  plan_->setResult(outcome_);
+  packing_report_ = nlohmann::json();
+  if (outcome_) shell_->setResult(outcome_, doc_->lengthUnit());
+  else shell_->clear();
+  pack_action_->setEnabled(outcome_ != nullptr && !job_->isRunning());
+  refreshResultsPanel();
+}
+
+void MainWindow::refreshResultsPanel() {
+  if (!outcome_) {
+    results_->clear();
+    return;
+  }
+  results_->setReport(outcome_->result.report, doc_->lengthUnit(), outcome_->document_revision != doc_->revision());
+  if (!packing_report_.is_null()) results_->setPackingReport(packing_report_);
+}
+
+void MainWindow::saveResultFolderDialog() {
+  if (!outcome_) {
+    showError(tr("No result"), tr("Solve first: there is no result folder to save."));
+    return;
+  }
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Copy the result folder into"));
+  if (dir.isEmpty()) return;
+  const QDir src(outcome_->result_dir);
+  for (const QString& name : src.entryList(QDir::Files)) {
+    const QString target = QDir(dir).filePath(name);
+    QFile::remove(target);
+    if (!QFile::copy(src.filePath(name), target)) {
+      showError(tr("Cannot save the result"), tr("could not write %1").arg(target));
+      return;
+    }
+  }
+  status_label_->setText(tr("Result folder copied to %1").arg(QDir::toNativeSeparators(dir)));
+}
+
+void MainWindow::exportDialog(const QString& format) {
+  if (!outcome_) {
+    showError(tr("Nothing to export"), tr("Solve first: export writes the current result."));
+    return;
+  }
+  QString base = doc_->filePath().isEmpty() ? QString::fromStdString(doc_->project().base_dir)
+                                            : QFileInfo(doc_->filePath()).absolutePath();
+  const QString stem = doc_->filePath().isEmpty() ? QString("shell") : QFileInfo(doc_->filePath()).completeBaseName();
+  ExportDialog dialog(format, QDir(base).filePath(stem + "." + format), doc_->lengthUnit(),
+                      outcome_->result.has_spheres || !packing_report_.is_null(), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  exportTo(format, dialog.file(), dialog.thickness(), dialog.spheres(), dialog.members());
+}
+
+bool MainWindow::exportTo(const QString& format, const QString& file, double thickness, bool spheres, bool members) {
+  if (!outcome_) {
+    showError(tr("Nothing to export"), tr("Solve first: export writes the current result."));
+    return false;
+  }
+  try {
+    ff::ExportOptions options;
+    options.format = ff::parseExportFormat(format.toStdString());
+    options.thickness = thickness;
+    options.spheres = spheres;
+    options.members = members;
+    options.unit = doc_->project().units;
+    options.validate();
+    ff::exportResult(outcome_->result_dir.toStdString(), options, file.toStdString());
+  } catch (const std::exception& e) {
+    showError(tr("Export failed"), QString::fromUtf8(e.what()));
+    return false;
+  }
+  status_label_->setText(tr("Exported %1").arg(QDir::toNativeSeparators(file)));
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybeSave()) {
+    e->ignore();
+    return;
+  }
+  job_->cancel();
+  e->accept();
+}
+
+}  // namespace ffgui

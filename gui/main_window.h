@@ -1,0 +1,118 @@
+#pragma once
+// The main window of formfind-gui: menus (File with recent files, Edit with undo/redo, View,
+// Solve, Export), the plan view and the 3D shell view side by side, the parameters panel on the
+// left and the results panel on the right, the status bar.
+//
+// Script mode (command line --run/--screenshot/--quit): errors go to stderr and the exit code
+// instead of message boxes, and nothing asks a question.
+#include <QMainWindow>
+#include <QTemporaryDir>
+
+#include <memory>
+
+#include "gui/solve_outcome.h"
+#include "gui/solve_runner.h"
+
+class QAction;
+class QActionGroup;
+class QLabel;
+class QMenu;
+class QSplitter;
+class QUndoStack;
+
+namespace ffgui {
+
+class BackgroundJob;
+class ParametersPanel;
+class PlanView;
+class ProjectDocument;
+class ResultsPanel;
+class ShellView;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  ProjectDocument* document() const { return doc_; }
+  QUndoStack* undoStack() const { return undo_; }
+  PlanView* planView() const { return plan_; }
+  ShellView* shellView() const { return shell_; }
+  ResultsPanel* resultsPanel() const { return results_; }
+  ParametersPanel* parametersPanel() const { return params_; }
+  BackgroundJob* job() const { return job_; }
+  SolveOutcomePtr outcome() const { return outcome_; }
+  // The export action of a format name ("step", "iges", "dxf", "obj", "ply", "stl", "csv").
+  QAction* exportAction(const QString& format) const;
+  QAction* solveAction() const { return solve_action_; }
+  QAction* packAction() const { return pack_action_; }
+
+  void setScriptMode(bool on) { script_mode_ = on; }
+  // "both" (default), "plan" or "shell": which views the central area shows.
+  void setViewLayout(const QString& layout);
+
+  // Returns false (after showing/printing the message) on failure.
+  bool openProject(const QString& path);
+  bool saveProjectAs(const QString& path);
+  // Export the current result to `file` in the format its extension implies.
+  bool exportTo(const QString& format, const QString& file, double thickness, bool spheres, bool members);
+  // Folder of the latest result (empty before the first solve).
+  QString resultFolder() const;
+
+ public slots:
+  void solve();
+  void cancelJob();
+  void runPacking();
+
+ signals:
+  void solveFinished(bool ok, const QString& message);
+  void packingFinished(bool ok, const QString& message);
+
+ protected:
+  void closeEvent(QCloseEvent*) override;
+
+ private:
+  void buildMenus();
+  void showError(const QString& title, const QString& message);
+  bool maybeSave();
+  void updateTitle();
+  void updateRecentMenu();
+  void addRecent(const QString& path);
+  void newFromPlan();
+  void newFromOutline();
+  void openDialog();
+  bool save();
+  bool saveAsDialog();
+  void saveResultFolderDialog();
+  void exportDialog(const QString& format);
+  void jobSucceeded();
+  void jobFailed(const QString& message);
+  void jobCancelled();
+  void jobProgress(const QString& stage, int iteration, double error);
+  void setOutcome(SolveOutcomePtr outcome);
+  void refreshResultsPanel();
+
+  ProjectDocument* doc_;
+  QUndoStack* undo_;
+  PlanView* plan_;
+  ShellView* shell_;
+  QSplitter* splitter_;
+  ParametersPanel* params_;
+  ResultsPanel* results_;
+  BackgroundJob* job_;
+  QLabel* status_label_;
+  QMenu* recent_menu_ = nullptr;
+  QMenu* export_menu_ = nullptr;
+  QAction* solve_action_ = nullptr;
+  QAction* cancel_action_ = nullptr;
+  QAction* pack_action_ = nullptr;
+  std::vector<std::pair<QString, QAction*>> export_actions_;
+  SolveOutcomePtr outcome_;
+  std::unique_ptr<QTemporaryDir> temp_dir_;
+  int solve_count_ = 0;
+  bool script_mode_ = false;
+  nlohmann::json packing_report_;
+};
+
+}  // namespace ffgui

@@ -1,0 +1,70 @@
+#pragma once
+// The side panel: solve parameters (H as a fine adjustment around its automatic value, target
+// rise, method, all with units), the edit tools of the plan view with their settings, and the
+// Solve / Cancel buttons with the progress bar. Parameter edits become undoable commands; the
+// panel follows the document (undo, open) through its signals.
+#include <QWidget>
+
+class QButtonGroup;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QRadioButton;
+class QUndoStack;
+
+namespace ffgui {
+
+class ProjectDocument;
+class PlanView;
+
+class ParametersPanel : public QWidget {
+  Q_OBJECT
+ public:
+  ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanView* plan, QWidget* parent = nullptr);
+
+  QPushButton* solveButton() const { return solve_; }
+  QPushButton* cancelButton() const { return cancel_; }
+  QProgressBar* progressBar() const { return progress_; }
+  QDoubleSpinBox* hFactorBox() const { return h_factor_; }
+
+ public slots:
+  void refresh();  // reads every value from the document
+  void setSolving(bool solving);
+  void setProgress(const QString& stage, int iteration, double error);
+
+ signals:
+  void solveRequested();
+  void cancelRequested();
+
+ private:
+  void pushH();
+  void pushRise();
+
+  ProjectDocument* doc_;
+  QUndoStack* undo_;
+  PlanView* plan_;
+  bool updating_ = false;
+  QRadioButton* h_auto_;
+  QRadioButton* h_custom_;
+  QDoubleSpinBox* h_factor_;
+  QLabel* h_auto_label_;
+  QLabel* h_value_label_;
+  QCheckBox* rise_on_;
+  QDoubleSpinBox* rise_;
+  QComboBox* method_;
+  QLabel* method_help_;
+  QButtonGroup* tools_;
+  QDoubleSpinBox* brush_radius_;
+  QDoubleSpinBox* brush_strength_;
+  QDoubleSpinBox* point_load_;
+  QLabel* summary_;
+  QPushButton* solve_;
+  QPushButton* cancel_;
+  QProgressBar* progress_;
+  QLabel* progress_label_;
+};
+
+}  // namespace ffgui

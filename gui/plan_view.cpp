@@ -1,0 +1,471 @@
+#include "gui/plan_view.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QUndoStack>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+#include "gui/edit_commands.h"
+#include "gui/project_document.h"
+
+namespace ffgui {
+
+PlanView::PlanView(QWidget* parent) : QWidget(parent) {
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(320, 240);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+}
+
+void PlanView::setDocument(ProjectDocument* doc) {
+  doc_ = doc;
+  connect(doc_, &ProjectDocument::reset, this, &PlanView::documentReset);
+  connect(doc_, &ProjectDocument::supportsChanged, this, &PlanView::invalidate);
+  connect(doc_, &ProjectDocument::loadsChanged, this, &PlanView::invalidate);
+  documentReset();
+}
+
+void PlanView::documentReset() {
+  edges_.clear();
+  outcome_.reset();
+  if (doc_ && doc_->hasPlan()) {
+    const Eigen::MatrixX3i& F = doc_->planFaces();
+    edges_.reserve(F.rows() * 3);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = F(f, k), b = F(f, (k + 1) % 3);
+        edges_.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    std::sort(edges_.begin(), edges_.end());
+    edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+    brush_radius_ = 4 * doc_->meanEdgeLength();
+  }
+  fit();
+}
+
+void PlanView::setResult(SolveOutcomePtr outcome) {
+  outcome_ = std::move(outcome);
+  invalidate();
+}
+
+void PlanView::setTool(Tool tool) {
+  if (stroking_) finishStroke();
+  tool_ = tool;
+  setCursor(tool == Tool::Navigate ? Qt::OpenHandCursor : Qt::CrossCursor);
+  update();
+}
+
+void PlanView::setLayer(Layer layer, bool on) {
+  layers_ = on ? (layers_ | layer) : (layers_ & ~layer);
+  invalidate();
+}
+
+void PlanView::invalidate() {
+  cache_valid_ = false;
+  update();
+}
+
+void PlanView::fit() {
+  if (!doc_ || !doc_->hasPlan()) {
+    invalidate();
+    return;
+  }
+  const Eigen::MatrixX3d& V = doc_->planVertices();
+  const double x0 = V.col(0).minCoeff(), x1 = V.col(0).maxCoeff();
+  const double y0 = V.col(1).minCoeff(), y1 = V.col(1).maxCoeff();
+  const double w = std::max(x1 - x0, 1e-12), h = std::max(y1 - y0, 1e-12);
+  // keep the legends clear of the plan when the view is wide enough to afford it
+  const double margin = 36, legend = layer(Legend) && width() > 1.15 * height() ? 150 : 0;
+  scale_ = std::min((width() - 2 * margin - legend) / w, (height() - 2 * margin) / h);
+  if (!(scale_ > 0)) scale_ = 1;
+  centre_ = QPointF(0.5 * (x0 + x1) + 0.5 * legend / scale_, 0.5 * (y0 + y1));
+  user_moved_ = false;
+  invalidate();
+}
+
+QPointF PlanView::toScreen(double x, double y) const {
+  return QPointF(0.5 * width() + (x - centre_.x()) * scale_, 0.5 * height() - (y - centre_.y()) * scale_);
+}
+
+QPointF PlanView::toPlan(const QPointF& s) const {
+  return QPointF(centre_.x() + (s.x() - 0.5 * width()) / scale_, centre_.y() - (s.y() - 0.5 * height()) / scale_);
+}
+
+int PlanView::vertexAt(const QPointF& screen, double max_pixels) const {
+  if (!doc_ || !doc_->hasPlan()) return -1;
+  const QPointF p = toPlan(screen);
+  const Eigen::MatrixX3d& V = doc_->planVertices();
+  int best = -1;
+  double best_d2 = std::pow(max_pixels / scale_, 2);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double dx = V(i, 0) - p.x(), dy = V(i, 1) - p.y();
+    const double d2 = dx * dx + dy * dy;
+    if (d2 <= best_d2) {
+      best_d2 = d2;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+void PlanView::resizeEvent(QResizeEvent*) {
+  if (!user_moved_) fit();
+  invalidate();
+}
+
+void PlanView::render(QImage& image) const {
+  image.fill(Qt::white);
+  if (!doc_ || !doc_->hasPlan()) {
+    QPainter p(&image);
+    p.setPen(QColor(120, 120, 120));
+    p.drawText(image.rect(), Qt::AlignCenter,
+               tr("No project.\nFile > Open a project, or File > New from a plan mesh or an outline."));
+    return;
+  }
+  QPainter p(&image);
+  const Eigen::MatrixX3d& V = doc_->planVertices();
+  const Eigen::MatrixX3i& F = doc_->planFaces();
+  std::vector<QPointF> S(V.rows());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) S[i] = toScreen(V(i, 0), V(i, 1));
+  const double edge_px = doc_->meanEdgeLength() * scale_;
+
+  // Load map: faces filled with the mean intensity of their vertices.
+  ColourScale load_scale;
+  const Eigen::VectorXd q = doc_->loadIntensity();
+  if (layer(Loads)) {
+    // Loads are >= 0: the scale starts at 0, so a uniform load is one colour.
+    load_scale = ColourScale::fromRange(Ramp::Light, 0.0, std::max(q.maxCoeff(), 1e-300),
+                                        tr("load [kN/%1]").arg(doc_->lengthUnit() + QStringLiteral("²")));
+    p.setRenderHint(QPainter::Antialiasing, false);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const QColor c = load_scale.colour((q[F(f, 0)] + q[F(f, 1)] + q[F(f, 2)]) / 3.0);
+      const QPointF tri[3] = {S[F(f, 0)], S[F(f, 1)], S[F(f, 2)]};
+      p.setPen(QPen(c, 1.0));
+      p.setBrush(c);
+      p.drawPolygon(tri, 3);
+    }
+  } else {
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(236, 236, 236));
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const QPointF tri[3] = {S[F(f, 0)], S[F(f, 1)], S[F(f, 2)]};
+      p.drawPolygon(tri, 3);
+    }
+  }
+  p.setRenderHint(QPainter::Antialiasing, true);
+
+  // Mesh edges (hidden when they would be denser than 3 px).
+  if (layer(Mesh) && edge_px > 3) {
+    std::vector<QLineF> lines;
+    lines.reserve(edges_.size());
+    for (const auto& e : edges_) lines.emplace_back(S[e.first], S[e.second]);
+    p.setPen(QPen(QColor(255, 255, 255, layer(Loads) ? 150 : 255), edge_px > 12 ? 1.0 : 0.6));
+    if (!layer(Loads)) p.setPen(QPen(QColor(150, 150, 150), 0.8));
+    p.drawLines(lines.data(), static_cast<int>(lines.size()));
+  }
+
+  const bool have_result = outcome_ && outcome_->result.has_solve_data &&
+                           outcome_->result.numVertices() == doc_->numVertices();
+  // Weights: circles of radius sqrt|w| (plan units), blue for w > 0, red for w < 0.
+  if (have_result && layer(Weights)) {
+    const Eigen::VectorXd& w = outcome_->result.weight;
+    for (Eigen::Index i = 0; i < w.size(); ++i) {
+      if (w[i] == 0) continue;
+      const double r = std::sqrt(std::abs(w[i])) * scale_;
+      if (r < 0.5) continue;
+      const bool pos = w[i] > 0;
+      p.setPen(QPen(pos ? QColor(20, 70, 200, 200) : QColor(210, 30, 30, 200), 0.9));
+      p.setBrush(pos ? QColor(40, 90, 220, 30) : QColor(230, 40, 40, 30));
+      p.drawEllipse(S[i], r, r);
+    }
+  }
+  // Force diagram: the orthogonal dual, dark for compression (l* >= 0), red for tension.
+  if (have_result && layer(ForceDiagram)) {
+    const ffgui::ForceDiagram& fd = outcome_->force_diagram;
+    std::vector<QLineF> pos, neg;
+    pos.reserve(fd.segments.size());
+    for (size_t k = 0; k < fd.segments.size(); ++k) {
+      const QLineF& l = fd.segments[k];
+      const QLineF s(toScreen(l.p1().x(), l.p1().y()), toScreen(l.p2().x(), l.p2().y()));
+      (fd.negative[k] ? neg : pos).push_back(s);
+    }
+    p.setPen(QPen(QColor(10, 90, 40), edge_px > 12 ? 1.4 : 0.9));
+    p.drawLines(pos.data(), static_cast<int>(pos.size()));
+    p.setPen(QPen(QColor(220, 0, 0), 1.8));
+    p.drawLines(neg.data(), static_cast<int>(neg.size()));
+  }
+
+  // Supports: red squares; interior supports (pillars) larger.
+  if (layer(Supports)) {
+    const std::vector<bool>& sup = doc_->supports();
+    const std::vector<bool>& bnd = doc_->boundary();
+    const double r = std::clamp(0.18 * edge_px, 2.0, 5.0);
+    p.setPen(QPen(QColor(90, 0, 0), 0.8));
+    p.setBrush(QColor(220, 30, 30));
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      if (!sup[i]) continue;
+      const double ri = bnd[i] ? r : r + 2;
+      p.drawRect(QRectF(S[i].x() - ri, S[i].y() - ri, 2 * ri, 2 * ri));
+    }
+  }
+  // Point loads: downward arrows (seen from above: a circled cross) with their value.
+  {
+    QFont font = p.font();
+    font.setPointSizeF(8);
+    p.setFont(font);
+    for (const ff::PointLoad& pl : doc_->pointLoads()) {
+      if (pl.vertex < 0 || pl.vertex >= V.rows()) continue;
+      const QPointF c = S[pl.vertex];
+      p.setPen(QPen(QColor(230, 120, 0), 2));
+      p.setBrush(QColor(255, 200, 80));
+      p.drawEllipse(c, 6, 6);
+      p.drawLine(c + QPointF(-4, -4), c + QPointF(4, 4));
+      p.drawLine(c + QPointF(-4, 4), c + QPointF(4, -4));
+      p.setPen(QColor(120, 60, 0));
+      p.drawText(c + QPointF(8, -8), formatNumber(pl.load) + " kN");
+    }
+  }
+
+  // Legends and key.
+  if (layer(Legend)) {
+    int y = 10;
+    if (layer(Loads)) {
+      drawLegend(p, QRect(image.width() / image.devicePixelRatio() - 130, y, 120, 170), load_scale);
+      y += 190;
+    }
+    if (have_result && (layer(ForceDiagram) || layer(Weights))) {
+      const int x = image.width() / image.devicePixelRatio() - 170;
+      QFont font = p.font();
+      font.setPointSizeF(9);
+      p.setFont(font);
+      const int lines = 2 + (layer(Weights) ? 2 : 0);
+      p.setPen(QColor(0, 0, 0, 60));
+      p.setBrush(QColor(255, 255, 255, 215));
+      p.drawRoundedRect(QRect(x, y, 160, 18 * lines + 8), 4, 4);
+      int row = y + 16;
+      auto key = [&](const QColor& c, bool circle, const QString& text) {
+        p.setPen(QPen(c, 2));
+        p.setBrush(Qt::NoBrush);
+        if (circle) p.drawEllipse(QPointF(x + 16, row - 4), 5, 5);
+        else p.drawLine(x + 8, row - 4, x + 24, row - 4);
+        p.setPen(Qt::black);
+        p.drawText(x + 32, row, text);
+        row += 18;
+      };
+      if (layer(ForceDiagram)) {
+        key(QColor(10, 90, 40), false, tr("force diagram (l* ≥ 0)"));
+        key(QColor(220, 0, 0), false, tr("tension (l* < 0): %1").arg(outcome_->force_diagram.negative_count));
+      }
+      if (layer(Weights)) {
+        key(QColor(20, 70, 200), true, tr("weight > 0, radius √w"));
+        key(QColor(210, 30, 30), true, tr("weight < 0, radius √-w"));
+      }
+    }
+  }
+  if (have_result && outcome_->document_revision != doc_->revision()) {
+    p.setPen(QColor(160, 80, 0));
+    p.drawText(QPointF(10, 20), tr("Result out of date: the project changed since the solve (Solve again)."));
+  }
+  // Scale bar.
+  {
+    const double target_px = 120;
+    const double raw = target_px / scale_;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    double len = mag;
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * mag <= raw) len = m * mag;
+    const double px = len * scale_;
+    const double y = image.height() / image.devicePixelRatio() - 16;
+    p.setPen(QPen(Qt::black, 2));
+    p.drawLine(QPointF(14, y), QPointF(14 + px, y));
+    p.drawLine(QPointF(14, y - 4), QPointF(14, y + 4));
+    p.drawLine(QPointF(14 + px, y - 4), QPointF(14 + px, y + 4));
+    p.drawText(QPointF(20 + px, y + 4), formatNumber(len) + " " + doc_->lengthUnit());
+  }
+}
+
+void PlanView::paintEvent(QPaintEvent*) {
+  const qreal dpr = devicePixelRatioF();
+  if (!cache_valid_ || cache_.size() != size() * dpr) {
+    cache_ = QImage(size() * dpr, QImage::Format_ARGB32_Premultiplied);
+    cache_.setDevicePixelRatio(dpr);
+    render(cache_);
+    cache_valid_ = true;
+  }
+  QPainter p(this);
+  p.drawImage(0, 0, cache_);
+  if (hovering_ && doc_ && doc_->hasPlan()) {
+    p.setRenderHint(QPainter::Antialiasing, true);
+    if (tool_ == Tool::Brush) {
+      const double r = brush_radius_ * scale_;
+      p.setPen(QPen(QColor(0, 0, 0, 180), 1, Qt::DashLine));
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(hover_, r, r);
+    } else if (tool_ == Tool::Supports || tool_ == Tool::PointLoad) {
+      const int v = vertexAt(hover_);
+      if (v >= 0) {
+        const QPointF s = toScreen(doc_->planVertices()(v, 0), doc_->planVertices()(v, 1));
+        p.setPen(QPen(QColor(0, 120, 255), 2));
+        p.setBrush(Qt::NoBrush);
+        p.drawEllipse(s, 8, 8);
+      }
+    }
+  }
+}
+
+void PlanView::mousePressEvent(QMouseEvent* e) {
+  setFocus();
+  last_mouse_ = e->position();
+  const bool pan_button = e->button() == Qt::RightButton || e->button() == Qt::MiddleButton;
+  if (pan_button || (e->button() == Qt::LeftButton && tool_ == Tool::Navigate)) {
+    panning_ = true;
+    setCursor(Qt::ClosedHandCursor);
+    return;
+  }
+  if (e->button() != Qt::LeftButton || !doc_ || !doc_->hasPlan()) return;
+  const bool shift = e->modifiers() & Qt::ShiftModifier;
+  if (tool_ == Tool::Supports) {
+    const int v = vertexAt(e->position());
+    if (v >= 0 && undo_) undo_->push(new ToggleSupportCommand(doc_, v));
+  } else if (tool_ == Tool::PointLoad) {
+    const int v = vertexAt(e->position());
+    if (v >= 0) clickPointLoad(v, shift);
+  } else if (tool_ == Tool::Brush) {
+    stroking_ = true;
+    stroke_was_painted_ = doc_->loadsPainted();
+    stroke_vertices_.clear();
+    stroke_before_.clear();
+    stroke_touched_.assign(doc_->numVertices(), 0);
+    paintDab(e->position(), shift);
+  }
+}
+
+void PlanView::mouseMoveEvent(QMouseEvent* e) {
+  hover_ = e->position();
+  hovering_ = true;
+  if (panning_) {
+    const QPointF d = e->position() - last_mouse_;
+    centre_ -= QPointF(d.x() / scale_, -d.y() / scale_);
+    user_moved_ = true;
+    last_mouse_ = e->position();
+    invalidate();
+    return;
+  }
+  if (stroking_) paintDab(e->position(), e->modifiers() & Qt::ShiftModifier);
+  if (doc_ && doc_->hasPlan()) {
+    const QPointF p = toPlan(e->position());
+    QString text = tr("x = %1, y = %2 %3").arg(formatNumber(p.x(), 4), formatNumber(p.y(), 4), doc_->lengthUnit());
+    const int v = vertexAt(e->position());
+    if (v >= 0) {
+      const Eigen::VectorXd loads = doc_->totalLoads();
+      text += tr("   vertex %1: %2, load %3 kN").arg(v).arg(doc_->supports()[v] ? tr("support") : tr("free"))
+                  .arg(formatNumber(loads[v]));
+      if (outcome_ && outcome_->result.has_solve_data && v < outcome_->result.numVertices())
+        text += tr(", z = %1, w = %2").arg(formatNumber(outcome_->result.V(v, 2)), formatNumber(outcome_->result.weight[v]));
+    }
+    emit statusMessage(text);
+  }
+  update();
+}
+
+void PlanView::mouseReleaseEvent(QMouseEvent* e) {
+  if (panning_) {
+    panning_ = false;
+    setCursor(tool_ == Tool::Navigate ? Qt::OpenHandCursor : Qt::CrossCursor);
+    return;
+  }
+  if (stroking_ && e->button() == Qt::LeftButton) finishStroke();
+}
+
+void PlanView::mouseDoubleClickEvent(QMouseEvent* e) {
+  if (tool_ == Tool::Navigate) fit();
+  else mousePressEvent(e);
+}
+
+void PlanView::wheelEvent(QWheelEvent* e) {
+  const QPointF anchor = toPlan(e->position());
+  const double factor = std::pow(1.0015, e->angleDelta().y());
+  scale_ *= factor;
+  // keep the plan point under the cursor fixed
+  const QPointF after = toPlan(e->position());
+  centre_ += anchor - after;
+  user_moved_ = true;
+  invalidate();
+}
+
+void PlanView::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_F) fit();
+  else QWidget::keyPressEvent(e);
+}
+
+void PlanView::leaveEvent(QEvent*) {
+  hovering_ = false;
+  update();
+}
+
+void PlanView::paintDab(const QPointF& screen, bool subtract) {
+  const QPointF c = toPlan(screen);
+  const Eigen::MatrixX3d& V = doc_->planVertices();
+  const Eigen::VectorXd& shares = doc_->areaShares();
+  const Eigen::VectorXd& current = doc_->distributedLoads();
+  const double r2 = brush_radius_ * brush_radius_;
+  std::vector<int> vs;
+  std::vector<double> values;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double dx = V(i, 0) - c.x(), dy = V(i, 1) - c.y();
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= r2) continue;
+    const double t = 1 - d2 / r2;
+    const double dq = (subtract ? -1 : 1) * brush_strength_ * t * t;  // intensity step (force/area)
+    const double value = std::max(0.0, current[i] + dq * shares[i]);
+    if (!stroke_touched_[i]) {
+      stroke_touched_[i] = 1;
+      stroke_vertices_.push_back(static_cast<int>(i));
+      stroke_before_.push_back(current[i]);
+    }
+    vs.push_back(static_cast<int>(i));
+    values.push_back(value);
+  }
+  if (vs.empty()) return;
+  doc_->setLoadsPainted(true);
+  doc_->setDistributedLoads(vs, values);
+}
+
+void PlanView::finishStroke() {
+  stroking_ = false;
+  if (stroke_vertices_.empty()) return;
+  std::vector<double> after;
+  after.reserve(stroke_vertices_.size());
+  for (int v : stroke_vertices_) after.push_back(doc_->distributedLoads()[v]);
+  if (undo_)
+    undo_->push(new PaintLoadsCommand(doc_, std::move(stroke_vertices_), std::move(stroke_before_), std::move(after),
+                                      stroke_was_painted_));
+  stroke_vertices_.clear();
+  stroke_before_.clear();
+}
+
+void PlanView::clickPointLoad(int v, bool remove) {
+  std::vector<ff::PointLoad> loads = doc_->pointLoads();
+  QString text;
+  if (remove) {
+    const auto n = loads.size();
+    loads.erase(std::remove_if(loads.begin(), loads.end(), [&](const ff::PointLoad& p) { return p.vertex == v; }),
+                loads.end());
+    if (loads.size() == n) return;
+    text = tr("remove point load at vertex %1").arg(v);
+  } else {
+    if (!(point_load_ > 0)) return;
+    auto it = std::find_if(loads.begin(), loads.end(), [&](const ff::PointLoad& p) { return p.vertex == v; });
+    if (it != loads.end()) it->load += point_load_;
+    else loads.push_back({v, point_load_});
+    text = tr("point load %1 kN at vertex %2").arg(point_load_).arg(v);
+  }
+  if (undo_) undo_->push(new SetPointLoadsCommand(doc_, std::move(loads), text));
+}
+
+}  // namespace ffgui

@@ -1,0 +1,120 @@
+#pragma once
+// The project being edited in formfind-gui: an ff::Project (the file's contents) plus the plan
+// mesh and the per-vertex data the editors change (supports, distributed loads, point loads).
+//
+// The document only stores and mutates; undo/redo lives in edit_commands.h (every mutation a
+// designer makes goes through a QUndoCommand that calls the setters below). problem() assembles
+// the ff::ShellProblem the solve consumes: for an unedited project it is bit-identical to
+// ff::buildShellProblem(project) (same plan, same loads summed in the same order), so the GUI's
+// residuals equal those of `formfind solve` on the same file.
+//
+// Loads: `distributedLoads()` (#V, force) is the integrated intensity part (uniform, image or
+// CSV source, or painted); point loads (ff::PointLoad, force) are kept as a list and added on
+// top. Painting turns the intensity source into per-vertex loads, written on save as a CSV
+// ("id,load") next to the project file and referenced by "loads": {"csv": ...}.
+// Failure behaviour: open/new/save throw ff::Error (one line) and leave the document unchanged.
+#include <QObject>
+#include <QString>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "formfinding/project.h"
+#include "formfinding/shell_problem.h"
+
+namespace ffgui {
+
+class ProjectDocument : public QObject {
+  Q_OBJECT
+ public:
+  explicit ProjectDocument(QObject* parent = nullptr);
+
+  // Replace the document's content. Throw ff::Error without changing anything on failure.
+  void open(const QString& project_file);
+  // A new, unsaved project on a plan mesh file or an outline (.json/.dxf) meshed with max_edge.
+  void newFromPlanMesh(const QString& mesh_file);
+  void newFromOutline(const QString& outline_file, double max_edge);
+  // Writes the project (and the painted loads' CSV when the loads were painted) to `path`.
+  void saveAs(const QString& path);
+
+  bool hasPlan() const { return plan_.n_vertices() > 0; }
+  const ff::Project& project() const { return project_; }
+  const ff::TriMesh& plan() const { return plan_; }
+  QString filePath() const { return QString::fromStdString(project_.path); }
+  QString displayName() const;
+  bool isModified() const { return modified_; }
+  // Increases with every change of the solve's input (a result remembers the revision it is for).
+  int revision() const { return revision_; }
+  void setModified(bool modified);
+
+  int numVertices() const { return static_cast<int>(plan_.n_vertices()); }
+  const Eigen::MatrixX3d& planVertices() const { return V_; }
+  const Eigen::MatrixX3i& planFaces() const { return F_; }
+  const std::vector<bool>& boundary() const { return boundary_; }
+  const Eigen::VectorXd& areaShares() const { return area_shares_; }  // #V, plan area per vertex
+  double meanEdgeLength() const { return mean_edge_; }
+
+  // --- supports ---------------------------------------------------------------------------
+  const std::vector<bool>& supports() const { return support_; }
+  const Eigen::VectorXd& supportHeights() const { return support_height_; }
+  int supportCount() const;
+  // Makes vertex v a support (height 0) or a free vertex. Rewrites the project's support spec as
+  // {"boundary": b, "vertices": [...]} with the fewest explicit ids (boundary kept when every
+  // boundary vertex is still a support).
+  void setSupport(int v, bool is_support);
+
+  // --- loads --------------------------------------------------------------------------------
+  const Eigen::VectorXd& distributedLoads() const { return distributed_; }
+  // Distributed load per plan area (force / length^2) at each vertex: distributed / area share.
+  Eigen::VectorXd loadIntensity() const;
+  // Sets the distributed loads of the given vertices (painting). Values must be >= 0.
+  void setDistributedLoads(const std::vector<int>& vertices, const std::vector<double>& values);
+  bool loadsPainted() const { return loads_painted_; }
+  void setLoadsPainted(bool painted) { loads_painted_ = painted; }
+  const std::vector<ff::PointLoad>& pointLoads() const { return project_.loads.point_loads; }
+  void setPointLoads(const std::vector<ff::PointLoad>& loads);
+  Eigen::VectorXd totalLoads() const;  // distributed + point loads, #V
+
+  // --- solve parameters ---------------------------------------------------------------------
+  std::optional<double> H() const { return project_.H; }
+  void setH(std::optional<double> H);
+  std::optional<double> rise() const { return project_.rise; }
+  void setRise(std::optional<double> rise);
+  ff::CompressionMethod method() const { return project_.method; }
+  void setMethod(ff::CompressionMethod method);
+  // H = "auto" for the current loads and supports (ff::automaticH); 0 when there is none.
+  double autoH() const;
+  QString lengthUnit() const { return QString::fromStdString(project_.units); }
+
+  // The solve's input for the current state.
+  ff::ShellProblem problem() const;
+
+ signals:
+  void reset();            // new plan (everything changed)
+  void supportsChanged();
+  void loadsChanged();
+  void parametersChanged();
+  void modifiedChanged(bool modified);
+
+ private:
+  void adopt(ff::Project project, ff::TriMesh plan, Eigen::VectorXd distributed, const ff::ShellProblem& problem);
+  void rewriteSupportSpec();
+
+  ff::Project project_;
+  ff::TriMesh plan_;
+  Eigen::MatrixX3d V_;
+  Eigen::MatrixX3i F_;
+  std::vector<bool> boundary_;
+  Eigen::VectorXd area_shares_;
+  double mean_edge_ = 1;
+  std::vector<bool> support_;
+  Eigen::VectorXd support_height_;
+  Eigen::VectorXd distributed_;
+  bool loads_painted_ = false;
+  bool modified_ = false;
+  int revision_ = 0;
+  mutable int auto_h_revision_ = -1;
+  mutable double auto_h_ = 0;
+};
+
+}  // namespace ffgui

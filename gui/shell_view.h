@@ -1,0 +1,104 @@
+#pragma once
+// The 3D shell view (QOpenGLWidget, OpenGL 3.3 core): the lifted shell shaded with a headlight,
+// coloured by height, force density or dual length (legend in the corner), members as ribbons
+// in the surface with width proportional to |axial force| (dark: compression, red: tension),
+// supports as small pyramids, reactions as arrows (the force each support exerts on the shell,
+// length proportional to its magnitude), and after a packing its spheres and incircles.
+//
+// Mouse: left drag orbits, right/middle drag (or Shift+left) pans, wheel zooms, double click or
+// F fits. Geometry is rebuilt on the CPU only when the data or the display options change.
+#include <QMatrix4x4>
+#include <QOpenGLBuffer>
+#include <QOpenGLExtraFunctions>
+#include <QOpenGLShaderProgram>
+#include <QOpenGLVertexArrayObject>
+#include <QOpenGLWidget>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "gui/colour_map.h"
+#include "gui/solve_outcome.h"
+
+namespace ffgui {
+
+// A packing to show: the packed mesh (positions, faces) and one sphere radius per vertex.
+struct PackingDisplay {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Eigen::VectorXd radii;
+};
+
+class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
+  Q_OBJECT
+ public:
+  enum class ColourBy { Height, ForceDensity, DualLength };
+
+  explicit ShellView(QWidget* parent = nullptr);
+  ~ShellView() override;
+
+  void setResult(SolveOutcomePtr outcome, const QString& length_unit);
+  void setPacking(std::shared_ptr<const PackingDisplay> packing);
+  void clear();
+  bool hasResult() const { return outcome_ != nullptr; }
+
+  ColourBy colourBy() const { return colour_by_; }
+  void setColourBy(ColourBy c);
+  void setShowMembers(bool on);
+  void setShowReactions(bool on);
+  void setShowSupports(bool on);
+  void setShowSpheres(bool on);
+  void setShowIncircles(bool on);
+
+ public slots:
+  void fit();
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent*) override;
+  void mouseMoveEvent(QMouseEvent*) override;
+  void mouseReleaseEvent(QMouseEvent*) override;
+  void mouseDoubleClickEvent(QMouseEvent*) override;
+  void wheelEvent(QWheelEvent*) override;
+  void keyPressEvent(QKeyEvent*) override;
+
+ private:
+  struct Vertex {
+    float p[3], n[3], c[3];
+  };
+  void rebuild();
+  void upload();
+  QMatrix4x4 viewMatrix() const;
+  QMatrix4x4 projectionMatrix() const;
+
+  SolveOutcomePtr outcome_;
+  std::shared_ptr<const PackingDisplay> packing_;
+  QString unit_ = "m";
+  ColourBy colour_by_ = ColourBy::Height;
+  bool show_members_ = true, show_reactions_ = true, show_supports_ = true, show_spheres_ = true,
+       show_incircles_ = true;
+  ColourScale scale_;
+  bool have_scale_ = false;
+
+  std::vector<Vertex> triangles_;   // lit triangle list
+  std::vector<Vertex> lines_;       // unlit line list
+  bool dirty_ = true;
+  bool gl_ready_ = false;
+  std::unique_ptr<QOpenGLShaderProgram> program_;
+  QOpenGLVertexArrayObject tri_vao_, line_vao_;
+  QOpenGLBuffer tri_vbo_{QOpenGLBuffer::VertexBuffer}, line_vbo_{QOpenGLBuffer::VertexBuffer};
+  int tri_count_ = 0, line_count_ = 0;
+
+  // camera
+  QVector3D target_;
+  float distance_ = 10, yaw_ = -60, pitch_ = 30;  // degrees
+  float radius_ = 1;                               // scene bounding radius
+  QPoint last_mouse_;
+  Qt::MouseButton drag_button_ = Qt::NoButton;
+  bool drag_pan_ = false;
+};
+
+}  // namespace ffgui

@@ -1,0 +1,39 @@
+#pragma once
+// What the views show after a solve: the result folder as read back (ff::ResultFolder: shell,
+// weights, stars, force densities, axial forces, reactions, report) plus the force diagram
+// derived from it. Built off the GUI thread (solve_job.h) and shared read-only afterwards.
+#include <QLineF>
+#include <QString>
+
+#include <memory>
+#include <vector>
+
+#include "formfinding/result_folder_reader.h"
+
+namespace ffgui {
+
+// The orthogonal dual of the weighted plan triangulation (de Goes et al. 2014, Fig. 1): one
+// segment per primal edge, between the weighted circumcentres of its two faces (on a boundary
+// edge: from the face's dual vertex to the edge's power point x_i + d_ij e_ij / l_ij). Its
+// length is the dual length l*, i.e. the horizontal force of the member for unit stress scale:
+// this is the thrust network's force diagram, drawn in place (rotated by 90 degrees).
+struct ForceDiagram {
+  std::vector<QLineF> segments;    // plan coordinates
+  std::vector<char> negative;      // per segment: l* < 0 (a tension member)
+  int negative_count = 0;
+};
+
+// Computes the force diagram of a solve folder (plan = the shell's x, y with the shell's faces,
+// which include any flips; weights from vertices.csv). Throws ff::Error for a degenerate plan.
+ForceDiagram computeForceDiagram(const ff::ResultFolder& result);
+
+struct SolveOutcome {
+  ff::ResultFolder result;
+  ForceDiagram force_diagram;
+  QString result_dir;      // where the folder lives (a temporary folder unless saved)
+  int document_revision = 0;  // the document revision it was solved for
+};
+
+using SolveOutcomePtr = std::shared_ptr<const SolveOutcome>;
+
+}  // namespace ffgui

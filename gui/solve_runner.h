@@ -1,0 +1,34 @@
+#pragma once
+// The GUI's calls into formfinding/ for its long operations, run on a BackgroundJob's thread.
+// No numerics here: solveSelfSupporting / packMesh do the work; this file only moves their
+// results into what the views show and into a result folder (so export reads exactly what the
+// CLI would write).
+#include <QString>
+
+#include <memory>
+
+#include "formfinding/shell_problem.h"
+#include "gui/background_job.h"
+#include "gui/shell_view.h"
+#include "gui/solve_outcome.h"
+
+namespace ffgui {
+
+// Solves `problem`, writes the result folder into result_dir (created; earlier contents
+// replaced file by file), reads it back and derives the force diagram. Throws ff::Error with
+// the solver's message on failure (or "cancelled" after report() returned false).
+SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QString& result_dir,
+                         const BackgroundJob::Report& report);
+
+struct PackingOutcome {
+  std::shared_ptr<const PackingDisplay> display;
+  nlohmann::json report;
+  QString message;
+  bool converged = false;
+};
+
+// Sphere packing of a solved shell (its supports held fixed, boundary vertices sliding on the
+// boundary); writes packed.obj and spheres.csv beside the solve's files in result_dir.
+PackingOutcome runPacking(const SolveOutcome& solve, int max_outer_iterations, const BackgroundJob::Report& report);
+
+}  // namespace ffgui

@@ -7,6 +7,7 @@
 // Faces are counter-clockwise seen from the side their normal points to.
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace ff {
 

@@ -38,7 +38,10 @@ WeightedTriangulation::WeightedTriangulation(const TriMesh& mesh) {
   normals_.resize(nf, 3);
   for (auto f : mesh.faces()) {
     const int fi = f.idx();
+    // Start at the halfedge leaving the face's first vertex, so faces() rows equal faceMatrix().
     auto h0 = mesh.halfedge_handle(f);
+    const auto first = *mesh.cfv_begin(f);
+    while (mesh.from_vertex_handle(h0) != first) h0 = mesh.next_halfedge_handle(h0);
     auto h1 = mesh.next_halfedge_handle(h0);
     auto h2 = mesh.next_halfedge_handle(h1);
     faces_(fi, 0) = mesh.from_vertex_handle(h0).idx();

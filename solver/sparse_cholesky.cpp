@@ -5,7 +5,12 @@
 namespace ff {
 
 SparseCholesky::SparseCholesky()
-    : llt_(std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>()) {}
+    : llt_(std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>()) {
+  // A failed factorisation is an answer (not positive definite), reported through info():
+  // keep CHOLMOD from printing warnings to the user's terminal.
+  llt_->cholmod().print = 0;
+  llt_->cholmod().error_handler = nullptr;
+}
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "formfinding/capacity_weights.h"
+#include "formfinding/error.h"
 #include "support/fixtures.h"
 #include "support/random_weights.h"
 

@@ -32,18 +32,31 @@ ff::cli::CommandRegistrar registrar(
         const ff::TriMesh mesh = ff::loadMesh(args->mesh);
         const ff::WeightedTriangulation wt(mesh);
         const Eigen::VectorXd targets = ff::readVertexValues(args->targets, "target_dual_area", wt.numVertices());
-        for (int v = 0; v < targets.size(); ++v)
-          if (!(targets[v] > 0))
-            throw ff::Error(args->targets + ": target of vertex " + std::to_string(v) +
-                            " is not positive; dual cell areas must be > 0 (Theorem 13)");
+        if (targets.minCoeff() <= 0)
+          std::printf("note: some targets are not positive; Theorem 13 guarantees a solution only for positive "
+                      "dual cell areas\n");
         ff::CapacityOptions options;
         options.max_iterations = args->max_iterations;
         options.enforce_dual_metric = !args->no_dual_metric;
-        ff::CapacityResult r = ff::solveCapacityWeights(wt, targets, {}, {}, options, [](const ff::NewtonIterate& it) {
+        auto progress = [](const ff::NewtonIterate& it) {
           std::printf("  newton %2d  area error %.3e  step %.3g\n", it.iteration, it.gradient_norm, it.step);
           std::fflush(stdout);
           return true;
-        });
+        };
+        ff::CapacityResult r = ff::solveCapacityWeights(wt, targets, {}, {}, options, progress);
+        bool left_dual_metric = false;
+        if (!r.converged && r.status == ff::NewtonStatus::LineSearchStalled && options.enforce_dual_metric) {
+          // The targets may belong to weights outside Eq. 8 (C is then not convex there): go on
+          // from the best iterate without the domain restriction, and say so.
+          std::printf("  the dual metric condition (Eq. 8) blocks the solve; continuing outside it\n");
+          options.enforce_dual_metric = false;
+          const int first_iterations = r.iterations;
+          const double first_seconds = r.seconds;
+          r = ff::solveCapacityWeights(wt, targets, {}, r.weights, options, progress);
+          r.iterations += first_iterations;
+          r.seconds += first_seconds;
+          left_dual_metric = true;
+        }
         ff::prepareOutputFolder(args->out);
         ff::writeOperatorFiles(args->out, wt, r.weights);
         nlohmann::json report = {{"iterations", r.iterations},
@@ -53,6 +66,7 @@ ff::cli::CommandRegistrar registrar(
                                  {"max_abs_area_error", r.max_abs_area_error},
                                  {"max_rel_area_error", r.max_rel_area_error},
                                  {"dual_metric_margin", wt.dualMetricMargin(r.weights)},
+                                 {"left_dual_metric", left_dual_metric},
                                  {"vertices", wt.numVertices()},
                                  {"seconds", r.seconds}};
         ff::writeFileAtomically(args->out + "/report.json", [&](std::ostream& o) { o << report.dump(2) << "\n"; });

@@ -4,6 +4,8 @@
 // Delaunay_mesh_size_criteria_2: minimum angle bound (default 25 degrees) and longest edge
 // <= max_edge. Holes are excluded by seeds; only faces inside the domain are kept.
 //
+// By default the interior is first seeded with a triangular lattice (see PlanMeshOptions).
+//
 // Output: vertices with z = 0 (outline vertices first, in outline order, then Steiner points),
 // faces counter-clockwise seen from +z. The mesher may violate the angle bound only next to input
 // corners sharper than about 60 degrees (CGAL's cluster handling ensures termination there): the
@@ -21,6 +23,11 @@ struct PlanMeshOptions {
   double max_edge = 0;           // upper bound on every edge length (plan units), > 0
   double min_angle_deg = 25;     // angle bound, in (0, 30]; > 30 may not terminate
   long max_vertices = 5'000'000; // refuse size bounds that would exceed this (estimate)
+  // Seed the interior with a triangular lattice of spacing lattice_spacing * max_edge before
+  // refining (much faster for large meshes; interior triangles equilateral, the mesher grades the
+  // boundary band). Off: pure Delaunay refinement from the outline (edges ~0.7 max_edge, graded).
+  bool lattice_seed = true;
+  double lattice_spacing = 0.9;
   void validate() const;         // throws ff::Error for a bound out of range
 };
 

@@ -16,6 +16,7 @@ struct MeshPlanArgs {
   double max_edge = 0;
   double min_angle = 25;
   long max_vertices = 5'000'000;
+  bool no_lattice = false;
 };
 
 ff::cli::CommandRegistrar registrar(
@@ -28,6 +29,8 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("-o,--output", args->out, "output mesh (.obj, .off, .ply, .stl)")->required();
       sub.add_option("--max-edge", args->max_edge, "largest edge length (plan units)")->required();
       sub.add_option("--min-angle", args->min_angle, "minimum angle bound in degrees, at most 30 (default 25)");
+      sub.add_flag("--no-lattice", args->no_lattice,
+                   "refine from the outline alone (graded, edges ~0.7 max-edge) instead of seeding a lattice");
       sub.add_option("--max-vertices", args->max_vertices, "refuse size bounds that would exceed this many vertices");
       return [args]() {
         const auto t0 = std::chrono::steady_clock::now();
@@ -36,6 +39,7 @@ ff::cli::CommandRegistrar registrar(
         options.max_edge = args->max_edge;
         options.min_angle_deg = args->min_angle;
         options.max_vertices = args->max_vertices;
+        options.lattice_seed = !args->no_lattice;
         const ff::PlanMeshResult r = ff::meshPlan(outline, options);
         ff::saveMesh(r.mesh, args->out);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +26,12 @@ namespace {
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
+}
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
 }
 
 bool knownUnit(const std::string& unit) {
@@ -84,7 +93,7 @@ ExportFormat exportFormatFromFileName(const std::string& file) {
 
 void ExportOptions::validate() const {
   if (!std::isfinite(thickness) || thickness < 0)
-    throw Error("thickness must be a number >= 0 (0 = the surface), not " + std::to_string(thickness));
+    throw Error("thickness must be a number >= 0 (0 = the surface), not " + number(thickness));
   if (thickness > 0 && !isCad(format))
     throw Error("thickness applies to step and iges exports only, not " + exportFormatName(format));
   if (spheres && !(isCad(format) || format == ExportFormat::Dxf))
@@ -105,6 +114,12 @@ void exportResult(const std::string& result_dir, const ExportOptions& options, c
                 exportFormatName(options.format) + " export: rename it or change the format");
   std::error_code ec;
   if (fs::is_directory(output_file, ec)) throw Error("output file " + output_file + " is a folder: name a file");
+  // Fail fast, before reading and building anything, when the file cannot be written.
+  const fs::path parent = fs::absolute(fs::path(output_file)).parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw Error("cannot write " + output_file + ": folder " + parent.string() + " does not exist");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw Error("cannot write " + output_file + ": folder " + parent.string() + " is not writable");
   const ResultFolder result = readResultFolder(result_dir);
   if (options.spheres && !result.has_spheres)
     throw Error("spheres requested but " + result_dir + " has no spheres.csv: run formfind pack on the shell first");

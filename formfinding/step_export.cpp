@@ -133,7 +133,7 @@ TopoDS_Shell buildTriangleShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
 }
 
 void requireValid(const TopoDS_Shape& shape, const char* what) {
-  BRepCheck_Analyzer check(shape);
+  BRepCheck_Analyzer check(shape, Standard_True, Standard_True);  // geometric checks, in parallel
   if (!check.IsValid())
     throw Error(std::string("OpenCASCADE finds the ") + what +
                 " built from the mesh invalid (self-touching or degenerate triangles?): check the mesh");
@@ -303,6 +303,9 @@ void writeStep(const ResultFolder& result, const CadExportOptions& options, cons
     Interface_Static::SetCVal("write.step.unit", unit.occt);
     Interface_Static::SetCVal("xstep.cascade.unit", unit.occt);
     Interface_Static::SetCVal("write.step.product.name", shapes.shell_name.c_str());
+    // No 2D pcurves: every face is a plane, the 3D lines define the edges exactly, and the
+    // pcurves would triple the file size and the time to write and read it.
+    Interface_Static::SetIVal("write.surfacecurve.mode", 0);
     writePathAtomically(
         path,
         [&](const std::string& tmp) {

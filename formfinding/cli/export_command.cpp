@@ -2,7 +2,11 @@
 //                     [--unit m] -o FILE: a result folder to CAD and mesh formats (export.h).
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/export.h"
@@ -10,6 +14,22 @@
 #include "formfinding/result_folder_reader.h"
 
 namespace {
+
+// The export itself does not refuse a result marked "converged": false (a designer may want to
+// look at it in CAD), but says so.
+void warnIfNotConverged(const std::string& dir) {
+  std::ifstream in(std::filesystem::path(dir) / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  if (report.is_object() && report.value("converged", true) == false)
+    std::fprintf(stderr, "formfind export: warning: %s is marked \"converged\": false; the exported shell is not in equilibrium\n",
+                 dir.c_str());
+}
+
+std::string thicknessText(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", t);
+  return buf;
+}
 
 struct ExportArgs {
   std::string dir, format, out, unit = "m";
@@ -43,6 +63,7 @@ ff::cli::CommandRegistrar registrar(
         options.unit = args->unit;
         options.validate();
         ff::exportResult(args->dir, options, args->out);
+        warnIfNotConverged(args->dir);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::string written = args->out;
         if (options.format == ff::ExportFormat::Csv) {
@@ -50,7 +71,7 @@ ff::cli::CommandRegistrar registrar(
           written = m + " and " + s;
         }
         std::printf("export: %s%s%s%s -> %s (%.2f s)\n", ff::exportFormatName(options.format).c_str(),
-                    options.thickness > 0 ? (", solid of thickness " + std::to_string(options.thickness)).c_str() : "",
+                    options.thickness > 0 ? (", solid of thickness " + thicknessText(options.thickness)).c_str() : "",
                     options.spheres ? ", spheres" : "", options.members ? ", members" : "", written.c_str(), seconds);
         return 0;
       };

@@ -1,0 +1,162 @@
+#include "formfinding/compression_ipopt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "formfinding/capacity_energy.h"
+#include "formfinding/error.h"
+#include "formfinding/laplacian.h"
+
+namespace ff {
+
+void CompressionIpoptOptions::validate() const {
+  if (!(min_dual_length >= 0) || !std::isfinite(min_dual_length))
+    throw Error("ipopt: the minimum dual length must be a finite number >= 0");
+  try {
+    ipopt.validate();
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
+}
+
+namespace {
+
+// f(x) = C(w) / L^4 with w_F = L^2 x: gradient (a* - target) / L^2, Hessian 1/2 Delta^w_FF.
+class ScaledCapacity : public IpoptObjective {
+ public:
+  ScaledCapacity(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, const std::vector<int>& unknown,
+                 const std::vector<int>& vertex_of, Eigen::VectorXd base, double L2)
+      : energy_(wt, targets), wt_(wt), targets_(targets), vertex_of_(vertex_of), w_(std::move(base)), L2_(L2),
+        assembler_(wt.edges(), unknown) {}
+
+  const Eigen::VectorXd& expand(const Eigen::VectorXd& x) {
+    for (size_t r = 0; r < vertex_of_.size(); ++r) w_[vertex_of_[r]] = L2_ * x[r];
+    return w_;
+  }
+  double value(const Eigen::VectorXd& x) override { return energy_.value(expand(x)) / (L2_ * L2_); }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
+    wt_.dualLengthsAndAreas(expand(x), ls_, areas_);
+    g.resize(vertex_of_.size());
+    for (size_t r = 0; r < vertex_of_.size(); ++r) g[r] = (areas_[vertex_of_[r]] - targets_[vertex_of_[r]]) / L2_;
+  }
+  void hessian(const Eigen::VectorXd& x, Eigen::SparseMatrix<double>& H) override {
+    wt_.dualLengthsAndAreas(expand(x), ls_, areas_);
+    assembler_.assemble(ls_.cwiseQuotient(wt_.edgeLengths()), H, 0.5);
+  }
+
+ private:
+  CapacityEnergy energy_;
+  const WeightedTriangulation& wt_;
+  const Eigen::VectorXd& targets_;
+  const std::vector<int>& vertex_of_;
+  Eigen::VectorXd w_;
+  double L2_;
+  LaplacianAssembler assembler_;
+  Eigen::VectorXd ls_, areas_;
+};
+
+}  // namespace
+
+CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                             const std::vector<bool>& fixed, const Eigen::VectorXd& fixed_weights,
+                                             const Eigen::VectorXd& initial, const CompressionIpoptOptions& options,
+                                             const IpoptProgress& progress) {
+  options.validate();
+  const int nv = wt.numVertices(), ne = wt.numEdges();
+  if (targets.size() != nv || static_cast<int>(fixed.size()) != nv)
+    throw Error("ipopt: targets and fixed flags need one entry per vertex (" + std::to_string(nv) + ")");
+  if ((fixed_weights.size() && fixed_weights.size() != nv) || (initial.size() && initial.size() != nv))
+    throw Error("ipopt: weights need one entry per vertex (" + std::to_string(nv) + ")");
+  Eigen::VectorXd base = fixed_weights.size() ? fixed_weights : Eigen::VectorXd::Zero(nv);
+  std::vector<int> unknown(nv, -1), vertex_of;
+  for (int v = 0; v < nv; ++v)
+    if (!fixed[v]) {
+      unknown[v] = static_cast<int>(vertex_of.size());
+      vertex_of.push_back(v);
+      if (!std::isfinite(targets[v])) throw Error("ipopt: the target area of vertex " + std::to_string(v) + " is not a number");
+    }
+  for (int v : vertex_of) base[v] = 0;  // base carries only the fixed weights
+  const int n = static_cast<int>(vertex_of.size());
+  if (n == 0) throw Error("ipopt: every vertex is fixed, there is nothing to solve");
+
+  const double L = wt.edgeLengths().mean(), L2 = L * L;
+  // l*(w) = l*(0) + J w: rows for edges with a free endpoint, columns of the free vertices.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> J = wt.dualLengthJacobian();
+  const Eigen::VectorXd l0 = wt.dualLengths(base);  // includes the fixed weights' contribution
+  const auto& E = wt.edges();
+  const auto& len = wt.edgeLengths();
+  std::vector<int> constrained;
+  for (int e = 0; e < ne; ++e)
+    if (!fixed[E(e, 0)] || !fixed[E(e, 1)]) constrained.push_back(e);
+  const int m_l = static_cast<int>(constrained.size());
+  const int m = m_l * (options.dual_metric ? 2 : 1);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(6 * m_l + 2 * m_l);
+  LinearConstraints lc;
+  lc.lower.resize(m);
+  lc.upper.resize(m);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < m_l; ++r) {
+    const int e = constrained[r];
+    // l*_e(w) / L = l0_e / L + sum_F J_ev L x_v  (base holds the fixed weights, zero at free ones)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, e); it; ++it)
+      if (unknown[it.col()] >= 0) trip.emplace_back(r, unknown[it.col()], it.value() * L);
+    lc.lower[r] = options.min_dual_length - l0[e] / L;
+    lc.upper[r] = inf;
+  }
+  if (options.dual_metric)
+    for (int r = 0; r < m_l; ++r) {
+      const int e = constrained[r], i = E(e, 0), j = E(e, 1);
+      // -l^2 <= w_i - w_j <= l^2 in units of L^2
+      double offset = 0;
+      if (unknown[i] >= 0) trip.emplace_back(m_l + r, unknown[i], 1.0); else offset += base[i] / L2;
+      if (unknown[j] >= 0) trip.emplace_back(m_l + r, unknown[j], -1.0); else offset -= base[j] / L2;
+      const double bound = len[e] * len[e] / L2;
+      lc.lower[m_l + r] = -bound - offset;
+      lc.upper[m_l + r] = bound - offset;
+    }
+  lc.A.resize(m, n);
+  lc.A.setFromTriplets(trip.begin(), trip.end());
+
+  const Eigen::VectorXd w_start = initial.size() ? initial : base;
+  Eigen::VectorXd x0(n);
+  for (int r = 0; r < n; ++r) x0[r] = w_start[vertex_of[r]] / L2;
+  ScaledCapacity objective(wt, targets, unknown, vertex_of, base, L2);
+  const IpoptResult ir = solveWithIpopt(objective, lc, x0, {}, {}, options.ipopt, progress);
+
+  CompressionIpoptResult result;
+  result.status = ir.status;
+  result.iterations = ir.iterations;
+  result.seconds = ir.seconds;
+  result.weights = objective.expand(ir.x);
+  Eigen::VectorXd ls, areas;
+  wt.dualLengthsAndAreas(result.weights, ls, areas);
+  result.min_dual_length = inf;
+  for (int e : constrained) {
+    result.min_dual_length = std::min(result.min_dual_length, ls[e]);
+    if (ls[e] <= (options.min_dual_length + 1e-9) * L) ++result.active_constraints;
+  }
+  if (constrained.empty()) result.min_dual_length = 0;
+  for (int v : vertex_of)
+    result.max_rel_area_error =
+        std::max(result.max_rel_area_error, std::abs(areas[v] - targets[v]) / std::max(std::abs(targets[v]), 1e-300));
+  if (!ir.success) {
+    std::ostringstream msg;
+    msg << "Ipopt failed with status " << ir.status << " after " << ir.iterations
+        << " iterations (capacity error " << result.max_rel_area_error << ", min dual length "
+        << result.min_dual_length << "); try method \"flips\", a value of H closer to \"auto\", or a finer plan";
+    throw Error(msg.str());
+  }
+  const double tolerance = std::max(1e-12, 1e3 * options.ipopt.constraint_violation) * L;
+  if (result.min_dual_length < -tolerance) {
+    std::ostringstream msg;
+    msg << "Ipopt reported " << ir.status << " but a dual length is " << result.min_dual_length
+        << " < 0: the shell would have a tension member; try method \"flips\"";
+    throw Error(msg.str());
+  }
+  return result;
+}
+
+}  // namespace ff

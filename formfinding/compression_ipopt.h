@@ -1,0 +1,50 @@
+#pragma once
+// Compression-only capacity weights by Ipopt (de Goes et al. 2014, §6.1, as in de Goes et al. 2013):
+//
+//   min_w C(w)  over the free weights, supports held at w = 0 (more generally at `fixed_weights`),
+//   s.t.  l*_e(w) >= 0           on every edge e with a free endpoint (l* is affine in w),
+//         |w_i - w_j| <= l_ij^2  (Eq. 8) on those edges, only when options.dual_metric is set.
+//
+// Exact gradient a* - target and exact Hessian 1/2 Delta^w_FF (free-free block). Without Eq. 8, C
+// may be non-convex where the iterates go; Ipopt's inertia correction handles that. When the
+// targets are reachable with all l* >= 0 the minimiser meets them; otherwise constraints are
+// active and the result's capacity error says by how much the targets are missed.
+// Internally the weights are scaled by the squared mean edge length, so the problem is O(1).
+// Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, or a dual
+// length below -tolerance afterwards) throws ff::Error with Ipopt's status: never a silently
+// wrong shell.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "formfinding/weighted_triangulation.h"
+#include "solver/ipopt_problem.h"
+
+namespace ff {
+
+struct CompressionIpoptOptions {
+  bool dual_metric = false;        // add Eq. 8 as linear constraints
+  double min_dual_length = 0;      // lower bound on l*_e / mean edge length (>= 0)
+  IpoptOptions ipopt;              // tolerances, iteration limit, print level
+  void validate() const;
+};
+
+struct CompressionIpoptResult {
+  Eigen::VectorXd weights;        // #V (fixed entries as given)
+  std::string status;             // Ipopt's return code
+  int iterations = 0;
+  double seconds = 0;
+  double min_dual_length = 0;     // over edges with a free endpoint (length units)
+  double max_rel_area_error = 0;  // over free vertices, |a* - target| / target
+  int active_constraints = 0;     // l* constraints within 1e-9 mean edge length of their bound
+};
+
+// targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V
+// (empty: zeros); initial: #V starting weights (empty: fixed_weights).
+CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                             const std::vector<bool>& fixed, const Eigen::VectorXd& fixed_weights = {},
+                                             const Eigen::VectorXd& initial = {},
+                                             const CompressionIpoptOptions& options = {},
+                                             const IpoptProgress& progress = {});
+
+}  // namespace ff

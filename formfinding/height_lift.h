@@ -1,0 +1,59 @@
+#pragma once
+// The height lift of a self-supporting shell (de Goes et al. 2014, §6.1, Eq. 25):
+//
+//   (Delta^w z)_i = sum_j star_ij (z_i - z_j) = rho_i   at every free vertex i,
+//   z_b given                                            at every support b.
+//
+// Only the free-free block L_FF of Delta^w is factorised; the supports enter the right-hand side
+// through their coupling sum_b star_ib z_b. Units: stars dimensionless, loads rho in force, so z is
+// in force units per unit force density (a length once the stress scale s is applied: z / s).
+//
+// HeightLifter keeps the symbolic factorisation of L_FF (CHOLMOD supernodal) for one mesh
+// connectivity and one support set, so repeated lifts with new stars (Newton iterations, a GUI
+// slider, self-weight iterations) pay only the numeric factorisation. When L_FF is not positive
+// definite (negative stars = tension members, method "newton") it falls back to a sparse LDL^T,
+// then LU; a singular L_FF (e.g. a free component without any support) throws ff::Error.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <vector>
+
+namespace ff {
+
+class HeightLifter {
+ public:
+  // edges: #E x 2 vertex ids; support: #V flags (at least one true). Throws ff::Error when no
+  // vertex is a support or the sizes disagree.
+  HeightLifter(const Eigen::MatrixX2i& edges, const std::vector<bool>& support);
+  ~HeightLifter();
+  HeightLifter(const HeightLifter&) = delete;
+  HeightLifter& operator=(const HeightLifter&) = delete;
+
+  int numFree() const { return static_cast<int>(free_vertices_.size()); }
+
+  // Numeric factorisation of L_FF for per-edge stars (#E). Throws ff::Error when singular.
+  void factorize(const Eigen::VectorXd& stars);
+  // #V heights: z_i solves Eq. 25 at free vertices, z_b = support_height_b at supports
+  // (support_height has size #V; entries at free vertices are ignored). Needs factorize().
+  Eigen::VectorXd solve(const Eigen::VectorXd& loads, const Eigen::VectorXd& support_height) const;
+  // True when the last factorisation was a Cholesky one (L_FF positive definite).
+  bool positiveDefinite() const { return positive_definite_; }
+
+ private:
+  struct Factor;
+  int num_vertices_ = 0;
+  std::vector<int> free_index_, free_vertices_;
+  Eigen::MatrixX2i edges_;
+  Eigen::VectorXd stars_;
+  Eigen::SparseMatrix<double> L_;
+  std::unique_ptr<Factor> factor_;
+  bool factored_ = false;
+  bool positive_definite_ = false;
+};
+
+// One-shot lift: factorise and solve once.
+Eigen::VectorXd liftHeights(const Eigen::MatrixX2i& edges, const Eigen::VectorXd& stars,
+                            const Eigen::VectorXd& loads, const std::vector<bool>& support,
+                            const Eigen::VectorXd& support_height);
+
+}  // namespace ff

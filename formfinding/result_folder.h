@@ -1,0 +1,28 @@
+#pragma once
+// Writing the result folder of a self-supporting solve (issue 3; read back by
+// result_folder_reader.h):
+//   DIR/shell.obj     the 3D shell, vertex order = plan order, faces after flips (1-based OBJ)
+//   DIR/vertices.csv  id,x,y,z,weight,load,dual_area,target_dual_area,support,reaction_x,reaction_y,reaction_z
+//   DIR/edges.csv     i,j,dual_length,star,force_density,axial_force   (one row per shell edge)
+//   DIR/report.json   method, H, stress_scale, converged, iterations, flips, ipopt_status,
+//                     tension_edges, equilibrium_residual, min_dual_length, capacity_residual,
+//                     total_load, total_reaction, max_height, seconds {weights, heights, total},
+//                     plus message, self_weight_iterations, flip_rounds, vertices, faces, edges.
+// Numbers are written with %.17g (round-trip exact). Every file goes through writeFileAtomically;
+// report.json is written last. Callers write nothing when the solve threw (an earlier result in
+// DIR then stays untouched). Throws ff::Error naming the file that could not be written.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "formfinding/self_supporting.h"
+
+namespace ff {
+
+// The report.json object of a result (also printed by the CLI and used by studies).
+nlohmann::json solveReport(const SelfSupportingResult& result);
+
+// Writes the four files into dir (which must exist; see prepareOutputFolder).
+void writeResultFolder(const std::string& dir, const SelfSupportingResult& result);
+
+}  // namespace ff

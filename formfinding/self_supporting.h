@@ -1,0 +1,98 @@
+#pragma once
+// Self-supporting shells from a plan and vertex loads (de Goes et al. 2014, §6.1):
+//
+//   1. capacity weights: free vertices target a*_i = rho_i / H, supports keep w = 0;
+//      method newton (no dual-length control), ipopt (l* >= 0 constraints) or flips (edge flips);
+//   2. heights: Delta^w z = rho at free vertices, z = support height at supports (Eq. 25);
+//   3. optional rise: the stress scale s (force densities q = s * star) is chosen so that the
+//      maximum height above the lowest support equals the rise exactly (z = z_supports + z_loads / s);
+//   4. optional self weight: loads += density * thickness * (1/3 of the 3D area of every lifted
+//      triangle at the vertex), re-solved until the heights settle.
+//
+// H "auto" (problem.H empty) = sum_free rho / sum_free a*(w = 0) (DESIGN.md). A given H must satisfy
+// sum_free rho / H < plan area: otherwise, or when Newton cannot meet the targets, ff::Error is
+// thrown with the admissible range. A free boundary vertex (non-support on the boundary) has an
+// open dual cell and cannot be in horizontal equilibrium: refused with ff::Error naming it.
+//
+// Results: exact equilibrium at free vertices, sum_j q_ij (z_i - z_j) = rho_i. Reactions are the
+// forces the supports exert on the shell, R_b = rho_b e_z - sum_j q_bj (X_b - X_j) (3D), so
+// sum_b R_b,z = total load (R_z > 0 upwards; the thrust on the support is -R_b).
+// Units: plan lengths, loads in force, H in 1/length, q in force/length, axial force in force.
+// Every failure to produce a valid shell throws ff::Error; a shell that is produced but is not
+// compression-only (flips left an edge negative) or whose self weight did not settle comes back
+// with converged = false and a message.
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "formfinding/capacity_weights.h"
+#include "formfinding/mesh.h"
+#include "formfinding/shell_problem.h"
+#include "solver/ipopt_problem.h"
+
+namespace ff {
+
+struct SelfSupportingOptions {
+  CapacityOptions capacity;                // Newton on C (tolerance, iterations, Eq. 8 line search)
+  IpoptOptions ipopt;                      // method ipopt
+  int max_flip_rounds = 100;               // method flips
+  double negative_tolerance = 1e-13;       // l* < -tol * mean edge length counts as negative
+  double equilibrium_tolerance = 1e-9;     // converged needs equilibrium_residual <= this
+  double self_weight_tolerance = 1e-10;    // heights settled: max |dz| <= tol * max |z - z_min|
+  int max_self_weight_iterations = 100;
+  void validate() const;                   // throws ff::Error naming the bad option
+};
+
+// Progress of a long solve: stage is "weights", "flips", "ipopt", "heights" or "self weight".
+struct SolveProgress {
+  std::string stage;
+  int iteration;
+  double error;  // capacity error, Ipopt dual infeasibility, or height change (stage-dependent)
+};
+using SolveCallback = std::function<bool(const SolveProgress&)>;  // false: cancel (throws ff::Error)
+
+struct SelfSupportingResult {
+  CompressionMethod method = CompressionMethod::Newton;
+  TriMesh shell;                   // 3D shell: plan positions with z = heights, faces after flips
+  Eigen::MatrixX2i edges;          // #E x 2 (i < j), the edges of `shell` in OpenMesh order
+  Eigen::MatrixX3i faces;          // #F x 3 of `shell`
+  std::vector<bool> support;       // #V
+  Eigen::VectorXd weights;         // #V (0 at supports)
+  Eigen::VectorXd heights;         // #V, z
+  Eigen::VectorXd loads;           // #V, rho (with self weight when enabled)
+  Eigen::VectorXd targets;         // #V, rho / H at free vertices, 0 at supports
+  Eigen::VectorXd dual_areas;      // #V, a*(w)
+  Eigen::VectorXd dual_lengths;    // #E, l*
+  Eigen::VectorXd stars;           // #E, l* / l
+  Eigen::VectorXd force_densities; // #E, q = stress_scale * star
+  Eigen::VectorXd axial_forces;    // #E, q * 3D length (> 0: compression)
+  Eigen::MatrixX3d reactions;      // #V x 3, zero at free vertices
+  double H = 0;
+  double stress_scale = 1;
+  bool converged = false;          // equilibrium (+ compression-only for ipopt/flips, + self weight settled)
+  std::string message;             // why not converged, or a summary
+  int iterations = 0;              // Newton steps (summed) or Ipopt iterations
+  int flips = 0;
+  int flip_rounds = 0;
+  int self_weight_iterations = 0;  // 0 without self weight
+  std::string ipopt_status;        // empty unless method ipopt
+  int tension_edges = 0;           // edges with a free endpoint and l* < -tolerance
+  std::vector<std::array<int, 2>> negative_edges;  // their vertex pairs
+  double equilibrium_residual = 0; // max_free |sum_j q_ij (z_i - z_j) - rho_i| / max rho
+  double min_dual_length = 0;      // over edges with a free endpoint
+  double capacity_residual = 0;    // max_free |a* - target| / target
+  double total_load = 0;           // sum of rho over all vertices
+  double total_reaction = 0;       // sum of reaction z
+  double max_height = 0;           // max z - min support z
+  double seconds_weights = 0, seconds_heights = 0, seconds_total = 0;
+};
+
+// The automatic H of DESIGN.md for loads on `plan` with `support` flags (throws if no free load).
+double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support);
+
+SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const SelfSupportingOptions& options = {},
+                                         const SolveCallback& progress = {});
+
+}  // namespace ff

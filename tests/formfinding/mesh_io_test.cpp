@@ -510,6 +510,26 @@ TEST(MeshIoValidate, ScalesToLargeMeshes) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("validateTriangles: %d vertices, %d faces in %.3f s\n", n * n, f, seconds);
   EXPECT_LT(seconds, 10.0);
+  // Whole pipeline on the same mesh: build, save, read back (times printed for the record).
+  const std::string dir = freshDir();
+  auto time = [](auto&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  ff::TriMesh mesh;
+  const double t_build = time([&] { mesh = ff::meshFromSoup(s); });
+  for (const std::string ext : {".obj", ".ply"}) {
+    const std::string path = dir + "/big" + ext;
+    const double t_save = time([&] { ff::saveMesh(mesh, path); });
+    ff::TriangleSoup back;
+    const double t_read = time([&] { back = ff::readTriangleSoup(path); });
+    EXPECT_TRUE(bitwiseEqual(back.V, s.V));
+    EXPECT_EQ(back.F, s.F);
+    std::printf("%s: meshFromSoup %.2f s, save %.2f s, read %.2f s (%.0f MB)\n", ext.c_str(), t_build, t_save, t_read,
+                static_cast<double>(fs::file_size(path)) / 1e6);
+  }
+  fs::remove_all(dir);
   // One bad face deep inside is still found.
   s.F(s.F.rows() / 2, 2) = 0;
   expectError([&] { ff::validateTriangles(s); }, {"(repair the mesh"});

@@ -372,7 +372,12 @@ TriMesh loadPlan(const PlanSpec& spec) {
   if (zmax - zmin > 1e-12 * size)
     throw Error("plan is not planar: z ranges from " + fmt(zmin) + " to " + fmt(zmax) +
                 "; a plan must have all z equal (" + what + ")");
-  V.col(2).setConstant(zmin);
+  if (zmax != zmin)
+    for (const auto& v : mesh.vertices()) {
+      auto x = mesh.point(v);
+      x[2] = zmin;
+      mesh.set_point(v, x);
+    }
   Eigen::Index clockwise = 0, first_cw = -1, first_ccw = -1;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -388,7 +393,9 @@ TriMesh loadPlan(const PlanSpec& spec) {
     throw Error("plan folds over itself: " + std::to_string(clockwise) + " of " + std::to_string(F.rows()) +
                 " faces are clockwise seen from +z, the others counter-clockwise (face " +
                 std::to_string(clockwise * 2 < F.rows() ? first_cw : first_ccw) + " is in the minority); a plan must be a flat mesh without overlaps (" + what + ")");
-  if (clockwise == F.rows()) F.col(1).swap(F.col(2));
+  if (clockwise < F.rows()) return mesh;
+  F.col(1).swap(F.col(2));  // every face clockwise: reverse them all, vertex and face order kept
+  V.col(2).setConstant(zmin);
   return buildMesh(V, F);
 }
 

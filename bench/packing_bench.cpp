@@ -70,6 +70,7 @@ void BM_PackCap(benchmark::State& state) {
   o.method = kVariants[variant].method;
   o.weighting = kVariants[variant].weighting;
   o.weight_update = kVariants[variant].update;
+  o.max_seconds = 600;
   ff::PackingResult r;
   for (auto _ : state) r = ff::packMesh(start, reference, o);
   const double fact = cotanFactorizeSeconds(start);
@@ -77,6 +78,7 @@ void BM_PackCap(benchmark::State& state) {
   state.counters["seconds"] = r.seconds;
   state.counters["outer"] = r.iterations;
   state.counters["evals"] = r.evaluations;
+  state.counters["s_per_eval"] = r.seconds / std::max(1, r.evaluations);
   state.counters["s_per_outer"] = r.seconds / std::max(1, r.iterations);
   state.counters["cotan_fact_s"] = fact;
   state.counters["outer_per_fact"] = r.seconds / std::max(1, r.iterations) / fact;

@@ -238,7 +238,7 @@ struct OptimalWeights::Impl {
   LaplacianAssembler assembler;
   Eigen::SparseMatrix<double> L;
   SparseCholesky chol;
-  Eigen::VectorXd stars, rhs;
+  Eigen::VectorXd stars, rhs, y;  // y: last reduced solution (warm start)
   Impl(const IncircleEnergy& e, const std::vector<int>& u)
       : energy(e), unknown(u), assembler(e.topology().edges, u) {}
 };
@@ -259,8 +259,8 @@ std::vector<int> unknownIndex(const MeshTopology& t) {
 }
 }  // namespace
 
-OptimalWeights::OptimalWeights(const IncircleEnergy& energy)
-    : impl_(std::make_unique<Impl>(energy, unknownIndex(energy.topology()))) {
+OptimalWeights::OptimalWeights(const IncircleEnergy& energy, int max_cg_iterations)
+    : impl_(std::make_unique<Impl>(energy, unknownIndex(energy.topology()))), max_cg_(max_cg_iterations) {
   impl_->rows.assign(impl_->assembler.size(), -1);
   for (size_t v = 0; v < impl_->unknown.size(); ++v)
     if (impl_->unknown[v] >= 0) impl_->rows[impl_->unknown[v]] = static_cast<int>(v);
@@ -299,10 +299,45 @@ Eigen::VectorXd OptimalWeights::solve(const Eigen::MatrixX3d& X) {
   m.rhs.resize(m.assembler.size());
   for (int r = 0; r < m.assembler.size(); ++r) m.rhs[r] = 2.0 * b[m.rows[r]];
   if (!m.chol.analyzed()) m.chol.analyze(m.L);
-  ++factorizations_;
-  if (!m.chol.factorize(m.L))
-    throw Error("the weight system of the packing is not positive definite (degenerate triangles)");
-  const Eigen::VectorXd y = m.chol.solve(m.rhs);
+  bool solved = false;
+  const double rhs_norm = m.rhs.norm();
+  if (!refresh_ && m.y.size() == m.rhs.size() && rhs_norm > 0) {
+    // Preconditioned conjugate gradients with the stale factor.
+    Eigen::VectorXd x = m.y;
+    Eigen::VectorXd r = m.rhs - m.L * x;
+    Eigen::VectorXd z = m.chol.solve(r);
+    Eigen::VectorXd p = z;
+    double rz = r.dot(z);
+    for (int it = 0; it < max_cg_; ++it) {
+      if (r.norm() <= 1e-13 * rhs_norm) {
+        solved = true;
+        break;
+      }
+      const Eigen::VectorXd Ap = m.L * p;
+      const double pAp = p.dot(Ap);
+      if (!(pAp > 0)) break;
+      const double alpha = rz / pAp;
+      x += alpha * p;
+      r -= alpha * Ap;
+      ++cg_iterations_;
+      z = m.chol.solve(r);
+      const double rz_new = r.dot(z);
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+    }
+    if (!solved && r.norm() <= 1e-13 * rhs_norm) solved = true;
+    if (solved) m.y = x;
+  }
+  if (!solved) {
+    ++factorizations_;
+    if (!m.chol.factorize(m.L)) {
+      refresh_ = true;
+      throw Error("the weight system of the packing is not positive definite (degenerate triangles)");
+    }
+    m.y = m.chol.solve(m.rhs);
+    refresh_ = false;
+  }
+  const Eigen::VectorXd& y = m.y;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(X.rows());
   for (int r = 0; r < m.assembler.size(); ++r) w[m.rows[r]] = y[r];
   return w;

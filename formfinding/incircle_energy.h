@@ -78,21 +78,31 @@ class IncircleEnergy {
   Eigen::VectorXd beta_;
 };
 
-// The weight step: w*(x) = argmin_w S(x, w), one sparse Cholesky solve per call. The symbolic
-// analysis is done once (the pattern depends only on the connectivity); each solve refactorises
-// numerically. Throws ff::Error when the system is not positive definite (degenerate faces).
+// The weight step: w*(x) = argmin_w S(x, w) by a sparse solve per call. The symbolic analysis is
+// done once (the pattern depends only on the connectivity). The first solve after construction or
+// refresh() factorises M(x) numerically; later solves run conjugate gradients preconditioned by
+// that factor, warm-started from the previous weights, to a relative residual of 1e-13 (falling
+// back to a new factorisation when that takes more than max_cg_iterations). Positions that move
+// little between solves (a line search, an L-BFGS round) thus cost a few triangular solves each.
+// Throws ff::Error when the system is not positive definite (degenerate faces).
 class OptimalWeights {
  public:
-  explicit OptimalWeights(const IncircleEnergy& energy);
+  explicit OptimalWeights(const IncircleEnergy& energy, int max_cg_iterations = 25);
   ~OptimalWeights();
   // #V weights, zero at the first vertex of each component.
   Eigen::VectorXd solve(const Eigen::MatrixX3d& X);
+  // The next solve refactorises (call when positions changed a lot, e.g. after a projection).
+  void refresh() { refresh_ = true; }
   int factorizations() const { return factorizations_; }
+  int cgIterations() const { return cg_iterations_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  int max_cg_ = 25;
+  bool refresh_ = true;
   int factorizations_ = 0;
+  int cg_iterations_ = 0;
 };
 
 }  // namespace ff

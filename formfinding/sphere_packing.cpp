@@ -23,6 +23,7 @@ void PackingOptions::validate() const {
   if (lbfgs_memory < 1) throw Error("packing: L-BFGS memory must be at least 1");
   if (!(tolerance > 0)) throw Error("packing: tolerance must be positive");
   if (!(sliver_angle_deg >= 0 && sliver_angle_deg < 60)) throw Error("packing: sliver angle must be in [0, 60) degrees");
+  if (!(max_seconds >= 0)) throw Error("packing: max seconds must be >= 0");
   if (!(max_reference_distance > 0)) throw Error("packing: max reference distance must be positive");
   if (center == TriangleCenter::Barycenter && method != PackingMethod::DeGoes)
     throw Error("packing: well-centring (barycentres) needs the degoes method");
@@ -203,7 +204,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
   PackingResult result;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(nv);
   int evaluations = 0;
-  bool cancelled = false;
+  bool cancelled = false, timed_out = false;
   double last_tangency = -1;
   double last_energy = std::numeric_limits<double>::infinity();
   int stall = 0;
@@ -229,6 +230,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
       }
     }
     for (int f = 0; f < nf; ++f) face_n0.row(f) = faceNormalRaw(X, F, f).normalized().transpose();
+    weight_solver.refresh();
     if (degoes && options.weight_update == WeightUpdate::Alternate) w = weight_solver.solve(X);
 
     auto positions = [&](const Eigen::VectorXd& u, Eigen::MatrixX3d& P) {
@@ -275,6 +277,10 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
     lo.max_iterations = options.max_inner_iterations;
     lo.gradient_tolerance = degoes && options.center == TriangleCenter::Barycenter ? 1e-12 : 1e-4 * options.tolerance;
     auto lbfgs_progress = [&](int, double best) {
+      if (options.max_seconds > 0 && elapsed() > options.max_seconds) {
+        timed_out = true;
+        return false;
+      }
       if (!progress) return true;
       PackingIterate it{outer, evaluations, best, last_tangency, elapsed(), false};
       return progress(it);
@@ -303,6 +309,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
     PackingIterate it{outer, evaluations, e_now, tm.max, elapsed(), true};
     result.history.push_back(it);
     inner_note = lr.message;
+    if (timed_out) break;
     if (lr.status == LbfgsStatus::Cancelled || (progress && !progress(it))) {
       cancelled = true;
       break;
@@ -354,9 +361,12 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
   const int pinned = static_cast<int>(std::count(kind.begin(), kind.end(), Dof::Fixed));
   const bool sliver = result.min_angle_deg < options.sliver_angle_deg;
   const bool incircle = options.center == TriangleCenter::Incenter;
-  result.converged = reached && !cancelled && result.folded_faces == 0 && !sliver;
+  result.converged = reached && !cancelled && !timed_out && result.folded_faces == 0 && !sliver;
   std::string what = incircle ? "incircle packing" : "well-centring";
-  if (cancelled) {
+  if (timed_out) {
+    result.message = "time limit of " + fmt(options.max_seconds) + " s reached after " +
+                     std::to_string(result.iterations) + " outer iterations: tangency_max " + fmt(result.tangency_max);
+  } else if (cancelled) {
     result.message = "cancelled after " + std::to_string(result.iterations) + " outer iterations";
   } else if (result.folded_faces > 0 || sliver) {
     result.message = "failed: " + std::to_string(result.folded_faces) + " folded faces, minimum angle " +

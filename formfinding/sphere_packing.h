@@ -54,6 +54,7 @@ struct PackingOptions {
   std::vector<int> fixed_vertices;  // supports / pins: never move
   BoundaryMode boundary = BoundaryMode::Slide;  // boundary vertices slide on the reference boundary
   double sliver_angle_deg = 1.0;    // a result with a smaller angle is a failure
+  double max_seconds = 0;           // wall-clock limit (0: none); hitting it is reported, not thrown
   double max_reference_distance = 1e-2;  // input check, fraction of the reference's bbox diagonal
   void validate() const;            // throws ff::Error naming the bad option
 };

@@ -60,8 +60,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   splitter_ = new QSplitter(Qt::Horizontal, this);
   splitter_->addWidget(plan_);
   splitter_->addWidget(shell_);
-  splitter_->setStretchFactor(0, 1);
-  splitter_->setStretchFactor(1, 1);
+  splitter_->setStretchFactor(0, 2);
+  splitter_->setStretchFactor(1, 3);
   setCentralWidget(splitter_);
 
   params_ = new ParametersPanel(doc_, undo_, plan_, this);

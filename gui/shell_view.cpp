@@ -68,9 +68,27 @@ Vec3 perpendicular(const Vec3& a) {
 
 }  // namespace
 
+// The legend and key, drawn by a transparent child widget over the GL frame (composited by Qt,
+// so it shows in window grabs as well).
+class ShellView::Overlay : public QWidget {
+ public:
+  explicit Overlay(ShellView* view) : QWidget(view), view_(view) {
+    setAttribute(Qt::WA_TransparentForMouseEvents);
+    setAttribute(Qt::WA_NoSystemBackground);
+  }
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    QPainter p(this);
+    view_->paintOverlay(p);
+  }
+ private:
+  ShellView* view_;
+};
+
 ShellView::ShellView(QWidget* parent) : QOpenGLWidget(parent) {
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
+  overlay_ = new Overlay(this);
 }
 
 ShellView::~ShellView() {
@@ -271,13 +289,19 @@ void ShellView::rebuild() {
         if (r.support[i]) rmax = std::max(rmax, r.reaction.row(i).norm());
       const Vec3 orange(0.95, 0.55, 0.05);
       const int sides = 8;
+      // With many supports, every k-th one gets its arrow (about 60 arrows stay legible).
+      int count = 0;
+      for (int i = 0; i < nv; ++i) count += r.support[i] ? 1 : 0;
+      reaction_stride_ = std::max(1, count / 60);
+      int seen = 0;
       for (int i = 0; rmax > 0 && i < nv; ++i) {
         if (!r.support[i]) continue;
+        if (seen++ % reaction_stride_ != 0) continue;
         const Vec3 R = r.reaction.row(i);
         const double m = R.norm() / rmax;
         if (m < 1e-3) continue;
         const Vec3 dir = R.normalized();
-        const double len = 0.10 * diag * m, rad = 0.0035 * diag * std::sqrt(m), head = std::min(0.3 * len, 9 * rad);
+        const double len = 0.07 * diag * m, rad = 0.0035 * diag * std::sqrt(m), head = std::min(0.3 * len, 9 * rad);
         const Vec3 tip = V.row(i);
         const Vec3 tail = tip - dir * len, neck = tip - dir * head;
         const Vec3 u = perpendicular(dir), w = dir.cross(u);
@@ -383,7 +407,7 @@ void ShellView::upload() {
   line_count_ = static_cast<int>(lines_.size());
 }
 
-void ShellView::resizeGL(int, int) {}
+void ShellView::resizeGL(int, int) { overlay_->setGeometry(rect()); }
 
 QMatrix4x4 ShellView::viewMatrix() const {
   const float yaw = qDegreesToRadians(yaw_), pitch = qDegreesToRadians(pitch_);
@@ -450,8 +474,10 @@ void ShellView::paintGL() {
     program_->release();
     glDisable(GL_DEPTH_TEST);
   }
-  // Overlay: legend and key (QPainter over the GL frame).
-  QPainter p(this);
+  overlay_->update();
+}
+
+void ShellView::paintOverlay(QPainter& p) {
   p.setRenderHint(QPainter::Antialiasing, true);
   if (!outcome_) {
     p.setPen(QColor(120, 120, 120));
@@ -466,7 +492,10 @@ void ShellView::paintGL() {
   if (packing_ && packing_->V.rows() > 0) key << tr("packed mesh: spheres (blue) and incircles");
   else {
     if (show_members_) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
-    if (show_reactions_) key << tr("orange arrows: support reactions (force on the shell)");
+    if (show_reactions_)
+      key << (reaction_stride_ > 1 ? tr("orange arrows: support reactions (force on the shell), every %1th support")
+                                         .arg(reaction_stride_)
+                                   : tr("orange arrows: support reactions (force on the shell)"));
   }
   key << tr("drag: orbit · right drag: pan · wheel: zoom · F: fit");
   p.setPen(QColor(60, 60, 60));

@@ -69,8 +69,11 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   struct Vertex {
     float p[3], n[3], c[3];
   };
+  class Overlay;
   void rebuild();
   void upload();
+  void paintOverlay(QPainter& painter);
+  Overlay* overlay_ = nullptr;
   QMatrix4x4 viewMatrix() const;
   QMatrix4x4 projectionMatrix() const;
 
@@ -82,6 +85,7 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
        show_incircles_ = true;
   ColourScale scale_;
   bool have_scale_ = false;
+  int reaction_stride_ = 1;
 
   std::vector<Vertex> triangles_;   // lit triangle list
   std::vector<Vertex> lines_;       // unlit line list

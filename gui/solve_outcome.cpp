@@ -24,6 +24,7 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
       const int e = fe(f, k);
       (f0[e] < 0 ? f0[e] : f1[e]) = f;
     }
+  const double mean_edge = E > 0 ? wt.edgeLengths().mean() : 1.0;
   diagram.segments.reserve(E);
   diagram.negative.reserve(E);
   for (int e = 0; e < E; ++e) {
@@ -39,7 +40,10 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
       b = QPointF(p[0], p[1]);
     }
     diagram.segments.emplace_back(a, b);
-    const bool neg = lstar[e] < 0;
+    // As the report counts tension edges: l* < -1e-13 mean edge length, a free endpoint.
+    const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
+    const bool free_end = result.support.size() != result.numVertices() || !result.support[i] || !result.support[j];
+    const bool neg = free_end && lstar[e] < -1e-13 * mean_edge;
     diagram.negative.push_back(neg);
     diagram.negative_count += neg;
   }

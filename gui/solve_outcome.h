@@ -19,7 +19,7 @@ namespace ffgui {
 // this is the thrust network's force diagram, drawn in place (rotated by 90 degrees).
 struct ForceDiagram {
   std::vector<QLineF> segments;    // plan coordinates
-  std::vector<char> negative;      // per segment: l* < 0 (a tension member)
+  std::vector<char> negative;      // per segment: l* < 0 on an edge with a free endpoint (tension)
   int negative_count = 0;
 };
 

@@ -2,59 +2,17 @@
 
 #include <QDir>
 
+#include <cstdio>
+
+#include "formfinding/atomic_file.h"
 #include "formfinding/error.h"
+#include "formfinding/mesh_io.h"
+#include "formfinding/result_folder.h"
 #include "formfinding/mesh.h"
 #include "formfinding/self_supporting.h"
 #include "formfinding/sphere_packing.h"
 
 namespace ffgui {
-
-namespace {
-
-// The solve's result as the views read it (the same fields readResultFolder fills).
-ff::ResultFolder toResultFolder(const ff::SelfSupportingResult& r, const std::string& dir) {
-  ff::ResultFolder f;
-  f.dir = dir;
-  f.shell_file = dir + "/shell.obj";
-  f.shell = r.shell;
-  f.V = ff::vertexMatrix(r.shell);
-  f.F = ff::faceMatrix(r.shell);
-  f.has_solve_data = true;
-  const int n = f.numVertices();
-  f.weight = r.weights;
-  f.load = r.loads;
-  f.dual_area = r.dual_areas;
-  f.target_dual_area = r.targets;
-  f.support.resize(n);
-  for (int i = 0; i < n; ++i) f.support[i] = r.support[i] ? 1 : 0;
-  f.reaction = r.reactions;
-  f.edge_vertices = r.edges;
-  f.dual_length = r.dual_lengths;
-  f.star = r.stars;
-  f.force_density = r.force_densities;
-  f.axial_force = r.axial_forces;
-  f.converged = r.converged;
-  nlohmann::json& j = f.report;
-  j["method"] = ff::toString(r.method);
-  j["H"] = r.H;
-  j["stress_scale"] = r.stress_scale;
-  j["converged"] = r.converged;
-  j["message"] = r.message;
-  j["iterations"] = r.iterations;
-  j["flips"] = r.flips;
-  j["ipopt_status"] = r.ipopt_status;
-  j["tension_edges"] = r.tension_edges;
-  j["equilibrium_residual"] = r.equilibrium_residual;
-  j["min_dual_length"] = r.min_dual_length;
-  j["capacity_residual"] = r.capacity_residual;
-  j["total_load"] = r.total_load;
-  j["total_reaction"] = r.total_reaction;
-  j["max_height"] = r.max_height;
-  j["seconds"] = {{"weights", r.seconds_weights}, {"heights", r.seconds_heights}, {"total", r.seconds_total}};
-  return f;
-}
-
-}  // namespace
 
 SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QString& result_dir,
                          const BackgroundJob::Report& report) {
@@ -66,7 +24,12 @@ SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QS
   auto outcome = std::make_shared<SolveOutcome>();
   outcome->result_dir = result_dir;
   outcome->document_revision = revision;
-  outcome->result = toResultFolder(result, result_dir.toStdString());
+  // Through the result folder, so the views, the results panel and export all read exactly what
+  // `formfind solve` writes for the same project.
+  const std::string dir = result_dir.toStdString();
+  ff::prepareOutputFolder(dir);
+  ff::writeResultFolder(dir, result);
+  outcome->result = ff::readResultFolder(dir);
   outcome->force_diagram = computeForceDiagram(outcome->result);
   return outcome;
 }
@@ -84,6 +47,19 @@ PackingOutcome runPacking(const SolveOutcome& solve, int max_outer_iterations, c
   };
   const ff::PackingResult p = ff::packMesh(r.shell, r.shell, options, progress);
   if (p.cancelled || !report("done", 0, 0)) throw ff::Error("cancelled");
+  // packed.obj and spheres.csv beside the solve's files (as `formfind pack` writes them), so
+  // export can add the spheres.
+  const std::string dir = solve.result_dir.toStdString();
+  ff::saveMesh(p.mesh, dir + "/packed.obj");
+  ff::writeFileAtomically(dir + "/spheres.csv", [&](std::ostream& s) {
+    s << "id,x,y,z,radius\n";
+    char line[160];
+    for (auto v : p.mesh.vertices()) {
+      const auto x = p.mesh.point(v);
+      std::snprintf(line, sizeof line, "%d,%.17g,%.17g,%.17g,%.17g\n", v.idx(), x[0], x[1], x[2], p.radii[v.idx()]);
+      s << line;
+    }
+  });
   auto display = std::make_shared<PackingDisplay>();
   display->V = ff::vertexMatrix(p.mesh);
   display->F = ff::faceMatrix(p.mesh);

@@ -42,13 +42,36 @@ Polygon2 polygonFromJson(const nlohmann::json& j, const std::string& where) {
   return poly;
 }
 
+// Arc from a to b with DXF bulge = tan(included angle / 4) (positive: counter-clockwise), as
+// points strictly between a and b, one every <= 5 degrees.
+void appendBulge(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double bulge, Polygon2& out) {
+  if (bulge == 0 || !std::isfinite(bulge)) return;
+  const double theta = 4 * std::atan(bulge);  // signed included angle
+  const double chord = (b - a).norm();
+  if (chord == 0) return;
+  const double radius = chord / (2 * std::sin(std::abs(theta) / 2));
+  const Eigen::Vector2d mid = 0.5 * (a + b), dir = (b - a) / chord, left(-dir.y(), dir.x());
+  // Centre to the left of a->b for a counter-clockwise arc (to the right once it exceeds a half
+  // circle: the cosine turns negative).
+  const double offset = radius * std::cos(std::abs(theta) / 2);
+  const Eigen::Vector2d centre = mid + (theta > 0 ? 1.0 : -1.0) * offset * left;
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(theta) / (5 * M_PI / 180))));
+  const double start = std::atan2(a.y() - centre.y(), a.x() - centre.x());
+  for (int k = 1; k < n; ++k) {
+    const double t = start + theta * k / n;
+    out.emplace_back(centre.x() + radius * std::cos(t), centre.y() + radius * std::sin(t));
+  }
+}
+
 class DxfPolylines : public DL_CreationAdapter {
  public:
   struct Line {
     Polygon2 points;
+    std::vector<double> bulges;
     bool closed = false;
   };
   std::vector<Line> lines;
+  std::vector<Polygon2> circles;
   int other_entities = 0;
   void addPolyline(const DL_PolylineData& data) override {
     lines.push_back({});
@@ -56,12 +79,20 @@ class DxfPolylines : public DL_CreationAdapter {
     in_polyline_ = true;
   }
   void addVertex(const DL_VertexData& data) override {
-    if (in_polyline_ && !lines.empty()) lines.back().points.emplace_back(data.x, data.y);
+    if (!in_polyline_ || lines.empty()) return;
+    lines.back().points.emplace_back(data.x, data.y);
+    lines.back().bulges.push_back(data.bulge);
   }
   void endSequence() override { in_polyline_ = false; }
+  void addCircle(const DL_CircleData& c) override {
+    Polygon2 p;
+    const int n = 72;  // 5 degrees per segment
+    for (int k = 0; k < n; ++k)
+      p.emplace_back(c.cx + c.radius * std::cos(2 * M_PI * k / n), c.cy + c.radius * std::sin(2 * M_PI * k / n));
+    circles.push_back(std::move(p));
+  }
   void addLine(const DL_LineData&) override { ++other_entities; }
   void addArc(const DL_ArcData&) override { ++other_entities; }
-  void addCircle(const DL_CircleData&) override { ++other_entities; }
   void addSpline(const DL_SplineData&) override { ++other_entities; }
 
  private:
@@ -77,17 +108,25 @@ Outline readDxfOutline(const std::string& path) {
     auto& line = reader.lines[k];
     if (line.points.size() > 1 && line.points.front() == line.points.back()) {
       line.points.pop_back();
+      line.bulges.pop_back();
       line.closed = true;
     }
     if (!line.closed)
       throw Error(path + ": polyline " + std::to_string(k + 1) + " (starting at " +
                   (line.points.empty() ? std::string("nowhere") : pointText(line.points.front())) +
                   ") is open; close it in the CAD tool (outlines and holes must be closed polylines)");
-    closed.push_back(std::move(line.points));
+    Polygon2 poly;
+    const size_t n = line.points.size();
+    for (size_t i = 0; i < n; ++i) {
+      poly.push_back(line.points[i]);
+      appendBulge(line.points[i], line.points[(i + 1) % n], line.bulges[i], poly);
+    }
+    closed.push_back(std::move(poly));
   }
+  for (auto& c : reader.circles) closed.push_back(std::move(c));
   if (closed.empty())
-    throw Error(path + " has no closed LWPOLYLINE/POLYLINE" +
-                (reader.other_entities ? " (only " + std::to_string(reader.other_entities) + " lines/arcs/circles/splines)"
+    throw Error(path + " has no closed LWPOLYLINE/POLYLINE or CIRCLE" +
+                (reader.other_entities ? " (only " + std::to_string(reader.other_entities) + " lines/arcs/splines)"
                                        : std::string()) +
                 "; draw the outline and holes as closed polylines");
   size_t outer = 0;

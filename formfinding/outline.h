@@ -4,9 +4,10 @@
 // Files:
 //   JSON  {"outer": [[x, y], ...], "holes": [[[x, y], ...], ...]}   ("holes" optional); a polygon
 //         is closed implicitly (a repeated first point at the end is dropped).
-//   DXF   closed LWPOLYLINE / POLYLINE entities (read with dxflib; bulges are ignored: arcs become
-//         their chords). The polyline with the largest area is the outer boundary, every other
-//         closed polyline a hole. Open polylines are an error (close them in the CAD tool).
+//   DXF   closed LWPOLYLINE / POLYLINE and CIRCLE entities (read with dxflib). Bulges (arc
+//         segments) become points every <= 5 degrees of arc, circles 72-gons. The polygon with the
+//         largest area is the outer boundary, every other one a hole. Open polylines are an error
+//         (close them in the CAD tool); LINE/ARC/SPLINE entities are ignored.
 // Orientation of the input does not matter: readOutline/validateOutline leave it as given and
 // the mesher orients by itself.
 //

@@ -53,5 +53,5 @@ echo '{"outer": [[0,0],[1,0],[1,1]]}' > "$T/tri.json"
 expect_error "would give about" "$T/tri.json" --max-edge 1e-5
 expect_error "must be a positive length" "$T/tri.json" --max-edge -1
 printf '0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\n0\n20\n0\n11\n1\n21\n1\n0\nENDSEC\n0\nEOF\n' > "$T/lines.dxf"
-expect_error "no closed LWPOLYLINE/POLYLINE" "$T/lines.dxf" --max-edge 0.1
+expect_error "no closed LWPOLYLINE/POLYLINE or CIRCLE" "$T/lines.dxf" --max-edge 0.1
 echo "mesh_plan_cli: all checks passed"

@@ -174,6 +174,20 @@ TEST(PlanMesher, ReadsJsonAndDxfOutlines) {
   } catch (const ff::Error& e) {
     EXPECT_NE(std::string(e.what()).find("is open"), std::string::npos) << e.what();
   }
+  // Bulges and circles: a disk of radius 2 from two half-circle bulges, with a CIRCLE hole.
+  {
+    std::ofstream dxf(dir / "round.dxf");
+    dxf << "0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n8\n0\n90\n2\n70\n1\n"
+        << "10\n-2\n20\n0\n42\n1\n10\n2\n20\n0\n42\n1\n"
+        << "0\nCIRCLE\n8\n0\n10\n0.5\n20\n0.25\n30\n0\n40\n0.5\n0\nENDSEC\n0\nEOF\n";
+  }
+  const ff::Outline round = ff::readOutline((dir / "round.dxf").string());
+  ASSERT_EQ(round.holes.size(), 1u);
+  const double ngon = 0.5 * 72 * std::sin(2 * M_PI / 72);  // area of the unit 72-gon
+  EXPECT_NEAR(std::abs(ff::signedArea(round.outer)), 4 * ngon, 1e-12);
+  EXPECT_NEAR(std::abs(ff::signedArea(round.holes[0])), 0.25 * ngon, 1e-12);
+  for (const auto& p : round.outer) EXPECT_NEAR(p.norm(), 2.0, 1e-12);
+  EXPECT_LT(std::abs(ff::signedArea(round.outer)), 4 * M_PI);
   std::ofstream(dir / "bad.json") << "{\"outer\": [[0, 0], [1, 0], [1]]}";
   EXPECT_THROW(ff::readOutline((dir / "bad.json").string()), ff::Error);
   std::ofstream(dir / "extra.json") << "{\"outer\": [[0, 0], [1, 0], [1, 1]], \"hole\": []}";

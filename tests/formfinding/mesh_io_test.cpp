@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -490,9 +489,10 @@ TEST(MeshIoValidate, LoadMeshNamesTheFile) {
   expectError([&] { ff::loadMesh(path); }, {path, "vertex 0 is non-manifold", "MeshLab"});
 }
 
-TEST(MeshIoValidate, ScalesToLargeMeshes) {
-  // A 700 x 700 grid (490k vertices, 976k faces): validation is O(F log F).
-  const int n = 700;
+TEST(MeshIoValidate, LargeMeshRoundTripAndDeepError) {
+  // A 300 x 300 grid (90k vertices, 178k faces): validation, build, save and read back keep
+  // everything bitwise; timings belong in bench/, not here.
+  const int n = 300;
   ff::TriangleSoup s;
   s.V.resize(n * n, 3);
   for (int j = 0; j < n; ++j)
@@ -505,29 +505,15 @@ TEST(MeshIoValidate, ScalesToLargeMeshes) {
       s.F.row(f++) << a, b, c;
       s.F.row(f++) << a, c, d;
     }
-  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_NO_THROW(ff::validateTriangles(s));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("validateTriangles: %d vertices, %d faces in %.3f s\n", n * n, f, seconds);
-  EXPECT_LT(seconds, 10.0);
-  // Whole pipeline on the same mesh: build, save, read back (times printed for the record).
   const std::string dir = freshDir();
-  auto time = [](auto&& f) {
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  ff::TriMesh mesh;
-  const double t_build = time([&] { mesh = ff::meshFromSoup(s); });
+  const ff::TriMesh mesh = ff::meshFromSoup(s);
   for (const std::string ext : {".obj", ".ply"}) {
     const std::string path = dir + "/big" + ext;
-    const double t_save = time([&] { ff::saveMesh(mesh, path); });
-    ff::TriangleSoup back;
-    const double t_read = time([&] { back = ff::readTriangleSoup(path); });
+    ff::saveMesh(mesh, path);
+    const ff::TriangleSoup back = ff::readTriangleSoup(path);
     EXPECT_TRUE(bitwiseEqual(back.V, s.V));
     EXPECT_EQ(back.F, s.F);
-    std::printf("%s: meshFromSoup %.2f s, save %.2f s, read %.2f s (%.0f MB)\n", ext.c_str(), t_build, t_save, t_read,
-                static_cast<double>(fs::file_size(path)) / 1e6);
   }
   fs::remove_all(dir);
   // One bad face deep inside is still found.

@@ -9,7 +9,9 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <mutex>
+#include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
@@ -54,6 +56,30 @@ std::mutex& dataExchangeMutex() {
   static std::mutex m;
   return m;
 }
+
+// Sets OCCT data exchange parameters (process-global) and restores them on destruction, so an
+// export does not change how a later import in the same process scales lengths.
+class StaticParameters {
+ public:
+  void set(const char* name, const char* value) {
+    const char* old = Interface_Static::CVal(name);
+    strings_.emplace_back(name, old ? old : "");
+    Interface_Static::SetCVal(name, value);
+  }
+  void set(const char* name, int value) {
+    ints_.emplace_back(name, Interface_Static::IVal(name));
+    Interface_Static::SetIVal(name, value);
+  }
+  ~StaticParameters() {
+    for (auto it = strings_.rbegin(); it != strings_.rend(); ++it)
+      if (!it->second.empty()) Interface_Static::SetCVal(it->first.c_str(), it->second.c_str());
+    for (auto it = ints_.rbegin(); it != ints_.rend(); ++it) Interface_Static::SetIVal(it->first.c_str(), it->second);
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> strings_;
+  std::vector<std::pair<std::string, int>> ints_;
+};
 
 // OCCT's unit names (Interface_Static "write.step.unit", "write.iges.unit", "xstep.cascade.unit").
 struct UnitInfo {
@@ -299,13 +325,14 @@ void writeStep(const ResultFolder& result, const CadExportOptions& options, cons
     const CadShapes shapes = buildShapes(result, options);
     NamedDocument document(shapes, unit.metres);
     STEPControl_Controller::Init();
-    Interface_Static::SetCVal("write.step.schema", "AP214IS");
-    Interface_Static::SetCVal("write.step.unit", unit.occt);
-    Interface_Static::SetCVal("xstep.cascade.unit", unit.occt);
-    Interface_Static::SetCVal("write.step.product.name", shapes.shell_name.c_str());
+    StaticParameters parameters;
+    parameters.set("write.step.schema", "AP214IS");
+    parameters.set("write.step.unit", unit.occt);
+    parameters.set("xstep.cascade.unit", unit.occt);
+    parameters.set("write.step.product.name", shapes.shell_name.c_str());
     // No 2D pcurves: every face is a plane, the 3D lines define the edges exactly, and the
-    // pcurves would triple the file size and the time to write and read it.
-    Interface_Static::SetIVal("write.surfacecurve.mode", 0);
+    // pcurves would double the file size and the time to write and read it.
+    parameters.set("write.surfacecurve.mode", 0);
     writePathAtomically(
         path,
         [&](const std::string& tmp) {
@@ -328,9 +355,10 @@ void writeIges(const ResultFolder& result, const CadExportOptions& options, cons
     const CadShapes shapes = buildShapes(result, options);
     NamedDocument document(shapes, unit.metres);
     IGESControl_Controller::Init();
-    Interface_Static::SetIVal("write.iges.brep.mode", 1);
-    Interface_Static::SetCVal("write.iges.unit", unit.occt);
-    Interface_Static::SetCVal("xstep.cascade.unit", unit.occt);
+    StaticParameters parameters;
+    parameters.set("write.iges.brep.mode", 1);
+    parameters.set("write.iges.unit", unit.occt);
+    parameters.set("xstep.cascade.unit", unit.occt);
     writePathAtomically(
         path,
         [&](const std::string& tmp) {

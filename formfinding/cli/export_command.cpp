@@ -21,7 +21,7 @@ void warnIfNotConverged(const std::string& dir) {
   std::ifstream in(std::filesystem::path(dir) / "report.json");
   const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
   if (report.is_object() && report.value("converged", true) == false)
-    std::fprintf(stderr, "formfind export: warning: %s is marked \"converged\": false; the exported shell is not in equilibrium\n",
+    std::fprintf(stderr, "formfind export: warning: %s is marked \"converged\": false (see its report.json); exporting it anyway\n",
                  dir.c_str());
 }
 

@@ -1,0 +1,271 @@
+// Python bindings of the form-finding library: `import formfinding`.
+//
+//   p = formfinding.load_project("projects/dome/project.json")     -> Project (p.to_dict(), p.path, ...)
+//   r = formfinding.solve(p, overrides={"loads": {"uniform": 2}})  -> dict of numpy arrays + "report"
+//       (project may also be a path or a project dict; base_dir resolves a dict's relative paths;
+//        output_dir writes the result folder there, for export / pack on disk)
+//   k = formfinding.pack(r, {"method": "degoes", "max_outer_iterations": 30})   sphere packing
+//   formfinding.export("out/dome", "step", "out/dome/shell.step", thickness=0.1)
+//
+// Arrays (copies, float64 unless stated): positions #V x 3, weights/heights/loads #V,
+// support #V bool, reactions #V x 3, edges #E x 2 int32 (i < j, edges.csv order), faces #F x 3
+// int32, dual_lengths/stars/force_densities/axial_forces #E (force density q = stress_scale *
+// star, axial force = q * 3D length > 0 in compression). Equilibrium: at free vertices
+// sum_j q_ij (z_i - z_j) = loads_i. Errors raise RuntimeError with the library's one-line message
+// (ff::Error). The GIL is released while solving and packing.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+
+#include "formfinding/atomic_file.h"
+#include "formfinding/error.h"
+#include "formfinding/export.h"
+#include "formfinding/mesh.h"
+#include "formfinding/project.h"
+#include "formfinding/result_folder.h"
+#include "formfinding/self_supporting.h"
+#include "formfinding/sphere_packing.h"
+
+namespace py = pybind11;
+using json = nlohmann::json;
+
+namespace {
+
+json toJson(const py::handle& obj) {
+  py::module_ pyjson = py::module_::import("json");
+  return json::parse(pyjson.attr("dumps")(obj).cast<std::string>());
+}
+
+py::object toPython(const json& j) {
+  py::module_ pyjson = py::module_::import("json");
+  return pyjson.attr("loads")(j.dump());
+}
+
+py::array_t<bool> boolArray(const std::vector<bool>& v) {
+  py::array_t<bool> a(static_cast<py::ssize_t>(v.size()));
+  auto m = a.mutable_unchecked<1>();
+  for (size_t i = 0; i < v.size(); ++i) m(static_cast<py::ssize_t>(i)) = v[i];
+  return a;
+}
+
+// A project from a Project, a path or a dict, with overrides applied.
+ff::Project resolveProject(const py::object& project, const py::object& overrides, const py::object& base_dir) {
+  json j;
+  std::string dir;
+  std::string path;
+  if (py::isinstance<ff::Project>(project)) {
+    const auto& p = project.cast<const ff::Project&>();
+    if (overrides.is_none()) return p;
+    j = ff::toJson(p);
+    dir = p.base_dir;
+    path = p.path;
+  } else if (py::isinstance<py::str>(project) || py::hasattr(project, "__fspath__")) {
+    path = py::str(project).cast<std::string>();
+    const ff::Project p = ff::loadProject(path);
+    if (overrides.is_none()) return p;
+    j = ff::toJson(p);
+    dir = p.base_dir;
+  } else if (py::isinstance<py::dict>(project)) {
+    j = toJson(project);
+    dir = base_dir.is_none() ? std::filesystem::current_path().string() : py::str(base_dir).cast<std::string>();
+  } else {
+    throw ff::Error("project must be a formfinding.Project, a project file path or a project dict");
+  }
+  if (!overrides.is_none()) {
+    if (!py::isinstance<py::dict>(overrides)) throw ff::Error("overrides must be a dict of project keys");
+    ff::applyOverrides(j, toJson(overrides));
+  }
+  ff::Project p = ff::parseProject(j, dir);
+  p.path = path;
+  return p;
+}
+
+py::dict resultDict(const ff::SelfSupportingResult& r) {
+  py::dict d;
+  d["positions"] = ff::vertexMatrix(r.shell);
+  d["faces"] = Eigen::MatrixX3i(r.faces);
+  d["edges"] = Eigen::MatrixX2i(r.edges);
+  d["weights"] = r.weights;
+  d["heights"] = r.heights;
+  d["loads"] = r.loads;
+  d["targets"] = r.targets;
+  d["dual_areas"] = r.dual_areas;
+  d["dual_lengths"] = r.dual_lengths;
+  d["stars"] = r.stars;
+  d["force_densities"] = r.force_densities;
+  d["axial_forces"] = r.axial_forces;
+  d["reactions"] = Eigen::MatrixX3d(r.reactions);
+  d["support"] = boolArray(r.support);
+  d["report"] = toPython(ff::solveReport(r));
+  return d;
+}
+
+// A mesh from a solve/pack result dict ("positions", "faces") or a (V, F) tuple.
+ff::TriMesh meshFrom(const py::object& obj) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  if (py::isinstance<py::dict>(obj)) {
+    const py::dict d = obj.cast<py::dict>();
+    if (!d.contains("positions") || !d.contains("faces"))
+      throw ff::Error("a mesh dict needs \"positions\" (#V x 3) and \"faces\" (#F x 3)");
+    V = d["positions"].cast<Eigen::MatrixX3d>();
+    F = d["faces"].cast<Eigen::MatrixX3i>();
+  } else if (py::isinstance<py::tuple>(obj) || py::isinstance<py::list>(obj)) {
+    const py::sequence s = obj.cast<py::sequence>();
+    if (s.size() != 2) throw ff::Error("a mesh is (positions #V x 3, faces #F x 3)");
+    V = s[0].cast<Eigen::MatrixX3d>();
+    F = s[1].cast<Eigen::MatrixX3i>();
+  } else {
+    throw ff::Error("mesh must be a solve/pack result dict or a (positions, faces) tuple");
+  }
+  if (V.rows() == 0 || F.rows() == 0) throw ff::Error("the mesh is empty");
+  if (F.minCoeff() < 0 || F.maxCoeff() >= V.rows()) throw ff::Error("faces refer to vertices that do not exist");
+  return ff::buildMesh(V, F);
+}
+
+ff::PackingOptions packingOptions(const py::object& options) {
+  ff::PackingOptions o;
+  if (options.is_none()) return o;
+  const json j = toJson(options);
+  if (!j.is_object()) throw ff::Error("pack options must be a dict");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& k = it.key();
+    const json& v = it.value();
+    if (k == "method") {
+      const std::string m = v.get<std::string>();
+      if (m == "degoes") o.method = ff::PackingMethod::DeGoes;
+      else if (m == "schiftner") o.method = ff::PackingMethod::Schiftner;
+      else throw ff::Error("pack option method must be \"degoes\" or \"schiftner\"");
+    } else if (k == "boundary") {
+      const std::string b = v.get<std::string>();
+      if (b == "slide") o.boundary = ff::BoundaryMode::Slide;
+      else if (b == "fixed") o.boundary = ff::BoundaryMode::Fixed;
+      else if (b == "free") o.boundary = ff::BoundaryMode::Free;
+      else throw ff::Error("pack option boundary must be \"slide\", \"fixed\" or \"free\"");
+    } else if (k == "max_outer_iterations") {
+      o.max_outer_iterations = v.get<int>();
+    } else if (k == "max_inner_iterations") {
+      o.max_inner_iterations = v.get<int>();
+    } else if (k == "tolerance") {
+      o.tolerance = v.get<double>();
+    } else if (k == "max_seconds") {
+      o.max_seconds = v.get<double>();
+    } else if (k == "fixed_vertices") {
+      o.fixed_vertices = v.get<std::vector<int>>();
+    } else if (k == "sliver_angle_deg") {
+      o.sliver_angle_deg = v.get<double>();
+    } else {
+      throw ff::Error("unknown pack option \"" + k +
+                      "\"; known: method, boundary, max_outer_iterations, max_inner_iterations, tolerance, "
+                      "max_seconds, fixed_vertices, sliver_angle_deg");
+    }
+  }
+  o.validate();
+  return o;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(formfinding, m) {
+  m.doc() = "Self-supporting shells and sphere packings from weighted triangulations (de Goes et al. 2014)";
+  py::register_exception<ff::Error>(m, "Error", PyExc_RuntimeError);
+
+  py::class_<ff::Project>(m, "Project", "A parsed project file (formfinding/project.h)")
+      .def_readonly("path", &ff::Project::path)
+      .def_readonly("base_dir", &ff::Project::base_dir)
+      .def_readonly("name", &ff::Project::name)
+      .def_readonly("description", &ff::Project::description)
+      .def_readonly("units", &ff::Project::units)
+      .def_property_readonly("method", [](const ff::Project& p) { return std::string(ff::toString(p.method)); })
+      .def_property_readonly("H", [](const ff::Project& p) -> py::object {
+        return p.H ? py::object(py::float_(*p.H)) : py::object(py::str("auto"));
+      })
+      .def_property_readonly("rise", [](const ff::Project& p) -> py::object {
+        return p.rise ? py::object(py::float_(*p.rise)) : py::none();
+      })
+      .def("to_dict", [](const ff::Project& p) { return toPython(ff::toJson(p)); },
+           "The project as a dict (every key, paths relative to base_dir)")
+      .def("__repr__", [](const ff::Project& p) {
+        return "<formfinding.Project " + (p.name.empty() ? p.path : p.name) + ", method " + ff::toString(p.method) + ">";
+      });
+
+  m.def("load_project", [](const std::string& path) { return ff::loadProject(path); }, py::arg("path"),
+        "Reads and validates a project file (relative paths resolved against its folder)");
+
+  m.def(
+      "solve",
+      [](const py::object& project, const py::object& overrides, const py::object& output_dir,
+         const py::object& base_dir) {
+        const ff::Project p = resolveProject(project, overrides, base_dir);
+        std::string out;
+        if (!output_dir.is_none()) {
+          out = py::str(output_dir).cast<std::string>();
+          ff::prepareOutputFolder(out);
+        }
+        ff::SelfSupportingResult r;
+        {
+          py::gil_scoped_release release;
+          const ff::ShellProblem problem = ff::buildShellProblem(p);
+          r = ff::solveSelfSupporting(problem);
+          if (!out.empty()) ff::writeResultFolder(out, r);
+        }
+        py::dict d = resultDict(r);
+        if (!out.empty()) d["output_dir"] = out;
+        return d;
+      },
+      py::arg("project"), py::arg("overrides") = py::none(), py::arg("output_dir") = py::none(),
+      py::arg("base_dir") = py::none(),
+      "Self-supporting shell of a project (Project, path or dict) with optional overrides (merge patch). "
+      "Returns numpy arrays and the report dict; raises RuntimeError when no shell can be produced.");
+
+  m.def(
+      "pack",
+      [](const py::object& mesh, const py::object& options, const py::object& reference) {
+        const ff::TriMesh M = meshFrom(mesh);
+        const ff::TriMesh R = reference.is_none() ? M : meshFrom(reference);
+        const ff::PackingOptions o = packingOptions(options);
+        ff::PackingResult r;
+        {
+          py::gil_scoped_release release;
+          r = ff::packMesh(M, R, o);
+        }
+        py::dict d;
+        d["positions"] = ff::vertexMatrix(r.mesh);
+        d["faces"] = ff::faceMatrix(r.mesh);
+        d["weights"] = r.weights;
+        d["radii"] = r.radii;
+        json rep = {{"method", ff::toString(o.method)}, {"converged", r.converged}, {"cancelled", r.cancelled},
+                    {"message", r.message}, {"iterations", r.iterations}, {"evaluations", r.evaluations},
+                    {"energy", r.energy}, {"tangency_max", r.tangency_max}, {"tangency_rms", r.tangency_rms},
+                    {"hausdorff", r.hausdorff}, {"min_angle_deg", r.min_angle_deg},
+                    {"folded_faces", r.folded_faces}, {"seconds", r.seconds}};
+        d["report"] = toPython(rep);
+        return d;
+      },
+      py::arg("mesh"), py::arg("options") = py::none(), py::arg("reference") = py::none(),
+      "Sphere packing (§6.3) of a mesh (solve result dict or (V, F)) on a reference surface (default: the mesh "
+      "itself). options: method, boundary, max_outer_iterations, max_inner_iterations, tolerance, max_seconds, "
+      "fixed_vertices, sliver_angle_deg.");
+
+  m.def(
+      "export",
+      [](const std::string& result_dir, const std::string& format, const std::string& file, double thickness,
+         bool spheres, bool members, const std::string& unit) {
+        ff::ExportOptions o;
+        o.format = ff::parseExportFormat(format);
+        o.thickness = thickness;
+        o.spheres = spheres;
+        o.members = members;
+        o.unit = unit;
+        o.validate();
+        py::gil_scoped_release release;
+        ff::exportResult(result_dir, o, file);
+      },
+      py::arg("result_dir"), py::arg("format"), py::arg("file"), py::arg("thickness") = 0.0,
+      py::arg("spheres") = false, py::arg("members") = false, py::arg("unit") = "m",
+      "Exports a result folder (written by solve(..., output_dir=...) or formfind solve) to step, iges, dxf, obj, "
+      "ply, stl or csv.");
+}

@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Tests of the formfinding Python module: run by CTest as
+   bindings_test.py SOURCE_DIR OUT_DIR   (PYTHONPATH = the folder holding the built module)."""
+import os
+import sys
+
+import numpy as np
+
+import formfinding
+
+src, out = sys.argv[1], sys.argv[2]
+os.makedirs(out, exist_ok=True)
+dome = os.path.join(src, "projects", "dome", "project.json")
+coarse = {"plan": {"outline": "outline.json", "max_edge": 0.8}, "method": "newton"}
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+# Project object, path and dict inputs give the same shell.
+p = formfinding.load_project(dome)
+check(p.name == "dome" and isinstance(p.to_dict(), dict), "load_project gives a Project with to_dict()")
+a = formfinding.solve(p, overrides=coarse)
+b = formfinding.solve(dome, overrides=coarse)
+d = p.to_dict()
+d.update(coarse)
+c = formfinding.solve(d, base_dir=os.path.dirname(dome))
+check(np.array_equal(a["heights"], b["heights"]) and np.array_equal(a["heights"], c["heights"]),
+      "Project, path and dict (with base_dir) give identical heights")
+
+# Shapes and dtypes.
+nv, ne, nf = len(a["heights"]), len(a["force_densities"]), len(a["faces"])
+check(a["positions"].shape == (nv, 3) and a["edges"].shape == (ne, 2) and a["faces"].shape == (nf, 3),
+      f"array shapes (#V={nv}, #E={ne}, #F={nf})")
+check(a["support"].dtype == np.bool_ and a["support"].any() and not a["support"].all(), "support is a bool mask")
+check(nv - ne + nf == 1, "Euler characteristic of the disk plan is 1")
+check(np.allclose(a["positions"][:, 2], a["heights"], rtol=0, atol=0), "positions z are the heights")
+
+# Equilibrium from arrays, and the report's residual agrees.
+i, j = a["edges"][:, 0], a["edges"][:, 1]
+z, q, rho, free = a["heights"], a["force_densities"], a["loads"], ~a["support"]
+s = np.zeros(nv)
+np.add.at(s, i, q * (z[i] - z[j]))
+np.add.at(s, j, q * (z[j] - z[i]))
+res = np.abs(s[free] - rho[free]).max() / rho.max()
+check(res < 1e-10, f"vertical equilibrium from arrays {res:.2e}")
+check(abs(res - a["report"]["equilibrium_residual"]) < 1e-12, "report equilibrium_residual matches the arrays")
+check(np.all(a["axial_forces"] == q * np.linalg.norm(a["positions"][i] - a["positions"][j], axis=1)) or
+      np.allclose(a["axial_forces"], q * np.linalg.norm(a["positions"][i] - a["positions"][j], axis=1), rtol=1e-12),
+      "axial force = q * 3D length")
+
+# Errors are RuntimeError with the library's message.
+try:
+    formfinding.solve(p, overrides={"loads": {"unifrom": 1}})
+    check(False, "a misspelt key raises")
+except RuntimeError as e:
+    check("unifrom" in str(e), f"a misspelt key raises naming it: {e}")
+try:
+    formfinding.solve(p, overrides=dict(coarse, H=0.2))
+    check(False, "an infeasible H raises")
+except RuntimeError as e:
+    check("infeasible" in str(e), f"an infeasible H raises: {str(e)[:80]}")
+
+# Result folder and export.
+folder = os.path.join(out, "dome")
+r = formfinding.solve(p, overrides=coarse, output_dir=folder)
+check(all(os.path.exists(os.path.join(folder, f)) for f in ("shell.obj", "vertices.csv", "edges.csv", "report.json")),
+      "solve(output_dir=...) writes the result folder")
+formfinding.export(folder, "csv", os.path.join(out, "dome.csv"))
+members = np.genfromtxt(os.path.join(out, "dome_members.csv"), delimiter=",", names=True)
+check(len(members) == ne, f"export csv writes one member per edge ({len(members)})")
+formfinding.export(folder, "obj", os.path.join(out, "dome.obj"))
+V = np.array([[float(t) for t in l.split()[1:4]] for l in open(os.path.join(out, "dome.obj")) if l.startswith("v ")])
+check(np.abs(V - r["positions"]).max() < 1e-12, "exported OBJ vertices equal the positions")
+
+# Packing of the shell on itself: tangency improves, vertices stay on the shell.
+k = formfinding.pack(r, {"method": "degoes", "max_outer_iterations": 5, "max_seconds": 60})
+check(k["positions"].shape == r["positions"].shape and k["radii"].shape == (nv,) and (k["radii"] > 0).all(),
+      "pack returns positions and positive radii per vertex")
+check(k["report"]["hausdorff"] < 1e-2, f"packed vertices stay near the shell (hausdorff {k['report']['hausdorff']:.2e})")
+print("pack report:", {x: k["report"][x] for x in ("converged", "iterations", "tangency_max", "seconds")})
+try:
+    formfinding.pack(r, {"metod": "degoes"})
+    check(False, "an unknown pack option raises")
+except RuntimeError as e:
+    check("metod" in str(e), "an unknown pack option raises naming it")
+
+print(f"{len(failures)} failure(s)")
+sys.exit(1 if failures else 0)

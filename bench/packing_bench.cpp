@@ -2,7 +2,7 @@
 //   packing_bench                 Google Benchmark timings: packing a bad spherical cap of ~1e3,
 //                                 1e4, 1e5 vertices, outer iterations, time per outer iteration
 //                                 against one cotan factorise+solve of the same size.
-//   packing_bench --robustness [seeds]   the robustness table (jitter 0.1/0.2/0.3 mean edge
+//   packing_bench --robustness [seeds [--cap-only|--all [name-filter]]]   the robustness table (jitter 0.1/0.2/0.3 mean edge
 //                                 lengths, plus off-surface noise), share of runs reaching
 //                                 tangency < 1e-8 without folds, median time, per method.
 #include <benchmark/benchmark.h>
@@ -32,6 +32,7 @@ struct Variant {
   ff::PackingMethod method;
   ff::TriangleWeighting weighting;
   ff::WeightUpdate update;
+  ff::InnerSolver inner = ff::InnerSolver::Lbfgs;
 };
 const Variant kVariants[] = {
     {"degoes fixed", ff::PackingMethod::DeGoes, ff::TriangleWeighting::Fixed, ff::WeightUpdate::EveryEvaluation},
@@ -42,6 +43,12 @@ const Variant kVariants[] = {
      ff::WeightUpdate::Alternate},
     {"degoes fixed, alternating", ff::PackingMethod::DeGoes, ff::TriangleWeighting::Fixed, ff::WeightUpdate::Alternate},
     {"schiftner", ff::PackingMethod::Schiftner, ff::TriangleWeighting::Fixed, ff::WeightUpdate::EveryEvaluation},
+    {"degoes fixed, gauss-newton", ff::PackingMethod::DeGoes, ff::TriangleWeighting::Fixed,
+     ff::WeightUpdate::EveryEvaluation, ff::InnerSolver::GaussNewton},
+    {"degoes uniform, gauss-newton", ff::PackingMethod::DeGoes, ff::TriangleWeighting::Uniform,
+     ff::WeightUpdate::EveryEvaluation, ff::InnerSolver::GaussNewton},
+    {"schiftner, gauss-newton", ff::PackingMethod::Schiftner, ff::TriangleWeighting::Fixed,
+     ff::WeightUpdate::EveryEvaluation, ff::InnerSolver::GaussNewton},
 };
 
 double cotanFactorizeSeconds(const ff::TriMesh& mesh) {
@@ -70,6 +77,7 @@ void BM_PackCap(benchmark::State& state) {
   o.method = kVariants[variant].method;
   o.weighting = kVariants[variant].weighting;
   o.weight_update = kVariants[variant].update;
+  o.inner_solver = kVariants[variant].inner;
   o.max_seconds = 600;
   ff::PackingResult r;
   for (auto _ : state) r = ff::packMesh(start, reference, o);
@@ -88,7 +96,7 @@ void BM_PackCap(benchmark::State& state) {
   state.SetLabel(kVariants[variant].name);
 }
 
-void robustness(int seeds, bool include_sphere) {
+void robustness(int seeds, bool include_sphere, const char* only) {
   struct Surface {
     const char* name;
     ff::TriMesh coarse, reference;
@@ -107,6 +115,7 @@ void robustness(int seeds, bool include_sphere) {
   for (const auto& s : surfaces)
     for (const auto& p : perturbations)
       for (const auto& v : kVariants) {
+        if (only && !std::strstr(v.name, only)) continue;
         int ok = 0, folded = 0, stalled = 0;
         std::vector<double> times, outers;
         for (int seed = 0; seed < seeds; ++seed) {
@@ -116,6 +125,7 @@ void robustness(int seeds, bool include_sphere) {
           o.method = v.method;
           o.weighting = v.weighting;
           o.weight_update = v.update;
+          o.inner_solver = v.inner;
           ff::PackingResult r;
           try {
             r = ff::packMesh(start, s.reference, o);
@@ -145,7 +155,9 @@ void robustness(int seeds, bool include_sphere) {
 }  // namespace
 
 BENCHMARK(BM_PackCap)
-    ->ArgsProduct({{1000, 10000}, {0, 1, 5}})
+    ->ArgsProduct({{1000, 10000}, {0, 1, 5, 6, 7, 8}})
+    ->Args({100000, 6})
+    ->Args({100000, 8})
     ->Args({100000, 0})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
@@ -154,7 +166,8 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--robustness") == 0) {
     const int seeds = argc >= 3 ? std::atoi(argv[2]) : 20;
     const bool sphere = !(argc >= 4 && std::strcmp(argv[3], "--cap-only") == 0);
-    robustness(seeds, sphere);
+    const char* only = argc >= 5 ? argv[4] : nullptr;  // run only variants whose name contains this
+    robustness(seeds, sphere, only);
     return 0;
   }
   benchmark::Initialize(&argc, argv);

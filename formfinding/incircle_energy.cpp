@@ -103,6 +103,28 @@ T faceEnergy(const Vec3<T>& xi, const Vec3<T>& xj, const Vec3<T>& xk, double wi,
   return weight * (p - c).squaredNorm();
 }
 
+// sqrt(beta) (p - c); beta < 0 means "current area".
+template <class T>
+Vec3<T> faceResidualT(const Vec3<T>& xi, const Vec3<T>& xj, const Vec3<T>& xk, double wi, double wj, double wk,
+                      TriangleCenter center, double beta) {
+  using std::sqrt;
+  const Vec3<T> a = xj - xi, b = xk - xi;
+  const Vec3<T> N = a.cross(b);
+  const T nn = N.squaredNorm();
+  const T alpha = (a.squaredNorm() + wi - wj) / 2.0;
+  const T gamma = (b.squaredNorm() + wi - wk) / 2.0;
+  const Vec3<T> c = (alpha * b.cross(N) + gamma * N.cross(a)) / nn;  // relative to x_i
+  Vec3<T> p;
+  if (center == TriangleCenter::Incenter) {
+    const T la = (xk - xj).norm(), lb = b.norm(), lc = a.norm();
+    p = (lb * a + lc * b) / (la + lb + lc);
+  } else {
+    p = (a + b) / 3.0;
+  }
+  const T weight = beta < 0 ? T(sqrt(sqrt(nn) / 2.0)) : T(std::sqrt(beta));
+  return weight * (p - c);
+}
+
 bool degenerate(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, const Eigen::Vector3d& xk) {
   const Eigen::Vector3d a = xj - xi, b = xk - xi;
   const double scale = a.squaredNorm() + b.squaredNorm() + (xk - xj).squaredNorm();
@@ -175,6 +197,29 @@ double IncircleEnergy::valueAndGradient(const Eigen::MatrixX3d& X, const Eigen::
       for (int d = 0; d < 3; ++d) grad(v[c], d) += e.derivatives()[3 * c + d];
   }
   return finite ? s : std::numeric_limits<double>::infinity();
+}
+
+bool IncircleEnergy::faceResidual(const Eigen::MatrixX3d& X, const Eigen::VectorXd& w, int f, Eigen::Vector3d& r,
+                                  Eigen::Matrix<double, 3, 9>& dr_dx, Eigen::Matrix3d& dr_dw) const {
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 9, 1>>;
+  const int v[3] = {topo_.faces(f, 0), topo_.faces(f, 1), topo_.faces(f, 2)};
+  const Eigen::Vector3d x[3] = {X.row(v[0]), X.row(v[1]), X.row(v[2])};
+  if (degenerate(x[0], x[1], x[2])) return false;
+  Vec3<AD> xa[3];
+  for (int c = 0; c < 3; ++c)
+    for (int d = 0; d < 3; ++d) xa[c][d] = AD(x[c][d], 9, 3 * c + d);
+  const double beta = weighting_ == TriangleWeighting::CurrentArea ? -1.0 : beta_[f];
+  const Vec3<AD> ra = faceResidualT<AD>(xa[0], xa[1], xa[2], w[v[0]], w[v[1]], w[v[2]], center_, beta);
+  for (int d = 0; d < 3; ++d) {
+    r[d] = ra[d].value();
+    dr_dx.row(d) = ra[d].derivatives().transpose();
+  }
+  // r = sqrt(beta) (p - c), c = c° - 1/2 grad w: dr/dw_v = sqrt(beta)/2 grad psi_v.
+  const Eigen::Vector3d N = (x[1] - x[0]).cross(x[2] - x[0]);
+  const double nn = N.squaredNorm();
+  const double sb = beta < 0 ? std::sqrt(0.5 * std::sqrt(nn)) : std::sqrt(beta);
+  for (int c = 0; c < 3; ++c) dr_dw.col(c) = 0.5 * sb * N.cross(x[(c + 2) % 3] - x[(c + 1) % 3]) / nn;
+  return true;
 }
 
 Eigen::MatrixX3d IncircleEnergy::centers(const Eigen::MatrixX3d& X) const {

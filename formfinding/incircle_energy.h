@@ -63,6 +63,12 @@ class IncircleEnergy {
   double valueAndGradient(const Eigen::MatrixX3d& X, const Eigen::VectorXd& w, Eigen::MatrixX3d& grad) const;
   // dS/dw (#V) at fixed x (zero at the optimal weights).
   Eigen::VectorXd weightGradient(const Eigen::MatrixX3d& X, const Eigen::VectorXd& w) const;
+  // Residual form S = sum_f |r_f|^2 with r_f = sqrt(beta_f) (p_f - c_f) (3-vector in the face
+  // plane), and its Jacobians with respect to the face's corner positions (3 x 9, corner c in
+  // columns 3c..3c+2) and corner weights (3 x 3). Returns false (outputs unset) for a degenerate
+  // face. For Gauss-Newton solvers.
+  bool faceResidual(const Eigen::MatrixX3d& X, const Eigen::VectorXd& w, int f, Eigen::Vector3d& r,
+                    Eigen::Matrix<double, 3, 9>& dr_dx, Eigen::Matrix3d& dr_dw) const;
   // Per-face beta at X.
   Eigen::VectorXd faceWeights(const Eigen::MatrixX3d& X) const;
   // Per-face centres p_f (incentre or barycentre) and dual vertices c_f(w): #F x 3.

@@ -7,14 +7,18 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/SparseCore>
+
 #include "formfinding/error.h"
 #include "formfinding/surface_projector.h"
 #include "formfinding/tangency.h"
 #include "solver/lbfgs_minimizer.h"
+#include "solver/sparse_cholesky.h"
 
 namespace ff {
 
 const char* toString(PackingMethod m) { return m == PackingMethod::DeGoes ? "degoes" : "schiftner"; }
+const char* toString(InnerSolver s) { return s == InnerSolver::Lbfgs ? "lbfgs" : "gauss-newton"; }
 const char* toString(WeightUpdate u) { return u == WeightUpdate::EveryEvaluation ? "every-evaluation" : "alternate"; }
 
 void PackingOptions::validate() const {
@@ -23,6 +27,9 @@ void PackingOptions::validate() const {
   if (lbfgs_memory < 1) throw Error("packing: L-BFGS memory must be at least 1");
   if (!(tolerance > 0)) throw Error("packing: tolerance must be positive");
   if (!(sliver_angle_deg >= 0 && sliver_angle_deg < 60)) throw Error("packing: sliver angle must be in [0, 60) degrees");
+  if (inner_solver == InnerSolver::GaussNewton && weight_update == WeightUpdate::Alternate &&
+      method == PackingMethod::DeGoes)
+    throw Error("packing: the alternating weight update needs the lbfgs inner solver");
   if (!(max_seconds >= 0)) throw Error("packing: max seconds must be >= 0");
   if (!(max_reference_distance > 0)) throw Error("packing: max reference distance must be positive");
   if (center == TriangleCenter::Barycenter && method != PackingMethod::DeGoes)
@@ -119,6 +126,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
       throw Error("vertex " + std::to_string(v.idx()) + " is used by no face; remove unused vertices");
   const MeshTopology topo = MeshTopology::fromMesh(mesh);
   const Eigen::MatrixX3i& F = topo.faces;
+  const Eigen::MatrixX3i& F_ = topo.faces;
   const int nf = static_cast<int>(F.rows());
 
   SurfaceProjector projector(reference);
@@ -211,6 +219,25 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
   bool reached = false;
   std::string inner_note;
 
+  // Gauss-Newton unknowns: the tangential coordinates, then (DeGoes) the weights of all vertices
+  // but the first of each component (w = 0 there).
+  std::vector<int> wrow(nv, -1);
+  int nw = 0;
+  if (degoes) {
+    std::vector<bool> root(topo.num_components, false);
+    for (int v = 0; v < nv; ++v) {
+      if (!root[topo.component[v]]) {
+        root[topo.component[v]] = true;
+        continue;
+      }
+      wrow[v] = nw++;
+    }
+  }
+  const int nz = ndof + nw;
+  SparseCholesky gn_chol;
+  std::vector<Eigen::Triplet<double>> trip;
+  const double sq = std::sqrt(scale);
+
   Eigen::MatrixX3d Xu(nv, 3), G(nv, 3);
   for (int outer = 1; outer <= options.max_outer_iterations; ++outer) {
     // Linearise the reference at X.
@@ -285,8 +312,166 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
       PackingIterate it{outer, evaluations, best, last_tangency, elapsed(), false};
       return progress(it);
     };
-    const LbfgsResult lr = ndof > 0 ? minimizeLbfgs(objective, Eigen::VectorXd::Zero(ndof), lo, lbfgs_progress)
-                                    : LbfgsResult{};
+    LbfgsResult lr;
+    if (ndof == 0) {
+      lr.status = LbfgsStatus::Converged;
+    } else if (options.inner_solver == InnerSolver::Lbfgs) {
+      lr = minimizeLbfgs(objective, Eigen::VectorXd::Zero(ndof), lo, lbfgs_progress);
+    } else {
+      // Levenberg-Marquardt on the residual form (sum of squares) over (u, w) jointly.
+      Eigen::VectorXd wz_full = Eigen::VectorXd::Zero(nv);
+      auto evalGN = [&](const Eigen::VectorXd& z, double& F, Eigen::VectorXd& g,
+                        Eigen::SparseMatrix<double>& H) -> bool {
+        ++evaluations;
+        positions(z.head(ndof), Xu);
+        for (int f = 0; f < nf; ++f)
+          if (!(faceNormalRaw(Xu, F_, f).dot(face_n0.row(f).transpose()) > 1e-12 * h * h)) return false;
+        for (int v = 0; v < nv; ++v) wz_full[v] = wrow[v] >= 0 ? z[ndof + wrow[v]] : 0.0;
+        F = 0;
+        g.setZero(nz);
+        trip.clear();
+        int idx[12];
+        Eigen::Matrix<double, 3, 12> Jl;
+        auto accumulate = [&](const Eigen::Vector3d& r, int nl, int rows) {
+          for (int a = 0; a < nl; ++a) {
+            g[idx[a]] += Jl.col(a).head(rows).dot(r.head(rows));
+            for (int b = 0; b < nl; ++b)
+              if (idx[a] >= idx[b]) trip.emplace_back(idx[a], idx[b], Jl.col(a).head(rows).dot(Jl.col(b).head(rows)));
+          }
+        };
+        if (degoes) {
+          Eigen::Vector3d r;
+          Eigen::Matrix<double, 3, 9> Jx;
+          Eigen::Matrix3d Jw;
+          for (int f = 0; f < nf; ++f) {
+            if (!energy.faceResidual(Xu, wz_full, f, r, Jx, Jw)) return false;
+            r *= sq;
+            int nl = 0;
+            for (int c = 0; c < 3; ++c) {
+              const int v = F_(f, c);
+              if (kind[v] != Dof::Fixed) {
+                Jl.col(nl).head<3>() = sq * h * Jx.block<3, 3>(0, 3 * c) * T1.row(v).transpose();
+                idx[nl++] = dof_start[v];
+              }
+              if (kind[v] == Dof::Surface) {
+                Jl.col(nl).head<3>() = sq * h * Jx.block<3, 3>(0, 3 * c) * T2.row(v).transpose();
+                idx[nl++] = dof_start[v] + 1;
+              }
+              if (wrow[v] >= 0) {
+                Jl.col(nl).head<3>() = sq * Jw.col(c);
+                idx[nl++] = ndof + wrow[v];
+              }
+            }
+            F += r.squaredNorm();
+            accumulate(r, nl, 3);
+          }
+        } else {
+          for (const auto& q : topo.interior_quads) {
+            const int pairs[4][2] = {{q[0], q[3]}, {q[1], q[2]}, {q[3], q[1]}, {q[2], q[0]}};
+            const double sign[4] = {1, 1, -1, -1};
+            double res = 0;
+            Eigen::Vector3d gv[4] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d::Zero()};  // d res / d x of q[0..3]
+            auto slot = [&](int v) { return v == q[0] ? 0 : v == q[1] ? 1 : v == q[2] ? 2 : 3; };
+            for (int p = 0; p < 4; ++p) {
+              const Eigen::Vector3d e = Xu.row(pairs[p][1]) - Xu.row(pairs[p][0]);
+              const double l = e.norm();
+              if (!(l > 0)) return false;
+              res += sign[p] * l;
+              gv[slot(pairs[p][1])] += sign[p] * e / l;
+              gv[slot(pairs[p][0])] -= sign[p] * e / l;
+            }
+            int nl = 0;
+            for (int c = 0; c < 4; ++c) {
+              const int v = q[c];
+              if (kind[v] != Dof::Fixed) {
+                Jl(0, nl) = sq * h * gv[c].dot(T1.row(v).transpose());
+                idx[nl++] = dof_start[v];
+              }
+              if (kind[v] == Dof::Surface) {
+                Jl(0, nl) = sq * h * gv[c].dot(T2.row(v).transpose());
+                idx[nl++] = dof_start[v] + 1;
+              }
+            }
+            const Eigen::Vector3d r(sq * res, 0, 0);
+            F += r[0] * r[0];
+            accumulate(r, nl, 1);
+          }
+        }
+        for (int i = 0; i < nz; ++i) trip.emplace_back(i, i, 0.0);  // keep every diagonal in the pattern
+        H.resize(nz, nz);
+        H.setFromTriplets(trip.begin(), trip.end());
+        return true;
+      };
+      Eigen::VectorXd z = Eigen::VectorXd::Zero(nz);
+      if (degoes) {
+        const Eigen::VectorXd w0 = weight_solver.solve(X);
+        for (int v = 0; v < nv; ++v)
+          if (wrow[v] >= 0) z[ndof + wrow[v]] = w0[v];
+      }
+      double Fz, Ft;
+      Eigen::VectorXd g, gt;
+      Eigen::SparseMatrix<double> H, Ht, A;
+      if (!evalGN(z, Fz, g, H)) {
+        lr.status = LbfgsStatus::NotFinite;
+      } else {
+        double lambda = 1e-6;
+        const double stop_f = options.center == TriangleCenter::Incenter ? 1e-6 * options.tolerance * options.tolerance : 0.0;
+        int it = 0;
+        lr.status = LbfgsStatus::MaxIterations;
+        lr.message = "Gauss-Newton iteration limit";
+        while (it < options.max_inner_iterations) {
+          if (Fz <= stop_f) {
+            lr.status = LbfgsStatus::Converged;
+            lr.message = "residual below tolerance";
+            break;
+          }
+          if (options.max_seconds > 0 && elapsed() > options.max_seconds) {
+            timed_out = true;
+            break;
+          }
+          if (progress && !progress(PackingIterate{outer, evaluations, Fz, last_tangency, elapsed(), false})) {
+            lr.status = LbfgsStatus::Cancelled;
+            break;
+          }
+          A = H;
+          for (int i = 0; i < nz; ++i) A.coeffRef(i, i) += lambda * H.coeff(i, i) + 1e-14;
+          if (!gn_chol.analyzed()) gn_chol.analyze(A);
+          if (!gn_chol.factorize(A)) {
+            lambda *= 10;
+            if (lambda > 1e12) break;
+            continue;
+          }
+          const Eigen::VectorXd dz = gn_chol.solve(Eigen::VectorXd(-g));
+          ++it;
+          const Eigen::VectorXd zt = z + dz;
+          const bool ok = evalGN(zt, Ft, gt, Ht);
+          if (ok && Ft < Fz) {
+            const double decrease = (Fz - Ft) / Fz;
+            z = zt;
+            Fz = Ft;
+            g.swap(gt);
+            H.swap(Ht);
+            lambda = std::max(lambda / 5, 1e-12);
+            if (options.center == TriangleCenter::Barycenter && decrease < 1e-12) {
+              lr.status = LbfgsStatus::Converged;
+              lr.message = "no further decrease";
+              break;
+            }
+          } else {
+            lambda *= 8;
+            if (lambda > 1e12 || dz.lpNorm<Eigen::Infinity>() < 1e-15) {
+              lr.status = LbfgsStatus::LineSearchFailed;
+              lr.message = "Gauss-Newton step rejected at every damping";
+              break;
+            }
+          }
+        }
+        lr.iterations = it;
+      }
+      lr.x = z.head(ndof);
+      lr.value = Fz;
+    }
     if (lr.status == LbfgsStatus::NotFinite)
       throw Error("the packing energy is not finite on the start mesh (degenerate triangles); re-mesh the input");
     Eigen::MatrixX3d Xn;

@@ -12,6 +12,10 @@
 // Method Schiftner: minimise sum over interior edges ij (faces ijk, jim) of
 //   (l_im + l_jk - l_mj - l_ki)^2, the tangential-quad condition of touching incircles.
 //
+// Position step (InnerSolver): Levenberg-Marquardt on the residual form over tangential coordinates
+// and weights jointly (default; measured 8x faster than L-BFGS at 1e4 vertices, 16 vs 2934
+// evaluations), or L-BFGS (LBFGSpp) on E(u) as the paper does.
+//
 // Shape retention (both methods): each outer iteration linearises the reference at the current
 // vertices (interior vertices move in the tangent plane of their closest reference face, boundary
 // vertices along the tangent of their closest reference boundary segment, fixed vertices not at
@@ -39,6 +43,11 @@ namespace ff {
 enum class PackingMethod { DeGoes, Schiftner };
 enum class WeightUpdate { EveryEvaluation, Alternate };
 enum class BoundaryMode { Slide, Fixed, Free };
+// Position step of each outer iteration: L-BFGS on E(u) (weights re-solved per evaluation), or
+// Levenberg-Marquardt on the residual form over tangential coordinates and weights jointly (one
+// sparse Cholesky per step; far fewer evaluations on large meshes).
+enum class InnerSolver { Lbfgs, GaussNewton };
+const char* toString(InnerSolver s);
 const char* toString(PackingMethod m);
 const char* toString(WeightUpdate u);
 
@@ -48,7 +57,8 @@ struct PackingOptions {
   WeightUpdate weight_update = WeightUpdate::EveryEvaluation;
   TriangleCenter center = TriangleCenter::Incenter;  // Barycenter: well-centring (§6.2, DeGoes only)
   int max_outer_iterations = 30;    // linearise / minimise / project rounds
-  int max_inner_iterations = 2000;  // L-BFGS iterations per round
+  InnerSolver inner_solver = InnerSolver::GaussNewton;
+  int max_inner_iterations = 2000;  // L-BFGS / Gauss-Newton iterations per round
   int lbfgs_memory = 6;
   double tolerance = 1e-8;          // target tangency_max (Incenter); relative energy change (Barycenter)
   std::vector<int> fixed_vertices;  // supports / pins: never move

@@ -17,6 +17,7 @@ namespace {
 struct PackArgs {
   std::string mesh, reference, out;
   std::string method = "degoes", weighting = "fixed", weight_update = "every", boundary = "slide";
+  std::string solver = "gauss-newton";
   int iterations = 30;
   double tolerance = 1e-8;
   std::vector<int> pins;
@@ -35,7 +36,7 @@ ff::cli::CommandRegistrar registrar(
                      "triangle weights of S_i: fixed (initial areas, default), uniform, current (Eq. 29 as printed)")
           ->check(CLI::IsMember({"fixed", "uniform", "current"}));
       sub.add_option("--weight-update", a->weight_update,
-                     "every: weights re-solved at every evaluation (default); alternate: the paper's alternation")
+                     "every: weights re-solved at every evaluation (default); alternate: the paper's alternation (implies lbfgs)")
           ->check(CLI::IsMember({"every", "alternate"}));
       sub.add_option("--boundary", a->boundary, "boundary vertices: slide along the reference boundary (default), fixed, free")
           ->check(CLI::IsMember({"slide", "fixed", "free"}));
@@ -44,6 +45,9 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("--tolerance", a->tolerance, "target tangency_max (spread of corner tangent lengths / mean edge)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--pin", a->pins, "vertex ids that must not move (comma separated, from 0)")->delimiter(',');
+      sub.add_option("--solver", a->solver,
+                     "position step: gauss-newton (Levenberg-Marquardt on positions and weights, default) or lbfgs")
+          ->check(CLI::IsMember({"gauss-newton", "lbfgs"}));
       sub.add_option("-o,--output", a->out, "output folder")->required();
       sub.add_flag("-q,--quiet", a->quiet, "no per-iteration lines");
       return [a]() {
@@ -60,6 +64,11 @@ ff::cli::CommandRegistrar registrar(
                      : a->boundary == "fixed" ? ff::BoundaryMode::Fixed
                                               : ff::BoundaryMode::Free;
         o.max_outer_iterations = a->iterations;
+        o.inner_solver = a->solver == "lbfgs" ? ff::InnerSolver::Lbfgs : ff::InnerSolver::GaussNewton;
+        if (o.weight_update == ff::WeightUpdate::Alternate) {  // the paper's alternation is an L-BFGS scheme
+          o.inner_solver = ff::InnerSolver::Lbfgs;
+          a->solver = "lbfgs";
+        }
         o.tolerance = a->tolerance;
         o.fixed_vertices = a->pins;
         const bool quiet = a->quiet;
@@ -88,6 +97,7 @@ ff::cli::CommandRegistrar registrar(
         nlohmann::json report = {{"method", a->method},
                                  {"weighting", a->method == "degoes" ? a->weighting : std::string("none")},
                                  {"weight_update", a->method == "degoes" ? a->weight_update : std::string("none")},
+                                 {"solver", a->solver},
                                  {"boundary", a->boundary},
                                  {"pinned", a->pins.size()},
                                  {"iterations", r.iterations},

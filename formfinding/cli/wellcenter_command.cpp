@@ -17,6 +17,7 @@ namespace {
 
 struct WellArgs {
   std::string mesh, reference, out, weighting = "fixed", boundary = "slide";
+  std::string solver = "gauss-newton";
   int iterations = 30;
   double tolerance = 1e-8;
   std::vector<int> pins;
@@ -36,6 +37,9 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("--tolerance", a->tolerance, "relative energy change between outer iterations that stops")
           ->check(CLI::PositiveNumber);
       sub.add_option("--pin", a->pins, "vertex ids that must not move (comma separated)")->delimiter(',');
+      sub.add_option("--solver", a->solver,
+                     "position step: gauss-newton (Levenberg-Marquardt on positions and weights, default) or lbfgs")
+          ->check(CLI::IsMember({"gauss-newton", "lbfgs"}));
       sub.add_option("-o,--output", a->out, "output folder")->required();
       return [a]() {
         ff::prepareOutputFolder(a->out);
@@ -49,6 +53,7 @@ ff::cli::CommandRegistrar registrar(
                      : a->boundary == "fixed" ? ff::BoundaryMode::Fixed
                                               : ff::BoundaryMode::Free;
         o.max_outer_iterations = a->iterations;
+        o.inner_solver = a->solver == "lbfgs" ? ff::InnerSolver::Lbfgs : ff::InnerSolver::GaussNewton;
         o.tolerance = a->tolerance;
         o.fixed_vertices = a->pins;
         const ff::WellCenteringResult w = ff::wellCenterMesh(mesh, reference, o);
@@ -65,6 +70,7 @@ ff::cli::CommandRegistrar registrar(
         const bool ok = r.converged;
         nlohmann::json report = {{"method", "wellcenter"},
                                  {"weighting", a->weighting},
+                                 {"solver", a->solver},
                                  {"iterations", r.iterations},
                                  {"evaluations", r.evaluations},
                                  {"energy", r.energy},

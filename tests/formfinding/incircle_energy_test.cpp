@@ -153,6 +153,54 @@ TEST_P(IncircleEnergyGradient, OptimalWeightsAreStationaryAndEnvelopeGradientHol
   EXPECT_LT(err, 1e-6 * std::max(ref, 1e-300) + 1e-14) << name;
 }
 
+TEST_P(IncircleEnergyGradient, ResidualFormAndItsJacobiansMatch) {
+  const auto meshes = testMeshes();
+  const auto& [name, mesh] = meshes[std::get<0>(GetParam())];
+  const Config cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
+                   static_cast<TriangleWeighting>(std::get<2>(GetParam()))};
+  const MeshTopology topo = MeshTopology::fromMesh(mesh);
+  const Eigen::MatrixX3d X = ff::vertexMatrix(mesh);
+  const double h = fftest::meanEdgeLength(mesh);
+  const IncircleEnergy energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X));
+  const Eigen::VectorXd w = randomWeights(X.rows(), 0.2 * h * h, 13);
+  double sum = 0, err = 0, ref = 0;
+  for (int f = 0; f < topo.faces.rows(); ++f) {
+    Eigen::Vector3d r;
+    Eigen::Matrix<double, 3, 9> Jx;
+    Eigen::Matrix3d Jw;
+    ASSERT_TRUE(energy.faceResidual(X, w, f, r, Jx, Jw));
+    sum += r.squaredNorm();
+    const double eps = 1e-6 * h;
+    for (int c = 0; c < 3; ++c) {
+      const int v = topo.faces(f, c);
+      for (int d = 0; d < 3; ++d) {
+        Eigen::MatrixX3d Xp = X, Xm = X;
+        Xp(v, d) += eps;
+        Xm(v, d) -= eps;
+        Eigen::Vector3d rp, rm;
+        Eigen::Matrix<double, 3, 9> J;
+        Eigen::Matrix3d Jw2;
+        energy.faceResidual(Xp, w, f, rp, J, Jw2);
+        energy.faceResidual(Xm, w, f, rm, J, Jw2);
+        err = std::max(err, ((rp - rm) / (2 * eps) - Jx.col(3 * c + d)).norm());
+        ref = std::max(ref, Jx.col(3 * c + d).norm());
+      }
+      Eigen::VectorXd wp = w, wm = w;
+      const double ew = 1e-4 * h * h;
+      wp[v] += ew;
+      wm[v] -= ew;
+      Eigen::Vector3d rp, rm;
+      Eigen::Matrix<double, 3, 9> J;
+      Eigen::Matrix3d Jw2;
+      energy.faceResidual(X, wp, f, rp, J, Jw2);
+      energy.faceResidual(X, wm, f, rm, J, Jw2);
+      err = std::max(err, ((rp - rm) / (2 * ew) - Jw.col(c)).norm() * h);  // scaled to length units
+    }
+  }
+  EXPECT_NEAR(sum, energy.value(X, w), 1e-12 * sum) << name;
+  EXPECT_LT(err, 1e-6 * ref) << name;
+}
+
 INSTANTIATE_TEST_SUITE_P(MeshesCentersWeightings, IncircleEnergyGradient,
                          ::testing::Combine(::testing::Range(0, 4), ::testing::Range(0, 2), ::testing::Range(0, 3)));
 

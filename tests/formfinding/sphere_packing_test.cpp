@@ -43,6 +43,7 @@ struct Case {
   const char* name;
   PackingMethod method;
   TriangleWeighting weighting;
+  ff::InnerSolver solver;
 };
 
 class PackingFromBadStarts : public ::testing::TestWithParam<Case> {};
@@ -54,6 +55,7 @@ TEST_P(PackingFromBadStarts, SphericalCapWithSlidingBoundary) {
   PackingOptions o;
   o.method = GetParam().method;
   o.weighting = GetParam().weighting;
+  o.inner_solver = GetParam().solver;
   const ff::PackingResult r = ff::packMesh(start, reference, o);
   expectHonest(r, o);
   expectPacked(r, start);
@@ -68,14 +70,23 @@ TEST_P(PackingFromBadStarts, ClosedSphere) {
   PackingOptions o;
   o.method = GetParam().method;
   o.weighting = GetParam().weighting;
+  o.inner_solver = GetParam().solver;
   const ff::PackingResult r = ff::packMesh(start, reference, o);
   expectHonest(r, o);
   expectPacked(r, start);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, PackingFromBadStarts,
-                         ::testing::Values(Case{"degoes_fixed", PackingMethod::DeGoes, TriangleWeighting::Fixed},
-                                           Case{"degoes_uniform", PackingMethod::DeGoes, TriangleWeighting::Uniform}),
+                         ::testing::Values(Case{"degoes_fixed_gn", PackingMethod::DeGoes, TriangleWeighting::Fixed,
+                                                ff::InnerSolver::GaussNewton},
+                                           Case{"degoes_uniform_gn", PackingMethod::DeGoes, TriangleWeighting::Uniform,
+                                                ff::InnerSolver::GaussNewton},
+                                           Case{"schiftner_gn", PackingMethod::Schiftner, TriangleWeighting::Fixed,
+                                                ff::InnerSolver::GaussNewton},
+                                           Case{"degoes_fixed_lbfgs", PackingMethod::DeGoes, TriangleWeighting::Fixed,
+                                                ff::InnerSolver::Lbfgs},
+                                           Case{"degoes_uniform_lbfgs", PackingMethod::DeGoes,
+                                                TriangleWeighting::Uniform, ff::InnerSolver::Lbfgs}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Packing, PapersCurrentAreaWeightingAndSchiftnerReportHonestly) {
@@ -83,15 +94,25 @@ TEST(Packing, PapersCurrentAreaWeightingAndSchiftnerReportHonestly) {
   const ff::TriMesh reference = fftest::sphericalCap(24, 1.0);
   const ff::TriMesh start = fftest::slideOnUnitSphere(fftest::sphericalCap(6, 1.0), 0.25, 17);
   for (auto [method, weighting] : {std::pair{PackingMethod::DeGoes, TriangleWeighting::CurrentArea},
-                                   std::pair{PackingMethod::Schiftner, TriangleWeighting::Fixed}}) {
+                                   std::pair{PackingMethod::Schiftner, TriangleWeighting::Fixed}})
+   for (auto solver : {ff::InnerSolver::GaussNewton, ff::InnerSolver::Lbfgs}) {
     PackingOptions o;
     o.method = method;
     o.weighting = weighting;
+    o.inner_solver = solver;
     o.max_outer_iterations = 10;
     const ff::PackingResult r = ff::packMesh(start, reference, o);
     expectHonest(r, o);
     if (!r.converged) EXPECT_NE(r.message.find("tangency"), std::string::npos) << r.message;
   }
+  // The paper's alternation (weights fixed during each L-BFGS round) also describes itself.
+  PackingOptions o;
+  o.weight_update = ff::WeightUpdate::Alternate;
+  o.inner_solver = ff::InnerSolver::Lbfgs;
+  o.max_outer_iterations = 6;
+  expectHonest(ff::packMesh(start, reference, o), o);
+  o.inner_solver = ff::InnerSolver::GaussNewton;
+  EXPECT_THROW(ff::packMesh(start, reference, o), ff::Error);
 }
 
 TEST(Packing, WithoutReferenceStaysOnTheInputMesh) {

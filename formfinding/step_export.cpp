@@ -289,6 +289,19 @@ ThickenedShell thickenShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
   out.V.topRows(n) = V + 0.5 * thickness * N;
   out.V.bottomRows(n) = V - 0.5 * thickness * N;
 
+  // An offset too thick for the local curvature folds a skin over: some offset triangle turns
+  // against its original. Refuse that rather than write a self-intersecting solid.
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d normal = (b - a).cross(c - a);
+    for (const Eigen::Index o : {Eigen::Index(0), n}) {
+      const Eigen::Vector3d A = out.V.row(F(f, 0) + o), B = out.V.row(F(f, 1) + o), C = out.V.row(F(f, 2) + o);
+      if (!((B - A).cross(C - A).dot(normal) > 0))
+        throw Error("thickness " + std::to_string(thickness) + " folds the " + (o == 0 ? "upper" : "lower") +
+                    " skin over at triangle " + std::to_string(f) +
+                    " (thicker than the curvature there allows): use a smaller --thickness");
+    }
+  }
   // Boundary edges: directed edges a->b of a face whose reverse b->a is in no face.
   std::unordered_map<std::uint64_t, int> directed;
   directed.reserve(static_cast<size_t>(F.rows()) * 3);

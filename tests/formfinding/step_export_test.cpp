@@ -186,6 +186,8 @@ TEST(StepExport, ThicknessGivesOneClosedValidSolidOfVolumeAreaTimesThickness) {
   const double v = volume(shape);
   EXPECT_GT(v, 0);
   EXPECT_NEAR(v, expected, 0.01 * expected);
+  std::printf("STEP solid: volume %.9g, area x T %.9g, relative difference %.2e\n", v, expected,
+              std::abs(v - expected) / expected);
 }
 
 TEST(StepExport, ThickenedShellIsClosedAndOriented) {
@@ -206,6 +208,8 @@ TEST(StepExport, ThickenedShellIsClosedAndOriented) {
   EXPECT_GT(vol, 0);
   // Skins are at distance T/2 along the unit normals.
   EXPECT_NEAR((t.V.row(0) - t.V.row(m.V.rows())).norm(), 0.1, 1e-14);
+  // Thicker than the radius of curvature (R = 10): the inner skin turns inside out.
+  EXPECT_THROW(thickenShell(m.V, m.F, 25.0), Error);
   EXPECT_THROW(thickenShell(m.V, m.F, 0.0), Error);
   EXPECT_THROW(thickenShell(m.V, m.F, -1.0), Error);
 }

@@ -1,0 +1,455 @@
+// QtTest tests of formfind-gui's main window under a virtual X display (see CMakeLists.txt).
+// They drive the window as a designer would (menu actions, clicks in the plan view, the undo
+// action) and check the outcome against the domain library and the `formfind` CLI.
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QLabel>
+#include <QMessageBox>
+#include <QProcess>
+#include <QPushButton>
+#include <QSet>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QUndoStack>
+#include <QtTest/QtTest>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "formfinding/load_map.h"
+#include "formfinding/project.h"
+#include "gui/export_dialog.h"
+#include "gui/main_window.h"
+#include "gui/plan_view.h"
+#include "gui/project_document.h"
+#include "gui/results_panel.h"
+#include "gui/shell_view.h"
+
+using namespace ffgui;
+
+namespace {
+
+const QString kDome = QStringLiteral(FF_SOURCE_DIR "/projects/dome/project.json");
+
+// Solves through the Solve action and waits for the result (or failure).
+bool solveAndWait(MainWindow& w, QString* message = nullptr, int timeout_ms = 300000) {
+  QSignalSpy spy(&w, &MainWindow::solveFinished);
+  w.solveAction()->trigger();
+  if (!spy.wait(timeout_ms)) return false;
+  if (message) *message = spy.at(0).at(1).toString();
+  return spy.at(0).at(0).toBool();
+}
+
+QString labelText(MainWindow& w, const QString& key) {
+  auto* label = w.resultsPanel()->findChild<QLabel*>("result_" + key);
+  return label ? label->text() : QString("<no label result_%1>").arg(key);
+}
+
+// The free vertex nearest to the plan's centre (an interior vertex of the dome).
+int centralFreeVertex(const ProjectDocument& doc) {
+  const Eigen::MatrixX3d& V = doc.planVertices();
+  const Eigen::RowVector3d c = V.colwise().mean();
+  int best = -1;
+  double best_d = 1e300;
+  for (int i = 0; i < doc.numVertices(); ++i) {
+    const double d = (V.row(i) - c).squaredNorm();
+    if (!doc.supports()[i] && d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
+QPoint screenOf(const PlanView& view, const ProjectDocument& doc, int v) {
+  return view.toScreen(doc.planVertices()(v, 0), doc.planVertices()(v, 1)).toPoint();
+}
+
+// Accepts the next modal dialog (ExportDialog or QMessageBox) with `fill` applied first.
+void onNextModal(std::function<void(QWidget*)> fill) {
+  auto attempt = std::make_shared<std::function<void()>>();
+  *attempt = [fill, attempt] {
+    QWidget* modal = QApplication::activeModalWidget();
+    if (!modal) {
+      QTimer::singleShot(50, *attempt);
+      return;
+    }
+    fill(modal);
+  };
+  QTimer::singleShot(50, *attempt);
+}
+
+}  // namespace
+
+class GuiTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  // Open the bundled dome, solve in the window, compare the results panel with `formfind solve`.
+  void openRunMatchesCli() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY(w.outcome() != nullptr);
+
+    QTemporaryDir out;
+    QProcess cli;
+    cli.start(FF_FORMFIND, {"solve", kDome, "-o", out.path()});
+    QVERIFY(cli.waitForFinished(300000));
+    QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
+    std::ifstream in((out.path() + "/report.json").toStdString());
+    QVERIFY(in.good());
+    const nlohmann::json report = nlohmann::json::parse(in);
+    for (const char* key : {"equilibrium_residual", "capacity_residual", "min_dual_length", "tension_edges",
+                            "total_load", "max_height", "H"}) {
+      QVERIFY2(report.contains(key), key);
+      const QString shown = labelText(w, key).section(' ', 0, 0);  // value without its unit
+      QVERIFY2(shown == ResultsPanel::formatReportValue(report[key]),
+               qPrintable(QString("%1: window %2, formfind solve %3")
+                              .arg(key, shown, ResultsPanel::formatReportValue(report[key]))));
+    }
+    // The residuals themselves: the same solve of the same problem.
+    const nlohmann::json& gui = w.outcome()->result.report;
+    QVERIFY(gui["equilibrium_residual"].get<double>() < 1e-10);
+    QCOMPARE(gui["equilibrium_residual"].get<double>(), report["equilibrium_residual"].get<double>());
+    QCOMPARE(gui["capacity_residual"].get<double>(), report["capacity_residual"].get<double>());
+  }
+
+  // Click a vertex with the Supports tool: the project gains a support; Undo removes it.
+  void toggleSupportAndUndo() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    ProjectDocument* doc = w.document();
+    const int before = doc->supportCount();
+    QVERIFY(doc->project().supports.boundary);
+    QVERIFY(doc->project().supports.vertices.empty());
+    const int v = centralFreeVertex(*doc);
+    QVERIFY(v >= 0);
+    w.planView()->setTool(PlanView::Tool::Supports);
+    QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, v));
+    QVERIFY(doc->supports()[v]);
+    QCOMPARE(doc->supportCount(), before + 1);
+    QCOMPARE(doc->project().supports.vertices, std::vector<int>{v});
+    QVERIFY(doc->project().supports.boundary);
+    QVERIFY(doc->isModified());
+    // The solve's input follows the project.
+    QVERIFY(doc->problem().support[v]);
+
+    QAction* undo = w.findChild<QAction*>("undo");
+    QVERIFY(undo && undo->isEnabled());
+    undo->trigger();
+    QVERIFY(!doc->supports()[v]);
+    QCOMPARE(doc->supportCount(), before);
+    QVERIFY(doc->project().supports.vertices.empty());
+    QVERIFY(!doc->problem().support[v]);
+    QVERIFY(!doc->isModified());
+    w.findChild<QAction*>("redo")->trigger();
+    QVERIFY(doc->supports()[v]);
+
+    // Freeing a boundary vertex turns "boundary" into an explicit list without it.
+    w.undoStack()->clear();
+    int b = -1;
+    for (int i = 0; i < doc->numVertices() && b < 0; ++i)
+      if (doc->boundary()[i]) b = i;
+    QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, b));
+    QVERIFY(!doc->supports()[b]);
+    QVERIFY(!doc->project().supports.boundary);
+    QCOMPARE(static_cast<int>(doc->project().supports.vertices.size()), before);  // before - b + v
+    undo->trigger();
+    QVERIFY(doc->supports()[b]);
+    QVERIFY(doc->project().supports.boundary);
+  }
+
+  // A brush stroke adds load where it passes; Undo restores every vertex load exactly.
+  void paintLoadsAndUndo() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    ProjectDocument* doc = w.document();
+    const Eigen::VectorXd original = doc->distributedLoads();
+    const int v = centralFreeVertex(*doc);
+    PlanView* plan = w.planView();
+    plan->setTool(PlanView::Tool::Brush);
+    plan->setBrushRadius(1.0);
+    plan->setBrushStrength(0.5);
+    const QPoint p = screenOf(*plan, *doc, v);
+    QTest::mousePress(plan, Qt::LeftButton, {}, p);
+    QTest::mouseMove(plan, p + QPoint(20, 0));
+    QTest::mouseRelease(plan, Qt::LeftButton, {}, p + QPoint(20, 0));
+    const Eigen::VectorXd painted = doc->distributedLoads();
+    QVERIFY(painted[v] > original[v]);
+    QVERIFY(doc->loadsPainted());
+    // Only vertices within the brush changed, and none decreased.
+    const Eigen::VectorXd diff = painted - original;
+    QVERIFY(diff.minCoeff() >= 0);
+    int changed = 0;
+    for (int i = 0; i < diff.size(); ++i) changed += diff[i] > 0;
+    QVERIFY(changed > 1 && changed < doc->numVertices() / 2);
+    // Intensity at the centre went up by at most 2 dabs of 0.5 (the fall-off is <= 1).
+    QVERIFY(doc->loadIntensity()[v] - original[v] / doc->areaShares()[v] <= 1.0 + 1e-12);
+    QCOMPARE(w.undoStack()->count(), 1);  // one stroke = one undo step
+    w.findChild<QAction*>("undo")->trigger();
+    QVERIFY((doc->distributedLoads() - original).cwiseAbs().maxCoeff() == 0.0);
+    QVERIFY(!doc->loadsPainted());
+    w.findChild<QAction*>("redo")->trigger();
+    QVERIFY((doc->distributedLoads() - painted).cwiseAbs().maxCoeff() == 0.0);
+  }
+
+  void pointLoadAndUndo() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    ProjectDocument* doc = w.document();
+    const int v = centralFreeVertex(*doc);
+    const double total = doc->totalLoads().sum();
+    w.planView()->setTool(PlanView::Tool::PointLoad);
+    w.planView()->setPointLoadValue(7.5);
+    QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, v));
+    QCOMPARE(static_cast<int>(doc->pointLoads().size()), 1);
+    QCOMPARE(doc->pointLoads()[0].vertex, v);
+    QCOMPARE(doc->pointLoads()[0].load, 7.5);
+    QVERIFY(std::abs(doc->totalLoads().sum() - (total + 7.5)) < 1e-9 * total);
+    // The solve's loads equal the domain library's for the edited spec.
+    ff::LoadSpec spec = doc->project().loads;
+    const Eigen::VectorXd expected = ff::computeVertexLoads(doc->plan(), spec);
+    QCOMPARE((doc->problem().loads - expected).cwiseAbs().maxCoeff(), 0.0);
+    w.findChild<QAction*>("undo")->trigger();
+    QVERIFY(doc->pointLoads().empty());
+    QCOMPARE(doc->totalLoads().sum(), total);
+  }
+
+  // H, rise and method through the side panel are undoable.
+  void parametersUndo() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    ProjectDocument* doc = w.document();
+    QVERIFY(!doc->H().has_value());
+    const double a = doc->autoH();
+    QVERIFY(a > 0);
+    QDoubleSpinBox* factor = w.findChild<QDoubleSpinBox*>("h_factor");
+    QVERIFY(factor);
+    factor->setValue(1.004);
+    QVERIFY(doc->H().has_value());
+    QVERIFY(std::abs(*doc->H() - 1.004 * a) < 1e-12 * a);
+    factor->setValue(1.005);  // merges with the previous step
+    QVERIFY(std::abs(*doc->H() - 1.005 * a) < 1e-12 * a);
+    w.findChild<QAction*>("undo")->trigger();
+    QVERIFY(!doc->H().has_value());
+    auto* method = w.findChild<QComboBox*>("method");
+    const ff::CompressionMethod original = doc->method();
+    const ff::CompressionMethod other =
+        original == ff::CompressionMethod::Ipopt ? ff::CompressionMethod::Flips : ff::CompressionMethod::Ipopt;
+    method->setCurrentIndex(method->findText(ff::toString(other)));
+    QCOMPARE(doc->method(), other);
+    w.findChild<QAction*>("undo")->trigger();
+    QCOMPARE(doc->method(), original);
+    QCOMPARE(method->currentText(), QString(ff::toString(original)));
+  }
+
+  // File > Export > STEP: the dialog appears, the file is written and is a STEP file.
+  void exportStepThroughMenu() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QTemporaryDir dir;
+    const QString file = dir.filePath("dome.step");
+    bool seen = false;
+    onNextModal([&](QWidget* modal) {
+      auto* dialog = qobject_cast<ExportDialog*>(modal);
+      if (!dialog) {
+        modal->close();
+        return;
+      }
+      seen = true;
+      dialog->setFile(file);
+      dialog->accept();
+    });
+    QAction* step = w.exportAction("step");
+    QVERIFY(step);
+    step->trigger();
+    QVERIFY(seen);
+    QVERIFY(QFile::exists(file));
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QByteArray head = f.read(64);
+    QVERIFY2(head.startsWith("ISO-10303-21"), head.constData());
+    QVERIFY(f.size() > 10000);
+  }
+
+  // The 3D view renders the shell: many distinct colours, not just the background.
+  void shellViewNotBlank() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    const QImage empty = w.shellView()->grabFramebuffer();
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QTest::qWait(100);
+    for (auto mode : {ShellView::ColourBy::Height, ShellView::ColourBy::ForceDensity, ShellView::ColourBy::DualLength}) {
+      w.shellView()->setColourBy(mode);
+      const QImage image = w.shellView()->grabFramebuffer();
+      QVERIFY(!image.isNull());
+      QVERIFY(image.width() > 100 && image.height() > 100);
+      QSet<QRgb> colours;
+      const QRgb background = image.pixel(2, 2);
+      long covered = 0;
+      for (int y = 0; y < image.height(); y += 2)
+        for (int x = 0; x < image.width(); x += 2) {
+          const QRgb c = image.pixel(x, y);
+          colours.insert(c);
+          covered += c != background;
+        }
+      const double fraction = double(covered) / ((image.width() / 2) * (image.height() / 2));
+      QVERIFY2(colours.size() > 100, qPrintable(QString("%1 colours").arg(colours.size())));
+      QVERIFY2(fraction > 0.05, qPrintable(QString("covered %1").arg(fraction)));
+    }
+    // Before the solve the view was empty: (nearly) one colour.
+    QSet<QRgb> before;
+    for (int y = 0; y < empty.height(); y += 4)
+      for (int x = 0; x < empty.width(); x += 4) before.insert(empty.pixel(x, y));
+    QVERIFY(before.size() < 10);
+  }
+
+  // An infeasible H: the solver's message in a dialog, no result, the window still usable.
+  void failureShowsMessage() {
+    MainWindow w;  // not in script mode: errors go to a message box
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    w.document()->setH(0.01 * w.document()->autoH());
+    QString dialog_text;
+    onNextModal([&](QWidget* modal) {
+      if (auto* box = qobject_cast<QMessageBox*>(modal)) dialog_text = box->text();
+      modal->close();
+    });
+    QString message;
+    QVERIFY(!solveAndWait(w, &message));
+    QVERIFY(w.outcome() == nullptr);
+    QVERIFY2(!dialog_text.isEmpty(), "no message box");
+    QCOMPARE(dialog_text, message);
+    QVERIFY2(dialog_text.contains("H"), qPrintable(dialog_text));
+    // Back to auto: the solve works.
+    w.document()->setH(std::nullopt);
+    w.setScriptMode(true);
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+  }
+
+  // Save As writes the project and the painted loads; loading it back gives the same problem.
+  void saveAndReopen() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    ProjectDocument* doc = w.document();
+    const int v = centralFreeVertex(*doc);
+    PlanView* plan = w.planView();
+    plan->setTool(PlanView::Tool::Supports);
+    QTest::mouseClick(plan, Qt::LeftButton, {}, screenOf(*plan, *doc, v));
+    plan->setTool(PlanView::Tool::Brush);
+    plan->setBrushRadius(1.5);
+    const QPoint p = screenOf(*plan, *doc, v) + QPoint(30, 30);
+    QTest::mousePress(plan, Qt::LeftButton, {}, p);
+    QTest::mouseRelease(plan, Qt::LeftButton, {}, p);
+    const ff::ShellProblem edited = doc->problem();
+
+    QTemporaryDir dir;
+    QFile::copy(FF_SOURCE_DIR "/projects/dome/plan.obj", dir.filePath("plan.obj"));
+    const QString path = dir.filePath("edited.json");
+    QVERIFY(w.saveProjectAs(path));
+    QVERIFY(!doc->isModified());
+    QVERIFY(QFile::exists(dir.filePath("edited-loads.csv")));
+    const ff::Project reloaded = ff::loadProject(path.toStdString());
+    const ff::ShellProblem again = ff::buildShellProblem(reloaded);
+    QCOMPARE(again.support, edited.support);
+    QCOMPARE((again.loads - edited.loads).cwiseAbs().maxCoeff(), 0.0);  // %.17g round trip
+    // And the window opens it.
+    QVERIFY(w.openProject(path));
+    QCOMPARE(w.document()->supports(), edited.support);
+  }
+
+  // Solve > Sphere packing: spheres are shown, spheres.csv lands in the result folder.
+  void packingShowsSpheres() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // A small disk (outline meshed at load time) keeps the packing quick.
+    QTemporaryDir dir;
+    {
+      nlohmann::json outline = {{"outer", nlohmann::json::array()}};
+      for (int k = 0; k < 24; ++k)
+        outline["outer"].push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
+      std::ofstream(dir.filePath("outline.json").toStdString()) << outline.dump();
+      const nlohmann::json project = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.6}}},
+                                      {"loads", {{"uniform", 1.0}}}};
+      std::ofstream(dir.filePath("project.json").toStdString()) << project.dump();
+    }
+    QVERIFY(w.openProject(dir.filePath("project.json")));
+    QVERIFY(w.document()->numVertices() < 400);
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY(w.packAction()->isEnabled());
+    QSignalSpy spy(&w, &MainWindow::packingFinished);
+    w.packAction()->trigger();
+    QVERIFY(spy.wait(600000));
+    QVERIFY2(spy.at(0).at(0).toBool(), qPrintable(spy.at(0).at(1).toString()));
+    QVERIFY(QFile::exists(w.resultFolder() + "/spheres.csv"));
+    QVERIFY(QFile::exists(w.resultFolder() + "/packed.obj"));
+    auto* tangency = w.resultsPanel()->findChild<QLabel*>("packing_tangency_max");
+    QVERIFY(tangency);
+    QTest::qWait(100);
+    const QImage image = w.shellView()->grabFramebuffer();
+    QSet<QRgb> colours;
+    for (int y = 0; y < image.height(); y += 2)
+      for (int x = 0; x < image.width(); x += 2) colours.insert(image.pixel(x, y));
+    QVERIFY(colours.size() > 50);
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("formfinding-tests");
+  QApplication::setApplicationName("formfind-gui-tests");
+  GuiTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "gui_test.moc"

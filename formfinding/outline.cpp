@@ -201,8 +201,8 @@ double outlineArea(const Outline& outline) {
 Outline outlineFromJson(const nlohmann::json& json, const std::string& what) {
   if (!json.is_object()) throw Error(what + " must be a JSON object {\"outer\": [[x, y], ...], \"holes\": [...]}");
   for (auto it = json.begin(); it != json.end(); ++it)
-    if (it.key() != "outer" && it.key() != "holes")
-      throw Error("unknown key \"" + it.key() + "\" in " + what + "; known keys: outer, holes");
+    if (it.key() != "outer" && it.key() != "holes" && it.key() != "points")
+      throw Error("unknown key \"" + it.key() + "\" in " + what + "; known keys: outer, holes, points");
   if (!json.contains("outer")) throw Error(what + " has no \"outer\" polygon");
   Outline outline;
   outline.outer = polygonFromJson(json["outer"], what + ": outer");
@@ -211,6 +211,11 @@ Outline outlineFromJson(const nlohmann::json& json, const std::string& what) {
     if (!holes.is_array()) throw Error(what + ": holes must be an array of polygons");
     for (size_t k = 0; k < holes.size(); ++k)
       outline.holes.push_back(polygonFromJson(holes[k], what + ": holes[" + std::to_string(k) + "]"));
+  }
+  if (json.contains("points")) {
+    outline.points = polygonFromJson(json["points"], what + ": points");
+    if (json["points"].size() > 1 && json["points"].front() == json["points"].back())
+      outline.points.push_back(outline.points.front());  // not a polygon: keep a repeated point (validation names it)
   }
   return outline;
 }
@@ -225,6 +230,7 @@ nlohmann::json toJson(const Outline& outline) {
   j["outer"] = poly(outline.outer);
   j["holes"] = nlohmann::json::array();
   for (const auto& h : outline.holes) j["holes"].push_back(poly(h));
+  if (!outline.points.empty()) j["points"] = poly(outline.points);
   return j;
 }
 
@@ -335,6 +341,20 @@ void validateOutline(const Outline& outline, const std::string& what) {
     const double a = std::abs(signedArea(*polys[k]));
     if (!(a > 1e-14 * extent * extent))
       throw Error(what + ": " + name + " has zero area; its points are collinear or it folds onto itself");
+  }
+  // Interior points: strictly inside, off every segment, distinct.
+  for (size_t k = 0; k < outline.points.size(); ++k) {
+    const Eigen::Vector2d& p = outline.points[k];
+    const std::string name = what + ": points[" + std::to_string(k) + "] " + pointText(p);
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) throw Error(name + " is not finite");
+    bool in = pointInPolygon(outline.outer, p);
+    for (const auto& h : outline.holes) in = in && !pointInPolygon(h, p);
+    for (const Polygon2* poly : polys)
+      for (size_t i = 0; i < poly->size() && in; ++i)
+        if (segmentsIntersect((*poly)[i], (*poly)[(i + 1) % poly->size()], p, p)) in = false;
+    if (!in) throw Error(name + " is not strictly inside the plan (outside, in a hole or on an edge)");
+    for (size_t m = 0; m < k; ++m)
+      if (outline.points[m] == p) throw Error(name + " repeats points[" + std::to_string(m) + "]");
   }
   // No crossings: one point decides containment.
   for (size_t k = 0; k < outline.holes.size(); ++k) {

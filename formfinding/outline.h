@@ -2,8 +2,10 @@
 // A plan outline: one outer polygon and any number of holes, in the xy plane (plan units).
 //
 // Files:
-//   JSON  {"outer": [[x, y], ...], "holes": [[[x, y], ...], ...]}   ("holes" optional); a polygon
-//         is closed implicitly (a repeated first point at the end is dropped).
+//   JSON  {"outer": [[x, y], ...], "holes": [[[x, y], ...], ...], "points": [[x, y], ...]}
+//         ("holes", "points" optional); a polygon is closed implicitly (a repeated first point at
+//         the end is dropped). "points" are interior points the mesh must have as vertices
+//         (pillars, point loads).
 //   DXF   closed LWPOLYLINE / POLYLINE and CIRCLE entities (read with dxflib). Bulges (arc
 //         segments) become points every <= 5 degrees of arc, circles 72-gons. The polygon with the
 //         largest area is the outer boundary, every other one a hole. Open polylines are an error
@@ -15,7 +17,7 @@
 // non-finite coordinates, repeated consecutive points, zero area, a self-intersecting polygon
 // (naming the two segments: "outer: segment 2 (p2-p3) crosses segment 5 (p5-p6)"), polygons
 // that cross or touch each other, a hole that is not inside the outer polygon, or a hole inside
-// another hole.
+// another hole, or a point that is not strictly inside the domain or repeats another point.
 #include <string>
 #include <vector>
 
@@ -29,6 +31,7 @@ using Polygon2 = std::vector<Eigen::Vector2d>;
 struct Outline {
   Polygon2 outer;
   std::vector<Polygon2> holes;
+  std::vector<Eigen::Vector2d> points;  // interior points that become mesh vertices
 };
 
 // Reads .json or .dxf (by extension, case-insensitive) and validates. Throws ff::Error naming

@@ -67,6 +67,7 @@ std::vector<Point> latticePoints(const Outline& outline, double s) {
   };
   addPolygon(outline.outer);
   for (const auto& h : outline.holes) addPolygon(h);
+  for (const auto& p : outline.points) segs.emplace_back(p, p);  // keep the lattice off them too
   double xmin = outline.outer[0].x(), xmax = xmin, ymin = outline.outer[0].y(), ymax = ymin;
   for (const auto& p : outline.outer) {
     xmin = std::min(xmin, p.x());
@@ -103,7 +104,8 @@ std::vector<Point> latticePoints(const Outline& outline, double s) {
         if (it == buckets.end()) continue;
         for (int k : it->second) {
           const Eigen::Vector2d a = segs[k].first, d = segs[k].second - a;
-          const double t = std::min(1.0, std::max(0.0, (p - a).dot(d) / d.squaredNorm()));
+          const double dd = d.squaredNorm();
+          const double t = dd > 0 ? std::min(1.0, std::max(0.0, (p - a).dot(d) / dd)) : 0.0;
           if ((a + t * d - p).squaredNorm() < keep2) return false;
         }
       }
@@ -178,6 +180,7 @@ PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) 
   };
   insertPolygon(outline.outer);
   for (const auto& h : outline.holes) insertPolygon(h);
+  for (const auto& p : outline.points) outline_vertices.push_back(cdt.insert(Point(p.x(), p.y())));
 
   // A seed strictly inside each hole: the centroid of a constrained triangle lying in it (every
   // face of the CDT is inside or outside each polygon, since polygon edges are constraints).

@@ -6,7 +6,8 @@
 //
 // By default the interior is first seeded with a triangular lattice (see PlanMeshOptions).
 //
-// Output: vertices with z = 0 (outline vertices first, in outline order, then Steiner points),
+// Output: vertices with z = 0 (outline vertices first, in outline order: outer, holes, points;
+// then Steiner points),
 // faces counter-clockwise seen from +z. The mesher may violate the angle bound only next to input
 // corners sharper than about 60 degrees (CGAL's cluster handling ensures termination there): the
 // achieved minimum angle is reported.

@@ -121,12 +121,27 @@ SupportSpec parseSupports(const json& j) {
   }
   if (!j.is_object())
     throw Error("supports must be \"boundary\" or an object {\"boundary\": bool, \"vertices\": [ids], \"heights\": {\"id\": z}}");
-  checkKeys(j, "supports", {"boundary", "vertices", "heights"});
+  checkKeys(j, "supports", {"boundary", "vertices", "points", "heights"});
   s.boundary = j.contains("boundary") ? boolean(j["boundary"], "supports.boundary") : false;
   if (j.contains("vertices")) {
     const json& v = j["vertices"];
     if (!v.is_array()) throw Error("supports.vertices must be an array of vertex ids");
     for (size_t k = 0; k < v.size(); ++k) s.vertices.push_back(vertexId(v[k], "supports.vertices[" + std::to_string(k) + "]"));
+  }
+  if (j.contains("points")) {
+    const json& pts = j["points"];
+    if (!pts.is_array()) throw Error("supports.points must be an array of [x, y] or [x, y, z]");
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const std::string path = "supports.points[" + std::to_string(k) + "]";
+      const json& q = pts[k];
+      if (!q.is_array() || q.size() < 2 || q.size() > 3)
+        throw Error(path + " must be [x, y] or [x, y, z] (z = support height)");
+      SupportSpec::Point point;
+      point.x = number(q[0], path + "[0]");
+      point.y = number(q[1], path + "[1]");
+      if (q.size() == 3) point.z = number(q[2], path + "[2]");
+      s.points.push_back(point);
+    }
   }
   if (j.contains("heights")) {
     const json& h = j["heights"];
@@ -307,10 +322,19 @@ json toJson(const Project& p, const std::string& base_dir_in) {
     j["plan"] = {{"outline", relativeTo(p.plan.outline_path, base)}, {"max_edge", p.plan.max_edge}};
   else
     j["plan"] = relativeTo(p.plan.mesh_path, base);
-  if (p.supports.boundary && p.supports.vertices.empty() && p.supports.heights.empty()) {
+  if (p.supports.boundary && p.supports.vertices.empty() && p.supports.heights.empty() && p.supports.points.empty()) {
     j["supports"] = "boundary";
   } else {
     json s = {{"boundary", p.supports.boundary}, {"vertices", p.supports.vertices}};
+    if (!p.supports.points.empty()) {
+      json pts = json::array();
+      for (const auto& q : p.supports.points) {
+        json a = {q.x, q.y};
+        if (q.z) a.push_back(*q.z);
+        pts.push_back(a);
+      }
+      s["points"] = pts;
+    }
     if (!p.supports.heights.empty()) {
       json h = json::object();
       for (const auto& [id, z] : p.supports.heights) h[std::to_string(id)] = z;
@@ -354,12 +378,16 @@ void saveProject(const Project& project, const std::string& path) {
   writeFileAtomically(path, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
 
-TriMesh loadPlan(const PlanSpec& spec) {
+TriMesh loadPlan(const PlanSpec& spec, const std::vector<Eigen::Vector2d>& extra_points) {
   TriMesh mesh;
   if (spec.isOutline()) {
     PlanMeshOptions options;
     options.max_edge = spec.max_edge;
-    mesh = meshPlan(readOutline(spec.outline_path), options).mesh;
+    Outline outline = readOutline(spec.outline_path);
+    for (const auto& p : extra_points)
+      if (std::find(outline.points.begin(), outline.points.end(), p) == outline.points.end()) outline.points.push_back(p);
+    validateOutline(outline, spec.outline_path + " with the support points");
+    mesh = meshPlan(outline, options).mesh;
   } else {
     if (spec.mesh_path.empty()) throw Error("the project has no plan mesh");
     mesh = loadMesh(spec.mesh_path);
@@ -401,7 +429,9 @@ TriMesh loadPlan(const PlanSpec& spec) {
 
 ShellProblem buildShellProblem(const Project& project) {
   ShellProblem problem;
-  problem.plan = loadPlan(project.plan);
+  std::vector<Eigen::Vector2d> pillars;
+  for (const auto& p : project.supports.points) pillars.emplace_back(p.x, p.y);
+  problem.plan = loadPlan(project.plan, pillars);
   problem.loads = computeVertexLoads(problem.plan, project.loads);
   ResolvedSupports supports = resolveSupports(problem.plan, project.supports);
   problem.support = std::move(supports.support);

@@ -8,6 +8,7 @@
 //     "supports": "boundary",                                  default; see supports.h for
 //                 {"vertices": [ids], "heights": {"id": z}}    pinned vertices (heights default 0)
 //                 {"boundary": true, "vertices": [...], ...}   boundary plus pillars
+//                 {"boundary": true, "points": [[x, y, z]]}    pillars by position (snapped)
 //     "loads": {                                               default {"uniform": 1}
 //        "uniform": q,                                         force per plan area, or
 //        "image": "map.png", "min": a, "max": b,               PNG load map (load_map.h), or
@@ -32,6 +33,7 @@
 // malformed JSON (file, line and column), missing files.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -87,8 +89,10 @@ double metresPerUnit(const std::string& units);
 // plan must have all z equal" (z equal up to 1e-12 of the plan's size counts as planar and is
 // made exactly equal). Refuses a plan with no load at all.
 ShellProblem buildShellProblem(const Project& project);
-// The plan mesh alone (loaded or meshed, checked and oriented as above).
-TriMesh loadPlan(const PlanSpec& plan);
+// The plan mesh alone (loaded or meshed, checked and oriented as above). An outline is meshed
+// with extra_points (and its own "points") as vertices: buildShellProblem passes the supports'
+// "points", so pillars given by position sit exactly on a vertex.
+TriMesh loadPlan(const PlanSpec& plan, const std::vector<Eigen::Vector2d>& extra_points = {});
 
 // Deep merge of project keys, for studies: objects merge key by key (recursively), any other
 // value replaces the base's, null deletes the key (RFC 7386 merge patch). One exception: in

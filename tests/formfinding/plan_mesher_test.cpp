@@ -99,6 +99,29 @@ TEST(PlanMesher, DiskWithTwoHolesClockwiseInput) {
   checkMesh(o, 0.3);
 }
 
+TEST(PlanMesher, InteriorPointsBecomeVertices) {
+  ff::Outline o{square(0, 0, 10, 10), {square(6, 6, 8, 8)}, {{2.5, 2.5}, {7.3, 3.1}, {1.0, 9.0}}};
+  ff::PlanMeshOptions options;
+  options.max_edge = 0.6;
+  const ff::PlanMeshResult r = ff::meshPlan(o, options);
+  // Vertex ids: outer (4), hole (4), then the points.
+  for (size_t k = 0; k < o.points.size(); ++k) {
+    const auto& q = r.mesh.point(r.mesh.vertex_handle(static_cast<int>(8 + k)));
+    EXPECT_EQ(q[0], o.points[k].x());
+    EXPECT_EQ(q[1], o.points[k].y());
+  }
+  EXPECT_GE(r.min_angle_deg, 25.0);
+  EXPECT_NEAR(r.area, 96.0, 1e-10);
+  for (auto bad : {Eigen::Vector2d(11, 5), Eigen::Vector2d(7, 7), Eigen::Vector2d(0, 5), Eigen::Vector2d(6, 7)}) {
+    ff::Outline b = o;
+    b.points.push_back(bad);
+    EXPECT_NE(validationError(b).find("is not strictly inside the plan"), std::string::npos) << bad.transpose();
+  }
+  ff::Outline twice = o;
+  twice.points.push_back(o.points[1]);
+  EXPECT_NE(validationError(twice).find("repeats points[1]"), std::string::npos);
+}
+
 TEST(PlanMesher, SharpInputCornersStillMesh) {
   // A 10-degree corner: CGAL keeps the input angle there (and may not reach 25 degrees next to it),
   // but terminates and covers the domain exactly.

@@ -266,6 +266,32 @@ TEST(Project, BuildReorientsClockwisePlans) {
   EXPECT_EQ(ff::faceMatrix(p.plan), ff::faceMatrix(ccw));
 }
 
+TEST(Project, PillarPointsOnAnOutlinePlanAreExactVertices) {
+  const fs::path dir = tempDir("pillar_points");
+  std::ofstream(dir / "outline.json") << R"({"outer": [[0, 0], [8, 0], [8, 6], [0, 6]]})";
+  const json j = json::parse(R"({"plan": {"outline": "outline.json", "max_edge": 0.5},
+      "supports": {"boundary": true, "points": [[2.2, 3.1, 0.75], [5.9, 2.05]]}})");
+  const ff::Project project = ff::parseProject(j, dir.string());
+  ASSERT_EQ(project.supports.points.size(), 2u);
+  EXPECT_EQ(*project.supports.points[0].z, 0.75);
+  EXPECT_FALSE(project.supports.points[1].z.has_value());
+  EXPECT_EQ(ff::toJson(project)["supports"]["points"], j["supports"]["points"]);
+  const ff::ShellProblem p = ff::buildShellProblem(project);
+  const double pts[2][3] = {{2.2, 3.1, 0.75}, {5.9, 2.05, 0.0}};
+  for (const auto& q : pts) {
+    const int v = ff::nearestVertex(p.plan, q[0], q[1]);
+    EXPECT_EQ(p.plan.point(p.plan.vertex_handle(v))[0], q[0]);
+    EXPECT_EQ(p.plan.point(p.plan.vertex_handle(v))[1], q[1]);
+    EXPECT_TRUE(p.support[v]);
+    EXPECT_EQ(p.support_height[v], q[2]);
+  }
+  EXPECT_NE(parseError(json::parse(R"({"plan": "p.obj", "supports": {"points": [[1]]}})")).find("supports.points[0] must be"),
+            std::string::npos);
+  EXPECT_NE(buildError(json::parse(R"({"plan": {"outline": "outline.json", "max_edge": 0.5},
+      "supports": {"boundary": true, "points": [[9, 3]]}})"), dir.string()).find("is not strictly inside"),
+            std::string::npos);
+}
+
 class BundledProject : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledProject, BuildsAValidShellProblem) {

@@ -63,6 +63,23 @@ TEST(Supports, PillarsAndHeights) {
     if (v.idx() != 0 && v.idx() != 3) EXPECT_FALSE(only.support[v.idx()]);
 }
 
+TEST(Supports, PointsSnapToTheNearestVertex) {
+  const ff::TriMesh mesh = fftest::delaunayDisk(4);
+  const auto& p7 = mesh.point(mesh.vertex_handle(7));
+  ff::SupportSpec spec;
+  spec.points = {{p7[0] + 1e-3, p7[1] - 1e-3, 2.0}, {0.0, 0.0, std::nullopt}};
+  const ff::ResolvedSupports s = ff::resolveSupports(mesh, spec);
+  EXPECT_TRUE(s.support[7]);
+  EXPECT_EQ(s.heights[7], 2.0);
+  EXPECT_EQ(ff::nearestVertex(mesh, 0.0, 0.0), 0);  // the disk's centre vertex
+  EXPECT_TRUE(s.support[0]);
+  EXPECT_EQ(s.heights[0], 0.0);
+  spec.vertices = {7};
+  EXPECT_NE(errorOf(mesh, spec).find("supports.points[0] snaps to vertex 7, which is already listed"),
+            std::string::npos)
+      << errorOf(mesh, spec);
+}
+
 TEST(Supports, ErrorsAreClear) {
   const ff::TriMesh mesh = fftest::delaunayDisk(2);
   const int n = static_cast<int>(mesh.n_vertices());

@@ -14,6 +14,7 @@ namespace ff {
 void CompressionIpoptOptions::validate() const {
   if (!(min_dual_length >= 0) || !std::isfinite(min_dual_length))
     throw Error("ipopt: the minimum dual length must be a finite number >= 0");
+  if (!(working_set_star > 0 && working_set_star < 1)) throw Error("ipopt: working_set_star must lie in (0, 1)");
   try {
     ipopt.validate();
   } catch (const std::invalid_argument& e) {
@@ -90,46 +91,93 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
   std::vector<int> constrained;
   for (int e = 0; e < ne; ++e)
     if (!fixed[E(e, 0)] || !fixed[E(e, 1)]) constrained.push_back(e);
-  const int m_l = static_cast<int>(constrained.size());
-  const int m = m_l * (options.dual_metric ? 2 : 1);
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(6 * m_l + 2 * m_l);
-  LinearConstraints lc;
-  lc.lower.resize(m);
-  lc.upper.resize(m);
   const double inf = std::numeric_limits<double>::infinity();
-  for (int r = 0; r < m_l; ++r) {
-    const int e = constrained[r];
-    // l*_e(w) / L = l0_e / L + sum_F J_ev L x_v  (base holds the fixed weights, zero at free ones)
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, e); it; ++it)
-      if (unknown[it.col()] >= 0) trip.emplace_back(r, unknown[it.col()], it.value() * L);
-    lc.lower[r] = options.min_dual_length - l0[e] / L;
-    lc.upper[r] = inf;
-  }
-  if (options.dual_metric)
-    for (int r = 0; r < m_l; ++r) {
-      const int e = constrained[r], i = E(e, 0), j = E(e, 1);
-      // -l^2 <= w_i - w_j <= l^2 in units of L^2
-      double offset = 0;
-      if (unknown[i] >= 0) trip.emplace_back(m_l + r, unknown[i], 1.0); else offset += base[i] / L2;
-      if (unknown[j] >= 0) trip.emplace_back(m_l + r, unknown[j], -1.0); else offset -= base[j] / L2;
-      const double bound = len[e] * len[e] / L2;
-      lc.lower[m_l + r] = -bound - offset;
-      lc.upper[m_l + r] = bound - offset;
-    }
-  lc.A.resize(m, n);
-  lc.A.setFromTriplets(trip.begin(), trip.end());
 
-  const Eigen::VectorXd w_start = initial.size() ? initial : base;
-  Eigen::VectorXd x0(n);
-  for (int r = 0; r < n; ++r) x0[r] = w_start[vertex_of[r]] / L2;
+  // Constraints of the edges in `set`: l*_e / L >= min_dual_length, then Eq. 8 (optional).
+  auto buildConstraints = [&](const std::vector<int>& set) {
+    const int m_l = static_cast<int>(set.size());
+    const int m = m_l * (options.dual_metric ? 2 : 1);
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(6 * m_l + 2 * m_l);
+    LinearConstraints lc;
+    lc.lower.resize(m);
+    lc.upper.resize(m);
+    for (int r = 0; r < m_l; ++r) {
+      const int e = set[r];
+      // l*_e(w) / L = l0_e / L + sum_F J_ev L x_v  (base holds the fixed weights, zero at free ones)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, e); it; ++it)
+        if (unknown[it.col()] >= 0) trip.emplace_back(r, unknown[it.col()], it.value() * L);
+      lc.lower[r] = options.min_dual_length - l0[e] / L;
+      lc.upper[r] = inf;
+    }
+    if (options.dual_metric)
+      for (int r = 0; r < m_l; ++r) {
+        const int e = set[r], i = E(e, 0), j = E(e, 1);
+        // -l^2 <= w_i - w_j <= l^2 in units of L^2
+        double offset = 0;
+        if (unknown[i] >= 0) trip.emplace_back(m_l + r, unknown[i], 1.0); else offset += base[i] / L2;
+        if (unknown[j] >= 0) trip.emplace_back(m_l + r, unknown[j], -1.0); else offset -= base[j] / L2;
+        const double bound = len[e] * len[e] / L2;
+        lc.lower[m_l + r] = -bound - offset;
+        lc.upper[m_l + r] = bound - offset;
+      }
+    lc.A.resize(m, n);
+    lc.A.setFromTriplets(trip.begin(), trip.end());
+    return lc;
+  };
+  // An edge is "near" when its constraint could be active: l*/l below the working-set threshold,
+  // or (with Eq. 8) |w_i - w_j| above (1 - threshold) l^2.
+  const double tau = options.working_set ? options.working_set_star : inf;
+  auto near = [&](int e, const Eigen::VectorXd& w, const Eigen::VectorXd& ls) {
+    if (ls[e] / len[e] < tau) return true;
+    return options.dual_metric && std::abs(w[E(e, 0)] - w[E(e, 1)]) > (1 - tau) * len[e] * len[e];
+  };
+
+  Eigen::VectorXd w_start = initial.size() ? initial : base;
+  for (int v = 0; v < nv; ++v)
+    if (fixed[v]) w_start[v] = base[v];  // fixed weights always win
+  Eigen::VectorXd x(n);
+  for (int r = 0; r < n; ++r) x[r] = w_start[vertex_of[r]] / L2;
   ScaledCapacity objective(wt, targets, unknown, vertex_of, base, L2);
-  const IpoptResult ir = solveWithIpopt(objective, lc, x0, {}, {}, options.ipopt, progress);
+  std::vector<char> in_set(ne, 0);
+  std::vector<int> set;
+  {
+    const Eigen::VectorXd ls_start = wt.dualLengths(w_start);
+    for (int e : constrained)
+      if (near(e, w_start, ls_start) || near(e, base, l0)) {
+        in_set[e] = 1;
+        set.push_back(e);
+      }
+  }
+  IpoptResult ir;
+  int total_iterations = 0, rounds = 0;
+  double seconds = 0;
+  for (;;) {
+    ++rounds;
+    const LinearConstraints lc = buildConstraints(set);
+    ir = solveWithIpopt(objective, lc, x, {}, {}, options.ipopt, progress);
+    total_iterations += ir.iterations;
+    seconds += ir.seconds;
+    if (!ir.success) break;
+    x = ir.x;
+    const Eigen::VectorXd& w = objective.expand(x);
+    const Eigen::VectorXd ls = wt.dualLengths(w);
+    int added = 0;
+    for (int e : constrained)
+      if (!in_set[e] && near(e, w, ls)) {
+        in_set[e] = 1;
+        set.push_back(e);
+        ++added;
+      }
+    if (added == 0 || rounds >= 50) break;
+  }
 
   CompressionIpoptResult result;
   result.status = ir.status;
-  result.iterations = ir.iterations;
-  result.seconds = ir.seconds;
+  result.iterations = total_iterations;
+  result.seconds = seconds;
+  result.rounds = rounds;
+  result.working_set = static_cast<int>(set.size());
   result.weights = objective.expand(ir.x);
   Eigen::VectorXd ls, areas;
   wt.dualLengthsAndAreas(result.weights, ls, areas);

@@ -9,6 +9,7 @@
 // may be non-convex where the iterates go; Ipopt's inertia correction handles that. When the
 // targets are reachable with all l* >= 0 the minimiser meets them; otherwise constraints are
 // active and the result's capacity error says by how much the targets are missed.
+// Start from good weights (e.g. plain Newton's) for a small working set (see the options).
 // Internally the weights are scaled by the squared mean edge length, so the problem is O(1).
 // Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, or a dual
 // length below -tolerance afterwards) throws ff::Error with Ipopt's status: never a silently
@@ -25,6 +26,13 @@ namespace ff {
 struct CompressionIpoptOptions {
   bool dual_metric = false;        // add Eq. 8 as linear constraints
   double min_dual_length = 0;      // lower bound on l*_e / mean edge length (>= 0)
+  // Working set: Ipopt sees only the constraints of edges that may become active (l*/l below
+  // working_set_star at the start, at w = 0, or at any solution so far; with Eq. 8 also edges whose
+  // |w_i - w_j| exceeds (1 - working_set_star) l^2); after each solve every other edge is checked
+  // and the near ones are added, until none is. The result is then a KKT point of the full
+  // problem (all left-out constraints strictly inactive). Off: every edge from the start.
+  bool working_set = true;
+  double working_set_star = 0.1;
   IpoptOptions ipopt;              // tolerances, iteration limit, print level
   void validate() const;
 };
@@ -36,7 +44,9 @@ struct CompressionIpoptResult {
   double seconds = 0;
   double min_dual_length = 0;     // over edges with a free endpoint (length units)
   double max_rel_area_error = 0;  // over free vertices, |a* - target| / target
-  int active_constraints = 0;     // l* constraints within 1e-9 mean edge length of their bound
+  int active_constraints = 0;
+  int rounds = 0;                 // Ipopt solves (working-set rounds)
+  int working_set = 0;            // edges whose constraints Ipopt saw in the last round     // l* constraints within 1e-9 mean edge length of their bound
 };
 
 // targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V

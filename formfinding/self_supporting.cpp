@@ -94,7 +94,7 @@ void checkProblem(const ShellProblem& p) {
 struct WeightStep {
   TriMesh mesh;
   Eigen::VectorXd weights;
-  int iterations = 0, flips = 0, rounds = 0;
+  int iterations = 0, flips = 0, rounds = 0, newton_iterations = 0, ipopt_rounds = 0, working_set = 0;
   std::string ipopt_status;
   bool compression_only = true;
   std::string message;
@@ -217,16 +217,27 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
         io.ipopt = options.ipopt;
         IpoptProgress ip;
         if (progress) ip = [&](const IpoptIterate& it) { return progress({"ipopt", it.iteration, it.dual_infeasibility}); };
+        // Plain Newton first (cheap): its weights start Ipopt and predict the active constraints.
+        Eigen::VectorXd start = weights;
+        int newton_iterations = 0;
+        {
+          CapacityResult cr = capacityNewton(wt, targets, support, weights, options, progress);
+          newton_iterations = cr.iterations;
+          if (cr.converged) start = cr.weights;
+        }
         CompressionIpoptResult ir;
         try {
-          ir = solveCompressionIpopt(wt, targets, support, {}, weights, io, ip);
+          ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
         } catch (const Error& e) {
           throw Error("H = " + num(H) + ": " + e.what());
         }
         if (ir.status == "User_Requested_Stop") throw Error("solve cancelled by the user");
         step.weights = ir.weights;
         step.iterations = ir.iterations;
+        step.newton_iterations = newton_iterations;
         step.ipopt_status = ir.status;
+        step.ipopt_rounds = ir.rounds;
+        step.working_set = ir.working_set;
       }
     }
     R.seconds_weights += since(t_w);
@@ -274,6 +285,9 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     R.flips = step.flips;
     R.flip_rounds = step.rounds;
     R.ipopt_status = step.ipopt_status;
+    R.newton_iterations += step.newton_iterations;
+    R.ipopt_rounds = step.ipopt_rounds;
+    R.ipopt_working_set = step.working_set;
     R.message = step.message;
     R.heights = z;
     R.targets = targets;

@@ -73,11 +73,14 @@ struct SelfSupportingResult {
   double stress_scale = 1;
   bool converged = false;          // equilibrium (+ compression-only for ipopt/flips, + self weight settled)
   std::string message;             // why not converged, or a summary
-  int iterations = 0;              // Newton steps (summed) or Ipopt iterations
+  int iterations = 0;              // Newton steps (summed; flips: over all rounds) or Ipopt iterations
   int flips = 0;
   int flip_rounds = 0;
   int self_weight_iterations = 0;  // 0 without self weight
   std::string ipopt_status;        // empty unless method ipopt
+  int newton_iterations = 0;       // ipopt: the plain Newton steps that gave its start point
+  int ipopt_rounds = 0;            // ipopt: working-set rounds (Ipopt solves)
+  int ipopt_working_set = 0;       // ipopt: edges whose l* >= 0 constraints Ipopt saw
   int tension_edges = 0;           // edges with a free endpoint and l* < -tolerance
   std::vector<std::array<int, 2>> negative_edges;  // their vertex pairs
   double equilibrium_residual = 0; // max_free |sum_j q_ij (z_i - z_j) - rho_i| / max rho

@@ -109,3 +109,23 @@ TEST(CompressionIpopt, FailureIsAnErrorNotAWrongShell) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CompressionIpopt, WorkingSetGivesTheFullProblemsSolution) {
+  const ff::WeightedTriangulation wt(fftest::obtuseWithHole());
+  const std::vector<bool> fixed = wt.isBoundaryVertex();
+  const Eigen::VectorXd t = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs();
+  ff::CompressionIpoptOptions full, ws;
+  full.working_set = false;
+  ws.working_set = true;
+  ws.working_set_star = 0.05;
+  const auto a = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, full);
+  const auto b = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, ws);
+  EXPECT_EQ(a.rounds, 1);
+  EXPECT_LT(b.working_set, a.working_set);
+  EXPECT_LT((a.weights - b.weights).cwiseAbs().maxCoeff(), 1e-7 * a.weights.cwiseAbs().maxCoeff());
+  EXPECT_GE(b.min_dual_length, -1e-12);
+}
+
+}  // namespace

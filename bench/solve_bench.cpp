@@ -1,0 +1,184 @@
+// Benchmark of `formfind solve` (issue 3): disk plans of 1e3 .. 1e6 vertices (CGAL Delaunay
+// refinement of a 256-gon of radius 10, supported on its boundary, uniform load 1, H auto).
+// Per method: weights, heights and total seconds, iterations, flips, peak memory, and the ratio
+// to one CHOLMOD analyse+factorise+solve of the same mesh's cotan Laplacian with a fixed boundary
+// (the unit of cost). Every measurement runs in a forked child, so its peak RSS (getrusage) is
+// its own. Not a timed test: run by hand, e.g.
+//   solve_bench                  sizes 1e3 1e4 1e5, all methods
+//   solve_bench 1000000 newton   one size, some methods
+// and copy the printed table into bench/README.md.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "formfinding/laplacian.h"
+#include "formfinding/plan_mesher.h"
+#include "formfinding/self_supporting.h"
+#include "formfinding/weighted_triangulation.h"
+#include "solver/sparse_cholesky.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Row {
+  double weights = 0, heights = 0, total = 0, residual = 0, min_dual = 0, peak_mb = 0;
+  int iterations = 0, flips = 0, tension = 0, converged = 0, ok = 0;
+  char status[96] = {0};
+};
+
+double peakMb() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// Runs f() in a child process; returns its Row (ok = 0 if it crashed or threw).
+template <typename F>
+Row forked(F f) {
+  int fd[2];
+  if (pipe(fd) != 0) std::abort();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    Row r;
+    try {
+      r = f();
+      r.ok = 1;
+    } catch (const std::exception& e) {
+      std::snprintf(r.status, sizeof r.status, "%s", e.what());
+    }
+    r.peak_mb = peakMb();
+    if (write(fd[1], &r, sizeof r) != sizeof r) _exit(2);
+    _exit(0);
+  }
+  close(fd[1]);
+  Row r;
+  const ssize_t n = read(fd[0], &r, sizeof r);
+  close(fd[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  if (n != sizeof r) {
+    r = Row();
+    std::snprintf(r.status, sizeof r.status, "child died (signal %d)", WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  }
+  return r;
+}
+
+ff::TriMesh disk(long target_vertices, double& mesh_seconds) {
+  ff::Outline o;
+  const int sides = 256;
+  for (int k = 0; k < sides; ++k) {
+    const double t = 2 * M_PI * k / sides;
+    o.outer.emplace_back(10 * std::cos(t), 10 * std::sin(t));
+  }
+  ff::PlanMeshOptions m;
+  m.lattice_seed = false;
+  // Delaunay refinement with a size bound h gives ~ 2.2 * area / h^2 vertices here (calibrated).
+  m.max_edge = std::sqrt(2.2 * M_PI * 100 / target_vertices);
+  const auto t = Clock::now();
+  ff::PlanMeshResult r = ff::meshPlan(o, m);
+  mesh_seconds = since(t);
+  return std::move(r.mesh);
+}
+
+ff::ShellProblem uniform(const ff::TriMesh& plan) {
+  ff::ShellProblem p;
+  p.plan = plan;
+  const ff::WeightedTriangulation wt(plan);
+  p.loads = Eigen::VectorXd::Zero(wt.numVertices());
+  for (int f = 0; f < wt.numFaces(); ++f)
+    for (int c = 0; c < 3; ++c) p.loads[wt.faces()(f, c)] += wt.faceAreas()[f] / 3;
+  p.support = wt.isBoundaryVertex();
+  p.support_height = Eigen::VectorXd::Zero(wt.numVertices());
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long> sizes;
+  std::vector<ff::CompressionMethod> methods;
+  for (int a = 1; a < argc; ++a) {
+    const std::string s = argv[a];
+    if (s == "newton" || s == "ipopt" || s == "flips")
+      methods.push_back(ff::parseCompressionMethod(s));
+    else
+      sizes.push_back(std::atol(argv[a]));
+  }
+  if (sizes.empty()) sizes = {1000, 10000, 100000};
+  if (methods.empty()) methods = {ff::CompressionMethod::Newton, ff::CompressionMethod::Flips, ff::CompressionMethod::Ipopt};
+
+  std::printf("| vertices | method | weights s | heights s | total s | iterations | flips | peak MB | "
+              "reference s | total / reference | residual | min l* | tension | status |\n");
+  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::fflush(stdout);
+  for (long n : sizes) {
+    double mesh_s = 0;
+    const ff::TriMesh plan = disk(n, mesh_s);
+    const ff::ShellProblem problem = uniform(plan);
+    // Reference: one CHOLMOD analyse + factorise + solve of the cotan Laplacian, boundary fixed.
+    const Row ref = forked([&] {
+      const ff::WeightedTriangulation wt(plan);
+      const Eigen::VectorXd stars = wt.stars(Eigen::VectorXd::Zero(wt.numVertices()));
+      std::vector<int> unknown(wt.numVertices(), -1);
+      int k = 0;
+      for (int v = 0; v < wt.numVertices(); ++v)
+        if (!wt.isBoundaryVertex()[v]) unknown[v] = k++;
+      ff::LaplacianAssembler assembler(wt.edges(), unknown);
+      Eigen::SparseMatrix<double> L;
+      assembler.assemble(stars, L);
+      Eigen::VectorXd b = Eigen::VectorXd::Ones(k);
+      const auto t = Clock::now();
+      ff::SparseCholesky chol;
+      chol.analyze(L);
+      if (!chol.factorize(L)) throw std::runtime_error("reference Laplacian not SPD");
+      const Eigen::VectorXd x = chol.solve(b);
+      Row r;
+      r.total = since(t);
+      r.residual = (L * x - b).lpNorm<Eigen::Infinity>();
+      return r;
+    });
+    std::fprintf(stderr, "n = %zu vertices (meshed in %.2f s), reference %.4f s, %.0f MB\n", plan.n_vertices(), mesh_s,
+                 ref.total, ref.peak_mb);
+    for (auto method : methods) {
+      ff::ShellProblem p = problem;
+      p.method = method;
+      const Row r = forked([&] {
+        const ff::SelfSupportingResult s = ff::solveSelfSupporting(p);
+        Row row;
+        row.weights = s.seconds_weights;
+        row.heights = s.seconds_heights;
+        row.total = s.seconds_total;
+        row.iterations = s.iterations;
+        row.flips = s.flips;
+        row.residual = s.equilibrium_residual;
+        row.min_dual = s.min_dual_length;
+        row.tension = s.tension_edges;
+        row.converged = s.converged;
+        std::snprintf(row.status, sizeof row.status, "%s%s%s", s.converged ? "converged" : "NOT converged",
+                      s.ipopt_status.empty() ? "" : ", ", s.ipopt_status.c_str());
+        return row;
+      });
+      if (!r.ok) {
+        std::printf("| %zu | %s | - | - | - | - | - | %.0f | %.3f | - | - | - | - | failed: %s |\n", plan.n_vertices(),
+                    ff::toString(method), r.peak_mb, ref.total, r.status);
+      } else {
+        std::printf("| %zu | %s | %.3f | %.3f | %.3f | %d | %d | %.0f | %.3f | %.1f | %.1e | %.1e | %d | %s |\n",
+                    plan.n_vertices(), ff::toString(method), r.weights, r.heights, r.total, r.iterations, r.flips,
+                    r.peak_mb, ref.total, r.total / ref.total, r.residual, r.min_dual, r.tension, r.status);
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

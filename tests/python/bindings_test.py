@@ -82,6 +82,23 @@ k = formfinding.pack(r, {"method": "degoes", "max_outer_iterations": 5, "max_sec
 check(k["positions"].shape == r["positions"].shape and k["radii"].shape == (nv,) and (k["radii"] > 0).all(),
       "pack returns positions and positive radii per vertex")
 check(k["report"]["hausdorff"] < 1e-2, f"packed vertices stay near the shell (hausdorff {k['report']['hausdorff']:.2e})")
+
+
+def tangency(X, F):
+    """Max over vertices of the spread of corner tangent lengths / mean edge length (tangency.h)."""
+    L = np.stack([np.linalg.norm(X[F[:, (c + 1) % 3]] - X[F[:, (c + 2) % 3]], axis=1) for c in range(3)], axis=1)
+    t = L.sum(axis=1, keepdims=True) / 2 - L  # corner c: half perimeter - opposite edge
+    lo = np.full(len(X), np.inf)
+    hi = np.full(len(X), -np.inf)
+    np.minimum.at(lo, F.ravel(), t.ravel())
+    np.maximum.at(hi, F.ravel(), t.ravel())
+    E = np.unique(np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1), axis=0)
+    return (hi - lo).max() / np.linalg.norm(X[E[:, 0]] - X[E[:, 1]], axis=1).mean()
+
+
+t0, t1 = tangency(r["positions"], r["faces"]), tangency(k["positions"], k["faces"])
+check(t1 < 1e-3 * t0, f"packing makes incircles touch: tangency {t0:.2e} -> {t1:.2e} (from the arrays)")
+check(abs(t1 - k["report"]["tangency_max"]) <= 1e-9 * max(t0, 1), "report tangency_max matches the arrays")
 print("pack report:", {x: k["report"][x] for x in ("converged", "iterations", "tangency_max", "seconds")})
 try:
     formfinding.pack(r, {"metod": "degoes"})

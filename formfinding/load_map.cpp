@@ -56,6 +56,11 @@ bool readPngRows(PngReadState* s) {
   png_read_info(s->png, s->info);
   const png_uint_32 width = png_get_image_width(s->png, s->info);
   const png_uint_32 height = png_get_image_height(s->png, s->info);
+  if (double(width) * height > 1e8) {
+    std::snprintf(s->message, sizeof s->message, "%u x %u pixels is more than the 1e8 a load map may have; downscale it",
+                  unsigned(width), unsigned(height));
+    return false;
+  }
   const int color = png_get_color_type(s->png, s->info);
   const int depth = png_get_bit_depth(s->png, s->info);
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(s->png);

@@ -11,7 +11,8 @@
 // here is exact as well (degree 2 integrand).
 //
 // Load-map images (PNG, read with libpng): grey, grey+alpha, RGB, RGBA, palette, 1-16 bit. Each
-// pixel's value is its luminance g = 0.2126 R + 0.7152 G + 0.0722 B in [0, 1] (alpha ignored).
+// pixel's value is its luminance g = 0.2126 R + 0.7152 G + 0.0722 B in [0, 1] of the stored
+// samples (alpha and gamma ignored; at most 1e8 pixels).
 // The image is stretched over the plan's axis-aligned bounding box; pixel centres sit at
 // ((c + 0.5) / W, (r + 0.5) / H) of the box, the top row (r = 0) at the largest y; between pixel
 // centres the grey is bilinear, clamped to the edge pixels outside. Intensity q = a + (b - a) g.

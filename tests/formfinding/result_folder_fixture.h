@@ -13,6 +13,8 @@
 
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -156,10 +158,24 @@ inline void writeResultFolder(const std::string& dir, const Eigen::MatrixX3d& V,
   }
 }
 
-// A fresh empty folder under the test binary folder.
+// The folder of this process's test outputs; removed when the test program ends.
+inline std::filesystem::path testRoot() {
+  return std::filesystem::temp_directory_path() / ("ff_export_test_" + std::to_string(::getpid()));
+}
+
+class RemoveTestRoot : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(testRoot(), ec);
+  }
+};
+inline ::testing::Environment* const kRemoveTestRoot = ::testing::AddGlobalTestEnvironment(new RemoveTestRoot);
+
+// A fresh empty folder under testRoot().
 inline std::string freshDir(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path p = fs::temp_directory_path() / ("ff_export_test_" + std::to_string(::getpid())) / name;
+  const fs::path p = testRoot() / name;
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();

@@ -384,6 +384,7 @@ CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& o
   const fs::path dir = fs::path(out_dir) / "cases" / c.name;
   const std::string case_json = (dir / "case.json").string();
   std::string hash;
+  bool project_written = false;
   auto finishMeta = [&](json& meta) {
     meta["name"] = c.name;
     meta["index"] = c.index;
@@ -434,6 +435,7 @@ CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& o
       writeJsonAtomically(case_json, meta);
     }
     saveProject(project, (dir / "project.json").string());
+    project_written = true;
     ShellProblem problem = buildShellProblem(project);
     SelfSupportingResult r;
     if (problem.method == CompressionMethod::Ipopt) {
@@ -459,13 +461,17 @@ CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& o
   } catch (const std::exception& e) {
     out.status = CaseStatus::Failed;
     out.error = e.what();
-    out.row["converged"] = false;
-    out.row["error"] = out.error;
   } catch (...) {
     out.status = CaseStatus::Failed;
     out.error = "unknown exception";
+  }
+  if (out.status == CaseStatus::Failed) {
     out.row["converged"] = false;
     out.row["error"] = out.error;
+    // Result files left from another run (other inputs, or interrupted) do not belong to this case.
+    std::error_code ec;
+    for (const char* f : {"report.json", "shell.obj", "vertices.csv", "edges.csv"}) fs::remove(dir / f, ec);
+    if (!project_written) fs::remove(dir / "project.json", ec);
   }
   out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   out.row["seconds"] = out.seconds;

@@ -38,7 +38,10 @@
 // value at that path (empty when absent); a swept key whose name is already a column (H, rise,
 // method) is not repeated.
 //
-// Isolation: a case that throws is recorded (converged false, error) and never stops the others.
+// Isolation: a case that throws is recorded (converged false, error) and never stops the others;
+// its folder then holds only case.json (status "failed") and project.json when it parsed (result
+// files of an earlier run with other inputs are removed, so every report.json in DIR/cases is
+// the current case's).
 // Ipopt cases run one at a time (a process-wide lock: MUMPS is not thread-safe); newton and flips
 // cases run fully in parallel.
 // Resume: a case is skipped when DIR/cases/NAME/case.json has status "converged" or "not

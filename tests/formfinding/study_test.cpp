@@ -221,6 +221,8 @@ TEST(Study, BundledStudyRowsEqualDirectSolvesAndTheInfeasibleCaseFailsAlone) {
       EXPECT_EQ(out.row["converged"], false);
       EXPECT_TRUE(out.row["max_height"].is_null());
       EXPECT_THROW(directSolve(c), ff::Error);
+      EXPECT_FALSE(fs::exists(dir / "cases" / c.name / "report.json"));
+      EXPECT_EQ(readJson(dir / "cases" / c.name / "case.json")["status"], "failed");
       continue;
     }
     ASSERT_EQ(out.status, ff::CaseStatus::Converged) << c.name << ": " << out.error;

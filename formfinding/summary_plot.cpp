@@ -221,6 +221,17 @@ std::string summaryPlotSvg(const std::vector<std::string>& keys, const std::vect
         xtl.push_back(l);
       }
     }
+    // 4% padding so that markers at the extreme ticks do not sit on the frame.
+    if (numeric_x) {
+      const double pad = 0.04 * (xhi - xlo);
+      xlo -= pad;
+      xhi += pad;
+    }
+    {
+      const double pad = 0.04 * (vhi - vlo);
+      vlo -= pad;
+      vhi += pad;
+    }
     auto X = [&](double x) { return x0 + (x - xlo) / (xhi - xlo) * (x1 - x0); };
     auto Y = [&](double v) { return y0 - (v - vlo) / (vhi - vlo) * (y0 - y1); };
     for (double t : yt) {

@@ -61,7 +61,8 @@ struct PackingOptions {
   int max_inner_iterations = 2000;  // L-BFGS / Gauss-Newton iterations per round
   int lbfgs_memory = 6;
   double tolerance = 1e-8;          // target tangency_max (Incenter); relative energy change (Barycenter)
-  std::vector<int> fixed_vertices;  // supports / pins: never move
+  std::vector<int> fixed_vertices;  // pins: never move (boundary supports that may slide along the
+                                    // boundary curve: leave them out and use BoundaryMode::Slide)
   BoundaryMode boundary = BoundaryMode::Slide;  // boundary vertices slide on the reference boundary
   double sliver_angle_deg = 1.0;    // a result with a smaller angle is a failure
   double max_seconds = 0;           // wall-clock limit (0: none); hitting it is reported, not thrown

@@ -44,7 +44,7 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("STUDY", a->study, "study file (JSON: base, cases, sweep, jobs)");
       sub.add_option("-o,--output", a->out, "output folder (created if missing)")->required();
       sub.add_option("-j,--jobs", a->jobs, "parallel cases (default: the study's \"jobs\", else the core count)")
-          ->check(CLI::PositiveNumber);
+          ->check(CLI::Range(1, 4096));
       sub.add_option("--shard", a->shard, "run only the cases with index % N == i (cluster array jobs), as i/N");
       sub.add_option("--merge", a->merge, "merge these study/shard folders into -o DIR instead of running")
           ->expected(1, -1);

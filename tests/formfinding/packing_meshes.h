@@ -92,6 +92,27 @@ inline ff::TriMesh sphericalCap(int rings, double theta = 1.0) {
   return ff::buildMesh(X, Fm);
 }
 
+// Torus (major radius R, minor r) as an n x m grid of quads split along one diagonal; faces ccw
+// seen from outside.
+inline ff::TriMesh torus(int n, int m, double R = 1.0, double r = 0.4, double jitter = 0.0, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixX3d X(n * m, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double a = 2 * M_PI * (i + jitter * u(rng)) / n, b = 2 * M_PI * (j + jitter * u(rng)) / m;
+      X.row(i * m + j) << (R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b);
+    }
+  Eigen::MatrixX3i F(2 * n * m, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const int a = i * m + j, b = ((i + 1) % n) * m + j, c = ((i + 1) % n) * m + (j + 1) % m, d = i * m + (j + 1) % m;
+      F.row(2 * (i * m + j)) << a, b, c;
+      F.row(2 * (i * m + j) + 1) << a, c, d;
+    }
+  return ff::buildMesh(X, F);
+}
+
 inline double meanEdgeLength(const ff::TriMesh& m) {
   double s = 0;
   for (auto e : m.edges()) s += m.calc_edge_length(e);

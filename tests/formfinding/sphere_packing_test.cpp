@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <limits>
 
 #include "formfinding/error.h"
@@ -113,6 +114,22 @@ TEST(Packing, PapersCurrentAreaWeightingAndSchiftnerReportHonestly) {
   expectHonest(ff::packMesh(start, reference, o), o);
   o.inner_solver = ff::InnerSolver::GaussNewton;
   EXPECT_THROW(ff::packMesh(start, reference, o), ff::Error);
+}
+
+TEST(Packing, TorusEitherPacksOrSaysSo) {
+  // Genus 1: a given connectivity may have no embedded packing; the result must say which it is.
+  const ff::TriMesh reference = fftest::torus(96, 48);
+  const ff::TriMesh start = fftest::torus(24, 12, 1.0, 0.4, 0.2, 3);
+  PackingOptions o;
+  o.max_outer_iterations = 12;
+  const ff::PackingResult r = ff::packMesh(start, reference, o);
+  expectHonest(r, o);
+  std::cout << "torus: " << r.message << "\n";
+  if (r.converged) {
+    EXPECT_LT(r.hausdorff, 1e-3);
+  } else {
+    EXPECT_TRUE(r.message.find("genus-1") != std::string::npos || r.folded_faces > 0) << r.message;
+  }
 }
 
 TEST(Packing, WithoutReferenceStaysOnTheInputMesh) {

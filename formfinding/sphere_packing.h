@@ -8,18 +8,19 @@
 //   re-solved at every evaluation, and the x-gradient of E is dS_i/dx at w* (envelope theorem);
 //   WeightUpdate::Alternate is the paper's alternation (w fixed during each position round).
 //   Triangle weighting (TriangleWeighting): Fixed (initial areas, default), Uniform, or
-//   CurrentArea (Eq. 29 as printed; measured to collapse triangles from bad starts).
+//   CurrentArea (Eq. 29 as printed; from bad starts it folds or stalls more often: 9/20 packed
+//   on the jitter-0.3 cap against 20/20 for Fixed/Uniform, bench/README.md).
 // Method Schiftner: minimise sum over interior edges ij (faces ijk, jim) of
 //   (l_im + l_jk - l_mj - l_ki)^2, the tangential-quad condition of touching incircles.
 //
 // Position step (InnerSolver): Levenberg-Marquardt on the residual form over tangential coordinates
-// and weights jointly (default; measured 8x faster than L-BFGS at 1e4 vertices, 16 vs 2934
-// evaluations), or L-BFGS (LBFGSpp) on E(u) as the paper does.
+// and weights jointly (default; 8x faster than L-BFGS at 1e4 vertices, 16 against 2934
+// evaluations), or L-BFGS (LBFGSpp) on E(u) as the paper does. Both take the same outer loop.
 //
 // Shape retention (both methods): each outer iteration linearises the reference at the current
 // vertices (interior vertices move in the tangent plane of their closest reference face, boundary
 // vertices along the tangent of their closest reference boundary segment, fixed vertices not at
-// all), runs L-BFGS over those tangential coordinates, then projects every moved vertex back onto
+// all), minimises over those tangential coordinates, then projects every moved vertex back onto
 // the reference surface / boundary curves (CGAL AABB trees). Evaluations that fold a triangle
 // (normal turned by more than 90 degrees within the round) or make one degenerate return +inf.
 // Outer iterations stop when tangency_max <= tolerance (tangency.h), on stall, or at the limit.

@@ -15,7 +15,7 @@ const double kViridis[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},   
 // blue - white - red
 const double kDiverging[5][3] = {{33, 102, 172}, {146, 197, 222}, {247, 247, 247}, {244, 165, 130}, {178, 24, 43}};
 // white - light orange - orange - dark red
-const double kLight[5][3] = {{255, 253, 245}, {254, 234, 196}, {252, 204, 140}, {246, 164, 92}, {228, 116, 58}};
+const double kLight[5][3] = {{255, 255, 255}, {254, 242, 225}, {252, 224, 190}, {248, 200, 150}, {242, 172, 112}};
 
 template <int N>
 QColor interpolate(const double (&stops)[N][3], double t) {

@@ -1,7 +1,7 @@
 // formfind-gui: the designer's window onto formfinding/ (see main_window.h).
 //
 //   formfind-gui [--open PROJECT] [--run] [--screenshot FILE.png] [--quit] [--view both|plan|shell]
-//                [--size WxH] [--colour height|force-density|dual-length] [--pack]
+//                [--size WxH] [--colour height|force-density|dual-length] [--pack] [--plan-zoom F,X,Y]
 //
 // Scripted use (documentation, tests): open the project, solve, optionally run the sphere
 // packing, save a screenshot of the whole main window once the result is shown, and exit 0; any
@@ -14,6 +14,7 @@
 #include <iostream>
 
 #include "gui/main_window.h"
+#include "gui/plan_view.h"
 #include "gui/shell_view.h"
 
 namespace {
@@ -48,7 +49,9 @@ int main(int argc, char** argv) {
   QCommandLineOption view("view", "Central views: both (default), plan or shell.", "LAYOUT", "both");
   QCommandLineOption size("size", "Window size WxH (default 1560x940).", "WxH");
   QCommandLineOption colour("colour", "3D colouring: height (default), force-density or dual-length.", "MODE");
-  parser.addOptions({open, run, pack, shot, quit, view, size, colour});
+  QCommandLineOption plan_zoom("plan-zoom", "Zoom the plan view by F about the plan point X,Y (for screenshots).",
+                               "F,X,Y");
+  parser.addOptions({open, run, pack, shot, quit, view, size, colour, plan_zoom});
   parser.process(app);
 
   ffgui::MainWindow window;
@@ -72,7 +75,11 @@ int main(int argc, char** argv) {
   }
   const QString screenshot = parser.value(shot);
   const bool do_quit = parser.isSet(quit);
-  auto finish = [&window, screenshot, do_quit]() {
+  const QStringList zoom = parser.value(plan_zoom).split(',', Qt::SkipEmptyParts);
+  if (parser.isSet(plan_zoom) && zoom.size() != 3) return fail("--plan-zoom needs F,X,Y");
+  auto finish = [&window, screenshot, do_quit, zoom]() {
+    if (zoom.size() == 3)
+      window.planView()->zoomAt(QPointF(zoom[1].toDouble(), zoom[2].toDouble()), zoom[0].toDouble());
     // Let the views render the result before grabbing the window.
     QTimer::singleShot(300, &window, [&window, screenshot, do_quit] {
       if (!screenshot.isEmpty()) {

@@ -85,7 +85,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   right->setObjectName("results_dock");
   right->setWidget(results_scroll);
   right->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-  right->setMinimumWidth(270);
+  right->setMinimumWidth(300);
+  results_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   addDockWidget(Qt::RightDockWidgetArea, right);
 
   status_label_ = new QLabel(this);

@@ -80,11 +80,19 @@ void PlanView::fit() {
   const double y0 = V.col(1).minCoeff(), y1 = V.col(1).maxCoeff();
   const double w = std::max(x1 - x0, 1e-12), h = std::max(y1 - y0, 1e-12);
   // keep the legends clear of the plan when the view is wide enough to afford it
-  const double margin = 36, legend = layer(Legend) && width() > 1.15 * height() ? 150 : 0;
+  const double margin = 36, legend = layer(Legend) && (width() > 700 || width() > 1.15 * height()) ? 160 : 0;
   scale_ = std::min((width() - 2 * margin - legend) / w, (height() - 2 * margin) / h);
   if (!(scale_ > 0)) scale_ = 1;
   centre_ = QPointF(0.5 * (x0 + x1) + 0.5 * legend / scale_, 0.5 * (y0 + y1));
   user_moved_ = false;
+  invalidate();
+}
+
+void PlanView::zoomAt(const QPointF& centre, double factor) {
+  if (!(factor > 0)) return;
+  scale_ *= factor;
+  centre_ = centre;
+  user_moved_ = true;
   invalidate();
 }
 
@@ -164,8 +172,7 @@ void PlanView::render(QImage& image) const {
     std::vector<QLineF> lines;
     lines.reserve(edges_.size());
     for (const auto& e : edges_) lines.emplace_back(S[e.first], S[e.second]);
-    p.setPen(QPen(QColor(255, 255, 255, layer(Loads) ? 150 : 255), edge_px > 12 ? 1.0 : 0.6));
-    if (!layer(Loads)) p.setPen(QPen(QColor(150, 150, 150), 0.8));
+    p.setPen(QPen(QColor(110, 110, 110, 120), edge_px > 12 ? 0.9 : 0.6));
     p.drawLines(lines.data(), static_cast<int>(lines.size()));
   }
 
@@ -173,14 +180,16 @@ void PlanView::render(QImage& image) const {
                            outcome_->result.numVertices() == doc_->numVertices();
   // Weights: circles of radius sqrt|w| (plan units), blue for w > 0, red for w < 0.
   if (have_result && layer(Weights)) {
+    // Outlines only: where |w| exceeds the squared edge length the circles overlap, and fills
+    // would pile up into a blot.
     const Eigen::VectorXd& w = outcome_->result.weight;
+    const QPen pos_pen(QColor(20, 70, 200, 150), 0.8), neg_pen(QColor(210, 30, 30, 150), 0.8);
+    p.setBrush(Qt::NoBrush);
     for (Eigen::Index i = 0; i < w.size(); ++i) {
       if (w[i] == 0) continue;
       const double r = std::sqrt(std::abs(w[i])) * scale_;
       if (r < 0.5) continue;
-      const bool pos = w[i] > 0;
-      p.setPen(QPen(pos ? QColor(20, 70, 200, 200) : QColor(210, 30, 30, 200), 0.9));
-      p.setBrush(pos ? QColor(40, 90, 220, 30) : QColor(230, 40, 40, 30));
+      p.setPen(w[i] > 0 ? pos_pen : neg_pen);
       p.drawEllipse(S[i], r, r);
     }
   }

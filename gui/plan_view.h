@@ -54,6 +54,8 @@ class PlanView : public QWidget {
 
  public slots:
   void fit();
+  // Zooms by `factor` about the plan point `centre` (plan coordinates).
+  void zoomAt(const QPointF& centre, double factor);
 
  signals:
   void statusMessage(const QString& text);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 namespace ffgui {
@@ -178,6 +179,12 @@ void ShellView::rebuild() {
       edge_index[a * nv + b] = static_cast<int>(e);
     }
   }
+  // Edges between two supports carry nothing the shell needs (the supports take it): they are
+  // left out of the colour range and the members, as the report leaves them out of its figures.
+  std::vector<char> active(edges ? r.edge_vertices.rows() : 0, 1);
+  if (edges && r.support.size() == nv)
+    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e)
+      active[e] = !(r.support[r.edge_vertices(e, 0)] && r.support[r.edge_vertices(e, 1)]);
   auto edgeOf = [&](int i, int j) {
     const long long a = std::min(i, j), b = std::max(i, j);
     auto it = edge_index.find(a * nv + b);
@@ -195,21 +202,36 @@ void ShellView::rebuild() {
       for (int k = 0; k < 3; ++k) corner_colour[3 * f + k] = rgb(scale_.colour(V(F(f, k), 2)));
   } else {
     const Eigen::VectorXd& q = mode == ColourBy::ForceDensity ? r.force_density : r.dual_length;
-    const double mn = q.minCoeff(), mx = q.maxCoeff();
-    const QString title = mode == ColourBy::ForceDensity ? tr("force density q [kN/%1]").arg(unit_)
-                                                         : tr("dual length l* [%1]").arg(unit_);
-    scale_ = ColourScale::fromRange(mn < 0 ? Ramp::Diverging : Ramp::Sequential, mn < 0 ? mn : 0.0, mx, title);
+    // A robust range (1st to 99th percentile) so a few outliers do not flatten the colours.
+    std::vector<double> values;
+    values.reserve(q.size());
+    for (Eigen::Index e = 0; e < q.size(); ++e)
+      if (active[e]) values.push_back(q[e]);
+    double mn = 0, mx = 0;
+    if (!values.empty()) {
+      const size_t lo_k = values.size() / 100, hi_k = values.size() - 1 - values.size() / 100;
+      std::nth_element(values.begin(), values.begin() + lo_k, values.end());
+      mn = values[lo_k];
+      std::nth_element(values.begin(), values.begin() + hi_k, values.end());
+      mx = values[hi_k];
+    }
+    QString title = mode == ColourBy::ForceDensity ? tr("force density q [kN/%1]").arg(unit_)
+                                                   : tr("dual length l* [%1]").arg(unit_);
+    if (values.size() >= 100) title += tr(", 1-99 %");
+    // Signed (tension present): diverging about 0; otherwise sequential over the actual range.
+    const bool signed_values = mn < -1e-9 * std::max(std::abs(mn), std::abs(mx));
+    scale_ = ColourScale::fromRange(signed_values ? Ramp::Diverging : Ramp::Sequential, mn, mx, title);
     for (int f = 0; f < nf; ++f) {
       double sum = 0;
       int count = 0;
       for (int k = 0; k < 3; ++k) {
         const int e = edgeOf(F(f, k), F(f, (k + 1) % 3));
-        if (e >= 0) {
+        if (e >= 0 && active[e]) {
           sum += q[e];
           ++count;
         }
       }
-      const Vec3 c = rgb(scale_.colour(count ? sum / count : 0.0));
+      const Vec3 c = count ? rgb(scale_.colour(sum / count)) : Vec3(0.75, 0.75, 0.75);
       for (int k = 0; k < 3; ++k) corner_colour[3 * f + k] = c;
     }
   }
@@ -246,19 +268,22 @@ void ShellView::rebuild() {
 
   // Members: ribbons along the edges, lifted slightly off the surface on its normal side.
   if (show_members_ && edges && !packed) {
-    const double amax = r.axial_force.cwiseAbs().maxCoeff();
-    const double wmax = 0.22 * mean_edge, lift = 0.004 * diag;
+    double amax = 0;
+    for (Eigen::Index e = 0; e < r.axial_force.size(); ++e)
+      if (active[e]) amax = std::max(amax, std::abs(r.axial_force[e]));
+    const double wmax = 0.3 * mean_edge, lift = 0.004 * diag;
     for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
+      if (!active[e]) continue;
       const int i = r.edge_vertices(e, 0), j = r.edge_vertices(e, 1);
       const double t = amax > 0 ? std::abs(r.axial_force[e]) / amax : 0.0;
       if (t < 1e-3) continue;
       const Vec3 xi = V.row(i), xj = V.row(j);
       const Vec3 n = (Vec3(N.row(i)) + Vec3(N.row(j))).normalized();
       const Vec3 d = (xj - xi).normalized();
-      const Vec3 side = d.cross(n).normalized() * (0.5 * wmax * std::sqrt(t));
+      const Vec3 side = d.cross(n).normalized() * (0.5 * wmax * t);  // width proportional to |axial force|
       const Vec3 up = n * lift;
       const bool tension = r.axial_force[e] < 0;
-      const Vec3 col = tension ? Vec3(0.85, 0.1, 0.1) : Vec3(0.16, 0.17, 0.24);
+      const Vec3 col = tension ? Vec3(0.85, 0.1, 0.1) : Vec3(0.2, 0.22, 0.3);
       const Vec3 a = xi - side + up, b = xi + side + up, c = xj + side + up, dd = xj - side + up;
       tri(a, b, c, n, n, n, col, col, col);
       tri(a, c, dd, n, n, n, col, col, col);

@@ -33,10 +33,10 @@
 //
 // Row values: method and H as solved (H "auto" resolved to its number), rise as given (empty
 // without), max_axial_force = max over edges of q * 3D length, seconds = the case's wall time
-// (load, mesh, solve, write), error = the exception's message, or the solver's message when a
-// shell was produced but did not converge; empty when converged. Swept keys: the merged project's
-// value at that path (empty when absent); a swept key whose name is already a column (H, rise,
-// method) is not repeated.
+// (load, mesh, solve, write; a skipped case keeps its original run's), error = the exception's
+// message, or the solver's message when a shell was produced but did not converge; empty when
+// converged. Swept keys: the merged project's value at that path (empty when absent); a swept
+// key whose name is already a column (H, rise, method) is not repeated.
 //
 // Isolation: a case that throws is recorded (converged false, error) and never stops the others;
 // its folder then holds only case.json (status "failed") and project.json when it parsed (result

@@ -145,6 +145,11 @@ ff::PackingOptions packingOptions(const py::object& options) {
       else if (b == "fixed") o.boundary = ff::BoundaryMode::Fixed;
       else if (b == "free") o.boundary = ff::BoundaryMode::Free;
       else throw ff::Error("pack option boundary must be \"slide\", \"fixed\" or \"free\"");
+    } else if (k == "inner_solver") {
+      const std::string b = v.get<std::string>();
+      if (b == "lbfgs") o.inner_solver = ff::InnerSolver::Lbfgs;
+      else if (b == "gauss-newton") o.inner_solver = ff::InnerSolver::GaussNewton;
+      else throw ff::Error("pack option inner_solver must be \"lbfgs\" or \"gauss-newton\"");
     } else if (k == "max_outer_iterations") {
       o.max_outer_iterations = v.get<int>();
     } else if (k == "max_inner_iterations") {
@@ -159,7 +164,7 @@ ff::PackingOptions packingOptions(const py::object& options) {
       o.sliver_angle_deg = v.get<double>();
     } else {
       throw ff::Error("unknown pack option \"" + k +
-                      "\"; known: method, boundary, max_outer_iterations, max_inner_iterations, tolerance, "
+                      "\"; known: method, boundary, inner_solver, max_outer_iterations, max_inner_iterations, tolerance, "
                       "max_seconds, fixed_vertices, sliver_angle_deg");
     }
   }
@@ -237,7 +242,7 @@ PYBIND11_MODULE(formfinding, m) {
         d["faces"] = ff::faceMatrix(r.mesh);
         d["weights"] = r.weights;
         d["radii"] = r.radii;
-        json rep = {{"method", ff::toString(o.method)}, {"converged", r.converged}, {"cancelled", r.cancelled},
+        json rep = {{"method", ff::toString(o.method)}, {"inner_solver", ff::toString(o.inner_solver)}, {"converged", r.converged}, {"cancelled", r.cancelled},
                     {"message", r.message}, {"iterations", r.iterations}, {"evaluations", r.evaluations},
                     {"energy", r.energy}, {"tangency_max", r.tangency_max}, {"tangency_rms", r.tangency_rms},
                     {"hausdorff", r.hausdorff}, {"min_angle_deg", r.min_angle_deg},
@@ -247,7 +252,7 @@ PYBIND11_MODULE(formfinding, m) {
       },
       py::arg("mesh"), py::arg("options") = py::none(), py::arg("reference") = py::none(),
       "Sphere packing (§6.3) of a mesh (solve result dict or (V, F)) on a reference surface (default: the mesh "
-      "itself). options: method, boundary, max_outer_iterations, max_inner_iterations, tolerance, max_seconds, "
+      "itself). options: method, boundary, inner_solver, max_outer_iterations, max_inner_iterations, tolerance, max_seconds, "
       "fixed_vertices, sliver_angle_deg.");
 
   m.def(

@@ -16,6 +16,7 @@
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
+#include <IGESCAFControl_Reader.hxx>
 #include <IGESControl_Reader.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Static.hxx>
@@ -36,6 +37,7 @@
 
 #include "formfinding/error.h"
 #include "formfinding/export.h"
+#include "formfinding/result_folder_reader.h"
 #include "formfinding/step_export.h"
 #include "tests/formfinding/result_folder_fixture.h"
 
@@ -252,6 +254,12 @@ TEST(StepExport, SpheresAreNamedSolidsBesideTheShell) {
   EXPECT_TRUE(BRepCheck_Analyzer(shape).IsValid());
   EXPECT_EQ(count(shape, TopAbs_SOLID), d.mesh.V.rows());
   EXPECT_EQ(count(shape, TopAbs_SHELL), 1 + d.mesh.V.rows());
+  // The spheres' total volume is that of the radii in spheres.csv.
+  const ResultFolder r = readResultFolder(d.dir);
+  double expected = 0, got = 0;
+  for (Eigen::Index i = 0; i < r.sphere_radius.size(); ++i) expected += 4.0 / 3.0 * M_PI * std::pow(r.sphere_radius[i], 3);
+  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) got += volume(ex.Current());
+  EXPECT_NEAR(got, expected, 1e-6 * expected);
 }
 
 TEST(IgesExport, DomeShellIsOneValidShellOfPlanarFaces) {
@@ -281,6 +289,30 @@ TEST(IgesExport, SpheresAreSolids) {
   const TopoDS_Shape shape = readIges(file);
   EXPECT_EQ(count(shape, TopAbs_SOLID), d.mesh.V.rows());
   EXPECT_TRUE(BRepCheck_Analyzer(shape).IsValid());
+  // Names survive as IGES entity labels.
+  Handle(TDocStd_Document) doc;
+  XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+  IGESCAFControl_Reader reader;
+  reader.SetNameMode(true);
+  ASSERT_EQ(reader.ReadFile(file.c_str()), IFSelect_RetDone);
+  ASSERT_TRUE(reader.Transfer(doc));
+  Handle(XCAFDoc_ShapeTool) tool = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+  std::set<std::string> names;  // on shapes and sub-shapes: IGES has no assemblies
+  for (TDF_ChildIterator it(tool->Label(), Standard_True); it.More(); it.Next()) {
+    Handle(TDataStd_Name) name;
+    if (it.Value().FindAttribute(TDataStd_Name::GetID(), name))
+      names.insert(TCollection_AsciiString(name->Get()).ToCString());
+  }
+  XCAFApp_Application::GetApplication()->Close(doc);
+  EXPECT_TRUE(names.count("shell"));
+  EXPECT_TRUE(names.count("spheres"));
+  // OCCT's IGES reader does not hand the group members' names on, but they are in the file as
+  // name properties (entity 406 form 15) of the sphere solids.
+  const std::string text = slurp(file);
+  for (int i = 0; i < d.mesh.V.rows(); ++i) {
+    const std::string name = "sphere_" + std::to_string(i);
+    EXPECT_NE(text.find(std::to_string(name.size()) + "H" + name + ";"), std::string::npos) << name;
+  }
 }
 
 TEST(StepExport, TwentyThousandTrianglesInReasonableTime) {

@@ -348,6 +348,9 @@ void checkLoads(const Eigen::VectorXd& loads, const std::string& what) {
       throw Error("vertex " + std::to_string(i) + " has negative load " + fmt(v) + " (from " + what +
                   "); loads act downwards and must be >= 0");
   }
+  // Each load finite but their total not: every sum over the plan (H, reactions) would overflow.
+  if (!std::isfinite(loads.sum()))
+    throw Error("the loads (from " + what + ") are too large: their total overflows; use smaller load values or units");
 }
 
 Eigen::VectorXd computeVertexLoads(const TriMesh& plan, const LoadSpec& spec) {

@@ -1,7 +1,14 @@
 #include "formfinding/result_folder.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "formfinding/atomic_file.h"
 #include "formfinding/error.h"
@@ -31,7 +38,7 @@ class Buffer {
   std::ostream* os_ = nullptr;
 };
 
-std::string join(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
+std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
 
 }  // namespace
 
@@ -68,7 +75,24 @@ void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
   const int nv = static_cast<int>(r.heights.size());
   if (nv == 0 || r.shell.n_vertices() != static_cast<size_t>(nv))
     throw Error("result folder: the result has no shell to write");
-  writeFileAtomically(join(dir, "shell.obj"), [&](std::ostream& os) {
+  // All or nothing: the four files are staged next to their final names and renamed only once
+  // all were written, so a failure (e.g. a full disk at the third file) keeps an earlier result.
+  std::vector<std::pair<std::string, std::string>> staged;  // (staging path, final path)
+  auto stage = [&](const std::string& name, const std::function<void(std::ostream&)>& write) {
+    const std::string final_path = join(dir, name);
+    const std::string staging = final_path + ".tmp-stage-" + std::to_string(::getpid());
+    try {
+      writeFileAtomically(staging, write);
+    } catch (const Error& e) {
+      for (const auto& s : staged) std::remove(s.first.c_str());
+      std::string m = e.what();
+      const size_t at = m.find(staging);
+      if (at != std::string::npos) m.replace(at, staging.size(), final_path);
+      throw Error(m);
+    }
+    staged.emplace_back(staging, final_path);
+  };
+  stage("shell.obj", [&](std::ostream& os) {
     Buffer b;
     b.attach(os);
     b.add("# self-supporting shell (formfind solve): %d vertices, %d faces\n", nv, static_cast<int>(r.faces.rows()));
@@ -79,7 +103,7 @@ void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
     for (int f = 0; f < r.faces.rows(); ++f) b.add("f %d %d %d\n", r.faces(f, 0) + 1, r.faces(f, 1) + 1, r.faces(f, 2) + 1);
     b.flush();
   });
-  writeFileAtomically(join(dir, "vertices.csv"), [&](std::ostream& os) {
+  stage("vertices.csv", [&](std::ostream& os) {
     Buffer b;
     b.attach(os);
     b.add("id,x,y,z,weight,load,dual_area,target_dual_area,support,reaction_x,reaction_y,reaction_z\n");
@@ -92,7 +116,7 @@ void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
     }
     b.flush();
   });
-  writeFileAtomically(join(dir, "edges.csv"), [&](std::ostream& os) {
+  stage("edges.csv", [&](std::ostream& os) {
     Buffer b;
     b.attach(os);
     b.add("i,j,dual_length,star,force_density,axial_force\n");
@@ -101,7 +125,14 @@ void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
             r.force_densities[e], r.axial_forces[e]);
     b.flush();
   });
-  writeFileAtomically(join(dir, "report.json"), [&](std::ostream& os) { os << solveReport(r).dump(2) << "\n"; });
+  stage("report.json", [&](std::ostream& os) { os << solveReport(r).dump(2) << "\n"; });
+  for (const auto& s : staged) {
+    if (std::rename(s.first.c_str(), s.second.c_str()) != 0) {
+      const std::string reason = std::strerror(errno);
+      for (const auto& t : staged) std::remove(t.first.c_str());
+      throw Error("cannot write " + s.second + ": " + reason);
+    }
+  }
 }
 
 }  // namespace ff

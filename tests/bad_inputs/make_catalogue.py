@@ -1,0 +1,207 @@
+#!/usr/bin/env python3
+"""Writes the input files of the bad-input catalogue (tests/bad_inputs/<case>/...).
+
+The files are committed; this script documents how each was made and regenerates them
+(deterministic). cases.json (hand-written) says how each case is run and what it must say.
+Run: python3 tests/bad_inputs/make_catalogue.py
+"""
+import json
+import math
+import os
+import random
+import struct
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def disk(n_ring=12, rings=3, r=1.0, z=0.0):
+    """A small planar disk: a centre vertex and `rings` rings of n_ring*k vertices (ccw faces)."""
+    V = [(0.0, 0.0, z)]
+    ring_start = [0]
+    for k in range(1, rings + 1):
+        ring_start.append(len(V))
+        m = n_ring * k
+        for i in range(m):
+            a = 2 * math.pi * i / m
+            V.append((r * k / rings * math.cos(a), r * k / rings * math.sin(a), z))
+    F = []
+    # centre fan
+    for i in range(n_ring):
+        F.append((0, 1 + i, 1 + (i + 1) % n_ring))
+    for k in range(1, rings):
+        a0, m0 = ring_start[k], n_ring * k
+        a1, m1 = ring_start[k + 1], n_ring * (k + 1)
+        i = j = 0
+        while i < m0 or j < m1:
+            # advance along the ring whose next vertex has the smaller angle
+            ta = (i + 1) / m0 if i < m0 else 2
+            tb = (j + 1) / m1 if j < m1 else 2
+            if tb <= ta:
+                F.append((a0 + i % m0, a1 + j, a1 + (j + 1) % m1))
+                j += 1
+            else:
+                F.append((a0 + i, a1 + j % m1, a0 + (i + 1) % m0))
+                i += 1
+    return V, F
+
+
+def write_obj(path, V, F, comment=None):
+    with open(path, "w") as f:
+        if comment:
+            f.write("# %s\n" % comment)
+        for v in V:
+            f.write("v %.17g %.17g %.17g\n" % v)
+        for t in F:
+            f.write("f %d %d %d\n" % (t[0] + 1, t[1] + 1, t[2] + 1))
+
+
+def case(name):
+    d = os.path.join(HERE, name)
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+def project(d, **keys):
+    p = {"plan": "plan.obj", "supports": "boundary", "loads": {"uniform": 1.0}, "method": "newton"}
+    p.update(keys)
+    with open(os.path.join(d, "project.json"), "w") as f:
+        json.dump(p, f, indent=1)
+        f.write("\n")
+
+
+def png_chunk(tag, data):
+    return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xffffffff)
+
+
+def main():
+    rnd = random.Random(8)
+    V, F = disk()
+
+    d = case("good")  # the valid project that pre-populates output folders ("an earlier result")
+    write_obj(os.path.join(d, "plan.obj"), V, F, "small disk plan, %d vertices" % len(V))
+    project(d)
+    with open(os.path.join(d, "outline.json"), "w") as f:
+        json.dump({"outer": [[math.cos(2 * math.pi * k / 12), math.sin(2 * math.pi * k / 12)] for k in range(12)]}, f)
+
+    d = case("empty_file")
+    open(os.path.join(d, "plan.obj"), "w").close()
+    open(os.path.join(d, "empty.json"), "w").close()
+    project(d)
+
+    d = case("binary_garbage")
+    data = bytes(rnd.getrandbits(8) for _ in range(4096))
+    for fn in ("plan.obj", "plan.ply", "plan.stl", "plan.off", "garbage.json", "outline.json"):
+        with open(os.path.join(d, fn), "wb") as f:
+            f.write(data)
+    project(d)
+
+    d = case("non_manifold_edge")  # a third triangle on the edge (0, 1) of the centre fan
+    V2 = V + [(0.3, 0.05, 0.0)]
+    F2 = F + [(0, 1, len(V))]
+    write_obj(os.path.join(d, "plan.obj"), V2, F2, "edge 0-1 in three faces")
+    project(d)
+
+    d = case("duplicate_faces")
+    write_obj(os.path.join(d, "plan.obj"), V, F + [F[5]], "face 5 given twice")
+    project(d)
+
+    d = case("zero_area_triangle")  # a vertex exactly on the midpoint of an edge, used as a triangle
+    V2 = V + [(0.5 * (V[1][0] + V[2][0]), 0.5 * (V[1][1] + V[2][1]), 0.0)]
+    F2 = list(F) + [(1, len(V), 2)]
+    write_obj(os.path.join(d, "plan.obj"), V2, F2, "face (1, mid, 2) has zero area")
+    project(d)
+
+    d = case("needle_degenerate")  # a needle whose apex angle underflows: 1e-17 relative height
+    V2 = [(0, 0, 0), (1, 0, 0), (0.5, 1e-17, 0)]
+    write_obj(os.path.join(d, "plan.obj"), V2, [(0, 1, 2)], "a triangle of height 1e-17")
+    project(d)
+
+    d = case("flipped_orientation")  # one face of the disk given clockwise
+    F2 = list(F)
+    F2[7] = (F[7][0], F[7][2], F[7][1])
+    write_obj(os.path.join(d, "plan.obj"), V, F2, "face 7 clockwise, the rest ccw")
+    project(d)
+
+    d = case("disconnected_pieces")  # two disks side by side
+    Vb = [(x + 3.0, y, z) for (x, y, z) in V]
+    Fb = [(a + len(V), b + len(V), c + len(V)) for (a, b, c) in F]
+    write_obj(os.path.join(d, "plan.obj"), V + Vb, F + Fb, "two disjoint disks")
+    project(d)
+
+    d = case("disconnected_unsupported_piece")  # two disks, supports on the first disk's rim only
+    write_obj(os.path.join(d, "plan.obj"), V + Vb, F + Fb, "two disjoint disks")
+    project(d, supports={"vertices": list(range(1 + 12 + 24, len(V)))})
+
+    d = case("non_planar_plan")
+    V2 = [(x, y, 0.1 * (1 - x * x - y * y)) for (x, y, z) in V]
+    write_obj(os.path.join(d, "plan.obj"), V2, F, "a bulged plan")
+    project(d)
+
+    d = case("nan_load")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    with open(os.path.join(d, "loads.csv"), "w") as f:
+        f.write("id,load\n")
+        for i in range(len(V)):
+            f.write("%d,%s\n" % (i, "nan" if i == 3 else "1"))
+    project(d, loads={"csv": "loads.csv"})
+
+    d = case("negative_load")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    project(d, loads={"uniform": -1.0})
+
+    d = case("enormous_load")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    project(d, loads={"uniform": 1e308})
+
+    d = case("load_map_not_image")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    with open(os.path.join(d, "map.png"), "w") as f:
+        f.write("this is a text file, not a PNG image\n")
+    project(d, loads={"image": "map.png", "min": 0.5, "max": 2.0})
+
+    d = case("load_map_truncated_png")  # a valid PNG signature and IHDR, then the data cut off
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    ihdr = struct.pack(">IIBBBBB", 64, 64, 8, 0, 0, 0, 0)
+    raw = b"".join(b"\0" + bytes([x * 4 for x in range(64)]) for _ in range(64))
+    png = b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", ihdr) + png_chunk(b"IDAT", zlib.compress(raw))
+    with open(os.path.join(d, "map.png"), "wb") as f:
+        f.write(png[: len(png) // 2])
+    project(d, loads={"image": "map.png", "min": 0.5, "max": 2.0})
+
+    d = case("h_infeasible")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    project(d, H=0.05)
+
+    d = case("no_supports")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    project(d, supports={"vertices": []})
+
+    d = case("every_vertex_support")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    project(d, supports={"vertices": list(range(len(V)))})
+
+    d = case("self_intersecting_outline")  # a bow tie
+    with open(os.path.join(d, "outline.json"), "w") as f:
+        json.dump({"outer": [[0, 0], [2, 0], [0, 1], [2, 1]]}, f)
+    with open(os.path.join(d, "project.json"), "w") as f:
+        json.dump({"plan": {"outline": "outline.json", "max_edge": 0.3}}, f)
+        f.write("\n")
+
+    d = case("unknown_key")
+    write_obj(os.path.join(d, "plan.obj"), V, F)
+    project(d, loads={"unifrom": 1.0})
+
+    d = case("medium")  # its shell.obj fits into the tmpfs next to the earlier result, its CSVs do not
+    Vm, Fm = disk(n_ring=12, rings=5)
+    write_obj(os.path.join(d, "plan.obj"), Vm, Fm, "disk, %d vertices" % len(Vm))
+    project(d)
+
+    d = case("big")  # a plan whose result does not fit into the 64 KiB tmpfs (full-disk case)
+    Vb, Fb = disk(n_ring=12, rings=30)
+    write_obj(os.path.join(d, "plan.obj"), Vb, Fb, "disk, %d vertices" % len(Vb))
+    project(d)
+
+
+if __name__ == "__main__":
+    main()

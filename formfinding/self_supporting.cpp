@@ -122,6 +122,27 @@ CapacityResult capacityNewton(const WeightedTriangulation& wt, const Eigen::Vect
   return r;
 }
 
+
+// After a failed Newton at H_bad: bisect between H_auto and H_bad (6 solves at most, each from
+// w = 0) for the H nearest to H_bad at which plain Newton still meets the targets.
+std::string workingHHint(const WeightedTriangulation& wt, const Eigen::VectorXd& loads, const std::vector<bool>& support,
+                         double H_auto, double H_bad, const SelfSupportingOptions& options) {
+  const int nv = wt.numVertices();
+  auto works = [&](double H) {
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(nv);
+    for (int v = 0; v < nv; ++v)
+      if (!support[v]) t[v] = loads[v] / H;
+    return capacityNewton(wt, t, support, Eigen::VectorXd::Zero(nv), options, {}).converged;
+  };
+  if (!works(H_auto)) return "Newton fails even at H \"auto\" = " + num(H_auto) + "; refine the plan or move supports";
+  double good = H_auto, bad = H_bad;
+  for (int k = 0; k < 6; ++k) {
+    const double mid = 0.5 * (good + bad);
+    (works(mid) ? good : bad) = mid;
+  }
+  return "the H nearest to " + num(H_bad) + " that worked is " + num(good) + " (H \"auto\" = " + num(H_auto) +
+         "); H is a fine adjustment around auto";
+}
 }  // namespace
 
 double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support) {
@@ -192,8 +213,9 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
       EdgeFlipResult fr = solveWithEdgeFlips(problem.plan, targets, support, weights, fo, cb);
       if (fr.cancelled) throw Error("solve cancelled by the user");
       if (!fr.newton_converged)
-        throw Error("H = " + num(H) + ": " + fr.message + "; admissible H > " + num(H_min) +
-                    ", try a value nearer H \"auto\" = " + num(automaticH(problem.plan, loads, support)));
+        throw Error("H = " + num(H) + ": " + fr.message + "; " +
+                    workingHHint(WeightedTriangulation(problem.plan), loads, support,
+                                 automaticH(problem.plan, loads, support), H, options));
       step.mesh = std::move(fr.mesh);
       step.weights = fr.weights;
       step.iterations = fr.newton_iterations;
@@ -207,8 +229,8 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
         CapacityResult cr = capacityNewton(wt, targets, support, weights, options, progress);
         if (!cr.converged)
           throw Error("H = " + num(H) + ": Newton cannot meet the target dual areas (" + cr.message +
-                      ", capacity error " + num(cr.max_rel_area_error) + "); admissible H > " + num(H_min) +
-                      ", try a value nearer H \"auto\" = " + num(automaticH(problem.plan, loads, support)));
+                      ", capacity error " + num(cr.max_rel_area_error) + "); " +
+                      workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, options));
         step.weights = cr.weights;
         step.iterations = cr.iterations;
       } else {
@@ -229,7 +251,8 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
         try {
           ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
         } catch (const Error& e) {
-          throw Error("H = " + num(H) + ": " + e.what());
+          throw Error("H = " + num(H) + ": " + e.what() + "; " +
+                      workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, options));
         }
         if (ir.status == "User_Requested_Stop") throw Error("solve cancelled by the user");
         step.weights = ir.weights;

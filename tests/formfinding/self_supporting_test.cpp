@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "formfinding/error.h"
+#include "formfinding/project.h"
 #include "formfinding/weighted_triangulation.h"
 #include "support/fixtures.h"
 
@@ -231,6 +232,25 @@ TEST(SelfSupporting, InteriorPillarSupports) {
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_LT(r.equilibrium_residual, 1e-10);
   EXPECT_NEAR(r.total_reaction, r.total_load, 1e-12 * r.total_load);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SelfSupporting, UnreachableTargetsAreRefusedWithTheHThatWorked) {
+  // The bundled courtyard plan (non-Delaunay near its corners): Newton stalls at 3 x H auto.
+  ff::ShellProblem p = ff::buildShellProblem(ff::loadProject(FF_SOURCE_DIR "/projects/courtyard/project.json"));
+  p.method = ff::CompressionMethod::Newton;
+  const double H_auto = ff::automaticH(p.plan, p.loads, p.support);
+  p.H = 3 * H_auto;
+  try {
+    ff::solveSelfSupporting(p);
+    FAIL() << "targets at 3 x H auto were accepted";
+  } catch (const ff::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("worked is"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

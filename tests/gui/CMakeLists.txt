@@ -17,7 +17,8 @@ if(TARGET ffgui AND Qt6Test_FOUND)
     set(_display)
   endif()
   foreach(t openRunMatchesCli toggleSupportAndUndo paintLoadsAndUndo pointLoadAndUndo parametersUndo
-            exportStepThroughMenu shellViewNotBlank failureShowsMessage saveAndReopen packingShowsSpheres)
+            exportStepThroughMenu shellViewNotBlank failureShowsMessage saveAndReopen packingShowsSpheres
+            cancelAndResponsiveness newProjectsAndRecent exportEveryFormat)
     add_test(NAME gui.${t} COMMAND ${_display} $<TARGET_FILE:gui_tests> ${t})
     set_tests_properties(gui.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
   endforeach()

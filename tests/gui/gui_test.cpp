@@ -6,6 +6,9 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QSettings>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QLabel>
@@ -21,6 +24,7 @@
 #include <QUndoStack>
 #include <QtTest/QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -398,6 +402,101 @@ class GuiTest : public QObject {
     // And the window opens it.
     QVERIFY(w.openProject(path));
     QCOMPARE(w.document()->supports(), edited.support);
+  }
+
+  // Cancel during a solve: no result, no dialog, and the next solve works. The window's event
+  // loop keeps running while the solver works on its thread.
+  void cancelAndResponsiveness() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(FF_SOURCE_DIR "/projects/loadmap/project.json"));
+    {
+      QSignalSpy spy(&w, &MainWindow::solveFinished);
+      w.solveAction()->trigger();
+      QVERIFY(w.job()->isRunning());
+      w.cancelJob();
+      QVERIFY(spy.wait(300000));
+      QVERIFY(!spy.at(0).at(0).toBool());
+      QCOMPARE(spy.at(0).at(1).toString(), QString("cancelled"));
+      QVERIFY(w.outcome() == nullptr);
+    }
+    // A full solve while a 10 ms timer ticks on the GUI thread: the longest gap stays short.
+    QElapsedTimer clock;
+    qint64 last = 0, longest = 0;
+    int ticks = 0;
+    QTimer ticker;
+    ticker.setInterval(10);
+    connect(&ticker, &QTimer::timeout, this, [&] {
+      const qint64 now = clock.elapsed();
+      if (w.job()->isRunning()) {
+        longest = std::max(longest, now - last);
+        ++ticks;
+      }
+      last = now;
+    });
+    clock.start();
+    ticker.start();
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    ticker.stop();
+    qInfo("solve took %.2f s; %d GUI timer ticks meanwhile, longest gap %lld ms", w.job()->seconds(), ticks, longest);
+    QVERIFY(w.outcome() != nullptr);
+    if (w.job()->seconds() > 0.5) {
+      QVERIFY(ticks > 10);
+      QVERIFY2(longest < 1000, qPrintable(QString("GUI blocked for %1 ms").arg(longest)));
+    }
+  }
+
+  // New projects from a plan mesh and from an outline solve; the recent-files list remembers opens.
+  void newProjectsAndRecent() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ProjectDocument* doc = w.document();
+    doc->newFromPlanMesh(FF_SOURCE_DIR "/projects/dome/plan.obj");
+    QVERIFY(doc->hasPlan());
+    QVERIFY(doc->isModified());
+    QVERIFY(doc->filePath().isEmpty());
+    QCOMPARE(doc->supportCount(), static_cast<int>(std::count(doc->boundary().begin(), doc->boundary().end(), true)));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    doc->newFromOutline(FF_SOURCE_DIR "/projects/outline/outline.json", 0.8);
+    QVERIFY(doc->hasPlan());
+    QVERIFY(w.outcome() == nullptr);  // a new plan drops the old result
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY(w.outcome()->result.numVertices() == doc->numVertices());
+    QVERIFY(w.openProject(kDome));
+    const QStringList recent = QSettings().value("recentFiles").toStringList();
+    QVERIFY(!recent.isEmpty());
+    QCOMPARE(recent.first(), QFileInfo(kDome).absoluteFilePath());
+  }
+
+  // Every export format through the window's export path (the same call the menu makes).
+  void exportEveryFormat() {
+    MainWindow w;
+    w.setScriptMode(true);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openProject(kDome));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QTemporaryDir dir;
+    for (const char* format : {"step", "iges", "dxf", "obj", "ply", "stl", "csv"}) {
+      QVERIFY2(w.exportAction(format) != nullptr, format);
+      const QString file = dir.filePath(QString("shell.%1").arg(format));
+      QVERIFY2(w.exportTo(format, file, 0.0, false, false), format);
+      if (QString(format) == "csv") {
+        QVERIFY(!QDir(dir.path()).entryList({"shell*.csv"}).isEmpty());
+      } else {
+        QVERIFY2(QFileInfo(file).size() > 1000, format);
+      }
+    }
+    // A solid STEP with thickness.
+    QVERIFY(w.exportTo("step", dir.filePath("solid.step"), 0.1, false, false));
+    QVERIFY(QFileInfo(dir.filePath("solid.step")).size() > QFileInfo(dir.filePath("shell.step")).size());
   }
 
   // Solve > Sphere packing: spheres are shown, spheres.csv lands in the result folder.

@@ -2,7 +2,9 @@
 //   packing_bench                 Google Benchmark timings: packing a bad spherical cap of ~1e3,
 //                                 1e4, 1e5 vertices, outer iterations, time per outer iteration
 //                                 against one cotan factorise+solve of the same size.
-//   packing_bench --robustness [seeds [--cap-only|--all [name-filter]]]   the robustness table (jitter 0.1/0.2/0.3 mean edge
+//   packing_bench --robustness [seeds [--cap|--sphere [filter]]]   the robustness table on the cap
+//                                 (127 v) or the sphere (642 v); filter "x" keeps variants whose
+//                                 name contains x, "!x" drops them (jitter 0.1/0.2/0.3 mean edge
 //                                 lengths, plus off-surface noise), share of runs reaching
 //                                 tangency < 1e-8 without folds, median time, per method.
 #include <benchmark/benchmark.h>
@@ -103,6 +105,7 @@ void robustness(int seeds, bool include_sphere, const char* only) {
   };
   std::vector<Surface> surfaces;
   surfaces.push_back({"cap (127 v)", fftest::sphericalCap(6, 1.0), fftest::sphericalCap(24, 1.0)});
+  if (include_sphere) surfaces.clear();
   if (include_sphere) surfaces.push_back({"sphere (642 v)", fftest::icosphere(3), fftest::icosphere(5)});
   struct Perturbation {
     const char* name;
@@ -115,7 +118,8 @@ void robustness(int seeds, bool include_sphere, const char* only) {
   for (const auto& s : surfaces)
     for (const auto& p : perturbations)
       for (const auto& v : kVariants) {
-        if (only && !std::strstr(v.name, only)) continue;
+        if (only && only[0] != '!' && !std::strstr(v.name, only)) continue;
+        if (only && only[0] == '!' && std::strstr(v.name, only + 1)) continue;
         int ok = 0, folded = 0, stalled = 0;
         std::vector<double> times, outers;
         for (int seed = 0; seed < seeds; ++seed) {
@@ -165,8 +169,8 @@ BENCHMARK(BM_PackCap)
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--robustness") == 0) {
     const int seeds = argc >= 3 ? std::atoi(argv[2]) : 20;
-    const bool sphere = !(argc >= 4 && std::strcmp(argv[3], "--cap-only") == 0);
-    const char* only = argc >= 5 ? argv[4] : nullptr;  // run only variants whose name contains this
+    const bool sphere = argc >= 4 && std::strcmp(argv[3], "--sphere") == 0;
+    const char* only = argc >= 5 ? argv[4] : nullptr;  // only variants containing this ("!x": without x)
     robustness(seeds, sphere, only);
     return 0;
   }

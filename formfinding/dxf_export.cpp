@@ -1,5 +1,6 @@
 #include "formfinding/dxf_export.h"
 
+#include <algorithm>
 #include <cmath>
 #include <Eigen/Geometry>
 #include <memory>
@@ -40,8 +41,17 @@ void arbitraryAxes(const Eigen::Vector3d& n, Eigen::Vector3d& ax, Eigen::Vector3
   ay = n.cross(ax).normalized();
 }
 
-void writeTables(DL_Dxf& dxf, DL_WriterA& dw, const std::string& unit, bool members, bool spheres) {
-  dxf.writeHeader(dw);
+void writeTables(DL_Dxf& dxf, DL_WriterA& dw, const std::string& unit, bool members, bool spheres,
+                 long entities) {
+  // dxflib's writeHeader() states $HANDSEED = FFFF, which a shell of more than ~30k triangles
+  // exceeds (AutoCAD then asks to repair the file): write the same header with a seed above
+  // every handle this file will use (one per entity plus the tables').
+  dw.comment("formfind (dxflib)");
+  dw.sectionHeader();
+  dw.dxfString(9, "$ACADVER");
+  dw.dxfString(1, "AC1015");
+  dw.dxfString(9, "$HANDSEED");
+  dw.dxfHex(5, static_cast<int>(std::max(0xFFFFL, 0x1000L + 2 * entities)));
   dw.dxfString(9, "$INSUNITS");
   dw.dxfInt(70, insUnits(unit));
   dw.dxfString(9, "$MEASUREMENT");
@@ -143,7 +153,11 @@ void writeDxf(const ResultFolder& result, const DxfExportOptions& options, const
         DL_Dxf dxf;
         std::unique_ptr<DL_WriterA> dw(dxf.out(tmp.c_str(), DL_Codes::AC1015));
         if (!dw) return false;
-        writeTables(dxf, *dw, options.unit, options.members, options.spheres);
+        const long entities = static_cast<long>(result.numFaces()) +
+                              (options.members ? static_cast<long>(result.shell.n_edges()) : 0L) +
+                              (options.spheres ? static_cast<long>(result.sphere_radius.size()) : 0L);
+        if (entities > 0x3FFFFFFFL) throw Error("too many DXF entities for one file: export a coarser mesh");
+        writeTables(dxf, *dw, options.unit, options.members, options.spheres, entities);
         writeEntities(dxf, *dw, result, options);
         dxf.writeObjects(*dw);
         dxf.writeObjectsEnd(*dw);

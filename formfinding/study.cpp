@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <dlfcn.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -157,6 +158,33 @@ void copyFileAtomically(const fs::path& from, const fs::path& to) {
       },
       "copy of " + from.string());
 }
+
+// With several cases in parallel, OpenBLAS's own threads (CHOLMOD's supernodal BLAS) only spin
+// against each other: measured 2x the CPU time at --jobs 2 for the same work. One BLAS thread per
+// case while the study runs; looked up at run time, so any other BLAS is left alone.
+class BlasThreadLimit {
+ public:
+  explicit BlasThreadLimit(bool active) {
+    if (!active) return;
+    set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    auto get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    if (!set_ || !get) {
+      set_ = nullptr;
+      return;
+    }
+    previous_ = get();
+    set_(1);
+  }
+  ~BlasThreadLimit() {
+    if (set_) set_(previous_);
+  }
+  BlasThreadLimit(const BlasThreadLimit&) = delete;
+  BlasThreadLimit& operator=(const BlasThreadLimit&) = delete;
+
+ private:
+  void (*set_)(int) = nullptr;
+  int previous_ = 1;
+};
 
 }  // namespace
 
@@ -562,6 +590,7 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
       }
     }
   };
+  BlasThreadLimit blas_limit(jobs > 1);
   std::vector<std::thread> threads;
   for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
   for (auto& t : threads) t.join();

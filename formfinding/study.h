@@ -43,7 +43,7 @@
 // files of an earlier run with other inputs are removed, so every report.json in DIR/cases is
 // the current case's).
 // Ipopt cases run one at a time (a process-wide lock: MUMPS is not thread-safe); newton and flips
-// cases run fully in parallel.
+// cases run fully in parallel, with OpenBLAS limited to one thread while jobs > 1.
 // Resume: a case is skipped when DIR/cases/NAME/case.json has status "converged" or "not
 // converged", its input_hash equals the current one, and the folder reads back consistently
 // (readResultFolder). The input hash is FNV-1a 64 over the merged project JSON (absolute paths)

@@ -443,8 +443,11 @@ void MainWindow::jobSucceeded() {
     setOutcome(outcome);
     const bool converged = outcome->result.converged;
     const QString msg = QString::fromStdString(outcome->result.report.value("message", std::string()));
-    params_->setProgress(tr("solved in %1 s").arg(job_->seconds(), 0, 'f', 2), outcome->result.report.value("iterations", 0),
-                         outcome->result.report.value("equilibrium_residual", 0.0));
+    params_->setStatusText(tr("%1 in %2 s: %3 iterations, equilibrium residual %4")
+                               .arg(converged ? tr("Solved") : tr("Not converged"))
+                               .arg(job_->seconds(), 0, 'f', 2)
+                               .arg(outcome->result.report.value("iterations", 0))
+                               .arg(formatNumber(outcome->result.report.value("equilibrium_residual", 0.0))));
     status_label_->setText(converged ? tr("Solved: %1").arg(msg) : tr("Solved, not converged: %1").arg(msg));
     emit solveFinished(true, msg);
   } else {
@@ -453,6 +456,10 @@ void MainWindow::jobSucceeded() {
     shell_->setPacking(packing->display);
     packing_report_ = packing->report;
     results_->setPackingReport(packing->report);
+    params_->setStatusText(tr("packing %1 in %2 s, tangency %3")
+                               .arg(packing->converged ? tr("converged") : tr("not converged"))
+                               .arg(job_->seconds(), 0, 'f', 2)
+                               .arg(formatNumber(packing->report.value("tangency_max", 0.0))));
     status_label_->setText(packing->converged ? tr("Packing done: %1").arg(packing->message)
                                               : tr("Packing not converged: %1").arg(packing->message));
     emit packingFinished(true, packing->message);
@@ -465,7 +472,7 @@ void MainWindow::jobFailed(const QString& message) {
   cancel_action_->setEnabled(false);
   pack_action_->setEnabled(outcome_ != nullptr);
   const bool solving = job_->name() == "solve";
-  params_->setProgress(solving ? tr("solve failed") : tr("packing failed"), 0, 0);
+  params_->setStatusText(solving ? tr("The solve failed: %1").arg(message) : tr("The packing failed: %1").arg(message));
   status_label_->setText(tr("Failed: %1").arg(message));
   showError(solving ? tr("The solve failed") : tr("The packing failed"), mergeWhy(message));
   if (solving) emit solveFinished(false, message);
@@ -477,7 +484,7 @@ void MainWindow::jobCancelled() {
   solve_action_->setEnabled(true);
   cancel_action_->setEnabled(false);
   pack_action_->setEnabled(outcome_ != nullptr);
-  params_->setProgress(tr("cancelled"), 0, 0);
+  params_->setStatusText(tr("Cancelled."));
   status_label_->setText(tr("Cancelled."));
   if (job_->name() == "solve") emit solveFinished(false, tr("cancelled"));
   else emit packingFinished(false, tr("cancelled"));

@@ -263,3 +263,7 @@ void ParametersPanel::setProgress(const QString& stage, int iteration, double er
 }
 
 }  // namespace ffgui
+
+namespace ffgui {
+void ParametersPanel::setStatusText(const QString& text) { progress_label_->setText(text); }
+}  // namespace ffgui

@@ -34,6 +34,7 @@ class ParametersPanel : public QWidget {
   void refresh();  // reads every value from the document
   void setSolving(bool solving);
   void setProgress(const QString& stage, int iteration, double error);
+  void setStatusText(const QString& text);
 
  signals:
   void solveRequested();

@@ -518,7 +518,7 @@ void ShellView::paintOverlay(QPainter& p) {
   else {
     if (show_members_) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
     if (show_reactions_)
-      key << (reaction_stride_ > 1 ? tr("orange arrows: support reactions (force on the shell), every %1th support")
+      key << (reaction_stride_ > 1 ? tr("orange arrows: support reactions (force on the shell), one arrow per %1 supports")
                                          .arg(reaction_stride_)
                                    : tr("orange arrows: support reactions (force on the shell)"));
   }

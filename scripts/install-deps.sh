@@ -12,4 +12,5 @@ apt-get install -y --no-install-recommends \
   libdxflib-dev nlohmann-json3-dev libcli11-dev libpng-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   xvfb xauth libgl1-mesa-dri \
-  pybind11-dev python3-dev python3-numpy
+  pybind11-dev python3-dev python3-numpy \
+  clang libclang-rt-14-dev

@@ -5,13 +5,15 @@
 //
 // Scripted use (documentation, tests): open the project, solve, optionally run the sphere
 // packing, save a screenshot of the whole main window once the result is shown, and exit 0; any
-// failure prints "formfind-gui: <message>" on stderr and exits 1.
+// failure prints "formfind-gui: <message>" on stderr and exits 1 (2 when a shell came back but is
+// not converged, as `formfind solve` reports it; the screenshot is still taken).
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <QTimer>
 
 #include <iostream>
+#include <memory>
 
 #include "gui/main_window.h"
 #include "gui/plan_view.h"
@@ -77,11 +79,12 @@ int main(int argc, char** argv) {
   const bool do_quit = parser.isSet(quit);
   const QStringList zoom = parser.value(plan_zoom).split(',', Qt::SkipEmptyParts);
   if (parser.isSet(plan_zoom) && zoom.size() != 3) return fail("--plan-zoom needs F,X,Y");
-  auto finish = [&window, screenshot, do_quit, zoom]() {
+  auto exit_code = std::make_shared<int>(0);  // 2: a shell came back, but not converged
+  auto finish = [&window, screenshot, do_quit, zoom, exit_code]() {
     if (zoom.size() == 3)
       window.planView()->zoomAt(QPointF(zoom[1].toDouble(), zoom[2].toDouble()), zoom[0].toDouble());
     // Let the views render the result before grabbing the window.
-    QTimer::singleShot(300, &window, [&window, screenshot, do_quit] {
+    QTimer::singleShot(300, &window, [&window, screenshot, do_quit, exit_code] {
       if (!screenshot.isEmpty()) {
         const QImage image = window.grab().toImage();
         if (image.isNull() || !image.save(screenshot)) {
@@ -91,17 +94,21 @@ int main(int argc, char** argv) {
         std::cout << "formfind-gui: screenshot " << screenshot.toStdString() << " (" << image.width() << "x"
                   << image.height() << ")" << std::endl;
       }
-      if (do_quit) QCoreApplication::exit(0);
+      if (do_quit) QCoreApplication::exit(*exit_code);
     });
   };
   if (parser.isSet(run)) {
     if (!parser.isSet(open)) return fail("--run needs --open PROJECT");
     const bool do_pack = parser.isSet(pack);
     QObject::connect(&window, &ffgui::MainWindow::solveFinished, &window,
-                     [&window, finish, do_pack](bool ok, const QString& message) {
+                     [&window, finish, do_pack, exit_code](bool ok, const QString& message) {
                        if (!ok) {
                          fail("solve failed: " + message);
                          return;
+                       }
+                       if (window.outcome() && !window.outcome()->result.converged) {
+                         std::cerr << "formfind-gui: the shell is not converged: " << message.toStdString() << std::endl;
+                         *exit_code = 2;
                        }
                        if (do_pack) window.runPacking();
                        else finish();

@@ -321,7 +321,8 @@ void ShellView::rebuild() {
       int seen = 0;
       for (int i = 0; rmax > 0 && i < nv; ++i) {
         if (!r.support[i]) continue;
-        if (seen++ % reaction_stride_ != 0) continue;
+        const bool pillar = !r.shell.is_boundary(r.shell.vertex_handle(i));
+        if (seen++ % reaction_stride_ != 0 && !pillar) continue;  // pillars always get theirs
         const Vec3 R = r.reaction.row(i);
         const double m = R.norm() / rmax;
         if (m < 1e-3) continue;

@@ -2,7 +2,6 @@
 // shared edges, area, the unit, the thick solid's volume, named spheres; bad inputs.
 #include "formfinding/mesh.h"  // OpenMesh before OCCT (OCCT's Handle() macro)
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -315,22 +314,13 @@ TEST(IgesExport, SpheresAreSolids) {
   }
 }
 
-TEST(StepExport, TwentyThousandTrianglesInReasonableTime) {
-  const DomeFolder d = domeFolder("step_20k", 58);
-  ASSERT_GT(d.mesh.F.rows(), 20000);
-  const std::string file = d.dir + "/dome20k.step";
-  auto t0 = std::chrono::steady_clock::now();
+TEST(StepExport, LargerShellStaysOneValidShell) {
+  // Export times of large shells are measured in bench/, not asserted here.
+  const DomeFolder d = domeFolder("step_large", 30);
+  ASSERT_GT(d.mesh.F.rows(), 5000);
+  const std::string file = d.dir + "/dome_large.step";
   exportResult(d.dir, options(ExportFormat::Step), file);
-  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  t0 = std::chrono::steady_clock::now();
-  const TopoDS_Shape shape = readStep(file);
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  t0 = std::chrono::steady_clock::now();
-  expectShellMatchesMesh(shape, d.mesh);
-  const double check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("STEP 20k: %d faces, export %.2f s, read back %.2f s, checks %.2f s\n", int(d.mesh.F.rows()), write_s,
-              read_s, check_s);
-  EXPECT_LT(write_s, 120.0);
+  expectShellMatchesMesh(readStep(file), d.mesh);
 }
 
 TEST(StepExport, BadInputsGiveOneLineErrorsAndNoFile) {

@@ -17,6 +17,7 @@ namespace {
 struct SolveArgs {
   std::string project, out, method;
   bool quiet = false;
+  int max_iterations = 0;  // 0: the library defaults
 };
 
 ff::cli::CommandRegistrar registrar(
@@ -27,6 +28,9 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("-o,--output", args->out, "output folder (created if missing)")->required();
       sub.add_option("--method", args->method, "override the project's method: newton | ipopt | flips");
       sub.add_flag("-q,--quiet", args->quiet, "no progress lines");
+      sub.add_option("--max-iterations", args->max_iterations,
+                     "iteration limit of each weight solve (Newton on C, Ipopt); default 100 Newton / 1000 Ipopt")
+          ->check(CLI::PositiveNumber);
       return [args]() {
         using Clock = std::chrono::steady_clock;
         const auto start = Clock::now();
@@ -53,7 +57,9 @@ ff::cli::CommandRegistrar registrar(
           }
           return true;
         };
-        const ff::SelfSupportingResult r = ff::solveSelfSupporting(problem, {}, progress);
+        ff::SelfSupportingOptions options;
+        if (args->max_iterations > 0) options.capacity.max_iterations = options.ipopt.max_iterations = args->max_iterations;
+        const ff::SelfSupportingResult r = ff::solveSelfSupporting(problem, options, progress);
         ff::writeResultFolder(args->out, r);
 
         std::printf("  H %.6g, stress scale %.6g, max height %.6g, %d iteration(s)", r.H, r.stress_scale, r.max_height,

@@ -1,0 +1,275 @@
+#include "formfinding/reequilibrate.h"
+
+#include <chrono>
+#include <cstdio>
+#include <ostream>
+
+#include "formfinding/atomic_file.h"
+#include "formfinding/error.h"
+#include "formfinding/load_map.h"
+#include "formfinding/mesh_io.h"
+#include "formfinding/result_folder.h"
+#include "formfinding/supports.h"
+#include "formfinding/tangency.h"
+
+namespace ff {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Plan faces that are not counter-clockwise seen from +z (folded in plan).
+int foldedPlanFaces(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
+  int n = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
+    const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    if (!(area2 > 0)) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions options,
+                              const PackingProgress& progress) {
+  const TriMesh& shell = result.shell;
+  if (result.support.size() != shell.n_vertices())
+    throw Error("packSolvedShell: support flags (" + std::to_string(result.support.size()) + ") do not match the shell's " +
+                std::to_string(shell.n_vertices()) + " vertices");
+  const std::vector<bool> boundary = boundaryVertices(shell);
+  for (size_t i = 0; i < result.support.size(); ++i)
+    if (result.support[i] && !boundary[i]) options.fixed_vertices.push_back(static_cast<int>(i));
+  options.boundary = BoundaryMode::Slide;
+  return packMesh(shell, shell, options, progress);
+}
+
+void ReequilibrateOptions::validate() const {
+  packing.validate();
+  solve.validate();
+  if (rounds <= 0 || rounds > 1000) throw Error("reequilibrate rounds must be in 1..1000, not " + std::to_string(rounds));
+}
+
+ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
+                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options) {
+  options.validate();
+  if (!loads_on_plan) throw Error("packAndReequilibrate: no load function given (loads must be recomputed on the packed plan)");
+  const auto start = Clock::now();
+  ReequilibrateResult out;
+  out.shell = initial;
+  const double plan_z = problem.plan.n_vertices() ? problem.plan.point(*problem.plan.vertices_begin())[2] : 0.0;
+  {
+    const TangencyMeasure t = measureTangency(initial.shell);
+    out.initial_tangency_max = t.max;
+  }
+  std::string failure;
+  for (int k = 1; k <= options.rounds; ++k) {
+    ReequilibrateRound r;
+    r.round = k;
+    const auto t_pack = Clock::now();
+    PackingResult packed = packSolvedShell(out.shell, options.packing);
+    r.pack_seconds = since(t_pack);
+    r.pack_tangency_max = packed.tangency_max;
+    r.pack_tangency_rms = packed.tangency_rms;
+    r.pack_hausdorff = packed.hausdorff;
+    r.pack_min_angle_deg = packed.min_angle_deg;
+    r.pack_folded_faces = packed.folded_faces;
+    r.pack_iterations = packed.iterations;
+    r.pack_converged = packed.converged;
+    if (packed.folded_faces > 0) {
+      failure = "round " + std::to_string(k) + ": the packing folded " + std::to_string(packed.folded_faces) +
+                " face(s) (" + packed.message + "); kept the shell of the previous round";
+      out.packing = std::move(packed);
+      out.rounds.push_back(r);
+      break;
+    }
+    // The packed plan: packed x, y; the plan's z; the packed (= current shell's) faces.
+    Eigen::MatrixX3d X = vertexMatrix(packed.mesh);
+    X.col(2).setConstant(plan_z);
+    const Eigen::MatrixX3i F = faceMatrix(packed.mesh);
+    const int plan_folds = foldedPlanFaces(X, F);
+    if (plan_folds > 0) {
+      failure = "round " + std::to_string(k) + ": the packed shell folds over itself in plan (" +
+                std::to_string(plan_folds) + " face(s)); kept the shell of the previous round";
+      out.packing = std::move(packed);
+      r.folded_faces = plan_folds;
+      out.rounds.push_back(r);
+      break;
+    }
+    ShellProblem next = problem;
+    next.plan = buildMesh(X, F);
+    next.loads = loads_on_plan(next.plan);
+    if (next.loads.size() != static_cast<Eigen::Index>(next.plan.n_vertices()))
+      throw Error("packAndReequilibrate: the load function returned " + std::to_string(next.loads.size()) +
+                  " loads for " + std::to_string(next.plan.n_vertices()) + " vertices");
+    const auto t_solve = Clock::now();
+    SelfSupportingResult solved;
+    try {
+      solved = solveSelfSupporting(next, options.solve);
+    } catch (const Error& e) {
+      failure = "round " + std::to_string(k) + ": the re-solve on the packed plan failed: " + e.what() +
+                "; kept the shell of the previous round";
+      out.packing = std::move(packed);
+      out.rounds.push_back(r);
+      break;
+    }
+    r.solve_seconds = since(t_solve);
+    const TangencyMeasure t = measureTangency(solved.shell);
+    r.tangency_max = t.max;
+    r.tangency_rms = t.rms;
+    const Eigen::MatrixX3d SX = vertexMatrix(solved.shell);
+    const Eigen::MatrixX3i SF = faceMatrix(solved.shell);
+    r.min_angle_deg = minimumAngleDeg(SX, SF);
+    r.folded_faces = foldedPlanFaces(SX, SF);
+    r.equilibrium_residual = solved.equilibrium_residual;
+    r.min_dual_length = solved.min_dual_length;
+    r.capacity_residual = solved.capacity_residual;
+    r.max_height = solved.max_height;
+    r.tension_edges = solved.tension_edges;
+    r.solve_converged = solved.converged;
+    out.rounds.push_back(r);
+    out.shell = std::move(solved);
+    out.packing = std::move(packed);
+    if (r.tangency_max <= options.packing.tolerance) break;
+  }
+  const TangencyMeasure t = measureTangency(out.shell.shell);
+  out.tangency_max = t.max;
+  out.tangency_rms = t.rms;
+  out.radii = t.radius;
+  const Eigen::MatrixX3d SX = vertexMatrix(out.shell.shell);
+  const Eigen::MatrixX3i SF = faceMatrix(out.shell.shell);
+  out.min_angle_deg = minimumAngleDeg(SX, SF);
+  out.folded_faces = foldedPlanFaces(SX, SF);
+  const bool tangent = out.tangency_max <= options.packing.tolerance;
+  out.converged = failure.empty() && tangent && out.shell.converged && out.folded_faces == 0;
+  char line[512];
+  if (!failure.empty()) {
+    out.message = failure;
+  } else if (!out.shell.converged) {
+    out.message = "the final re-solved shell is not self-supporting: " + out.shell.message;
+  } else if (!tangent) {
+    std::snprintf(line, sizeof line,
+                  "packing and equilibrium cannot both be met after %d round(s): the re-solved shell is in "
+                  "equilibrium (residual %.2e) but its tangency_max %.3e is above the tolerance %.1e "
+                  "(initial shell %.3e, last packing %.3e)",
+                  static_cast<int>(out.rounds.size()), out.shell.equilibrium_residual, out.tangency_max,
+                  options.packing.tolerance, out.initial_tangency_max,
+                  out.rounds.empty() ? 0.0 : out.rounds.back().pack_tangency_max);
+    out.message = line;
+  } else {
+    std::snprintf(line, sizeof line,
+                  "packed and self-supporting after %d round(s): tangency_max %.3e, equilibrium residual %.2e",
+                  static_cast<int>(out.rounds.size()), out.tangency_max, out.shell.equilibrium_residual);
+    out.message = line;
+  }
+  out.seconds = since(start);
+  return out;
+}
+
+ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options) {
+  options.validate();
+  const ShellProblem problem = buildShellProblem(project);
+  const SelfSupportingResult initial = solveSelfSupporting(problem, options.solve);
+  const LoadSpec spec = project.loads;
+  return packAndReequilibrate(problem, initial, [spec](const TriMesh& plan) { return computeVertexLoads(plan, spec); },
+                              options);
+}
+
+nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {
+  nlohmann::json history = nlohmann::json::array();
+  for (const auto& it : r.history)
+    history.push_back({{"outer", it.outer}, {"evaluations", it.evaluations}, {"energy", it.energy},
+                       {"tangency_max", it.tangency_max}, {"seconds", it.seconds}});
+  const bool degoes = o.method == PackingMethod::DeGoes;
+  const char* weighting = o.weighting == TriangleWeighting::Fixed     ? "fixed"
+                          : o.weighting == TriangleWeighting::Uniform ? "uniform"
+                                                                      : "current";
+  return {{"method", degoes ? "degoes" : "schiftner"},
+          {"weighting", degoes ? weighting : "none"},
+          {"weight_update", degoes ? (o.weight_update == WeightUpdate::Alternate ? "alternate" : "every") : "none"},
+          {"solver", o.inner_solver == InnerSolver::Lbfgs ? "lbfgs" : "gauss-newton"},
+          {"pinned", o.fixed_vertices.size()},
+          {"iterations", r.iterations},
+          {"evaluations", r.evaluations},
+          {"energy", r.energy},
+          {"tangency_max", r.tangency_max},
+          {"tangency_rms", r.tangency_rms},
+          {"tolerance", o.tolerance},
+          {"hausdorff", r.hausdorff},
+          {"min_angle_deg", r.min_angle_deg},
+          {"folded_faces", r.folded_faces},
+          {"vertices", r.mesh.n_vertices()},
+          {"faces", r.mesh.n_faces()},
+          {"seconds", r.seconds},
+          {"converged", r.converged},
+          {"message", r.message},
+          {"history", history}};
+}
+
+nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const ReequilibrateOptions& o) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const auto& k : r.rounds)
+    rounds.push_back({{"round", k.round},
+                      {"packing",
+                       {{"tangency_max", k.pack_tangency_max},
+                        {"tangency_rms", k.pack_tangency_rms},
+                        {"hausdorff", k.pack_hausdorff},
+                        {"min_angle_deg", k.pack_min_angle_deg},
+                        {"folded_faces", k.pack_folded_faces},
+                        {"iterations", k.pack_iterations},
+                        {"converged", k.pack_converged},
+                        {"seconds", k.pack_seconds}}},
+                      {"solve",
+                       {{"tangency_max", k.tangency_max},
+                        {"tangency_rms", k.tangency_rms},
+                        {"min_angle_deg", k.min_angle_deg},
+                        {"folded_faces", k.folded_faces},
+                        {"equilibrium_residual", k.equilibrium_residual},
+                        {"min_dual_length", k.min_dual_length},
+                        {"tension_edges", k.tension_edges},
+                        {"capacity_residual", k.capacity_residual},
+                        {"max_height", k.max_height},
+                        {"converged", k.solve_converged},
+                        {"seconds", k.solve_seconds}}}});
+  nlohmann::json final_figures = {{"tangency_max", r.tangency_max},
+                                  {"tangency_rms", r.tangency_rms},
+                                  {"hausdorff", r.packing.hausdorff},
+                                  {"min_angle_deg", r.min_angle_deg},
+                                  {"folded_faces", r.folded_faces},
+                                  {"equilibrium_residual", r.shell.equilibrium_residual},
+                                  {"min_dual_length", r.shell.min_dual_length},
+                                  {"tension_edges", r.shell.tension_edges},
+                                  {"capacity_residual", r.shell.capacity_residual},
+                                  {"max_height", r.shell.max_height}};
+  return {{"reequilibrate", true},
+          {"rounds_requested", o.rounds},
+          {"rounds", rounds},
+          {"initial_tangency_max", r.initial_tangency_max},
+          {"tolerance", o.packing.tolerance},
+          {"final", final_figures},
+          {"hausdorff_note", "hausdorff: the last packing against the shell it packed"},
+          {"packing", packingReport(r.packing, o.packing)},
+          {"solve", solveReport(r.shell)},
+          {"converged", r.converged},
+          {"message", r.message},
+          {"seconds", r.seconds}};
+}
+
+void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii) {
+  if (radii.size() != static_cast<Eigen::Index>(mesh.n_vertices()))
+    throw Error("writePackingFiles: " + std::to_string(radii.size()) + " radii for " +
+                std::to_string(mesh.n_vertices()) + " vertices");
+  saveMesh(mesh, dir + "/packed.obj");
+  writeFileAtomically(dir + "/spheres.csv", [&](std::ostream& s) {
+    s << "id,x,y,z,radius\n";
+    char line[160];
+    for (auto v : mesh.vertices()) {
+      const auto p = mesh.point(v);
+      std::snprintf(line, sizeof line, "%d,%.17g,%.17g,%.17g,%.17g\n", v.idx(), p[0], p[1], p[2], radii[v.idx()]);
+      s << line;
+    }
+  });
+}
+
+}  // namespace ff

@@ -1,0 +1,92 @@
+#pragma once
+// Sphere packing of a solved self-supporting shell, and the alternation of packing with
+// re-equilibrium (issue 4, `--reequilibrate`), callable from the CLI, the GUI and Python.
+//
+// packSolvedShell: packs result.shell on itself as reference (sphere_packing.h). Supports stay
+// supports: boundary supports slide along the shell's boundary (BoundaryMode::Slide), interior
+// supports (pillars) are fixed_vertices (appended to options.fixed_vertices).
+//
+// packAndReequilibrate: round k = 1..rounds:
+//   1. pack the current shell S_k (packSolvedShell);
+//   2. new plan = the packed shell's x, y with the plan's z, the packed faces (= S_k's faces);
+//   3. loads recomputed on the new plan (`loads_on_plan`; the Project overload uses
+//      computeVertexLoads with the project's load spec), same supports, support heights, H spec,
+//      rise, method and self weight; solveSelfSupporting gives S_{k+1}.
+//   4. the tangency of S_{k+1} (tangency.h, from the mesh alone) is measured; the loop stops as
+//      soon as it is <= options.packing.tolerance.
+// The final shell is always a re-solved (self-supporting) shell. converged = the final solve
+// converged AND final tangency_max <= tolerance AND no folded plan face; otherwise converged =
+// false and `message` says which of the two (packing, equilibrium) could not be met.
+// A solve that throws inside the loop ends it: the last good shell is kept, converged = false,
+// the message names the round. Bad options throw ff::Error before any work.
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "formfinding/project.h"
+#include "formfinding/self_supporting.h"
+#include "formfinding/sphere_packing.h"
+
+namespace ff {
+
+PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions options,
+                              const PackingProgress& progress = {});
+
+// Vertex loads (force, >= 0, #V) on a plan with the original vertex order.
+using LoadsOnPlan = std::function<Eigen::VectorXd(const TriMesh& plan)>;
+
+struct ReequilibrateOptions {
+  PackingOptions packing;        // tolerance = the tangency the final shell must meet
+  SelfSupportingOptions solve;
+  int rounds = 3;                // packing / re-solve alternations, > 0
+  void validate() const;         // throws ff::Error naming the bad option
+};
+
+// Figures of one round: the packing (of the shell before the re-solve) and the re-solved shell.
+struct ReequilibrateRound {
+  int round = 0;
+  // packing of S_k
+  double pack_tangency_max = 0, pack_tangency_rms = 0, pack_hausdorff = 0, pack_min_angle_deg = 0;
+  int pack_folded_faces = 0, pack_iterations = 0;
+  bool pack_converged = false;
+  double pack_seconds = 0;
+  // re-solved shell S_{k+1}
+  double tangency_max = 0, tangency_rms = 0;  // of S_{k+1}
+  double min_angle_deg = 0;                   // of S_{k+1} (3D)
+  int folded_faces = 0;                       // plan faces of S_{k+1} not counter-clockwise
+  double equilibrium_residual = 0, min_dual_length = 0, capacity_residual = 0, max_height = 0;
+  int tension_edges = 0;
+  bool solve_converged = false;
+  double solve_seconds = 0;
+};
+
+struct ReequilibrateResult {
+  SelfSupportingResult shell;    // the final, re-solved shell (or the initial solve if round 1 failed)
+  PackingResult packing;         // the last packing
+  std::vector<ReequilibrateRound> rounds;
+  double initial_tangency_max = 0;  // of the initial solved shell
+  double tangency_max = 0, tangency_rms = 0, min_angle_deg = 0;  // of the final shell
+  int folded_faces = 0;
+  Eigen::VectorXd radii;         // #V sphere radii of the final shell (mean corner tangent length)
+  bool converged = false;
+  std::string message;
+  double seconds = 0;
+};
+
+// `initial`: the solved shell of `problem` (solveSelfSupporting(problem, options.solve)).
+ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
+                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options);
+// Builds the problem from the project, solves it, and runs the loop with the project's load spec.
+ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options);
+
+// report.json content: packing and solve figures per round and at the end.
+nlohmann::json reequilibrateReport(const ReequilibrateResult& result, const ReequilibrateOptions& options);
+// packing report (packing_report.json / report.json of formfind pack) of one packing result.
+nlohmann::json packingReport(const PackingResult& result, const PackingOptions& options);
+// Writes DIR/packed.obj (mesh) and DIR/spheres.csv (id,x,y,z,radius) atomically.
+void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii);
+
+}  // namespace ff

@@ -1,0 +1,137 @@
+// Packing of a solved dome shell and the packing / re-equilibrium alternation (issue 4), and the
+// project file's "packing" section.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "formfinding/error.h"
+#include "formfinding/load_map.h"
+#include "formfinding/packing_spec.h"
+#include "formfinding/plan_mesher.h"
+#include "formfinding/reequilibrate.h"
+#include "formfinding/supports.h"
+#include "formfinding/tangency.h"
+
+namespace {
+
+// A disk of radius 5 (the dome project's outline, coarser), uniform load 1, boundary supports.
+ff::ShellProblem smallDome(double max_edge) {
+  ff::Outline outline;
+  const int n = 48;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    outline.outer.emplace_back(5 * std::cos(a), 5 * std::sin(a));
+  }
+  ff::PlanMeshOptions mo;
+  mo.max_edge = max_edge;
+  ff::ShellProblem p;
+  p.plan = ff::meshPlan(outline, mo).mesh;
+  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
+  p.support = ff::boundaryVertices(p.plan);
+  p.support_height = Eigen::VectorXd::Zero(p.plan.n_vertices());
+  p.method = ff::CompressionMethod::Newton;
+  return p;
+}
+
+TEST(PackSolvedShell, DomeShellPacksOnItself) {
+  const ff::ShellProblem p = smallDome(0.6);
+  ASSERT_GT(p.plan.n_vertices(), 100u);
+  ASSERT_LT(p.plan.n_vertices(), 800u);
+  const ff::SelfSupportingResult shell = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(shell.converged) << shell.message;
+  const double before = ff::measureTangency(shell.shell).max;
+  const ff::PackingResult r = ff::packSolvedShell(shell, {});
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LT(r.tangency_max, 1e-8);
+  EXPECT_LT(r.hausdorff, 1e-3);
+  EXPECT_EQ(r.folded_faces, 0);
+  EXPECT_GT(r.min_angle_deg, 5.0);
+  EXPECT_GT(before, 1e-3);  // the solved shell was not a packing to begin with
+  // Supports stay supports: boundary vertices stay on the rim (radius 5 polygon, z = 0).
+  for (auto v : r.mesh.vertices())
+    if (shell.support[v.idx()]) EXPECT_NEAR(r.mesh.point(v)[2], 0.0, 1e-9);
+  // The tangency measure of the returned mesh agrees with the reported one.
+  EXPECT_NEAR(ff::measureTangency(r.mesh).max, r.tangency_max, 1e-12);
+}
+
+TEST(PackAndReequilibrate, DomeEndsSelfSupportingWithFiguresReported) {
+  const ff::ShellProblem p = smallDome(0.6);
+  const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+  ff::ReequilibrateOptions o;
+  o.rounds = 4;
+  const ff::ReequilibrateResult r =
+      ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
+  ASSERT_FALSE(r.rounds.empty());
+  EXPECT_TRUE(r.shell.converged) << r.shell.message;
+  EXPECT_LT(r.shell.equilibrium_residual, 1e-10);
+  EXPECT_EQ(r.folded_faces, 0);
+  EXPECT_GT(r.min_angle_deg, 5.0);
+  // Equilibrium of the final shell recomputed here: sum_j q_ij (z_i - z_j) = rho_i at free vertices.
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(r.shell.heights.size());
+  for (Eigen::Index e = 0; e < r.shell.edges.rows(); ++e) {
+    const int i = r.shell.edges(e, 0), j = r.shell.edges(e, 1);
+    const double f = r.shell.force_densities[e] * (r.shell.heights[i] - r.shell.heights[j]);
+    sum[i] += f;
+    sum[j] -= f;
+  }
+  for (Eigen::Index i = 0; i < sum.size(); ++i)
+    if (!r.shell.support[i]) EXPECT_NEAR(sum[i], r.shell.loads[i], 1e-9 * r.shell.loads.maxCoeff());
+  // Loads were recomputed on the packed plan: the total still equals the plan area (uniform 1).
+  EXPECT_NEAR(r.shell.loads.sum(), ff::meshArea([&] {
+    ff::TriMesh plan = r.shell.shell;
+    for (auto v : plan.vertices()) plan.point(v)[2] = 0;
+    return plan;
+  }()), 1e-9);
+  // Packing figures are reported per round; tangency improved on the initial shell.
+  for (const auto& k : r.rounds) {
+    EXPECT_EQ(k.pack_folded_faces, 0);
+    EXPECT_GE(k.pack_tangency_max, 0);
+    EXPECT_GE(k.pack_hausdorff, 0);
+  }
+  EXPECT_LT(r.tangency_max, r.initial_tangency_max);
+  EXPECT_NEAR(ff::measureTangency(r.shell.shell).max, r.tangency_max, 1e-14);
+  // converged iff both are met; the message is honest either way.
+  EXPECT_EQ(r.converged, r.tangency_max <= o.packing.tolerance && r.shell.converged) << r.message;
+  if (!r.converged) EXPECT_NE(r.message.find("tangency_max"), std::string::npos) << r.message;
+  const nlohmann::json report = ff::reequilibrateReport(r, o);
+  EXPECT_EQ(report["rounds"].size(), r.rounds.size());
+  for (const char* key : {"tangency_max", "tangency_rms", "hausdorff", "min_angle_deg", "folded_faces",
+                          "equilibrium_residual", "min_dual_length", "tension_edges", "capacity_residual", "max_height"})
+    EXPECT_TRUE(report["final"].contains(key)) << key;
+  std::printf("reequilibrate: %zu vertices, %zu rounds, initial tangency %.3e, final %.3e, residual %.2e: %s\n",
+              p.plan.n_vertices(), r.rounds.size(), r.initial_tangency_max, r.tangency_max,
+              r.shell.equilibrium_residual, r.message.c_str());
+}
+
+TEST(PackingSpec, ParsesAndRejectsBadKeys) {
+  const ff::PackingSpec s = ff::parsePackingSection(nlohmann::json::parse(
+      R"({"method": "degoes", "iterations": 20, "tolerance": 1e-9, "weighting": "uniform", "reequilibrate": true, "rounds": 5})"));
+  EXPECT_EQ(s.options.method, ff::PackingMethod::DeGoes);
+  EXPECT_EQ(s.options.max_outer_iterations, 20);
+  EXPECT_DOUBLE_EQ(s.options.tolerance, 1e-9);
+  EXPECT_EQ(s.options.weighting, ff::TriangleWeighting::Uniform);
+  EXPECT_TRUE(s.reequilibrate);
+  EXPECT_EQ(s.rounds, 5);
+  EXPECT_EQ(ff::parsePackingSpec(nlohmann::json::object()).max_outer_iterations, ff::PackingOptions{}.max_outer_iterations);
+  EXPECT_EQ(ff::parsePackingSpec(R"({"method": "schiftner"})"_json).method, ff::PackingMethod::Schiftner);
+  auto message = [](const char* text) {
+    try {
+      ff::parsePackingSection(nlohmann::json::parse(text));
+    } catch (const ff::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(R"({"iteratons": 3})").find("packing.iteratons"), std::string::npos);
+  EXPECT_NE(message(R"({"iterations": "3"})").find("packing.iterations"), std::string::npos);
+  EXPECT_NE(message(R"({"iterations": 0})").find("packing.iterations"), std::string::npos);
+  EXPECT_NE(message(R"({"iterations": 2.5})").find("packing.iterations"), std::string::npos);
+  EXPECT_NE(message(R"({"tolerance": -1})").find("packing.tolerance"), std::string::npos);
+  EXPECT_NE(message(R"({"method": "foo"})").find("packing.method"), std::string::npos);
+  EXPECT_NE(message(R"({"weighting": 1})").find("packing.weighting"), std::string::npos);
+  EXPECT_NE(message(R"({"reequilibrate": "yes"})").find("packing.reequilibrate"), std::string::npos);
+  EXPECT_NE(message(R"({"rounds": -2})").find("packing.rounds"), std::string::npos);
+  EXPECT_NE(message(R"([1, 2])").find("packing"), std::string::npos);
+}
+
+}  // namespace

@@ -15,6 +15,21 @@
 
 namespace ffgui {
 
+namespace {
+std::vector<std::pair<int, int>> uniqueEdges(const Eigen::MatrixX3i& F) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(F.rows() * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+}  // namespace
+
 PlanView::PlanView(QWidget* parent) : QWidget(parent) {
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
@@ -35,14 +50,7 @@ void PlanView::documentReset() {
   outcome_.reset();
   if (doc_ && doc_->hasPlan()) {
     const Eigen::MatrixX3i& F = doc_->planFaces();
-    edges_.reserve(F.rows() * 3);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int a = F(f, k), b = F(f, (k + 1) % 3);
-        edges_.emplace_back(std::min(a, b), std::max(a, b));
-      }
-    std::sort(edges_.begin(), edges_.end());
-    edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+    edges_ = uniqueEdges(F);
     brush_radius_ = 4 * doc_->meanEdgeLength();
   }
   fit();
@@ -50,6 +58,9 @@ void PlanView::documentReset() {
 
 void PlanView::setResult(SolveOutcomePtr outcome) {
   outcome_ = std::move(outcome);
+  // After flips the solved triangulation differs from the plan's: draw the solved one.
+  result_edges_.clear();
+  if (outcome_ && outcome_->result.numFaces() > 0) result_edges_ = uniqueEdges(outcome_->result.F);
   invalidate();
 }
 
@@ -168,10 +179,13 @@ void PlanView::render(QImage& image) const {
   p.setRenderHint(QPainter::Antialiasing, true);
 
   // Mesh edges (hidden when they would be denser than 3 px).
+  const bool current_result = outcome_ && outcome_->document_revision == doc_->revision() &&
+                              outcome_->result.numVertices() == doc_->numVertices() && !result_edges_.empty();
   if (layer(Mesh) && edge_px > 3) {
+    const std::vector<std::pair<int, int>>& edges = current_result ? result_edges_ : edges_;
     std::vector<QLineF> lines;
-    lines.reserve(edges_.size());
-    for (const auto& e : edges_) lines.emplace_back(S[e.first], S[e.second]);
+    lines.reserve(edges.size());
+    for (const auto& e : edges) lines.emplace_back(S[e.first], S[e.second]);
     p.setPen(QPen(QColor(110, 110, 110, 120), edge_px > 12 ? 0.9 : 0.6));
     p.drawLines(lines.data(), static_cast<int>(lines.size()));
   }

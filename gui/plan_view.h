@@ -82,7 +82,8 @@ class PlanView : public QWidget {
   ProjectDocument* doc_ = nullptr;
   QUndoStack* undo_ = nullptr;
   SolveOutcomePtr outcome_;
-  std::vector<std::pair<int, int>> edges_;  // unique plan edges
+  std::vector<std::pair<int, int>> edges_;         // unique plan edges
+  std::vector<std::pair<int, int>> result_edges_;  // the solved triangulation's (after flips)
   Tool tool_ = Tool::Navigate;
   int layers_ = Mesh | Loads | Supports | ForceDiagram | Weights | Legend;
   double scale_ = 1;        // pixels per plan unit

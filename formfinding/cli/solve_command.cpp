@@ -8,6 +8,7 @@
 #include "formfinding/atomic_file.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/error.h"
+#include "formfinding/export.h"
 #include "formfinding/project.h"
 #include "formfinding/result_folder.h"
 #include "formfinding/self_supporting.h"
@@ -36,6 +37,8 @@ ff::cli::CommandRegistrar registrar(
         const auto start = Clock::now();
         ff::prepareOutputFolder(args->out);  // fail fast, before any work
         const ff::Project project = ff::loadProject(args->project);
+        // The project's "export" list is checked before the solve so a bad entry fails fast.
+        const std::vector<ff::ExportRequest> exports = ff::parseExportList(project.exports, project.units);
         ff::ShellProblem problem = ff::buildShellProblem(project);
         if (!args->method.empty()) problem.method = ff::parseCompressionMethod(args->method);
         int n_support = 0;
@@ -71,6 +74,7 @@ ff::cli::CommandRegistrar registrar(
                     r.equilibrium_residual, r.min_dual_length, r.tension_edges, r.capacity_residual);
         std::printf("  total load %.6g, total reaction %.6g; %.3f s (weights %.3f, heights %.3f) -> %s\n", r.total_load,
                     r.total_reaction, r.seconds_total, r.seconds_weights, r.seconds_heights, args->out.c_str());
+        for (const std::string& file : ff::runExports(args->out, exports)) std::printf("  exported %s\n", file.c_str());
         if (!r.converged) {
           std::printf("solve: NOT converged: %s\n", r.message.c_str());
           std::fprintf(stderr, "formfind solve: not converged: %s (results written with \"converged\": false)\n",

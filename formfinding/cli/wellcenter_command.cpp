@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formfinding/atomic_file.h"
+#include "formfinding/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/error.h"
 #include "formfinding/mesh_io.h"
@@ -58,15 +59,16 @@ ff::cli::CommandRegistrar registrar(
         o.fixed_vertices = a->pins;
         const ff::WellCenteringResult w = ff::wellCenterMesh(mesh, reference, o);
         const ff::PackingResult& r = w.optimization;
-        ff::saveMesh(r.mesh, a->out + "/wellcentered.obj");
-        ff::writeFileAtomically(a->out + "/weights.csv", [&](std::ostream& s) {
+        ff::AtomicFileSet files;  // all three files or none: an earlier result survives a failure
+        files.write(a->out + "/wellcentered.obj", [&](const std::string& path) { ff::saveMesh(r.mesh, path); });
+        files.write(a->out + "/weights.csv", [&](const std::string& path) { ff::writeFileAtomically(path, [&](std::ostream& s) {
           s << "id,weight\n";
           char line[64];
           for (Eigen::Index v = 0; v < r.weights.size(); ++v) {
             std::snprintf(line, sizeof line, "%d,%.17g\n", static_cast<int>(v), r.weights[v]);
             s << line;
           }
-        });
+        }); });
         const bool ok = r.converged;
         nlohmann::json report = {{"method", "wellcenter"},
                                  {"weighting", a->weighting},
@@ -84,7 +86,10 @@ ff::cli::CommandRegistrar registrar(
                                  {"seconds", r.seconds},
                                  {"converged", ok},
                                  {"message", r.message}};
-        ff::writeFileAtomically(a->out + "/report.json", [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+        files.write(a->out + "/report.json", [&](const std::string& path) {
+          ff::writeFileAtomically(path, [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+        });
+        files.commit();
         std::printf("wellcenter: %s, dual vertices outside their triangles: %d circumcentric, %d weights only, %d after "
                     "(of %zu), min angle %.2f deg, %d folded, %.2f s -> %s\n",
                     ok ? "converged" : "NOT converged", w.outside_circumcentric, w.outside_weights_only,

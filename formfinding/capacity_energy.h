@@ -15,6 +15,9 @@
 
 namespace ff {
 
+// C(w) for #V weights and #V targets (one O(#F) pass; no object needed).
+double capacityEnergy(const WeightedTriangulation& wt, const Eigen::VectorXd& w, const Eigen::VectorXd& targets);
+
 class CapacityEnergy {
  public:
   CapacityEnergy(const WeightedTriangulation& wt, Eigen::VectorXd targets);

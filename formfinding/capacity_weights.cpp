@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "formfinding/capacity_energy.h"
 #include "formfinding/error.h"
 #include "formfinding/laplacian.h"
 
@@ -32,28 +33,9 @@ class ReducedCapacity : public NewtonProblem {
     for (size_t r = 0; r < vertex_of_.size(); ++r) base_[vertex_of_[r]] = x[r];
     return base_;
   }
-  double value(const Eigen::VectorXd& x) override {
-    const Eigen::VectorXd& w = expand(x);
-    const Eigen::MatrixX3d h = wt_.heights(w);
-    const auto& F = wt_.faces();
-    const auto& FE = wt_.faceEdges();
-    const auto& l = wt_.edgeLengths();
-    double cvt = 0;
-    for (int f = 0; f < wt_.numFaces(); ++f)
-      for (int c = 0; c < 3; ++c) {
-        const int a = F(f, (c + 1) % 3), b = F(f, (c + 2) % 3);
-        const double le = l[FE(f, c)];
-        const double dab = (le * le + w[a] - w[b]) / (2 * le), dba = le - dab, hc = h(f, c);
-        cvt += (dab * dab * dab + dba * dba * dba) * hc / 4 + le * hc * hc * hc / 12;
-      }
-    wt_.dualLengthsAndAreas(w, ls_, areas_);
-    double lin = 0;
-    for (size_t r = 0; r < vertex_of_.size(); ++r) lin += w[vertex_of_[r]] * (areas_[vertex_of_[r]] - targets_[vertex_of_[r]]);
-    // Fixed vertices contribute w_i a*_i (no target): keeps the gradient a* - target on unknowns.
-    for (int v = 0; v < wt_.numVertices(); ++v)
-      if (!isUnknown(v)) lin += w[v] * areas_[v];
-    return lin - cvt;
-  }
+  // Fixed vertices enter C with target 0 (a constant shift of C), which keeps the gradient
+  // a* - target on the unknowns.
+  double value(const Eigen::VectorXd& x) override { return capacityEnergy(wt_, expand(x), masked_targets_); }
   void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
     wt_.dualLengthsAndAreas(expand(x), ls_, areas_);
     g.resize(vertex_of_.size());
@@ -68,17 +50,20 @@ class ReducedCapacity : public NewtonProblem {
     if (!w.allFinite()) return false;
     return !enforce_ || wt_.satisfiesDualMetric(w);
   }
-  void setUnknownFlags(std::vector<bool> flags) { unknown_flag_ = std::move(flags); }
+  void setUnknownFlags(const std::vector<bool>& flags) {
+    masked_targets_ = targets_;
+    for (int v = 0; v < wt_.numVertices(); ++v)
+      if (!flags[v]) masked_targets_[v] = 0;
+  }
 
  private:
-  bool isUnknown(int v) const { return unknown_flag_[v]; }
   const WeightedTriangulation& wt_;
   const Eigen::VectorXd& targets_;
   const std::vector<int>& vertex_of_;
   Eigen::VectorXd base_;
   bool enforce_;
   LaplacianAssembler assembler_;
-  std::vector<bool> unknown_flag_;
+  Eigen::VectorXd masked_targets_;
   Eigen::VectorXd ls_, areas_;
 };
 

@@ -114,6 +114,7 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
       out.rounds.push_back(r);
       break;
     }
+    r.solved = true;
     r.solve_seconds = since(t_solve);
     const TangencyMeasure t = measureTangency(solved.shell);
     r.tangency_max = t.max;
@@ -163,6 +164,9 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
                   static_cast<int>(out.rounds.size()), out.tangency_max, out.shell.equilibrium_residual);
     out.message = line;
   }
+  if (out.shell.tension_edges > 0)
+    out.message += "; the final shell has " + std::to_string(out.shell.tension_edges) +
+                   " tension edge(s) (negative dual length; method " + toString(out.shell.method) + ")";
   out.seconds = since(start);
   return out;
 }
@@ -209,8 +213,8 @@ nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {
 
 nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const ReequilibrateOptions& o) {
   nlohmann::json rounds = nlohmann::json::array();
-  for (const auto& k : r.rounds)
-    rounds.push_back({{"round", k.round},
+  for (const auto& k : r.rounds) {
+    nlohmann::json round = {{"round", k.round},
                       {"packing",
                        {{"tangency_max", k.pack_tangency_max},
                         {"tangency_rms", k.pack_tangency_rms},
@@ -231,7 +235,10 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
                         {"capacity_residual", k.capacity_residual},
                         {"max_height", k.max_height},
                         {"converged", k.solve_converged},
-                        {"seconds", k.solve_seconds}}}});
+                        {"seconds", k.solve_seconds}}}};
+    if (!k.solved) round["solve"] = nullptr;  // the round ended before or in the re-solve
+    rounds.push_back(round);
+  }
   nlohmann::json final_figures = {{"tangency_max", r.tangency_max},
                                   {"tangency_rms", r.tangency_rms},
                                   {"hausdorff", r.packing.hausdorff},
@@ -242,18 +249,22 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
                                   {"tension_edges", r.shell.tension_edges},
                                   {"capacity_residual", r.shell.capacity_residual},
                                   {"max_height", r.shell.max_height}};
-  return {{"reequilibrate", true},
-          {"rounds_requested", o.rounds},
-          {"rounds", rounds},
-          {"initial_tangency_max", r.initial_tangency_max},
-          {"tolerance", o.packing.tolerance},
-          {"final", final_figures},
-          {"hausdorff_note", "hausdorff: the last packing against the shell it packed"},
-          {"packing", packingReport(r.packing, o.packing)},
-          {"solve", solveReport(r.shell)},
-          {"converged", r.converged},
-          {"message", r.message},
-          {"seconds", r.seconds}};
+  // Top level: the final shell's solve report (result folders stay readable as solve results),
+  // with converged / message of the combined result; the packing figures alongside.
+  nlohmann::json report = solveReport(r.shell);
+  report["solve_converged"] = r.shell.converged;
+  report["solve_message"] = r.shell.message;
+  report["reequilibrate"] = true;
+  report["rounds_requested"] = o.rounds;
+  report["rounds"] = rounds;
+  report["initial_tangency_max"] = r.initial_tangency_max;
+  report["tolerance"] = o.packing.tolerance;
+  report["final"] = final_figures;
+  report["packing"] = packingReport(r.packing, o.packing);
+  report["converged"] = r.converged;
+  report["message"] = r.message;
+  report["seconds_reequilibrate"] = r.seconds;
+  return report;
 }
 
 void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii) {

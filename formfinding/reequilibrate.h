@@ -16,7 +16,14 @@
 //      soon as it is <= options.packing.tolerance.
 // The final shell is always a re-solved (self-supporting) shell. converged = the final solve
 // converged AND final tangency_max <= tolerance AND no folded plan face; otherwise converged =
-// false and `message` says which of the two (packing, equilibrium) could not be met.
+// false and `message` says which of the two (packing, equilibrium) could not be met. The message
+// also names the tension edges of the final shell (method newton has no dual-length control: the
+// packed plan is in equilibrium but may need tension members).
+// Measured (407-vertex disk dome, uniform load, method newton, degoes/fixed packing): the
+// re-solved tangency contracts by about 7.5x per round (1.5 -> 4e-2 -> 2.6e-3 -> ... -> 3.5e-9 in
+// 9 rounds, 0.5 s), but the packed plan then has ~200 tension edges of ~1200 (0 before packing).
+// Method flips changes the connectivity at every re-solve, so the packing does not carry over: it
+// diverged (tangency 1.0, 1.5, then a folding packing) on the same plan.
 // A solve that throws inside the loop ends it: the last good shell is kept, converged = false,
 // the message names the round. Bad options throw ff::Error before any work.
 #include <Eigen/Core>
@@ -41,7 +48,7 @@ using LoadsOnPlan = std::function<Eigen::VectorXd(const TriMesh& plan)>;
 struct ReequilibrateOptions {
   PackingOptions packing;        // tolerance = the tangency the final shell must meet
   SelfSupportingOptions solve;
-  int rounds = 3;                // packing / re-solve alternations, > 0
+  int rounds = 12;               // packing / re-solve alternations, > 0 (stops early when met)
   void validate() const;         // throws ff::Error naming the bad option
 };
 
@@ -59,6 +66,7 @@ struct ReequilibrateRound {
   int folded_faces = 0;                       // plan faces of S_{k+1} not counter-clockwise
   double equilibrium_residual = 0, min_dual_length = 0, capacity_residual = 0, max_height = 0;
   int tension_edges = 0;
+  bool solved = false;                        // false: the round ended before / in the re-solve
   bool solve_converged = false;
   double solve_seconds = 0;
 };
@@ -82,7 +90,10 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
 // Builds the problem from the project, solves it, and runs the loop with the project's load spec.
 ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options);
 
-// report.json content: packing and solve figures per round and at the end.
+// report.json content: the final shell's solveReport at the top level (converged / message = the
+// combined result; solve_converged / solve_message = the solve alone), "rounds" (packing and solve
+// figures per round), "final" (both at the end; hausdorff = the last packing against the shell it
+// packed), "packing" (packingReport of the last packing).
 nlohmann::json reequilibrateReport(const ReequilibrateResult& result, const ReequilibrateOptions& options);
 // packing report (packing_report.json / report.json of formfind pack) of one packing result.
 nlohmann::json packingReport(const PackingResult& result, const PackingOptions& options);

@@ -57,8 +57,7 @@ TEST(PackSolvedShell, DomeShellPacksOnItself) {
 TEST(PackAndReequilibrate, DomeEndsSelfSupportingWithFiguresReported) {
   const ff::ShellProblem p = smallDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
-  ff::ReequilibrateOptions o;
-  o.rounds = 4;
+  ff::ReequilibrateOptions o;  // default: up to 12 rounds, tangency tolerance 1e-8
   const ff::ReequilibrateResult r =
       ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
   ASSERT_FALSE(r.rounds.empty());
@@ -89,18 +88,38 @@ TEST(PackAndReequilibrate, DomeEndsSelfSupportingWithFiguresReported) {
     EXPECT_GE(k.pack_hausdorff, 0);
   }
   EXPECT_LT(r.tangency_max, r.initial_tangency_max);
+  // The alternation contracts (measured ~7.5x per round with method newton) and meets both.
+  for (size_t k = 1; k < r.rounds.size(); ++k) EXPECT_LT(r.rounds[k].tangency_max, r.rounds[k - 1].tangency_max) << k;
+  EXPECT_LT(r.tangency_max, 1e-8) << r.message;
+  EXPECT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(ff::measureTangency(r.shell.shell).max, r.tangency_max, 1e-14);
   // converged iff both are met; the message is honest either way.
   EXPECT_EQ(r.converged, r.tangency_max <= o.packing.tolerance && r.shell.converged) << r.message;
-  if (!r.converged) EXPECT_NE(r.message.find("tangency_max"), std::string::npos) << r.message;
   const nlohmann::json report = ff::reequilibrateReport(r, o);
   EXPECT_EQ(report["rounds"].size(), r.rounds.size());
+  EXPECT_EQ(report["converged"].get<bool>(), r.converged);
+  EXPECT_DOUBLE_EQ(report["equilibrium_residual"].get<double>(), r.shell.equilibrium_residual);
   for (const char* key : {"tangency_max", "tangency_rms", "hausdorff", "min_angle_deg", "folded_faces",
                           "equilibrium_residual", "min_dual_length", "tension_edges", "capacity_residual", "max_height"})
     EXPECT_TRUE(report["final"].contains(key)) << key;
   std::printf("reequilibrate: %zu vertices, %zu rounds, initial tangency %.3e, final %.3e, residual %.2e: %s\n",
               p.plan.n_vertices(), r.rounds.size(), r.initial_tangency_max, r.tangency_max,
               r.shell.equilibrium_residual, r.message.c_str());
+}
+
+// Fewer rounds than needed: the result says honestly that both cannot be met.
+TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
+  const ff::ShellProblem p = smallDome(0.6);
+  const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+  ff::ReequilibrateOptions o;
+  o.rounds = 2;
+  const ff::ReequilibrateResult r =
+      ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
+  ASSERT_EQ(r.rounds.size(), 2u);
+  EXPECT_GT(r.tangency_max, o.packing.tolerance);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.shell.converged);  // in equilibrium, but not a packing
+  EXPECT_NE(r.message.find("cannot both be met"), std::string::npos) << r.message;
 }
 
 TEST(PackingSpec, ParsesAndRejectsBadKeys) {

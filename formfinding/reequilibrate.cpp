@@ -267,6 +267,19 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
   return report;
 }
 
+PackingResult packSolvedShellIntoFolder(const std::string& dir, const SelfSupportingResult& result,
+                                        const PackingOptions& options, const PackingProgress& progress) {
+  PackingResult r = packSolvedShell(result, options, progress);
+  writePackingFiles(dir, r.mesh, r.radii);
+  PackingOptions used = options;  // the pins as packed: the interior supports added
+  const std::vector<bool> boundary = boundaryVertices(result.shell);
+  for (size_t i = 0; i < result.support.size(); ++i)
+    if (result.support[i] && !boundary[i]) used.fixed_vertices.push_back(static_cast<int>(i));
+  const nlohmann::json report = packingReport(r, used);
+  writeFileAtomically(dir + "/packing_report.json", [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+  return r;
+}
+
 void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii) {
   if (radii.size() != static_cast<Eigen::Index>(mesh.n_vertices()))
     throw Error("writePackingFiles: " + std::to_string(radii.size()) + " radii for " +

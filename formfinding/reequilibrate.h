@@ -97,6 +97,11 @@ ReequilibrateResult packAndReequilibrate(const Project& project, const Reequilib
 nlohmann::json reequilibrateReport(const ReequilibrateResult& result, const ReequilibrateOptions& options);
 // packing report (packing_report.json / report.json of formfind pack) of one packing result.
 nlohmann::json packingReport(const PackingResult& result, const PackingOptions& options);
+// `formfind solve` with a "packing" section: packs the solved shell (packSolvedShell) and writes
+// DIR/packed.obj, DIR/spheres.csv and DIR/packing_report.json (packingReport) next to the solve
+// results. Returns the packing (converged = false when it did not pack; files written anyway).
+PackingResult packSolvedShellIntoFolder(const std::string& dir, const SelfSupportingResult& result,
+                                        const PackingOptions& options, const PackingProgress& progress = {});
 // Writes DIR/packed.obj (mesh) and DIR/spheres.csv (id,x,y,z,radius) atomically.
 void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii);
 

@@ -246,7 +246,7 @@ Outline readOutline(const std::string& path) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
       std::string what = e.what();  // drop nlohmann's "[json.exception.parse_error.101] "
       if (what.rfind("[json.exception", 0) == 0 && what.find("] ") != std::string::npos)
         what = what.substr(what.find("] ") + 2);

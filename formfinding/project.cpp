@@ -301,7 +301,7 @@ Project loadProject(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     throw Error(path + " is not valid JSON: " + errorWithoutPrefix(e.what()));
   }
   try {

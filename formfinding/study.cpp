@@ -89,7 +89,7 @@ json readJsonFile(const std::string& path) {
   if (!in) throw Error("cannot open " + path + ": " + (fs::exists(path) ? "not readable" : "no such file"));
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     const auto p = what.find("] ");
     throw Error(path + " is not valid JSON: " + (p == std::string::npos ? what : what.substr(p + 2)));
@@ -343,7 +343,7 @@ Study loadStudy(const std::string& path) {
   ojson j;
   try {
     j = ojson::parse(in);
-  } catch (const ojson::parse_error& e) {
+  } catch (const ojson::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     const auto p = what.find("] ");
     throw Error(path + " is not valid JSON: " + (p == std::string::npos ? what : what.substr(p + 2)));

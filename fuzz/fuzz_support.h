@@ -20,13 +20,15 @@ namespace ff_fuzz {
 
 // The folder of this process's temporary inputs (created once).
 inline const std::string& workDir() {
-  static const std::string dir = [] {
-    const std::string d = (std::filesystem::temp_directory_path() / ("ff_fuzz_" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(d);
+  // Never destroyed: the atexit clean-up below runs after static destructors registered later.
+  static const std::string* dir = [] {
+    auto* d = new std::string(
+        (std::filesystem::temp_directory_path() / ("ff_fuzz_" + std::to_string(::getpid()))).string());
+    std::filesystem::create_directories(*d);
     std::atexit([] { std::error_code ec; std::filesystem::remove_all(workDir(), ec); });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 // Writes the bytes to workDir()/name and returns the path.

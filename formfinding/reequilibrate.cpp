@@ -1,6 +1,7 @@
 #include "formfinding/reequilibrate.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 
@@ -32,15 +33,33 @@ int foldedPlanFaces(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
 
 }  // namespace
 
+std::vector<int> solvedShellPins(const SelfSupportingResult& result, double corner_angle_deg) {
+  const TriMesh& shell = result.shell;
+  std::vector<int> pins;
+  const std::vector<bool> boundary = boundaryVertices(shell);
+  for (size_t i = 0; i < result.support.size() && i < boundary.size(); ++i)
+    if (result.support[i] && !boundary[i]) pins.push_back(static_cast<int>(i));
+  const double cos_limit = std::cos(corner_angle_deg * M_PI / 180.0);
+  for (auto h : shell.halfedges()) {
+    if (!shell.is_boundary(h)) continue;  // h runs along the boundary into to_vertex(h)
+    const auto next = shell.next_halfedge_handle(h);
+    const Eigen::Vector3d a = toEigen(shell.point(shell.from_vertex_handle(h)));
+    const Eigen::Vector3d b = toEigen(shell.point(shell.to_vertex_handle(h)));
+    const Eigen::Vector3d c = toEigen(shell.point(shell.to_vertex_handle(next)));
+    const Eigen::Vector3d u = (b - a).normalized(), w = (c - b).normalized();
+    if (u.dot(w) < cos_limit) pins.push_back(shell.to_vertex_handle(h).idx());  // a corner of the boundary
+  }
+  return pins;
+}
+
 PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions options,
                               const PackingProgress& progress) {
   const TriMesh& shell = result.shell;
   if (result.support.size() != shell.n_vertices())
     throw Error("packSolvedShell: support flags (" + std::to_string(result.support.size()) + ") do not match the shell's " +
                 std::to_string(shell.n_vertices()) + " vertices");
-  const std::vector<bool> boundary = boundaryVertices(shell);
-  for (size_t i = 0; i < result.support.size(); ++i)
-    if (result.support[i] && !boundary[i]) options.fixed_vertices.push_back(static_cast<int>(i));
+  const std::vector<int> pins = solvedShellPins(result);
+  options.fixed_vertices.insert(options.fixed_vertices.end(), pins.begin(), pins.end());
   options.boundary = BoundaryMode::Slide;
   return packMesh(shell, shell, options, progress);
 }
@@ -271,10 +290,9 @@ PackingResult packSolvedShellIntoFolder(const std::string& dir, const SelfSuppor
                                         const PackingOptions& options, const PackingProgress& progress) {
   PackingResult r = packSolvedShell(result, options, progress);
   writePackingFiles(dir, r.mesh, r.radii);
-  PackingOptions used = options;  // the pins as packed: the interior supports added
-  const std::vector<bool> boundary = boundaryVertices(result.shell);
-  for (size_t i = 0; i < result.support.size(); ++i)
-    if (result.support[i] && !boundary[i]) used.fixed_vertices.push_back(static_cast<int>(i));
+  PackingOptions used = options;  // the pins as packed: interior supports and boundary corners added
+  const std::vector<int> pins = solvedShellPins(result);
+  used.fixed_vertices.insert(used.fixed_vertices.end(), pins.begin(), pins.end());
   const nlohmann::json report = packingReport(r, used);
   writeFileAtomically(dir + "/packing_report.json", [&](std::ostream& s) { s << report.dump(2) << "\n"; });
   return r;

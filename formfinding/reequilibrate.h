@@ -4,7 +4,8 @@
 //
 // packSolvedShell: packs result.shell on itself as reference (sphere_packing.h). Supports stay
 // supports: boundary supports slide along the shell's boundary (BoundaryMode::Slide), interior
-// supports (pillars) are fixed_vertices (appended to options.fixed_vertices).
+// supports (pillars) are fixed_vertices (appended to options.fixed_vertices), and so are boundary
+// corners (solvedShellPins), which would otherwise slide around the corner onto the next side.
 //
 // packAndReequilibrate: round k = 1..rounds:
 //   1. pack the current shell S_k (packSolvedShell);
@@ -39,6 +40,9 @@
 
 namespace ff {
 
+// The vertices a solved shell's packing keeps fixed: interior supports, and boundary vertices where
+// the boundary turns by more than corner_angle_deg (3D angle between consecutive boundary edges).
+std::vector<int> solvedShellPins(const SelfSupportingResult& result, double corner_angle_deg = 30);
 PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions options,
                               const PackingProgress& progress = {});
 

@@ -2,6 +2,7 @@
 // project file's "packing" section.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "formfinding/error.h"
@@ -120,6 +121,30 @@ TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(r.shell.converged);  // in equilibrium, but not a packing
   EXPECT_NE(r.message.find("cannot both be met"), std::string::npos) << r.message;
+}
+
+// Pins of a solved shell: interior supports (pillars) and boundary corners, not the rest of the rim.
+TEST(PackSolvedShell, PinsPillarsAndCorners) {
+  ff::Outline outline;
+  outline.outer = {{0, 0}, {4, 0}, {4, 3}, {0, 3}};
+  outline.points = {{2.0, 1.5}};
+  ff::PlanMeshOptions mo;
+  mo.max_edge = 0.5;
+  ff::ShellProblem p;
+  p.plan = ff::meshPlan(outline, mo).mesh;
+  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
+  p.support = ff::boundaryVertices(p.plan);
+  const int pillar = ff::nearestVertex(p.plan, 2.0, 1.5);
+  p.support[pillar] = true;
+  p.support_height = Eigen::VectorXd::Zero(p.plan.n_vertices());
+  p.support_height[pillar] = 0.5;
+  const ff::SelfSupportingResult shell = ff::solveSelfSupporting(p);
+  std::vector<int> pins = ff::solvedShellPins(shell);
+  std::sort(pins.begin(), pins.end());
+  ASSERT_EQ(pins.size(), 5u);
+  EXPECT_TRUE(std::binary_search(pins.begin(), pins.end(), pillar));
+  for (int corner = 0; corner < 4; ++corner)  // outline vertices come first, in outline order
+    EXPECT_TRUE(std::binary_search(pins.begin(), pins.end(), corner)) << corner;
 }
 
 TEST(PackingSpec, ParsesAndRejectsBadKeys) {

@@ -81,6 +81,7 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
   {
     const TangencyMeasure t = measureTangency(initial.shell);
     out.initial_tangency_max = t.max;
+    out.initial_tension_edges = initial.tension_edges;
   }
   std::string failure;
   for (int k = 1; k <= options.rounds; ++k) {
@@ -162,7 +163,9 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
   out.min_angle_deg = minimumAngleDeg(SX, SF);
   out.folded_faces = foldedPlanFaces(SX, SF);
   const bool tangent = out.tangency_max <= options.packing.tolerance;
-  out.converged = failure.empty() && tangent && out.shell.converged && out.folded_faces == 0;
+  const bool tension_appeared =
+      options.require_compression && out.shell.tension_edges > 0 && out.initial_tension_edges == 0;
+  out.converged = failure.empty() && tangent && out.shell.converged && out.folded_faces == 0 && !tension_appeared;
   char line[512];
   if (!failure.empty()) {
     out.message = failure;
@@ -177,13 +180,21 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
                   options.packing.tolerance, out.initial_tangency_max,
                   out.rounds.empty() ? 0.0 : out.rounds.back().pack_tangency_max);
     out.message = line;
+  } else if (tension_appeared) {
+    std::snprintf(line, sizeof line,
+                  "packing and compression-only equilibrium cannot both be met after %d round(s): the re-solved "
+                  "shell is packed (tangency_max %.3e) and in equilibrium (residual %.2e) but needs %d tension "
+                  "edge(s) (min dual length %.3e); the initial shell had none",
+                  static_cast<int>(out.rounds.size()), out.tangency_max, out.shell.equilibrium_residual,
+                  out.shell.tension_edges, out.shell.min_dual_length);
+    out.message = line;
   } else {
     std::snprintf(line, sizeof line,
                   "packed and self-supporting after %d round(s): tangency_max %.3e, equilibrium residual %.2e",
                   static_cast<int>(out.rounds.size()), out.tangency_max, out.shell.equilibrium_residual);
     out.message = line;
   }
-  if (out.shell.tension_edges > 0)
+  if (out.shell.tension_edges > 0 && !tension_appeared)
     out.message += "; the final shell has " + std::to_string(out.shell.tension_edges) +
                    " tension edge(s) (negative dual length; method " + toString(out.shell.method) + ")";
   out.seconds = since(start);
@@ -277,6 +288,8 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
   report["rounds_requested"] = o.rounds;
   report["rounds"] = rounds;
   report["initial_tangency_max"] = r.initial_tangency_max;
+  report["initial_tension_edges"] = r.initial_tension_edges;
+  report["require_compression"] = o.require_compression;
   report["tolerance"] = o.packing.tolerance;
   report["final"] = final_figures;
   report["packing"] = packingReport(r.packing, o.packing);

@@ -15,14 +15,18 @@
 //      rise, method and self weight; solveSelfSupporting gives S_{k+1}.
 //   4. the tangency of S_{k+1} (tangency.h, from the mesh alone) is measured; the loop stops as
 //      soon as it is <= options.packing.tolerance.
-// The final shell is always a re-solved (self-supporting) shell. converged = the final solve
-// converged AND final tangency_max <= tolerance AND no folded plan face; otherwise converged =
+// The final shell is always a re-solved (equilibrium) shell. converged = the final solve
+// converged AND final tangency_max <= tolerance AND no folded plan face AND (require_compression)
+// no tension edge unless the initial shell had some; otherwise converged =
 // false and `message` says which of the two (packing, equilibrium) could not be met. The message
 // also names the tension edges of the final shell (method newton has no dual-length control: the
 // packed plan is in equilibrium but may need tension members).
 // Measured (407-vertex disk dome, uniform load, method newton, degoes/fixed packing): the
 // re-solved tangency contracts by about 7.5x per round (1.5 -> 4e-2 -> 2.6e-3 -> ... -> 3.5e-9 in
-// 9 rounds, 0.5 s), but the packed plan then has ~200 tension edges of ~1200 (0 before packing).
+// 9 rounds, 0.5 s), but the packed plan then has ~200 tension edges of ~1200 (0 before packing),
+// so with require_compression it is reported as not met. projects/dome with method newton (4196
+// vertices): 1.8 -> 3.6e-2 -> 9.3e-4 -> 3.4e-5 -> 1.3e-6 -> 5.1e-8 -> 3.3e-9 in 6 rounds, 5.8 s,
+// 2414 tension edges of ~12500.
 // Method flips changes the connectivity at every re-solve, so the packing does not carry over: it
 // diverged (tangency 1.0, 1.5, then a folding packing) on the same plan.
 // A solve that throws inside the loop ends it: the last good shell is kept, converged = false,
@@ -53,6 +57,9 @@ struct ReequilibrateOptions {
   PackingOptions packing;        // tolerance = the tangency the final shell must meet
   SelfSupportingOptions solve;
   int rounds = 12;               // packing / re-solve alternations, > 0 (stops early when met)
+  // A compression-only initial shell must stay compression-only: converged = false when the final
+  // shell has tension edges (l* < 0) and the initial one had none.
+  bool require_compression = true;
   void validate() const;         // throws ff::Error naming the bad option
 };
 
@@ -80,6 +87,7 @@ struct ReequilibrateResult {
   PackingResult packing;         // the last packing
   std::vector<ReequilibrateRound> rounds;
   double initial_tangency_max = 0;  // of the initial solved shell
+  int initial_tension_edges = 0;
   double tangency_max = 0, tangency_rms = 0, min_angle_deg = 0;  // of the final shell
   int folded_faces = 0;
   Eigen::VectorXd radii;         // #V sphere radii of the final shell (mean corner tangent length)

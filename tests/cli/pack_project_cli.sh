@@ -17,13 +17,17 @@ JSON
 }
 num() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$1" "$2"; }
 
-# 1. pack --project --reequilibrate: both met (newton), files and figures present.
+# 1. pack --project --reequilibrate (newton): packed and in equilibrium, but the packed plan needs
+#    tension edges (measured), so exit 2 naming them; files and figures present.
 project "$T/p.json" newton '{"method": "degoes", "tolerance": 1e-8}'
-"$FF" pack --project "$T/p.json" --reequilibrate -o "$T/re" -q > "$T/re.log" 2>&1 || { cat "$T/re.log"; fail "reequilibrate exit $?"; }
+"$FF" pack --project "$T/p.json" --reequilibrate -o "$T/re" -q > "$T/re.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] || { cat "$T/re.log"; fail "reequilibrate exit $rc, expected 2 (tension edges)"; }
+grep -q "tension edge" "$T/re.log" || { cat "$T/re.log"; fail "reequilibrate: tension edges not named"; }
 for f in shell.obj vertices.csv edges.csv packed.obj spheres.csv report.json; do
   [ -s "$T/re/$f" ] || fail "reequilibrate: missing $f"
 done
-[ "$(num "$T/re/report.json" "r['converged']")" = True ] || fail "reequilibrate not converged"
+[ "$(num "$T/re/report.json" "r['converged'] == (r['tension_edges'] == 0)")" = True ] || fail "reequilibrate converged flag"
 [ "$(num "$T/re/report.json" "r['final']['tangency_max'] < 1e-8 and r['final']['equilibrium_residual'] < 1e-10 and r['final']['folded_faces'] == 0")" = True ] \
   || fail "reequilibrate figures: $(num "$T/re/report.json" "r['final']")"
 [ "$(num "$T/re/report.json" "all('tangency_max' in k['packing'] and 'equilibrium_residual' in k['solve'] for k in r['rounds'])")" = True ] \

@@ -1,6 +1,8 @@
 // formfind solve PROJECT -o DIR: a self-supporting shell from a project file (§6.1, issue 3).
 // Exit 0 when the shell is in equilibrium (and compression-only for ipopt/flips); 2 when a shell
 // was produced but is not (written with "converged": false); 1 on errors (nothing written).
+// With a "packing" section the solved shell is packed too (DIR/packed.obj, spheres.csv,
+// packing_report.json; reequilibrate.h); exit 2 also when it does not pack.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -9,7 +11,9 @@
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/error.h"
 #include "formfinding/export.h"
+#include "formfinding/packing_spec.h"
 #include "formfinding/project.h"
+#include "formfinding/reequilibrate.h"
 #include "formfinding/result_folder.h"
 #include "formfinding/self_supporting.h"
 
@@ -39,6 +43,9 @@ ff::cli::CommandRegistrar registrar(
         const ff::Project project = ff::loadProject(args->project);
         // The project's "export" list is checked before the solve so a bad entry fails fast.
         const std::vector<ff::ExportRequest> exports = ff::parseExportList(project.exports, project.units);
+        // [packing, issue 4] The optional "packing" section: checked here, packs the solved shell after the solve.
+        const bool pack = project.raw.is_object() && project.raw.contains("packing");
+        const ff::PackingSpec packing = ff::parsePackingSection(project.packing);
         ff::ShellProblem problem = ff::buildShellProblem(project);
         if (!args->method.empty()) problem.method = ff::parseCompressionMethod(args->method);
         int n_support = 0;
@@ -75,6 +82,16 @@ ff::cli::CommandRegistrar registrar(
         std::printf("  total load %.6g, total reaction %.6g; %.3f s (weights %.3f, heights %.3f) -> %s\n", r.total_load,
                     r.total_reaction, r.seconds_total, r.seconds_weights, r.seconds_heights, args->out.c_str());
         for (const std::string& file : ff::runExports(args->out, exports)) std::printf("  exported %s\n", file.c_str());
+        bool packed = true;  // [packing, issue 4] DIR/packed.obj, spheres.csv, packing_report.json
+        if (pack) {
+          const ff::PackingResult pr = ff::packSolvedShellIntoFolder(args->out, r, packing.options);
+          std::printf("  packing: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %.2f s%s\n",
+                      pr.converged ? "packed" : "NOT packed", pr.tangency_max, pr.hausdorff, pr.min_angle_deg,
+                      pr.folded_faces, pr.seconds,
+                      packing.reequilibrate ? " (re-equilibrium: formfind pack --project PROJECT --reequilibrate)" : "");
+          if (!pr.converged) std::fprintf(stderr, "formfind solve: packing: %s\n", pr.message.c_str());
+          packed = pr.converged;
+        }
         if (!r.converged) {
           std::printf("solve: NOT converged: %s\n", r.message.c_str());
           std::fprintf(stderr, "formfind solve: not converged: %s (results written with \"converged\": false)\n",
@@ -82,7 +99,7 @@ ff::cli::CommandRegistrar registrar(
           return 2;
         }
         std::printf("solve: %s\n", r.message.c_str());
-        return 0;
+        return packed ? 0 : 2;
       };
     });
 

@@ -50,4 +50,16 @@ grep -q "packing.iteratons" "$T/bad.log" || { cat "$T/bad.log"; fail "bad key no
 "$FF" pack --project "$T/p.json" -o "$T/plain" -q > "$T/plain.log" 2>&1 || { cat "$T/plain.log"; fail "pack --project exit"; }
 [ "$(num "$T/plain/report.json" "r['tangency_max'] < 1e-8 and r['hausdorff'] < 1e-3 and r['folded_faces'] == 0 and r['min_angle_deg'] > 5")" = True ] \
   || fail "pack --project figures"
+
+# 5. formfind solve with a "packing" section: solve results plus the packing files next to them.
+"$FF" solve "$T/p.json" -o "$T/solve" -q > "$T/solve.log" 2>&1 || { cat "$T/solve.log"; fail "solve with packing exit"; }
+for f in shell.obj vertices.csv edges.csv report.json packed.obj spheres.csv packing_report.json; do
+  [ -s "$T/solve/$f" ] || fail "solve with packing: missing $f"
+done
+[ "$(num "$T/solve/packing_report.json" "r['tangency_max'] < 1e-8 and r['folded_faces'] == 0 and r['min_angle_deg'] > 5")" = True ] \
+  || fail "solve packing figures"
+[ "$(num "$T/solve/report.json" "r['converged'] and 'tangency_max' not in r")" = True ] || fail "solve report changed"
+"$FF" solve "$T/bad.json" -o "$T/solvebad" > "$T/solvebad.log" 2>&1 && fail "solve: bad packing key accepted"
+grep -q "packing.iteratons" "$T/solvebad.log" || fail "solve: bad packing key not named"
+[ -e "$T/solvebad/shell.obj" ] && fail "solve: bad packing key, results written anyway"
 echo "OK"

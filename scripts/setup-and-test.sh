@@ -17,4 +17,6 @@ cd build-asan
 # LeakSanitizer needs ptrace-like access (fails under some container seccomp profiles); it works here.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# OpenCASCADE's never-freed singletons are suppressed (tests/lsan.supp); leaks in our code still fail.
+export LSAN_OPTIONS="suppressions=$(cd .. && pwd)/tests/lsan.supp:print_suppressions=0"
 ctest --output-on-failure -j"${FF_JOBS:-2}" --timeout 1800 -E '^cli\.'  # unit tests only (the CLI scripts ran above)

@@ -199,31 +199,8 @@ ff::cli::CommandRegistrar registrar(
             s << line;
           }
         }); });
-        nlohmann::json history = nlohmann::json::array();
-        for (const auto& it : r.history)
-          history.push_back({{"outer", it.outer}, {"evaluations", it.evaluations}, {"energy", it.energy},
-                             {"tangency_max", it.tangency_max}, {"seconds", it.seconds}});
-        nlohmann::json report = {{"method", a->method},
-                                 {"weighting", a->method == "degoes" ? a->weighting : std::string("none")},
-                                 {"weight_update", a->method == "degoes" ? a->weight_update : std::string("none")},
-                                 {"solver", a->solver},
-                                 {"boundary", a->boundary},
-                                 {"pinned", a->pins.size()},
-                                 {"iterations", r.iterations},
-                                 {"evaluations", r.evaluations},
-                                 {"energy", r.energy},
-                                 {"tangency_max", r.tangency_max},
-                                 {"tangency_rms", r.tangency_rms},
-                                 {"tolerance", a->tolerance},
-                                 {"hausdorff", r.hausdorff},
-                                 {"min_angle_deg", r.min_angle_deg},
-                                 {"folded_faces", r.folded_faces},
-                                 {"vertices", r.mesh.n_vertices()},
-                                 {"faces", r.mesh.n_faces()},
-                                 {"seconds", r.seconds},
-                                 {"converged", r.converged},
-                                 {"message", r.message},
-                                 {"history", history}};
+        nlohmann::json report = ff::packingReport(r, o);  // the same report as a solve's packing
+        report["boundary"] = a->boundary;
         files.write(a->out + "/report.json", [&](const std::string& path) {
           ff::writeFileAtomically(path, [&](std::ostream& s) { s << report.dump(2) << "\n"; });
         });

@@ -194,16 +194,19 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     std::ostringstream msg;
     msg << "Ipopt failed with status " << ir.status << " after " << ir.iterations
         << " iterations (capacity error " << result.max_rel_area_error << ", min dual length "
-        << result.min_dual_length << "); try method \"flips\", a value of H closer to \"auto\", or a finer plan";
-    throw Error(msg.str());
+        << result.min_dual_length << ")";
+    result.message = msg.str();
+    return result;
   }
   const double tolerance = std::max(1e-12, 1e3 * options.ipopt.constraint_violation) * L;
   if (result.min_dual_length < -tolerance) {
     std::ostringstream msg;
     msg << "Ipopt reported " << ir.status << " but a dual length is " << result.min_dual_length
-        << " < 0: the shell would have a tension member; try method \"flips\"";
-    throw Error(msg.str());
+        << " < 0: the shell would have a tension member";
+    result.message = msg.str();
+    return result;
   }
+  result.success = true;
   return result;
 }
 

@@ -12,8 +12,10 @@
 // Start from good weights (e.g. plain Newton's) for a small working set (see the options).
 // Internally the weights are scaled by the squared mean edge length, so the problem is O(1).
 // Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, or a dual
-// length below -tolerance afterwards) throws ff::Error with Ipopt's status: never a silently
-// wrong shell.
+// length below -tolerance afterwards) is returned, not thrown: success = false, `message` says
+// why in one line (with Ipopt's status), and `weights` is the last iterate (the best Ipopt had),
+// so that the caller can write it marked not converged. Never a silently wrong shell: callers
+// must check `success`. Bad arguments throw ff::Error.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -38,15 +40,17 @@ struct CompressionIpoptOptions {
 };
 
 struct CompressionIpoptResult {
-  Eigen::VectorXd weights;        // #V (fixed entries as given)
+  bool success = false;           // Ipopt succeeded and every l* >= -tolerance
+  std::string message;            // why not, one line (empty on success)
+  Eigen::VectorXd weights;        // #V (fixed entries as given); the last iterate on failure
   std::string status;             // Ipopt's return code
   int iterations = 0;
   double seconds = 0;
   double min_dual_length = 0;     // over edges with a free endpoint (length units)
   double max_rel_area_error = 0;  // over free vertices, |a* - target| / target
-  int active_constraints = 0;
+  int active_constraints = 0;     // l* constraints within 1e-9 mean edge length of their bound
   int rounds = 0;                 // Ipopt solves (working-set rounds)
-  int working_set = 0;            // edges whose constraints Ipopt saw in the last round     // l* constraints within 1e-9 mean edge length of their bound
+  int working_set = 0;            // edges whose constraints Ipopt saw in the last round
 };
 
 // targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V

@@ -247,14 +247,11 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
           newton_iterations = cr.iterations;
           if (cr.converged) start = cr.weights;
         }
-        CompressionIpoptResult ir;
-        try {
-          ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
-        } catch (const Error& e) {
-          throw Error("H = " + num(H) + ": " + e.what() + "; " +
-                      workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, options));
-        }
+        const CompressionIpoptResult ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
         if (ir.status == "User_Requested_Stop") throw Error("solve cancelled by the user");
+        if (!ir.success)
+          throw Error("H = " + num(H) + ": " + ir.message + "; try method \"flips\", or " +
+                      workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, options));
         step.weights = ir.weights;
         step.iterations = ir.iterations;
         step.newton_iterations = newton_iterations;

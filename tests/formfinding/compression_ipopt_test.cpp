@@ -98,14 +98,17 @@ TEST(CompressionIpopt, AgreesWithNewtonWhenConstraintsAreInactive) {
   EXPECT_EQ(r.active_constraints, 0);
 }
 
-TEST(CompressionIpopt, FailureIsAnErrorNotAWrongShell) {
+TEST(CompressionIpopt, FailureIsReportedNotAWrongShell) {
   const ff::WeightedTriangulation wt(fftest::obtuseWithHole());
   const std::vector<bool> fixed = wt.isBoundaryVertex();
   ff::CompressionIpoptOptions o;
   o.ipopt.max_iterations = 1;
-  EXPECT_THROW(ff::solveCompressionIpopt(wt, wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs(), fixed,
-                                         {}, {}, o),
-               ff::Error);
+  const auto r = ff::solveCompressionIpopt(wt, wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs(),
+                                           fixed, {}, {}, o);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("Maximum_Iterations_Exceeded"), std::string::npos) << r.message;
+  ASSERT_EQ(r.weights.size(), wt.numVertices());  // the last iterate, for a result marked not converged
+  EXPECT_TRUE(r.weights.allFinite());
 }
 
 }  // namespace

@@ -187,26 +187,47 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     if (ls[e] <= (options.min_dual_length + 1e-9) * L) ++result.active_constraints;
   }
   if (constrained.empty()) result.min_dual_length = 0;
-  for (int v : vertex_of)
+  double target_scale = 0;
+  for (int v : vertex_of) target_scale = std::max(target_scale, std::abs(targets[v]));
+  for (int v : vertex_of) {
     result.max_rel_area_error =
         std::max(result.max_rel_area_error, std::abs(areas[v] - targets[v]) / std::max(std::abs(targets[v]), 1e-300));
-  if (!ir.success) {
-    std::ostringstream msg;
-    msg << "Ipopt failed with status " << ir.status << " after " << ir.iterations
-        << " iterations (capacity error " << result.max_rel_area_error << ", min dual length "
-        << result.min_dual_length << ")";
-    result.message = msg.str();
-    return result;
+    // An empty dual cell cannot carry its load: q = 0 on all its edges, the heights blow up.
+    if (targets[v] > kEmptyCell * target_scale && areas[v] <= kEmptyCell * targets[v]) ++result.empty_cells;
   }
   const double tolerance = std::max(1e-12, 1e3 * options.ipopt.constraint_violation) * L;
-  if (result.min_dual_length < -tolerance) {
-    std::ostringstream msg;
-    msg << "Ipopt reported " << ir.status << " but a dual length is " << result.min_dual_length
-        << " < 0: the shell would have a tension member";
-    result.message = msg.str();
+  if (ir.success && result.min_dual_length >= -tolerance && result.empty_cells == 0) {
+    result.success = true;
     return result;
   }
-  result.success = true;
+  if (ir.status == "User_Requested_Stop") {
+    result.message = "Ipopt stopped by the user";
+    return result;
+  }
+  std::ostringstream msg;
+  // Why? If no weights make every dual length positive, nothing Ipopt can do helps: say so.
+  const CompressionFeasibility feasible = compressionFeasibility(wt, fixed, base);
+  result.feasibility = feasible.t_max;
+  if (feasible.t_max <= kEmptyCell) {
+    msg << "the plan is not a regular triangulation for these supports (no weights make every dual length "
+           "positive: the best min dual length / edge length is "
+        << feasible.t_max << ") and Ipopt found no compression-only weights that carry every load (" << ir.status
+        << ", " << result.empty_cells << " empty dual cells, min dual length " << result.min_dual_length
+        << "); use method \"flips\" (it flips edges until every dual length is positive) or re-mesh the plan "
+           "(formfind mesh-plan)";
+  } else if (!ir.success) {
+    msg << "Ipopt failed with status " << ir.status << " after " << ir.iterations << " iterations (capacity error "
+        << result.max_rel_area_error << ", min dual length " << result.min_dual_length
+        << ", although weights with every dual length >= " << feasible.t_max << " x its edge length exist)";
+  } else if (result.empty_cells > 0) {
+    msg << "Ipopt's optimum (" << ir.status << ") leaves " << result.empty_cells
+        << " loaded vertices with an empty dual cell, which cannot carry their load (capacity error "
+        << result.max_rel_area_error << ")";
+  } else {
+    msg << "Ipopt reported " << ir.status << " but a dual length is " << result.min_dual_length
+        << " < 0: the shell would have a tension member";
+  }
+  result.message = msg.str();
   return result;
 }
 

@@ -5,25 +5,37 @@
 //   s.t.  l*_e(w) >= 0           on every edge e with a free endpoint (l* is affine in w),
 //         |w_i - w_j| <= l_ij^2  (Eq. 8) on those edges, only when options.dual_metric is set.
 //
-// Exact gradient a* - target and exact Hessian 1/2 Delta^w_FF (free-free block). Without Eq. 8, C
-// may be non-convex where the iterates go; Ipopt's inertia correction handles that. When the
+// Exact gradient a* - target and exact Hessian 1/2 Delta^w_FF (free-free block). On the feasible
+// set every edge at a free vertex has l* >= 0, so Delta^w_FF is a Laplacian with non-negative
+// edge weights (PSD) and C is convex there: a KKT point is the global constrained minimum. At
+// infeasible iterates C may be non-convex; Ipopt's inertia correction handles that. When the
 // targets are reachable with all l* >= 0 the minimiser meets them; otherwise constraints are
 // active and the result's capacity error says by how much the targets are missed.
 // Start from good weights (e.g. plain Newton's) for a small working set (see the options).
 // Internally the weights are scaled by the squared mean edge length, so the problem is O(1).
-// Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, or a dual
-// length below -tolerance afterwards) is returned, not thrown: success = false, `message` says
-// why in one line (with Ipopt's status), and `weights` is the last iterate (the best Ipopt had),
+// Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, a dual length
+// below -tolerance afterwards, or a loaded free vertex left with an empty dual cell, a* <=
+// kEmptyCell * target, which could carry its load only with infinite heights) is returned, not
+// thrown. On failure the linear program of compression_feasibility.h tells whether any weights
+// make every dual length positive on this connectivity; when none do (a non-regular
+// triangulation, e.g. concentric rings zipped by angle, where Ipopt can only reach the degenerate
+// w_i = |x_i|^2 - R^2 with every dual cell empty), the message says so and points to
+// method flips or re-meshing. The result: success = false, `message` says why in one line
+// (with Ipopt's status), and `weights` is the last iterate (the best Ipopt had),
 // so that the caller can write it marked not converged. Never a silently wrong shell: callers
 // must check `success`. Bad arguments throw ff::Error.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "formfinding/compression_feasibility.h"
 #include "formfinding/weighted_triangulation.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
+
+// A free vertex whose dual area is at most this fraction of its (positive) target is "empty".
+constexpr double kEmptyCell = 1e-6;
 
 struct CompressionIpoptOptions {
   bool dual_metric = false;        // add Eq. 8 as linear constraints
@@ -51,6 +63,8 @@ struct CompressionIpoptResult {
   int active_constraints = 0;     // l* constraints within 1e-9 mean edge length of their bound
   int rounds = 0;                 // Ipopt solves (working-set rounds)
   int working_set = 0;            // edges whose constraints Ipopt saw in the last round
+  int empty_cells = 0;            // loaded free vertices with a* <= kEmptyCell * target
+  double feasibility = -1;        // on failure: CompressionFeasibility::t_max (-1: not computed)
 };
 
 // targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V

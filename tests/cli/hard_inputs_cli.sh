@@ -4,6 +4,11 @@
 # 1/scale; equilibrium residual still ~1e-10), collinear boundary vertices, a single free vertex
 # (closed form z = load / sum of cotan stars), and disconnected pieces, each supported (solved
 # piece by piece: both pieces give the single piece's heights).
+# The ring disks (concentric rings zipped by angle) are not regular triangulations: no weights make
+# every dual length positive, and the only compression-only weights are degenerate (w = |x|^2 - 1,
+# every dual cell empty), so method ipopt must refuse them with that reason at every scale. Ipopt is
+# checked on the same points re-triangulated by method flips (a regular triangulation), with
+# point loads that make its l* >= 0 constraints active.
 # Usage: bash hard_inputs_cli.sh /path/to/formfind /path/to/source
 set -euo pipefail
 FORMFIND=$(realpath "$1")
@@ -15,28 +20,12 @@ import csv, json, math, os, shutil, subprocess, sys, tempfile
 formfind = os.environ["FORMFIND"]
 work = tempfile.mkdtemp(prefix="ff_hard_inputs_")
 failures = []
-# Checks that fail today and are reported to the solve issue (3): printed as KNOWN FAIL without
-# failing the test; one that starts passing is reported so that it can leave this list.
-# The ring disks have many co-circular quads (l* = 0 at w = 0 on many edges), which Ipopt's
-# working set does not handle; its tolerances are absolute (constraint violation 1e-12), so the
-# result depends on the plan's scale.
-KNOWN_FAILURES = {
-    "needle plan, method ipopt",
-    "plan at scale 1e+06, method ipopt",
-    "scale 1e-06, ipopt: heights = scale x heights at scale 1",
-    "two disjoint disks, method ipopt",
-}
-known_seen = []
 METHODS = ("newton", "flips", "ipopt")
 
 
 def check(cond, what):
-    known = any(what.startswith(k) for k in KNOWN_FAILURES)
-    if known:
-        known_seen.append(what)
-    print(("ok    " if cond else "KNOWN FAIL  " if known else "FAIL  ") + what +
-          ("  (listed as a known failure: remove it from KNOWN_FAILURES)" if known and cond else ""))
-    if not cond and not known:
+    print(("ok    " if cond else "FAIL  ") + what)
+    if not cond:
         failures.append(what)
 
 
@@ -118,6 +107,23 @@ def solve(name, plan_V, plan_F, method, **project):
     return r, rep, rows
 
 
+NOT_REGULAR = "not a regular triangulation"
+
+
+def refused_as_not_regular(label, r, rep):
+    """Method ipopt on a non-regular plan: non-zero exit, the reason on stderr, not converged."""
+    good = r.returncode != 0 and NOT_REGULAR in r.stderr and (rep is None or not rep["converged"])
+    check(good, "%s is refused as not regular (exit %d: %s)" % (label, r.returncode, r.stderr.strip()[:160]))
+
+
+def regular(name, V, F):
+    """The same points re-triangulated by method flips: a regular (weighted Delaunay) triangulation."""
+    r, rep, rows = solve(name + "_regular", V, F, "flips")
+    check(r.returncode == 0, "flips re-triangulates %s (exit %d)" % (name, r.returncode))
+    Vs, Fs = read_obj(os.path.join(work, name + "_regular_flips", "out", "shell.obj"))
+    return [[x, y, 0.0] for x, y, _ in Vs], Fs
+
+
 def solved_ok(label, r, rep, tol=1e-10):
     good = r.returncode == 0 and rep is not None and rep["converged"] and rep["equilibrium_residual"] <= tol
     detail = "exit %d" % r.returncode
@@ -137,26 +143,46 @@ try:
     V, F = ring_disk(rings)
     ma = min_angle_deg(V, F)
     check(0.05 < ma <= 0.1 + 1e-9, "needle plan has its smallest angle at 0.1 degree (%.4f)" % ma)
-    for m in METHODS:
+    for m in ("newton", "flips"):
         r, rep, rows = solve("needle", V, F, m)
         solved_ok("needle plan, method %s (min angle %.3f deg)" % (m, ma), r, rep)
+    r, rep, rows = solve("needle", V, F, "ipopt")
+    refused_as_not_regular("needle ring plan, method ipopt", r, rep)
+    Vr, Fr = regular("needle", V, F)
+    mr = min_angle_deg(Vr, Fr)
+    check(0.05 < mr <= 0.1 + 1e-9, "regular needle plan keeps a 0.1 degree angle (%.4f)" % mr)
+    r, rep, rows = solve("needle_regular", Vr, Fr, "ipopt")
+    solved_ok("regular needle plan, method ipopt (min angle %.3f deg)" % mr, r, rep)
 
     # --- scale: the same plan at 1e-6, 1 and 1e6; load per area 1/s so heights scale like s ---
     V1, F1 = ring_disk([[2 * math.pi * i / (n * k) for i in range(n * k)] for k in (1, 2, 3, 4)])
+    Vreg, Freg = regular("scale", V1, F1)
     for m in METHODS:
-        r1, rep1, rows1 = solve("scale1", V1, F1, m)
+        # ipopt on the regular plan, with point loads that make the l* >= 0 constraints active
+        plan_V, plan_F = (Vreg, Freg) if m == "ipopt" else (V1, F1)
+        point = lambda s: {"uniform": 1.0 / s, "point_loads": [{"vertex": 0, "load": 3.0 * s}, {"vertex": 20, "load": 2.0 * s}]}
+        loads = point if m == "ipopt" else (lambda s: {"uniform": 1.0 / s})
+        r1, rep1, rows1 = solve("scale1", plan_V, plan_F, m, loads=loads(1.0))
         if not solved_ok("plan at scale 1, method %s" % m, r1, rep1):
             continue
+        if m == "ipopt":
+            rn, repn, _ = solve("scale1", plan_V, plan_F, "newton", loads=loads(1.0))
+            check(repn is not None and repn["min_dual_length"] < -1e-3 and rep1["min_dual_length"] >= -1e-12,
+                  "ipopt's constraints are active on the scale plan (newton min l* %.2e, ipopt %.2e)" %
+                  (repn["min_dual_length"] if repn else float("nan"), rep1["min_dual_length"]))
         z1 = [float(x["z"]) for x in rows1]
         zmax = max(abs(z) for z in z1)
         for s in (1e-6, 1e6):
-            Vs = [[s * x, s * y, 0.0] for x, y, _ in V1]
-            r, rep, rows = solve("scale%g" % s, Vs, F1, m, loads={"uniform": 1.0 / s})
+            Vs = [[s * x, s * y, 0.0] for x, y, _ in plan_V]
+            r, rep, rows = solve("scale%g" % s, Vs, plan_F, m, loads=loads(s))
             if not solved_ok("plan at scale %g, method %s" % (s, m), r, rep):
                 continue
             err = max(abs(float(x["z"]) / s - z) for x, z in zip(rows, z1)) / zmax
             check(err <= 1e-9, "scale %g, %s: heights = scale x heights at scale 1 (rel. error %.1e)" % (s, m, err))
             check(abs(rep["H"] * s - rep1["H"]) <= 1e-9 * rep1["H"], "scale %g, %s: H x scale = H at scale 1 (H is per length; %.12g vs %.12g)" % (s, m, rep["H"] * s, rep1["H"]))
+    for s in (1e-6, 1.0, 1e6):
+        r, rep, rows = solve("ring%g" % s, [[s * x, s * y, 0.0] for x, y, _ in V1], F1, "ipopt", loads={"uniform": 1.0 / s})
+        refused_as_not_regular("ring plan at scale %g, method ipopt" % s, r, rep)
     # the mesher at those scales: the same mesh up to the scale
     outline = {"outer": [[math.cos(2 * math.pi * k / 20), math.sin(2 * math.pi * k / 20)] for k in range(20)]}
     counts = {}
@@ -196,15 +222,16 @@ try:
             check(abs(z - load / 4) <= 1e-14 * max(1, load), "single free vertex, %s: z = load / 4 (%.17g vs %.17g)" % (m, z, load / 4))
 
     # --- disconnected pieces, each supported on its rim: solved piece by piece ---
-    Vd = V1 + [[x + 3.0, y, 0.0] for x, y, _ in V1]
-    Fd = F1 + [[a + len(V1), b + len(V1), c + len(V1)] for a, b, c in F1]
     for m in METHODS:
-        r1, rep1, rows1 = solve("scale1", V1, F1, m)
+        P_V, P_F = (Vreg, Freg) if m == "ipopt" else (V1, F1)
+        Vd = P_V + [[x + 3.0, y, 0.0] for x, y, _ in P_V]
+        Fd = P_F + [[a + len(P_V), b + len(P_V), c + len(P_V)] for a, b, c in P_F]
+        r1, rep1, rows1 = solve("one_piece", P_V, P_F, m)
         r, rep, rows = solve("two_pieces", Vd, Fd, m)
         if solved_ok("two disjoint disks, method %s" % m, r, rep) and rep1 is not None:
             z = [float(x["z"]) for x in rows]
             z1 = [float(x["z"]) for x in rows1]
-            err = max(max(abs(a - b), abs(c - b)) for a, c, b in zip(z[:len(V1)], z[len(V1):], z1))
+            err = max(max(abs(a - b), abs(c - b)) for a, c, b in zip(z[:len(P_V)], z[len(P_V):], z1))
             check(err <= 1e-12 * max(map(abs, z1)), "two disjoint disks, %s: each piece = the single disk (max dz %.1e)" % (m, err))
 finally:
     shutil.rmtree(work, ignore_errors=True)

@@ -5,7 +5,7 @@
 //                      (both triangles and the diagonal), 1-based, in the mesh's vertex order
 //   DIR/vertices.csv   id,weight,dual_area
 //   DIR/edges.csv      i,j,dual_length,star   (0-based, i < j, every edge once)
-// Each file is written atomically (formfinding/atomic_file.h); values with 17 significant digits.
+// The three files are written all or nothing (AtomicFileSet); values with 17 significant digits.
 #include <Eigen/Core>
 #include <string>
 
@@ -13,6 +13,11 @@
 
 namespace ff {
 
+class AtomicFileSet;
+
 void writeOperatorFiles(const std::string& dir, const WeightedTriangulation& wt, const Eigen::VectorXd& weights);
+// Stages the three files in `files` (the caller adds its own and commits them together).
+void writeOperatorFiles(AtomicFileSet& files, const std::string& dir, const WeightedTriangulation& wt,
+                        const Eigen::VectorXd& weights);
 
 }  // namespace ff

@@ -246,7 +246,7 @@ double metresPerUnit(const std::string& units) {
 Project parseProject(const json& j, const std::string& base_dir) {
   if (!j.is_object()) throw Error("a project must be a JSON object with at least a \"plan\"");
   checkKeys(j, "", {"name", "description", "plan", "supports", "loads", "H", "rise", "method", "ipopt_dual_metric",
-                    "units", "packing", "export"});
+                    "max_iterations", "units", "packing", "export"});
   Project p;
   p.base_dir = base_dir;
   p.raw = j;
@@ -280,6 +280,12 @@ Project parseProject(const json& j, const std::string& base_dir) {
     }
   }
   if (j.contains("ipopt_dual_metric")) p.ipopt_dual_metric = boolean(j["ipopt_dual_metric"], "ipopt_dual_metric");
+  if (j.contains("max_iterations")) {
+    const json& m = j["max_iterations"];
+    if (!m.is_number_integer() || m.get<long long>() < 1 || m.get<long long>() > 1000000000)
+      throw Error("max_iterations must be a positive integer (the limit of each weight solve)");
+    p.max_iterations = static_cast<int>(m.get<long long>());
+  }
   if (j.contains("units")) {
     p.units = string(j["units"], "units");
     metresPerUnit(p.units);
@@ -366,6 +372,7 @@ json toJson(const Project& p, const std::string& base_dir_in) {
   if (p.rise) j["rise"] = *p.rise;
   j["method"] = toString(p.method);
   j["ipopt_dual_metric"] = p.ipopt_dual_metric;
+  if (p.max_iterations) j["max_iterations"] = *p.max_iterations;
   j["units"] = p.units;
   if (!p.packing.empty()) j["packing"] = p.packing;
   if (!p.exports.empty()) j["export"] = p.exports;
@@ -447,6 +454,7 @@ ShellProblem buildShellProblem(const Project& project) {
   problem.method = project.method;
   problem.self_weight = project.self_weight;
   problem.ipopt_dual_metric = project.ipopt_dual_metric;
+  problem.max_iterations = project.max_iterations.value_or(0);
   return problem;
 }
 

@@ -21,6 +21,8 @@
 //     "rise": 2.0,                                             optional target max height
 //     "method": "newton" | "ipopt" | "flips",                  default "newton"
 //     "ipopt_dual_metric": false,                              Eq. 8 as Ipopt constraints
+//     "max_iterations": 300,                                   optional limit of each weight solve
+//                                                              (Newton on C, Ipopt; default 100 / 1000)
 //     "units": "m" | "mm" | "cm" | "ft" | "in",                default "m": the plan's length unit
 //     "packing": {...},  "export": [...]                       passed through untouched
 //   }
@@ -62,6 +64,7 @@ struct Project {
   std::optional<double> rise;
   CompressionMethod method = CompressionMethod::Newton;
   bool ipopt_dual_metric = false;
+  std::optional<int> max_iterations;  // nullopt = the solver defaults
   std::string units = "m";
   nlohmann::json packing = nlohmann::json::object();  // pass-through for sphere packing
   nlohmann::json exports = nlohmann::json::array();   // the "export" section, pass-through

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "formfinding/atomic_file.h"
+#include "formfinding/atomic_file_set.h"
 #include "formfinding/error.h"
 
 namespace ff {
@@ -49,6 +50,7 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
   j["stress_scale"] = r.stress_scale;
   j["converged"] = r.converged;
   j["message"] = r.message;
+  j["failure"] = r.failure;  // "" when converged; self_supporting.h lists the kinds
   j["iterations"] = r.iterations;
   j["flips"] = r.flips;
   j["flip_rounds"] = r.flip_rounds;
@@ -71,26 +73,14 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
   return j;
 }
 
-void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
+void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfSupportingResult& r) {
   const int nv = static_cast<int>(r.heights.size());
   if (nv == 0 || r.shell.n_vertices() != static_cast<size_t>(nv))
     throw Error("result folder: the result has no shell to write");
-  // All or nothing: the four files are staged next to their final names and renamed only once
-  // all were written, so a failure (e.g. a full disk at the third file) keeps an earlier result.
-  std::vector<std::pair<std::string, std::string>> staged;  // (staging path, final path)
+  // Each file is staged next to its final name; the set renames them only once all were written,
+  // so a failure (e.g. a full disk at the third file) keeps an earlier result whole.
   auto stage = [&](const std::string& name, const std::function<void(std::ostream&)>& write) {
-    const std::string final_path = join(dir, name);
-    const std::string staging = final_path + ".tmp-stage-" + std::to_string(::getpid());
-    try {
-      writeFileAtomically(staging, write);
-    } catch (const Error& e) {
-      for (const auto& s : staged) std::remove(s.first.c_str());
-      std::string m = e.what();
-      const size_t at = m.find(staging);
-      if (at != std::string::npos) m.replace(at, staging.size(), final_path);
-      throw Error(m);
-    }
-    staged.emplace_back(staging, final_path);
+    files.write(join(dir, name), [&](const std::string& staging) { writeFileAtomically(staging, write); });
   };
   stage("shell.obj", [&](std::ostream& os) {
     Buffer b;
@@ -126,13 +116,12 @@ void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
     b.flush();
   });
   stage("report.json", [&](std::ostream& os) { os << solveReport(r).dump(2) << "\n"; });
-  for (const auto& s : staged) {
-    if (std::rename(s.first.c_str(), s.second.c_str()) != 0) {
-      const std::string reason = std::strerror(errno);
-      for (const auto& t : staged) std::remove(t.first.c_str());
-      throw Error("cannot write " + s.second + ": " + reason);
-    }
-  }
+}
+
+void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {
+  AtomicFileSet files;
+  writeResultFolder(files, dir, r);
+  files.commit();
 }
 
 }  // namespace ff

@@ -7,10 +7,12 @@
 //   DIR/report.json   method, H, stress_scale, converged, iterations, flips, ipopt_status,
 //                     tension_edges, equilibrium_residual, min_dual_length, capacity_residual,
 //                     total_load, total_reaction, max_height, seconds {weights, heights, total},
-//                     plus message, self_weight_iterations, flip_rounds, vertices, faces, edges.
-// Numbers are written with %.17g (round-trip exact). Every file goes through writeFileAtomically;
-// report.json is written last. Callers write nothing when the solve threw (an earlier result in
-// DIR then stays untouched). Throws ff::Error naming the file that could not be written.
+//                     plus message, failure (why not converged: self_supporting.h),
+//                     self_weight_iterations, flip_rounds, vertices, faces, edges.
+// A result with converged = false (a weight solver's best iterate) is written the same way.
+// Numbers are written with %.17g (round-trip exact). The four files are written all or nothing
+// (AtomicFileSet): a failed write leaves an earlier result in DIR whole. Callers write nothing
+// when the solve threw (bad input). Throws ff::Error naming the file that could not be written.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,10 +21,14 @@
 
 namespace ff {
 
+class AtomicFileSet;
+
 // The report.json object of a result (also printed by the CLI and used by studies).
 nlohmann::json solveReport(const SelfSupportingResult& result);
 
 // Writes the four files into dir (which must exist; see prepareOutputFolder).
 void writeResultFolder(const std::string& dir, const SelfSupportingResult& result);
+// Stages the four files in `files` (the caller may add more, e.g. the packing, and commits).
+void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfSupportingResult& result);
 
 }  // namespace ff

@@ -98,6 +98,10 @@ struct WeightStep {
   std::string ipopt_status;
   bool compression_only = true;
   std::string message;
+  // The weight solver failed (iteration cap, line-search stall, Ipopt status): `weights` are
+  // its best iterate, `failure` says why in one line with a fix, `failure_kind` classifies it.
+  bool failed = false;
+  std::string failure, failure_kind;
 };
 
 CapacityResult capacityNewton(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
@@ -110,16 +114,62 @@ CapacityResult capacityNewton(const WeightedTriangulation& wt, const Eigen::Vect
   CapacityResult r = solveCapacityWeights(wt, targets, support, w0, copt, np);
   if (r.status == NewtonStatus::Cancelled) throw Error("solve cancelled by the user");
   if (!r.converged && copt.enforce_dual_metric) {
-    // The search held inside Eq. 8 stalled (DESIGN.md): C is smooth beyond it, continue there.
+    // The search held inside Eq. 8 stalled or crawled along it up to the limit (DESIGN.md): C is
+    // smooth beyond it, continue there (with the same limit).
     copt.enforce_dual_metric = false;
-    const int before = r.iterations;
-    const std::string first = r.message;
-    r = solveCapacityWeights(wt, targets, support, r.weights, copt, np);
+    CapacityResult first = r;
+    r = solveCapacityWeights(wt, targets, support, first.weights, copt, np);
     if (r.status == NewtonStatus::Cancelled) throw Error("solve cancelled by the user");
-    r.iterations += before;
-    if (!r.converged) r.message = first + "; outside Eq. 8: " + r.message;
+    r.iterations += first.iterations;
+    if (!r.converged) {
+      r.message = first.message + "; outside Eq. 8: " + r.message;
+      if (first.max_rel_area_error < r.max_rel_area_error) {  // keep the best iterate
+        r.weights = std::move(first.weights);
+        r.dual_areas = std::move(first.dual_areas);
+        r.max_abs_area_error = first.max_abs_area_error;
+        r.max_rel_area_error = first.max_rel_area_error;
+      }
+    }
   }
   return r;
+}
+
+// "raise the limit" fix naming the project key and the CLI option.
+std::string raiseLimitHint(int limit) {
+  return "raise the limit: project key \"max_iterations\" (now " + std::to_string(limit) +
+         ") or formfind solve --max-iterations N";
+}
+
+// One line for a failed Newton on C (plain or inside a flip round) and its fix: an iteration cap
+// asks for a higher limit; a stalled line search (H too far from auto, or C non-convex outside
+// Eq. 8) gets the H that worked (workingHHint, computed only then: up to 7 extra solves).
+void describeNewtonFailure(WeightStep& step, const std::string& what, const CapacityResult& cr,
+                           const WeightedTriangulation& wt, double H, double H_auto, int limit,
+                           const std::function<std::string()>& h_hint) {
+  std::ostringstream m;
+  const bool two_stages = cr.message.find("outside Eq. 8") != std::string::npos;
+  m << what << " did not converge: ";
+  if (cr.status == NewtonStatus::MaxIterations)
+    m << "it reached its limit of " << limit << " iteration(s)" << (two_stages ? " inside Eq. 8 and again outside it" : "");
+  else
+    m << toString(cr.status) << " after " << cr.iterations << " iteration(s)"
+      << (two_stages ? " (held inside Eq. 8, then outside it)" : "");
+  m << " (capacity error " << num(cr.max_rel_area_error) << ", H = " << num(H);
+  if (!wt.satisfiesDualMetric(cr.weights)) m << ", Eq. 8 lost: the weights left the dual metric polytope";
+  m << "); the best iterate is written; ";
+  if (cr.status == NewtonStatus::MaxIterations) {
+    m << raiseLimitHint(limit);
+    // H far from auto is the other likely cause; say so cheaply (no extra solves).
+    if (!(H <= 2 * H_auto && H >= 0.5 * H_auto))
+      m << "; if that does not help, move H towards \"auto\" (" << num(H_auto) << "; H is " << num(H / H_auto)
+        << " x auto)";
+    step.failure_kind = "iteration_limit";
+  } else {
+    m << h_hint();
+    step.failure_kind = "line_search";
+  }
+  step.failed = true;
+  step.failure = m.str();
 }
 
 
@@ -162,6 +212,10 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   const auto t_start = Clock::now();
   options.validate();
   checkProblem(problem);
+  // The project's "max_iterations" (0: not given) overrides both weight solvers' limits.
+  SelfSupportingOptions limits = options;
+  if (problem.max_iterations < 0) throw Error("max_iterations must be a positive integer (0 = the solver defaults)");
+  if (problem.max_iterations > 0) limits.capacity.max_iterations = limits.ipopt.max_iterations = problem.max_iterations;
   const int nv = static_cast<int>(problem.plan.n_vertices());
   const std::vector<bool>& support = problem.support;
   const double plan_area = meshArea(problem.plan);
@@ -181,6 +235,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   bool settled = !problem.self_weight.enabled();
   const int max_outer = problem.self_weight.enabled() ? options.max_self_weight_iterations : 1;
 
+  std::string weight_failure;  // non-empty: the weight solver failed (the best iterate is lifted)
   for (int outer = 1; outer <= max_outer; ++outer) {
     // --- H and targets ---
     const double rho_free = freeLoadSum(loads, support);
@@ -203,7 +258,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     step.mesh = problem.plan;
     if (problem.method == CompressionMethod::Flips) {
       EdgeFlipOptions fo;
-      fo.capacity = options.capacity;
+      fo.capacity = limits.capacity;
       fo.max_rounds = options.max_flip_rounds;
       fo.negative_tolerance = options.negative_tolerance;
       EdgeFlipCallback cb;
@@ -213,9 +268,12 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
       EdgeFlipResult fr = solveWithEdgeFlips(problem.plan, targets, support, weights, fo, cb);
       if (fr.cancelled) throw Error("solve cancelled by the user");
       if (!fr.newton_converged)
-        throw Error("H = " + num(H) + ": " + fr.message + "; " +
-                    workingHHint(WeightedTriangulation(problem.plan), loads, support,
-                                 automaticH(problem.plan, loads, support), H, options));
+        describeNewtonFailure(step, "flips: Newton on C (flip round " + std::to_string(fr.rounds) + ")", fr.capacity,
+                              WeightedTriangulation(fr.mesh), H, automaticH(problem.plan, loads, support),
+                              limits.capacity.max_iterations, [&] {
+                                return workingHHint(WeightedTriangulation(problem.plan), loads, support,
+                                                    automaticH(problem.plan, loads, support), H, limits);
+                              });
       step.mesh = std::move(fr.mesh);
       step.weights = fr.weights;
       step.iterations = fr.newton_iterations;
@@ -226,32 +284,52 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     } else {
       const WeightedTriangulation wt(problem.plan);
       if (problem.method == CompressionMethod::Newton) {
-        CapacityResult cr = capacityNewton(wt, targets, support, weights, options, progress);
+        CapacityResult cr = capacityNewton(wt, targets, support, weights, limits, progress);
         if (!cr.converged)
-          throw Error("H = " + num(H) + ": Newton cannot meet the target dual areas (" + cr.message +
-                      ", capacity error " + num(cr.max_rel_area_error) + "); " +
-                      workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, options));
+          describeNewtonFailure(step, "Newton on C", cr, wt, H, automaticH(problem.plan, loads, support),
+                                limits.capacity.max_iterations, [&] {
+            return workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, limits);
+          });
         step.weights = cr.weights;
         step.iterations = cr.iterations;
       } else {
         CompressionIpoptOptions io;
         io.dual_metric = problem.ipopt_dual_metric;
-        io.ipopt = options.ipopt;
+        io.ipopt = limits.ipopt;
         IpoptProgress ip;
         if (progress) ip = [&](const IpoptIterate& it) { return progress({"ipopt", it.iteration, it.dual_infeasibility}); };
         // Plain Newton first (cheap): its weights start Ipopt and predict the active constraints.
         Eigen::VectorXd start = weights;
         int newton_iterations = 0;
         {
-          CapacityResult cr = capacityNewton(wt, targets, support, weights, options, progress);
+          CapacityResult cr = capacityNewton(wt, targets, support, weights, limits, progress);
           newton_iterations = cr.iterations;
           if (cr.converged) start = cr.weights;
         }
         const CompressionIpoptResult ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
         if (ir.status == "User_Requested_Stop") throw Error("solve cancelled by the user");
-        if (!ir.success)
-          throw Error("H = " + num(H) + ": " + ir.message + "; try method \"flips\", or " +
-                      workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, options));
+        if (!ir.success) {
+          // The last iterate is written (compression_ipopt.h); the fix depends on the status.
+          step.failed = true;
+          // A limit is the cause only when the message is Ipopt's plain failure (compression_ipopt.h
+          // says so otherwise, e.g. when no compression-only weights exist, with its own fix).
+          const bool plain = ir.message.rfind("Ipopt failed with status", 0) == 0;
+          const bool own_fix = ir.message.rfind("no compression-only shell exists", 0) == 0;
+          const bool capped = plain && ir.status == "Maximum_Iterations_Exceeded";
+          const bool timed_out =
+              plain && (ir.status == "Maximum_CpuTime_Exceeded" || ir.status == "Maximum_WallTime_Exceeded");
+          step.failure_kind = capped || timed_out ? "iteration_limit" : "ipopt";
+          step.failure = "ipopt: " + ir.message + " (" +
+                         (plain ? "" : "Ipopt " + ir.status + " after " + std::to_string(ir.iterations) + " iterations, ") +
+                         "H = " + num(H) + "; the last iterate is written)";
+          if (capped)
+            step.failure += "; " + raiseLimitHint(limits.ipopt.max_iterations);
+          else if (timed_out)
+            step.failure += "; give Ipopt more time (IpoptOptions::max_seconds, now " + num(limits.ipopt.max_seconds) + " s)";
+          else if (!own_fix)
+            step.failure += "; try method \"flips\", or " +
+                            workingHHint(wt, loads, support, automaticH(problem.plan, loads, support), H, limits);
+        }
         step.weights = ir.weights;
         step.iterations = ir.iterations;
         step.newton_iterations = newton_iterations;
@@ -261,6 +339,12 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
       }
     }
     R.seconds_weights += since(t_w);
+    if (step.failed) {
+      if (outer > 1) step.failure = "self-weight iteration " + std::to_string(outer) + ": " + step.failure;
+      if (!step.weights.allFinite())
+        throw Error(step.failure.substr(0, step.failure.find("; the ")) +
+                    "; its iterate is not finite, so no shell can be written; check the plan and loads");
+    }
     weights = step.weights;
     mesh = std::move(step.mesh);
 
@@ -273,9 +357,10 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
       lifter = std::make_unique<HeightLifter>(wt.edges(), support);
       lifter_edges = wt.edges();
     }
-    lifter->factorize(stars);
     Eigen::VectorXd z;
     double s = 1;
+    try {
+    lifter->factorize(stars);
     if (!problem.rise) {
       z = lifter->solve(loads, problem.support_height);
     } else {
@@ -299,6 +384,11 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
       z = z0 + t * z1;
       s = 1 / t;
     }
+    } catch (const Error& e) {
+      if (!step.failed) throw;
+      throw Error(step.failure.substr(0, step.failure.find("; the ")) + "; its best iterate cannot be lifted (" +
+                  e.what() + "), so no shell can be written");
+    }
     R.seconds_heights += since(t_h);
     R.stress_scale = s;
     R.iterations += step.iterations;
@@ -311,6 +401,12 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     R.message = step.message;
     R.heights = z;
     R.targets = targets;
+    if (step.failed) {  // the best iterate, lifted exactly; no further self-weight iteration
+      weight_failure = step.failure;
+      R.failure = step.failure_kind;
+      if (problem.self_weight.enabled()) R.self_weight_iterations = outer;
+      break;
+    }
 
     if (!problem.self_weight.enabled()) break;
     // --- self weight: density * thickness * 1/3 of each incident lifted triangle's area ---
@@ -401,17 +497,27 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   R.max_height = z.maxCoeff() - z_support_min;
 
   // --- verdict ---
+  // A failed weight solve is the one reason given (tension edges or an unsettled self weight are
+  // its consequences); otherwise every check that failed, the first one classifying the failure.
   std::vector<std::string> problems;
+  auto fail = [&](const char* kind, const std::string& why) {
+    if (problems.empty() && R.failure.empty()) R.failure = kind;
+    problems.push_back(why);
+  };
+  if (!weight_failure.empty()) problems.push_back(weight_failure);
   if (!(R.equilibrium_residual <= options.equilibrium_tolerance))
-    problems.push_back("equilibrium residual " + num(R.equilibrium_residual) + " exceeds " + num(options.equilibrium_tolerance));
-  if (problem.method != CompressionMethod::Newton && R.tension_edges > 0) {
-    if (compression_only)
-      problems.push_back(std::to_string(R.tension_edges) + " edge(s) have negative dual lengths (tension)");
-    compression_only = false;
+    fail("equilibrium", "equilibrium residual " + num(R.equilibrium_residual) + " exceeds " + num(options.equilibrium_tolerance));
+  if (weight_failure.empty()) {
+    if (problem.method != CompressionMethod::Newton && R.tension_edges > 0) {
+      if (compression_only)
+        fail("tension", std::to_string(R.tension_edges) + " edge(s) have negative dual lengths (tension)");
+      compression_only = false;
+    }
+    if (!flips_message.empty()) fail("tension", flips_message);
+    if (!settled)
+      fail("self_weight", "self weight did not settle in " + std::to_string(options.max_self_weight_iterations) +
+                              " iterations");
   }
-  if (!flips_message.empty()) problems.push_back(flips_message);
-  if (!settled)
-    problems.push_back("self weight did not settle in " + std::to_string(options.max_self_weight_iterations) + " iterations");
   R.converged = problems.empty();
   if (R.converged) {
     std::ostringstream m;

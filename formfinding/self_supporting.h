@@ -10,17 +10,28 @@
 //      triangle at the vertex), re-solved until the heights settle.
 //
 // H "auto" (problem.H empty) = sum_free rho / sum_free a*(w = 0) (DESIGN.md). A given H must satisfy
-// sum_free rho / H < plan area: otherwise, or when Newton cannot meet the targets, ff::Error is
-// thrown with the admissible range. A free boundary vertex (non-support on the boundary) has an
-// open dual cell and cannot be in horizontal equilibrium: refused with ff::Error naming it.
+// sum_free rho / H < plan area: otherwise ff::Error is thrown with the admissible range. A free
+// boundary vertex (non-support on the boundary) has an open dual cell and cannot be in horizontal
+// equilibrium: refused with ff::Error naming it.
 //
 // Results: exact equilibrium at free vertices, sum_j q_ij (z_i - z_j) = rho_i. Reactions are the
 // forces the supports exert on the shell, R_b = rho_b e_z - sum_j q_bj (X_b - X_j) (3D), so
 // sum_b R_b,z = total load (R_z > 0 upwards; the thrust on the support is -R_b).
 // Units: plan lengths, loads in force, H in 1/length, q in force/length, axial force in force.
-// Every failure to produce a valid shell throws ff::Error; a shell that is produced but is not
-// compression-only (flips left an edge negative) or whose self weight did not settle comes back
-// with converged = false and a message.
+// Failures:
+// - bad input (NaN / negative loads, non-planar plan, no free vertex, free boundary vertex,
+//   infeasible H, unreachable rise, bad options) throws ff::Error: nothing to write;
+// - a weight solver that fails (Newton on C: iteration cap, line-search stall, Eq. 8 lost; Ipopt:
+//   any status but success, or a negative dual length after it; flips: Newton failing in a round)
+//   does NOT throw: the best iterate (Newton: smallest capacity error; Ipopt: its last iterate) is
+//   lifted exactly (Eq. 25 for those weights, so the equilibrium residual stays at round-off) and
+//   the whole result comes back with converged = false, `failure` set and `message` = one line
+//   naming the solver, status, iterations, capacity error and H, with a fix (an iteration cap:
+//   raise problem.max_iterations, the project's "max_iterations"; a stall: the H that worked);
+// - a shell that is produced but is not compression-only (ipopt/flips) or whose self weight did
+//   not settle also comes back with converged = false and a message.
+// Only if such a best iterate is not finite or cannot be lifted (singular) is ff::Error thrown.
+// Cancellation (progress returned false) throws ff::Error("solve cancelled by the user").
 #include <Eigen/Core>
 #include <array>
 #include <functional>
@@ -72,7 +83,12 @@ struct SelfSupportingResult {
   double H = 0;
   double stress_scale = 1;
   bool converged = false;          // equilibrium (+ compression-only for ipopt/flips, + self weight settled)
-  std::string message;             // why not converged, or a summary
+  std::string message;             // why not converged (one line, with a fix), or a summary
+  // Why not converged, for scripts: "" (converged), "iteration_limit" (Newton on C or Ipopt hit
+  // its limit: raise "max_iterations"), "line_search" (Newton on C stalled), "ipopt" (another
+  // Ipopt failure, or a negative dual length after its "success"), "tension" (ipopt/flips left
+  // negative dual lengths), "equilibrium" (residual above tolerance), "self_weight" (not settled).
+  std::string failure;
   int iterations = 0;              // Newton steps (summed; flips: over all rounds) or Ipopt iterations
   int flips = 0;
   int flip_rounds = 0;

@@ -41,6 +41,8 @@ struct ShellProblem {
   CompressionMethod method = CompressionMethod::Newton;
   SelfWeight self_weight;           // adds density * thickness * lifted area share, iterated
   bool ipopt_dual_metric = false;   // add Eq. 8 as Ipopt constraints (off by default, issue 3)
+  int max_iterations = 0;           // iteration limit of each weight solve (Newton on C, Ipopt);
+                                    // 0 = the solver defaults (100 Newton / 1000 Ipopt)
 };
 
 }  // namespace ff

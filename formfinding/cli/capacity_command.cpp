@@ -1,9 +1,13 @@
 // formfind capacity MESH --targets FILE -o DIR: weights with prescribed dual cell areas (§5.1).
+// DIR/laplacian.mtx, vertices.csv, edges.csv and report.json are written all or nothing. Exit 0
+// when Newton met the targets; 2 when it did not (the best iterate written, "converged": false);
+// 1 on errors (bad input, unwritable folder: nothing written, an earlier result untouched).
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "formfinding/atomic_file.h"
+#include "formfinding/atomic_file_set.h"
 #include "formfinding/capacity_weights.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/csv.h"
@@ -28,6 +32,10 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("--max-iterations", args->max_iterations, "Newton iteration limit")->check(CLI::PositiveNumber);
       sub.add_flag("--no-dual-metric", args->no_dual_metric,
                    "let the line search leave the dual metric polytope (Eq. 8)");
+      sub.footer(
+          "Exit codes: 0 the targets were met; 2 Newton did not meet them (iteration limit or stalled line search):\n"
+          "the best iterate is written with \"converged\": false and the reason on stderr; 1 bad input or an\n"
+          "unwritable output folder: nothing is written. The four files are replaced all or nothing.");
       return [args]() {
         const ff::TriMesh mesh = ff::loadMesh(args->mesh);
         const ff::WeightedTriangulation wt(mesh);
@@ -58,7 +66,8 @@ ff::cli::CommandRegistrar registrar(
           left_dual_metric = true;
         }
         ff::prepareOutputFolder(args->out);
-        ff::writeOperatorFiles(args->out, wt, r.weights);
+        ff::AtomicFileSet files;  // the three operator files and report.json, all or nothing
+        ff::writeOperatorFiles(files, args->out, wt, r.weights);
         nlohmann::json report = {{"iterations", r.iterations},
                                  {"converged", r.converged},
                                  {"status", ff::toString(r.status)},
@@ -69,12 +78,17 @@ ff::cli::CommandRegistrar registrar(
                                  {"left_dual_metric", left_dual_metric},
                                  {"vertices", wt.numVertices()},
                                  {"seconds", r.seconds}};
-        ff::writeFileAtomically(args->out + "/report.json", [&](std::ostream& o) { o << report.dump(2) << "\n"; });
+        files.write(args->out + "/report.json", [&](const std::string& path) {
+          ff::writeFileAtomically(path, [&](std::ostream& o) { o << report.dump(2) << "\n"; });
+        });
+        files.commit();
         std::printf("capacity: %s in %d iterations, max |a* - target| = %.3e, %.3f s -> %s\n",
                     r.converged ? "converged" : "NOT converged", r.iterations, r.max_abs_area_error, r.seconds,
                     args->out.c_str());
         if (!r.converged) {
-          std::fprintf(stderr, "formfind capacity: %s\n", r.message.c_str());
+          std::fprintf(stderr, "formfind capacity: %s (capacity error %.3g; best iterate written, \"converged\": false)%s\n",
+                       r.message.c_str(), r.max_rel_area_error,
+                       r.status == ff::NewtonStatus::MaxIterations ? "; raise --max-iterations" : "");
           return 2;
         }
         return 0;

@@ -1,7 +1,10 @@
 // formfind operators MESH [--weights FILE] -o DIR: the weighted-triangulation operators of a mesh.
+// DIR/laplacian.mtx, vertices.csv, edges.csv are written all or nothing (an earlier result in DIR
+// stays whole when a write fails). Exit 0, or 1 with the reason on stderr (nothing written).
 #include <iostream>
 
 #include "formfinding/atomic_file.h"
+#include "formfinding/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/csv.h"
 #include "formfinding/mesh_io.h"
@@ -26,7 +29,9 @@ ff::cli::CommandRegistrar registrar(
         Eigen::VectorXd w = Eigen::VectorXd::Zero(wt.numVertices());
         if (!args->weights.empty()) w = ff::readVertexValues(args->weights, "weight", wt.numVertices());
         ff::prepareOutputFolder(args->out);
-        ff::writeOperatorFiles(args->out, wt, w);
+        ff::AtomicFileSet files;
+        ff::writeOperatorFiles(files, args->out, wt, w);
+        files.commit();
         int worst = -1;
         const double margin = wt.dualMetricMargin(w, &worst);
         std::cout << "operators: " << wt.numVertices() << " vertices, " << wt.numEdges() << " edges, "

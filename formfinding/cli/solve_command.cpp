@@ -1,16 +1,26 @@
 // formfind solve PROJECT -o DIR: a self-supporting shell from a project file (§6.1, issue 3).
-// Exit 0 when the shell is in equilibrium (and compression-only for ipopt/flips); 2 when a shell
-// was produced but is not (written with "converged": false); 1 on errors (nothing written).
-// With a "packing" section the solved shell is packed too (DIR/packed.obj, spheres.csv,
-// packing_report.json; reequilibrate.h); exit 2 also when it does not pack.
+// Outputs (DIR/shell.obj, vertices.csv, edges.csv, report.json, and with a "packing" section
+// packed.obj, spheres.csv, packing_report.json) are written all or nothing (AtomicFileSet); the
+// project's "export" list runs after them. Exit codes (also in --help and the README):
+//   0  the shell is in equilibrium (ipopt/flips: also compression-only), and packed if asked;
+//   1  refused: bad input, infeasible H, unwritable folder; nothing written, DIR untouched;
+//   2  not converged: a weight solver failed (iteration limit, stalled line search, Eq. 8 lost,
+//      an Ipopt status), or ipopt/flips left tension edges, or the self weight did not settle:
+//      the best iterate is written with "converged": false, "failure" and "message";
+//   3  the shell converged but its packing did not (packing_report.json "converged": false).
+// On 1, 2 and 3 the reason is on stderr in at most three lines.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <memory>
 
 #include "formfinding/atomic_file.h"
+#include "formfinding/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/error.h"
 #include "formfinding/export.h"
+#include "formfinding/mesh_io.h"
 #include "formfinding/packing_spec.h"
 #include "formfinding/project.h"
 #include "formfinding/reequilibrate.h"
@@ -34,8 +44,18 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("--method", args->method, "override the project's method: newton | ipopt | flips");
       sub.add_flag("-q,--quiet", args->quiet, "no progress lines");
       sub.add_option("--max-iterations", args->max_iterations,
-                     "iteration limit of each weight solve (Newton on C, Ipopt); default 100 Newton / 1000 Ipopt")
+                     "iteration limit of each weight solve (Newton on C, Ipopt); overrides the project's "
+                     "\"max_iterations\"; default 100 Newton / 1000 Ipopt")
           ->check(CLI::PositiveNumber);
+      sub.footer(
+          "Exit codes:\n"
+          "  0  in equilibrium (ipopt/flips: also compression-only), and packed if the project asks for it\n"
+          "  1  refused (bad input, infeasible H, unwritable output folder): nothing written, DIR untouched\n"
+          "  2  not converged (iteration limit, stalled line search, Ipopt failure, tension edges left by\n"
+          "     ipopt/flips, self weight not settled): the best iterate is written, report.json has\n"
+          "     \"converged\": false, \"failure\" and \"message\"; the reason and its fix are on stderr\n"
+          "  3  the shell converged but its packing did not (packing_report.json \"converged\": false)\n"
+          "The result files are replaced all or nothing; an earlier result never mixes with a new one.");
       return [args]() {
         using Clock = std::chrono::steady_clock;
         const auto start = Clock::now();
@@ -48,6 +68,7 @@ ff::cli::CommandRegistrar registrar(
         const ff::PackingSpec packing = ff::parsePackingSection(project.packing);
         ff::ShellProblem problem = ff::buildShellProblem(project);
         if (!args->method.empty()) problem.method = ff::parseCompressionMethod(args->method);
+        if (args->max_iterations > 0) problem.max_iterations = args->max_iterations;
         int n_support = 0;
         for (bool s : problem.support) n_support += s;
         std::printf("solve: %s, %zu vertices, %zu faces, %d supports, method %s, H %s\n", args->project.c_str(),
@@ -67,10 +88,7 @@ ff::cli::CommandRegistrar registrar(
           }
           return true;
         };
-        ff::SelfSupportingOptions options;
-        if (args->max_iterations > 0) options.capacity.max_iterations = options.ipopt.max_iterations = args->max_iterations;
-        const ff::SelfSupportingResult r = ff::solveSelfSupporting(problem, options, progress);
-        ff::writeResultFolder(args->out, r);
+        const ff::SelfSupportingResult r = ff::solveSelfSupporting(problem, ff::SelfSupportingOptions{}, progress);
 
         std::printf("  H %.6g, stress scale %.6g, max height %.6g, %d iteration(s)", r.H, r.stress_scale, r.max_height,
                     r.iterations);
@@ -79,27 +97,70 @@ ff::cli::CommandRegistrar registrar(
         if (r.self_weight_iterations) std::printf(", %d self-weight iteration(s)", r.self_weight_iterations);
         std::printf("\n  equilibrium residual %.3e, min dual length %.3e, tension edges %d, capacity residual %.3e\n",
                     r.equilibrium_residual, r.min_dual_length, r.tension_edges, r.capacity_residual);
-        std::printf("  total load %.6g, total reaction %.6g; %.3f s (weights %.3f, heights %.3f) -> %s\n", r.total_load,
-                    r.total_reaction, r.seconds_total, r.seconds_weights, r.seconds_heights, args->out.c_str());
-        for (const std::string& file : ff::runExports(args->out, exports)) std::printf("  exported %s\n", file.c_str());
-        bool packed = true;  // [packing, issue 4] DIR/packed.obj, spheres.csv, packing_report.json
-        if (pack) {
-          const ff::PackingResult pr = ff::packSolvedShellIntoFolder(args->out, r, packing.options);
+        std::printf("  total load %.6g, total reaction %.6g; %.3f s (weights %.3f, heights %.3f)\n", r.total_load,
+                    r.total_reaction, r.seconds_total, r.seconds_weights, r.seconds_heights);
+
+        // [packing, issue 4] DIR/packed.obj, spheres.csv, packing_report.json: packed before anything is
+        // written, so that the solve's and the packing's files go into DIR as one set. A shell that did
+        // not converge is not packed (the packing of an earlier shell is removed with the set's commit).
+        std::optional<ff::PackingResult> pr;
+        nlohmann::json packing_report;
+        if (pack && r.converged) {
+          pr = ff::packSolvedShell(r, packing.options);
+          ff::PackingOptions used = packing.options;  // the pins as packed (as packSolvedShellIntoFolder reports)
+          const std::vector<int> pins = ff::solvedShellPins(r);
+          used.fixed_vertices.insert(used.fixed_vertices.end(), pins.begin(), pins.end());
+          packing_report = ff::packingReport(*pr, used);
           std::printf("  packing: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %.2f s%s\n",
-                      pr.converged ? "packed" : "NOT packed", pr.tangency_max, pr.hausdorff, pr.min_angle_deg,
-                      pr.folded_faces, pr.seconds,
+                      pr->converged ? "packed" : "NOT packed", pr->tangency_max, pr->hausdorff, pr->min_angle_deg,
+                      pr->folded_faces, pr->seconds,
                       packing.reequilibrate ? " (re-equilibrium: formfind pack --project PROJECT --reequilibrate)" : "");
-          if (!pr.converged) std::fprintf(stderr, "formfind solve: packing: %s\n", pr.message.c_str());
-          packed = pr.converged;
+        } else if (pack) {
+          std::printf("  packing: skipped, the shell did not converge\n");
         }
+
+        ff::AtomicFileSet files;
+        ff::writeResultFolder(files, args->out, r);
+        if (pr) {
+          files.write(args->out + "/packed.obj", [&](const std::string& path) { ff::saveMesh(pr->mesh, path); });
+          files.write(args->out + "/spheres.csv", [&](const std::string& path) {
+            ff::writeFileAtomically(path, [&](std::ostream& s) {
+              s << "id,x,y,z,radius\n";
+              char line[160];
+              for (auto v : pr->mesh.vertices()) {
+                const auto x = pr->mesh.point(v);
+                std::snprintf(line, sizeof line, "%d,%.17g,%.17g,%.17g,%.17g\n", v.idx(), x[0], x[1], x[2],
+                              pr->radii[v.idx()]);
+                s << line;
+              }
+            });
+          });
+          files.write(args->out + "/packing_report.json", [&](const std::string& path) {
+            ff::writeFileAtomically(path, [&](std::ostream& s) { s << packing_report.dump(2) << "\n"; });
+          });
+        }
+        files.commit();
+        if (!pr) {  // a packing left from an earlier result belongs to another shell
+          std::error_code ec;
+          for (const char* f : {"packed.obj", "spheres.csv", "packing_report.json"})
+            std::filesystem::remove(std::filesystem::path(args->out) / f, ec);
+        }
+        std::printf("  -> %s\n", args->out.c_str());
+        for (const std::string& file : ff::runExports(args->out, exports)) std::printf("  exported %s\n", file.c_str());
+
         if (!r.converged) {
           std::printf("solve: NOT converged: %s\n", r.message.c_str());
-          std::fprintf(stderr, "formfind solve: not converged: %s (results written with \"converged\": false)\n",
-                       r.message.c_str());
+          std::fprintf(stderr, "formfind solve: not converged (%s): %s\n", r.failure.c_str(), r.message.c_str());
+          std::fprintf(stderr, "formfind solve: the best iterate is written to %s with \"converged\": false\n",
+                       args->out.c_str());
           return 2;
         }
         std::printf("solve: %s\n", r.message.c_str());
-        return packed ? 0 : 2;
+        if (pr && !pr->converged) {
+          std::fprintf(stderr, "formfind solve: packing: %s\n", pr->message.c_str());
+          return 3;
+        }
+        return 0;
       };
     });
 

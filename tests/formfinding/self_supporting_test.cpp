@@ -238,19 +238,28 @@ TEST(SelfSupporting, InteriorPillarSupports) {
 
 namespace {
 
-TEST(SelfSupporting, UnreachableTargetsAreRefusedWithTheHThatWorked) {
-  // The bundled courtyard plan (non-Delaunay near its corners): Newton stalls at 3 x H auto.
+TEST(SelfSupporting, UnreachableTargetsComeBackNotConvergedPointingAtH) {
+  // The bundled courtyard plan (non-Delaunay near its corners): Newton fails at 3 x H auto. The
+  // best iterate comes back lifted exactly, marked not converged, with H named as the likely cause.
   ff::ShellProblem p = ff::buildShellProblem(ff::loadProject(FF_SOURCE_DIR "/projects/courtyard/project.json"));
   p.method = ff::CompressionMethod::Newton;
   const double H_auto = ff::automaticH(p.plan, p.loads, p.support);
   p.H = 3 * H_auto;
-  try {
-    ff::solveSelfSupporting(p);
-    FAIL() << "targets at 3 x H auto were accepted";
-  } catch (const ff::Error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("worked is"), std::string::npos) << m;
-  }
+  const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("Newton on C did not converge"), std::string::npos) << r.message;
+  // Within the default 100 iterations Newton crawls (inside Eq. 8, then outside); with more it
+  // stalls (measured: after 286). Either way the message points at H.
+  if (r.failure == "line_search")
+    EXPECT_NE(r.message.find("worked is"), std::string::npos) << r.message;
+  else
+    EXPECT_NE(r.message.find("move H towards \"auto\""), std::string::npos) << r.message;
+  EXPECT_TRUE(r.failure == "line_search" || r.failure == "iteration_limit") << r.failure;
+  EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+  EXPECT_GT(r.capacity_residual, 1e-6);
+  ASSERT_TRUE(r.heights.allFinite());
+  EXPECT_LT(r.equilibrium_residual, 1e-9);
+  EXPECT_LT(recomputedResidual(r), 1e-9);
 }
 
 }  // namespace

@@ -133,6 +133,13 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     return options.dual_metric && std::abs(w[E(e, 0)] - w[E(e, 1)]) > (1 - tau) * len[e] * len[e];
   };
 
+  // Round-off allowance of the constraints (the final check uses the same).
+  const double tolerance = std::max(1e-12, 1e3 * options.ipopt.constraint_violation) * L;
+  auto violated = [&](int e, const Eigen::VectorXd& w, const Eigen::VectorXd& ls) {
+    if (ls[e] < options.min_dual_length * L - tolerance) return true;
+    return options.dual_metric && std::abs(w[E(e, 0)] - w[E(e, 1)]) > len[e] * len[e] + tolerance * L;
+  };
+
   Eigen::VectorXd w_start = initial.size() ? initial : base;
   for (int v = 0; v < nv; ++v)
     if (fixed[v]) w_start[v] = base[v];  // fixed weights always win
@@ -162,14 +169,21 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     x = ir.x;
     const Eigen::VectorXd& w = objective.expand(x);
     const Eigen::VectorXd ls = wt.dualLengths(w);
-    int added = 0;
+    // x minimises C over a superset of the feasible set; if it satisfies every left-out
+    // constraint it is the full problem's minimiser and no further round is needed. Otherwise
+    // add every near edge (not only the violated ones) so that few rounds follow.
+    bool any_violated = false;
+    for (int e : constrained)
+      if (!in_set[e] && violated(e, w, ls)) {
+        any_violated = true;
+        break;
+      }
+    if (!any_violated || rounds >= 50) break;
     for (int e : constrained)
       if (!in_set[e] && near(e, w, ls)) {
         in_set[e] = 1;
         set.push_back(e);
-        ++added;
       }
-    if (added == 0 || rounds >= 50) break;
   }
 
   CompressionIpoptResult result;
@@ -195,7 +209,6 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     // An empty dual cell cannot carry its load: q = 0 on all its edges, the heights blow up.
     if (targets[v] > kEmptyCell * target_scale && areas[v] <= kEmptyCell * targets[v]) ++result.empty_cells;
   }
-  const double tolerance = std::max(1e-12, 1e3 * options.ipopt.constraint_violation) * L;
   if (ir.success && result.min_dual_length >= -tolerance && result.empty_cells == 0) {
     result.success = true;
     return result;

@@ -41,10 +41,11 @@ struct CompressionIpoptOptions {
   bool dual_metric = false;        // add Eq. 8 as linear constraints
   double min_dual_length = 0;      // lower bound on l*_e / mean edge length (>= 0)
   // Working set: Ipopt sees only the constraints of edges that may become active (l*/l below
-  // working_set_star at the start, at w = 0, or at any solution so far; with Eq. 8 also edges whose
-  // |w_i - w_j| exceeds (1 - working_set_star) l^2); after each solve every other edge is checked
-  // and the near ones are added, until none is. The result is then a KKT point of the full
-  // problem (all left-out constraints strictly inactive). Off: every edge from the start.
+  // working_set_star at the start or at w = 0; with Eq. 8 also edges whose |w_i - w_j| exceeds
+  // (1 - working_set_star) l^2). After each solve the left-out constraints are checked: if none
+  // is violated, the solution minimises C over a superset of the feasible set while being
+  // feasible, so it is the full problem's minimiser; otherwise every near edge is added and Ipopt
+  // runs again. Off: every edge from the start.
   bool working_set = true;
   double working_set_star = 0.1;
   IpoptOptions ipopt;              // tolerances, iteration limit, print level

@@ -222,7 +222,7 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
   o.SetStringValue("jac_c_constant", "yes");
   o.SetStringValue("jac_d_constant", "yes");
   o.SetStringValue("sb", "yes");  // no banner
-  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  Ipopt::ApplicationReturnStatus status = app->Initialize("");  // "": no ipopt.opt from the working directory changes a run
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
   result.status = statusName(status);
   result.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;

@@ -224,7 +224,9 @@ PYBIND11_MODULE(formfinding, m) {
       py::arg("project"), py::arg("overrides") = py::none(), py::arg("output_dir") = py::none(),
       py::arg("base_dir") = py::none(),
       "Self-supporting shell of a project (Project, path or dict) with optional overrides (merge patch). "
-      "Returns numpy arrays and the report dict; raises RuntimeError when no shell can be produced.");
+      "Returns numpy arrays and the report dict; a weight solver that fails (iteration limit, Ipopt status) "
+      "returns its best iterate with report['converged'] False and report['failure'/'message']; raises "
+      "RuntimeError on bad input (nothing written).");
 
   m.def(
       "pack",

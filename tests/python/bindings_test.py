@@ -64,6 +64,13 @@ try:
     check(False, "an infeasible H raises")
 except RuntimeError as e:
     check("infeasible" in str(e), f"an infeasible H raises: {str(e)[:80]}")
+# A weight solver that fails returns its best iterate, marked not converged, written whole.
+capped_dir = os.path.join(out, "capped")
+c = formfinding.solve(p, overrides=dict(coarse, max_iterations=1), output_dir=capped_dir)
+check(c["report"]["converged"] is False and c["report"]["failure"] == "iteration_limit" and
+      "max_iterations" in c["report"]["message"] and c["report"]["equilibrium_residual"] < 1e-10 and
+      np.all(np.isfinite(c["heights"])) and os.path.isfile(os.path.join(capped_dir, "report.json")),
+      "an iteration cap returns the best iterate with converged False (not a RuntimeError)")
 
 # Result folder and export.
 folder = os.path.join(out, "dome")

@@ -360,30 +360,30 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     Eigen::VectorXd z;
     double s = 1;
     try {
-    lifter->factorize(stars);
-    if (!problem.rise) {
-      z = lifter->solve(loads, problem.support_height);
-    } else {
-      // z = z0 + t z1 with t = 1/s: z0 carries the support heights, z1 the loads.
-      const Eigen::VectorXd z0 = lifter->solve(Eigen::VectorXd::Zero(nv), problem.support_height);
-      const Eigen::VectorXd z1 = lifter->solve(loads, Eigen::VectorXd::Zero(nv));
-      const double target = z_support_min + *problem.rise;
-      if (z0.maxCoeff() > target)
-        throw Error("rise " + num(*problem.rise) + " is below the highest support (" +
-                    num(z0.maxCoeff() - z_support_min) + " above the lowest): give a larger rise");
-      double t = 1;
-      for (int k = 0; k < 200; ++k) {  // Newton on the convex piecewise-linear max_i (z0_i + t z1_i)
-        Eigen::Index i;
-        (z0 + t * z1).maxCoeff(&i);
-        if (!(z1[i] > 0)) throw Error("the loads do not lift the shell above its supports: a rise cannot be reached");
-        const double t_new = (target - z0[i]) / z1[i];
-        if (t_new == t) break;
-        t = t_new;
+      lifter->factorize(stars);
+      if (!problem.rise) {
+        z = lifter->solve(loads, problem.support_height);
+      } else {
+        // z = z0 + t z1 with t = 1/s: z0 carries the support heights, z1 the loads.
+        const Eigen::VectorXd z0 = lifter->solve(Eigen::VectorXd::Zero(nv), problem.support_height);
+        const Eigen::VectorXd z1 = lifter->solve(loads, Eigen::VectorXd::Zero(nv));
+        const double target = z_support_min + *problem.rise;
+        if (z0.maxCoeff() > target)
+          throw Error("rise " + num(*problem.rise) + " is below the highest support (" +
+                      num(z0.maxCoeff() - z_support_min) + " above the lowest): give a larger rise");
+        double t = 1;
+        for (int k = 0; k < 200; ++k) {  // Newton on the convex piecewise-linear max_i (z0_i + t z1_i)
+          Eigen::Index i;
+          (z0 + t * z1).maxCoeff(&i);
+          if (!(z1[i] > 0)) throw Error("the loads do not lift the shell above its supports: a rise cannot be reached");
+          const double t_new = (target - z0[i]) / z1[i];
+          if (t_new == t) break;
+          t = t_new;
+        }
+        if (!(t > 0)) throw Error("the rise cannot be reached with a positive stress scale");
+        z = z0 + t * z1;
+        s = 1 / t;
       }
-      if (!(t > 0)) throw Error("the rise cannot be reached with a positive stress scale");
-      z = z0 + t * z1;
-      s = 1 / t;
-    }
     } catch (const Error& e) {
       if (!step.failed) throw;
       throw Error(step.failure.substr(0, step.failure.find("; the ")) + "; its best iterate cannot be lifted (" +

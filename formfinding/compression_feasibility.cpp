@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "formfinding/error.h"
+#include "formfinding/free_vertex_index.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
@@ -32,14 +33,11 @@ CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, c
   if (static_cast<int>(fixed.size()) != nv || (fixed_weights.size() && fixed_weights.size() != nv))
     throw Error("compression feasibility: fixed flags and weights need one entry per vertex (" + std::to_string(nv) + ")");
   Eigen::VectorXd base = fixed_weights.size() ? fixed_weights : Eigen::VectorXd::Zero(nv);
-  std::vector<int> unknown(nv, -1), vertex_of;
-  for (int v = 0; v < nv; ++v)
-    if (!fixed[v]) {
-      unknown[v] = static_cast<int>(vertex_of.size());
-      vertex_of.push_back(v);
-      base[v] = 0;
-    }
-  const int n = static_cast<int>(vertex_of.size());
+  const FreeVertexIndex index(fixed);
+  const std::vector<int>& unknown = index.unknown;
+  const std::vector<int>& vertex_of = index.vertex_of;
+  for (int v : vertex_of) base[v] = 0;  // base carries only the fixed weights
+  const int n = index.size();
   if (n == 0) throw Error("compression feasibility: every vertex is fixed");
 
   // Unknowns x = (w_F / L^2, t): every row reads l*_e / L - t l_e / L >= -l*_e(base) / L.

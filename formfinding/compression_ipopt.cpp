@@ -7,6 +7,7 @@
 
 #include "formfinding/capacity_energy.h"
 #include "formfinding/error.h"
+#include "formfinding/free_vertex_index.h"
 #include "formfinding/laplacian.h"
 
 namespace ff {
@@ -71,15 +72,14 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
   if ((fixed_weights.size() && fixed_weights.size() != nv) || (initial.size() && initial.size() != nv))
     throw Error("ipopt: weights need one entry per vertex (" + std::to_string(nv) + ")");
   Eigen::VectorXd base = fixed_weights.size() ? fixed_weights : Eigen::VectorXd::Zero(nv);
-  std::vector<int> unknown(nv, -1), vertex_of;
-  for (int v = 0; v < nv; ++v)
-    if (!fixed[v]) {
-      unknown[v] = static_cast<int>(vertex_of.size());
-      vertex_of.push_back(v);
-      if (!std::isfinite(targets[v])) throw Error("ipopt: the target area of vertex " + std::to_string(v) + " is not a number");
-    }
-  for (int v : vertex_of) base[v] = 0;  // base carries only the fixed weights
-  const int n = static_cast<int>(vertex_of.size());
+  const FreeVertexIndex index(fixed);
+  const std::vector<int>& unknown = index.unknown;
+  const std::vector<int>& vertex_of = index.vertex_of;
+  for (int v : vertex_of) {
+    if (!std::isfinite(targets[v])) throw Error("ipopt: the target area of vertex " + std::to_string(v) + " is not a number");
+    base[v] = 0;  // base carries only the fixed weights
+  }
+  const int n = index.size();
   if (n == 0) throw Error("ipopt: every vertex is fixed, there is nothing to solve");
 
   const double L = wt.edgeLengths().mean(), L2 = L * L;

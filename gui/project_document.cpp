@@ -230,6 +230,7 @@ ff::ShellProblem ProjectDocument::problem() const {
   problem.method = project_.method;
   problem.self_weight = project_.self_weight;
   problem.ipopt_dual_metric = project_.ipopt_dual_metric;
+  problem.max_iterations = project_.max_iterations.value_or(0);  // the project's "max_iterations"
   return problem;
 }
 

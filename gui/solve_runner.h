@@ -14,9 +14,11 @@
 
 namespace ffgui {
 
-// Solves `problem`, writes the result folder into result_dir (created; earlier contents
-// replaced file by file), reads it back and derives the force diagram. Throws ff::Error with
-// the solver's message on failure (or "cancelled" after report() returned false).
+// Solves `problem`, writes the result folder into result_dir (created; the four result files
+// replaced all or nothing), reads it back and derives the force diagram. A weight solver that
+// fails (iteration limit, Ipopt status) gives an outcome whose result.converged is false (the
+// best iterate, with the reason in its message); ff::Error is thrown only for bad input (or
+// "cancelled" after report() returned false).
 SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QString& result_dir,
                          const BackgroundJob::Report& report);
 

@@ -55,7 +55,8 @@ ff::cli::CommandRegistrar registrar(
           "     ipopt/flips, self weight not settled): the best iterate is written, report.json has\n"
           "     \"converged\": false, \"failure\" and \"message\"; the reason and its fix are on stderr\n"
           "  3  the shell converged but its packing did not (packing_report.json \"converged\": false)\n"
-          "The result files are replaced all or nothing; an earlier result never mixes with a new one.");
+          "The result files (with the packing) are replaced all or nothing, so an earlier result never mixes\n"
+          "with a new one; the project's \"export\" list runs after them (also when not converged).");
       return [args]() {
         using Clock = std::chrono::steady_clock;
         const auto start = Clock::now();

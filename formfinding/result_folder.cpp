@@ -57,7 +57,7 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
   j["ipopt_status"] = r.ipopt_status;
   if (r.method == CompressionMethod::Ipopt)
     j["ipopt"] = {{"rounds", r.ipopt_rounds}, {"working_set_edges", r.ipopt_working_set},
-                  {"start_newton_iterations", r.newton_iterations}};
+                  {"active_constraints", r.ipopt_active_constraints}, {"start_newton_iterations", r.newton_iterations}};
   j["tension_edges"] = r.tension_edges;
   j["equilibrium_residual"] = r.equilibrium_residual;
   j["min_dual_length"] = r.min_dual_length;

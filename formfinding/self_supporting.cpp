@@ -94,7 +94,7 @@ void checkProblem(const ShellProblem& p) {
 struct WeightStep {
   TriMesh mesh;
   Eigen::VectorXd weights;
-  int iterations = 0, flips = 0, rounds = 0, newton_iterations = 0, ipopt_rounds = 0, working_set = 0;
+  int iterations = 0, flips = 0, rounds = 0, newton_iterations = 0, ipopt_rounds = 0, working_set = 0, active = 0;
   std::string ipopt_status;
   bool compression_only = true;
   std::string message;
@@ -336,6 +336,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
         step.ipopt_status = ir.status;
         step.ipopt_rounds = ir.rounds;
         step.working_set = ir.working_set;
+        step.active = ir.active_constraints;
       }
     }
     R.seconds_weights += since(t_w);
@@ -398,6 +399,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     R.newton_iterations += step.newton_iterations;
     R.ipopt_rounds = step.ipopt_rounds;
     R.ipopt_working_set = step.working_set;
+    R.ipopt_active_constraints = step.active;
     R.message = step.message;
     R.heights = z;
     R.targets = targets;

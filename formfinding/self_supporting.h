@@ -97,6 +97,8 @@ struct SelfSupportingResult {
   int newton_iterations = 0;       // ipopt: the plain Newton steps that gave its start point
   int ipopt_rounds = 0;            // ipopt: working-set rounds (Ipopt solves)
   int ipopt_working_set = 0;       // ipopt: edges whose l* >= 0 constraints Ipopt saw
+  int ipopt_active_constraints = 0; // ipopt: of those, at their bound (l* ~ 0): the targets are then met
+                                   // only approximately (capacity_residual), a constrained optimum
   int tension_edges = 0;           // edges with a free endpoint and l* < -tolerance
   std::vector<std::array<int, 2>> negative_edges;  // their vertex pairs
   double equilibrium_residual = 0; // max_free |sum_j q_ij (z_i - z_j) - rho_i| / max rho

@@ -19,6 +19,10 @@ std::string stagingName(const std::string& final_path) {
   return (p.parent_path() / name).string();
 }
 
+bool samePath(const std::string& a, const std::string& b) {
+  return std::filesystem::path(a).lexically_normal() == std::filesystem::path(b).lexically_normal();
+}
+
 }  // namespace
 
 AtomicFileSet::~AtomicFileSet() { discard(); }
@@ -26,9 +30,22 @@ AtomicFileSet::~AtomicFileSet() { discard(); }
 void AtomicFileSet::discard() {
   for (const auto& s : staged_) std::remove(s.first.c_str());
   staged_.clear();
+  removed_.clear();
 }
 
+std::string AtomicFileSet::staged(const std::string& final_path) const {
+  for (const auto& s : staged_)
+    if (samePath(s.second, final_path)) return s.first;
+  return "";
+}
+
+void AtomicFileSet::remove(const std::string& final_path) { removed_.push_back(final_path); }
+
 void AtomicFileSet::write(const std::string& final_path, const std::function<void(const std::string&)>& write) {
+  if (!staged(final_path).empty()) {
+    discard();
+    throw Error("cannot write " + final_path + " twice in one result: give the files different names");
+  }
   const std::string staging = stagingName(final_path);
   try {
     write(staging);
@@ -57,7 +74,19 @@ void AtomicFileSet::commit() {
       throw Error("cannot write " + path + ": " + reason);
     }
   }
+  std::vector<std::string> written;
+  written.reserve(staged_.size());
+  for (const auto& s : staged_) written.push_back(s.second);
   staged_.clear();
+  std::vector<std::string> removed;
+  removed.swap(removed_);
+  for (const std::string& path : removed) {
+    bool keep = false;
+    for (const std::string& w : written) keep = keep || samePath(w, path);
+    std::error_code ec;
+    if (!keep && !std::filesystem::remove(path, ec) && ec)
+      throw Error("cannot remove the stale file " + path + ": " + ec.message());
+  }
 }
 
 }  // namespace ff

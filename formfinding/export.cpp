@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formfinding/atomic_file.h"
+#include "formfinding/atomic_file_set.h"
 #include "formfinding/dxf_export.h"
 #include "formfinding/error.h"
 #include "formfinding/members_csv.h"
@@ -104,7 +106,10 @@ void ExportOptions::validate() const {
   if (!knownUnit(unit)) throw Error("unknown length unit \"" + unit + "\": use m, mm, cm, ft or in");
 }
 
-void exportResult(const std::string& result_dir, const ExportOptions& options, const std::string& output_file) {
+namespace {
+
+// Fails fast, before reading and building anything, when output_file cannot be written.
+void checkOutputFile(const ExportOptions& options, const std::string& output_file) {
   options.validate();
   if (output_file.empty()) throw Error("no output file given: pass -o FILE");
   const auto allowed = extensions(options.format);
@@ -114,15 +119,20 @@ void exportResult(const std::string& result_dir, const ExportOptions& options, c
                 exportFormatName(options.format) + " export: rename it or change the format");
   std::error_code ec;
   if (fs::is_directory(output_file, ec)) throw Error("output file " + output_file + " is a folder: name a file");
-  // Fail fast, before reading and building anything, when the file cannot be written.
   const fs::path parent = fs::absolute(fs::path(output_file)).parent_path();
   if (!fs::is_directory(parent, ec))
     throw Error("cannot write " + output_file + ": folder " + parent.string() + " does not exist");
   if (::access(parent.c_str(), W_OK) != 0)
     throw Error("cannot write " + output_file + ": folder " + parent.string() + " is not writable");
-  const ResultFolder result = readResultFolder(result_dir);
+}
+
+void requireSpheres(const ResultFolder& result, const ExportOptions& options) {
   if (options.spheres && !result.has_spheres)
-    throw Error("spheres requested but " + result_dir + " has no spheres.csv: run formfind pack on the shell first");
+    throw Error("spheres requested but " + result.dir + " has no spheres.csv: run formfind pack on the shell first");
+}
+
+// Writes one export file (csv: see writeMembersCsv) from a result read or staged.
+void writeExport(const ResultFolder& result, const ExportOptions& options, const std::string& output_file) {
   switch (options.format) {
     case ExportFormat::Step:
     case ExportFormat::Iges: {
@@ -149,6 +159,21 @@ void exportResult(const std::string& result_dir, const ExportOptions& options, c
     case ExportFormat::Stl: writeMeshExport(result, output_file); break;
     case ExportFormat::Csv: writeMembersCsv(result, output_file); break;
   }
+}
+
+fs::path requestPath(const std::string& result_dir, const ExportRequest& request) {
+  fs::path file(request.file);
+  if (file.is_relative()) file = fs::path(result_dir) / file;
+  return file;
+}
+
+}  // namespace
+
+void exportResult(const std::string& result_dir, const ExportOptions& options, const std::string& output_file) {
+  checkOutputFile(options, output_file);
+  const ResultFolder result = readResultFolder(result_dir);
+  requireSpheres(result, options);
+  writeExport(result, options, output_file);
 }
 
 std::vector<ExportRequest> parseExportList(const nlohmann::json& list, const std::string& default_unit) {
@@ -203,21 +228,44 @@ std::vector<ExportRequest> parseExportList(const nlohmann::json& list, const std
   return requests;
 }
 
+std::vector<std::string> exportFiles(const std::string& result_dir, const ExportRequest& request) {
+  const std::string file = requestPath(result_dir, request).string();
+  if (request.options.format != ExportFormat::Csv) return {file};
+  const auto [members, supports] = membersCsvPaths(file);
+  return {members, supports};
+}
+
 std::vector<std::string> runExports(const std::string& result_dir, const std::vector<ExportRequest>& requests) {
   std::vector<std::string> written;
   for (const auto& request : requests) {
-    fs::path file(request.file);
-    if (file.is_relative()) file = fs::path(result_dir) / file;
-    exportResult(result_dir, request.options, file.string());
-    if (request.options.format == ExportFormat::Csv) {
-      const auto [m, s] = membersCsvPaths(file.string());
-      written.push_back(m);
-      written.push_back(s);
-    } else {
-      written.push_back(file.string());
-    }
+    exportResult(result_dir, request.options, requestPath(result_dir, request).string());
+    for (const std::string& file : exportFiles(result_dir, request)) written.push_back(file);
   }
   return written;
+}
+
+std::vector<std::string> stageExports(AtomicFileSet& files, const ResultFolder& result,
+                                      const std::vector<ExportRequest>& requests) {
+  std::vector<std::string> staged;
+  for (const auto& request : requests) {
+    const std::vector<std::string> paths = exportFiles(result.dir, request);
+    checkOutputFile(request.options, requestPath(result.dir, request).string());
+    requireSpheres(result, request.options);
+    if (request.options.format == ExportFormat::Csv) {
+      // The two tables are two files of the set (writeMembersCsv would derive its names from the
+      // staging name).
+      files.write(paths[0], [&](const std::string& staging) {
+        writeFileAtomically(staging, [&](std::ostream& out) { writeMembersTable(result, out); });
+      });
+      files.write(paths[1], [&](const std::string& staging) {
+        writeFileAtomically(staging, [&](std::ostream& out) { writeSupportsTable(result, out); });
+      });
+    } else {
+      files.write(paths[0], [&](const std::string& staging) { writeExport(result, request.options, staging); });
+    }
+    staged.insert(staged.end(), paths.begin(), paths.end());
+  }
+  return staged;
 }
 
 }  // namespace ff

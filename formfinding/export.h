@@ -13,13 +13,17 @@
 // Lengths are written as they are in the result (the project's unit); `unit` only states that
 // unit in the file (STEP/IGES unit entities, DXF $INSUNITS), nothing is rescaled.
 // Every file is written to a temporary name and renamed, so a failure leaves no partial file
-// and keeps an earlier file of the same name.
+// and keeps an earlier file of the same name. formfind solve stages its exports in the result's
+// AtomicFileSet instead (stageExports), so they are replaced together with the result.
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
 namespace ff {
+
+class AtomicFileSet;
+struct ResultFolder;
 
 enum class ExportFormat { Step, Iges, Dxf, Obj, Ply, Stl, Csv };
 
@@ -66,8 +70,22 @@ struct ExportRequest {
 // naming the entry ("export[2].thickness: ...").
 std::vector<ExportRequest> parseExportList(const nlohmann::json& list, const std::string& default_unit = "m");
 
+// The files a request writes for result_dir (relative files resolved against result_dir; csv:
+// the members and the supports file, see membersCsvPaths).
+std::vector<std::string> exportFiles(const std::string& result_dir, const ExportRequest& request);
+
 // Runs every request on result_dir (relative files resolved against result_dir) and returns
-// the paths written.
+// the paths written. Each file is replaced on its own: a failure at the second request leaves
+// the first one written.
 std::vector<std::string> runExports(const std::string& result_dir, const std::vector<ExportRequest>& requests);
+
+// Stages every request in `files`, written from `result` (relative files resolved against
+// result.dir): the result that is committed with them, e.g. read back from the same set with
+// readResultFolder(dir, locate) before its commit. The checks are those of exportResult. Nothing
+// is visible before files.commit(); a failure throws ff::Error (naming the final file) before
+// anything is committed, and the uncommitted set removes what it staged, so an earlier result and
+// its exports stay as they were. Returns the paths staged, in the order of runExports.
+std::vector<std::string> stageExports(AtomicFileSet& files, const ResultFolder& result,
+                                      const std::vector<ExportRequest>& requests);
 
 }  // namespace ff

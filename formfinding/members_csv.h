@@ -11,6 +11,7 @@
 // itself is not); without the .csv extension the stem is the whole name. Values use %.17g.
 // Both files are written to temporary names first and renamed only when both succeeded.
 // Throws ff::Error for a packing folder (no forces) or a write failure.
+#include <ostream>
 #include <string>
 #include <utility>
 
@@ -22,5 +23,10 @@ struct ResultFolder;
 std::pair<std::string, std::string> membersCsvPaths(const std::string& output_file);
 
 void writeMembersCsv(const ResultFolder& result, const std::string& output_file);
+
+// The two tables on their own (for a caller that stages both files itself, e.g. an
+// AtomicFileSet); same content as writeMembersCsv, same ff::Error for a packing folder.
+void writeMembersTable(const ResultFolder& result, std::ostream& out);
+void writeSupportsTable(const ResultFolder& result, std::ostream& out);
 
 }  // namespace ff

@@ -25,12 +25,6 @@ bool isFile(const std::string& path) {
   return fs::is_regular_file(path, ec);
 }
 
-void requireFile(const std::string& path, const std::string& dir) {
-  if (!isFile(path))
-    throw Error("result folder " + dir + " is incomplete: " + fs::path(path).filename().string() + " is missing; " +
-                kRerun);
-}
-
 std::string rowWhere(const CsvTable& t, size_t row) { return t.path + ":" + std::to_string(t.line_numbers[row]); }
 
 void readVertices(const std::string& path, ResultFolder& r) {
@@ -164,28 +158,40 @@ ResultFolder readResultFolder(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) throw Error("result folder " + dir + " does not exist: run formfind solve first");
   if (!fs::is_directory(dir, ec)) throw Error(dir + " is a file, not a result folder: pass the folder given to -o");
+  return readResultFolder(dir, [&](const std::string& name) {
+    const std::string path = join(dir, name.c_str());
+    return isFile(path) ? path : std::string();
+  });
+}
+
+ResultFolder readResultFolder(const std::string& dir, const std::function<std::string(const std::string&)>& locate) {
   ResultFolder r;
   r.dir = dir;
-  const std::string shell = join(dir, "shell.obj"), packed = join(dir, "packed.obj");
-  const std::string spheres = join(dir, "spheres.csv"), report = join(dir, "report.json");
-  if (isFile(shell)) {
-    requireFile(join(dir, "vertices.csv"), dir);
-    requireFile(join(dir, "edges.csv"), dir);
-    requireFile(report, dir);
+  const std::string shell = locate("shell.obj"), packed = locate("packed.obj");
+  const std::string spheres = locate("spheres.csv"), report = locate("report.json");
+  auto require = [&](const std::string& path, const char* name) {
+    if (path.empty())
+      throw Error("result folder " + dir + " is incomplete: " + name + " is missing; " + kRerun);
+    return path;
+  };
+  if (!shell.empty()) {
+    const std::string vertices = require(locate("vertices.csv"), "vertices.csv");
+    const std::string edges = require(locate("edges.csv"), "edges.csv");
+    require(report, "report.json");
     readShell(shell, r);
-    readVertices(join(dir, "vertices.csv"), r);
-    readEdges(join(dir, "edges.csv"), r);
+    readVertices(vertices, r);
+    readEdges(edges, r);
     r.has_solve_data = true;
-  } else if (isFile(packed)) {
-    requireFile(spheres, dir);
-    requireFile(report, dir);
+  } else if (!packed.empty()) {
+    require(spheres, "spheres.csv");
+    require(report, "report.json");
     readShell(packed, r);
   } else {
     throw Error("result folder " + dir + " has neither shell.obj (a solve) nor packed.obj (a packing): " +
                 "pass the folder written by formfind solve or formfind pack");
   }
   readReport(report, r);
-  if (isFile(spheres)) readSpheres(spheres, r);
+  if (!spheres.empty()) readSpheres(spheres, r);
   return r;
 }
 

@@ -16,6 +16,7 @@
 // 1e-9 of the bounding-box diagonal); edges.csv must list every OBJ edge exactly once; support
 // is 0 or 1; spheres.csv must have one row per vertex with a positive radius. Any violation
 // throws ff::Error naming the folder or file and what to do ("run formfind solve again").
+#include <functional>
 #include <string>
 
 #include <Eigen/Core>
@@ -55,5 +56,9 @@ struct ResultFolder {
 // Reads DIR as described above. Throws ff::Error when DIR is missing, is neither a solve nor a
 // packing folder, or a file is missing, malformed or inconsistent with the others.
 ResultFolder readResultFolder(const std::string& dir);
+// The same for a result whose files are not (all) in DIR under their names yet, e.g. staged in
+// an AtomicFileSet before its commit: locate(name) gives the path to read for "shell.obj",
+// "vertices.csv", ... or "" when the result has no such file. Errors name the paths read.
+ResultFolder readResultFolder(const std::string& dir, const std::function<std::string(const std::string& name)>& locate);
 
 }  // namespace ff

@@ -1,9 +1,11 @@
 // formfind solve PROJECT -o DIR: a self-supporting shell from a project file (§6.1, issue 3).
 // Outputs (DIR/shell.obj, vertices.csv, edges.csv, report.json, and with a "packing" section
-// packed.obj, spheres.csv, packing_report.json) are written all or nothing (AtomicFileSet); the
-// project's "export" list runs after them. Exit codes (also in --help and the README):
+// packed.obj, spheres.csv, packing_report.json) and the files of the project's "export" list are
+// written all or nothing (one AtomicFileSet: the exports are written from the staged result before
+// the commit). Exit codes (also in --help and the README):
 //   0  the shell is in equilibrium (ipopt/flips: also compression-only), and packed if asked;
-//   1  refused: bad input, infeasible H, unwritable folder; nothing written, DIR untouched;
+//   1  refused: bad input, infeasible H, unwritable folder, a failed export; nothing written, DIR
+//      and the export files untouched;
 //   2  not converged: a weight solver failed (iteration limit, stalled line search, Eq. 8 lost,
 //      an Ipopt status), or ipopt/flips left tension edges, or the self weight did not settle:
 //      the best iterate is written with "converged": false, "failure" and "message";
@@ -14,6 +16,7 @@
 #include <filesystem>
 #include <optional>
 #include <memory>
+#include <vector>
 
 #include "formfinding/atomic_file.h"
 #include "formfinding/atomic_file_set.h"
@@ -25,9 +28,35 @@
 #include "formfinding/project.h"
 #include "formfinding/reequilibrate.h"
 #include "formfinding/result_folder.h"
+#include "formfinding/result_folder_reader.h"
 #include "formfinding/self_supporting.h"
 
 namespace {
+
+namespace fs = std::filesystem;
+
+// The files of a result folder (with its packing), which the export list must not overwrite.
+const char* const kResultFiles[] = {"shell.obj", "vertices.csv", "edges.csv", "report.json",
+                                    "packed.obj", "spheres.csv", "packing_report.json"};
+
+// Refuses, before the solve, an export list whose files collide with the result's files or with
+// each other (one set cannot write a file twice), or that asks for spheres without a packing.
+void checkExportFiles(const std::string& dir, const std::vector<ff::ExportRequest>& exports, bool pack) {
+  auto key = [](const std::string& path) { return fs::absolute(path).lexically_normal().string(); };
+  std::vector<std::pair<std::string, std::string>> taken;  // (normalised path, who writes it)
+  for (const char* f : kResultFiles) taken.emplace_back(key(dir + "/" + f), "the result");
+  for (size_t k = 0; k < exports.size(); ++k) {
+    const std::string where = "export[" + std::to_string(k) + "]";
+    if (exports[k].options.spheres && !pack)
+      throw ff::Error(where + ".spheres needs the packing's spheres.csv: add a \"packing\" section to the project");
+    for (const std::string& file : ff::exportFiles(dir, exports[k])) {
+      for (const auto& t : taken)
+        if (t.first == key(file))
+          throw ff::Error(where + " would write " + file + ", a file of " + t.second + ": give it another \"file\"");
+      taken.emplace_back(key(file), where);
+    }
+  }
+}
 
 struct SolveArgs {
   std::string project, out, method;
@@ -55,8 +84,8 @@ ff::cli::CommandRegistrar registrar(
           "     ipopt/flips, self weight not settled): the best iterate is written, report.json has\n"
           "     \"converged\": false, \"failure\" and \"message\"; the reason and its fix are on stderr\n"
           "  3  the shell converged but its packing did not (packing_report.json \"converged\": false)\n"
-          "The result files (with the packing) are replaced all or nothing, so an earlier result never mixes\n"
-          "with a new one; the project's \"export\" list runs after them (also when not converged).");
+          "The result files, the packing and the files of the project's \"export\" list (written also when not\n"
+          "converged) are replaced all or nothing, so an earlier result or export never mixes with a new one.");
       return [args]() {
         using Clock = std::chrono::steady_clock;
         const auto start = Clock::now();
@@ -66,6 +95,7 @@ ff::cli::CommandRegistrar registrar(
         const std::vector<ff::ExportRequest> exports = ff::parseExportList(project.exports, project.units);
         // [packing, issue 4] The optional "packing" section: checked here, packs the solved shell after the solve.
         const bool pack = project.raw.is_object() && project.raw.contains("packing");
+        checkExportFiles(args->out, exports, pack);
         const ff::PackingSpec packing = ff::parsePackingSection(project.packing);
         ff::ShellProblem problem = ff::buildShellProblem(project);
         if (!args->method.empty()) problem.method = ff::parseCompressionMethod(args->method);
@@ -140,14 +170,30 @@ ff::cli::CommandRegistrar registrar(
             ff::writeFileAtomically(path, [&](std::ostream& s) { s << packing_report.dump(2) << "\n"; });
           });
         }
-        files.commit();
-        if (!pr) {  // a packing left from an earlier result belongs to another shell
-          std::error_code ec;
-          for (const char* f : {"packed.obj", "spheres.csv", "packing_report.json"})
-            std::filesystem::remove(std::filesystem::path(args->out) / f, ec);
+        if (!pr)  // a packing left from an earlier result belongs to another shell: removed with the commit
+          for (const char* f : {"packed.obj", "spheres.csv", "packing_report.json"}) files.remove(args->out + "/" + f);
+        // The export list, written from the staged result into the same set: a failed export
+        // (full disk, unwritable file) throws here, before the commit, and nothing changes.
+        std::vector<std::string> exported;
+        if (!exports.empty()) {
+          const ff::ResultFolder staged = ff::readResultFolder(
+              args->out, [&](const std::string& name) { return files.staged(args->out + "/" + name); });
+          std::vector<ff::ExportRequest> now;
+          for (const ff::ExportRequest& request : exports) {
+            if (request.options.spheres && !pr) {  // not packed: an earlier export with spheres is stale
+              for (const std::string& file : ff::exportFiles(args->out, request)) {
+                files.remove(file);
+                std::printf("  export %s skipped: the shell was not packed\n", file.c_str());
+              }
+            } else {
+              now.push_back(request);
+            }
+          }
+          exported = ff::stageExports(files, staged, now);
         }
+        files.commit();
         std::printf("  -> %s\n", args->out.c_str());
-        for (const std::string& file : ff::runExports(args->out, exports)) std::printf("  exported %s\n", file.c_str());
+        for (const std::string& file : exported) std::printf("  exported %s\n", file.c_str());
 
         if (!r.converged) {
           std::printf("solve: NOT converged: %s\n", r.message.c_str());

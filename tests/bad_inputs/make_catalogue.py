@@ -202,6 +202,21 @@ def main():
     write_obj(os.path.join(d, "plan.obj"), Vb, Fb, "disk, %d vertices" % len(Vb))
     project(d)
 
+    # A small shell (twice the load of good/, so every file differs) with an export list: its result
+    # and export.obj fit into the 64 KiB tmpfs beside the earlier result, its STEP export does not;
+    # missing_folder.json exports into a folder that does not exist. Either way the solve must
+    # leave the earlier result as it was (the exports are part of the result's all-or-nothing set).
+    d = case("solve_export")
+    Vs, Fs = disk(n_ring=6, rings=2)
+    write_obj(os.path.join(d, "plan.obj"), Vs, Fs, "disk, %d vertices" % len(Vs))
+    project(d, loads={"uniform": 2.0},
+            export=[{"format": "obj", "file": "export.obj"}, {"format": "step", "file": "shell.step"}])
+    with open(os.path.join(d, "missing_folder.json"), "w") as f:
+        json.dump({"plan": "plan.obj", "supports": "boundary", "loads": {"uniform": 2.0}, "method": "newton",
+                   "export": [{"format": "csv", "file": "net.csv"},
+                              {"format": "dxf", "file": "no_such_folder/shell.dxf"}]}, f, indent=1)
+        f.write("\n")
+
 
 if __name__ == "__main__":
     main()

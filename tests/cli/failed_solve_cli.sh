@@ -10,9 +10,14 @@
 #      that worked in the message.
 #   3. Ipopt iteration cap: exit 2, ipopt_status Maximum_Iterations_Exceeded.
 #   4. A packing left by an earlier run with a "packing" section is removed with a failed solve
-#      (the shell it packed is gone); the export list still runs on the written result.
+#      (the shell it packed is gone), and so is an export of its spheres; the rest of the export
+#      list still runs on the written result.
 #   5. Bad input still exits 1 and leaves the folder untouched; a bad "max_iterations" is named.
 #   6. --help documents the exit codes.
+#   7. The export list is part of the result's all-or-nothing set: an export that fails (into a
+#      missing folder) after the new result was staged exits 1 and leaves the earlier result and
+#      its exports byte-identical; an export named like a result file is refused before the
+#      solve; a run that succeeds replaces the result and every export together.
 # Usage: bash failed_solve_cli.sh /path/to/formfind /path/to/source
 set -uo pipefail
 FF=$(realpath "$1")
@@ -110,11 +115,12 @@ grep -q 'Maximum_Iterations_Exceeded after 1 iterations' "$WORK/ipopt.err" || fa
 ok "Ipopt cap: exit 2, converged false, status Maximum_Iterations_Exceeded"
 
 # --- 4. A packing of an earlier shell does not survive a failed solve; exports still run ---
-project dome_pack projects/dome/project.json '{"method": "newton", "packing": {"iterations": 2}}'
+project dome_pack projects/dome/project.json '{"method": "newton", "packing": {"iterations": 2}, "export": [{"format": "dxf", "file": "spheres.dxf", "spheres": true}]}'
 "$FF" solve "$WORK/dome_pack.json" -o "$WORK/packed" -q > "$WORK/pack.log" 2>&1; rc=$?
 { [ $rc -eq 0 ] || [ $rc -eq 3 ]; } || fail "solve with packing exited $rc: $(cat "$WORK/pack.log")"
 [ -f "$WORK/packed/packed.obj" ] && [ -f "$WORK/packed/spheres.csv" ] || fail "no packing written"
-project dome_pack_cap projects/dome/project.json '{"method": "newton", "max_iterations": 1, "packing": {"iterations": 2}, "export": [{"format": "csv", "file": "shell_export.csv"}]}'
+[ -s "$WORK/packed/spheres.dxf" ] || fail "the spheres export was not written: $(cat "$WORK/pack.log")"
+project dome_pack_cap projects/dome/project.json '{"method": "newton", "max_iterations": 1, "packing": {"iterations": 2}, "export": [{"format": "csv", "file": "shell_export.csv"}, {"format": "dxf", "file": "spheres.dxf", "spheres": true}]}'
 "$FF" solve "$WORK/dome_pack_cap.json" -o "$WORK/packed" -q > "$WORK/packcap.log" 2> "$WORK/packcap.err"; rc=$?
 [ $rc -eq 2 ] || fail "failed solve with packing exited $rc: $(cat "$WORK/packcap.err")"
 for f in packed.obj spheres.csv packing_report.json; do
@@ -122,7 +128,9 @@ for f in packed.obj spheres.csv packing_report.json; do
 done
 grep -q 'packing: skipped' "$WORK/packcap.log" || fail "the skipped packing is not said"
 [ -s "$WORK/packed/shell_export_members.csv" ] || fail "the export list did not run on the written result: $(cat "$WORK/packcap.log")"
-ok "failed solve: the earlier packing removed with the set, exports written"
+[ -e "$WORK/packed/spheres.dxf" ] && fail "the spheres export of the earlier packing left beside the failed solve"
+grep -q 'spheres.dxf skipped: the shell was not packed' "$WORK/packcap.log" || fail "the skipped spheres export is not said: $(cat "$WORK/packcap.log")"
+ok "failed solve: the earlier packing and its spheres export removed with the set, other exports written"
 
 # --- 5. Bad input: exit 1, nothing written ---
 snapshot "$OUT" > "$WORK/before5"
@@ -144,4 +152,40 @@ for w in "Exit codes" "  0 " "  1 " "  2 " "  3 " '"converged": false'; do
   grep -qF -- "$w" "$WORK/help" || fail "solve --help lacks '$w'"
 done
 ok "solve --help documents exit codes 0-3"
+
+# --- 7. The export list is replaced all or nothing with the result ---
+EXPORTS='[{"format": "obj", "file": "export.obj"}, {"format": "csv", "file": "net.csv"}]'
+project dome_exp projects/dome/project.json "{\"method\": \"newton\", \"export\": $EXPORTS}"
+"$FF" solve "$WORK/dome_exp.json" -o "$WORK/exp" -q > "$WORK/exp.log" 2>&1 || fail "the dome with exports does not solve: $(cat "$WORK/exp.log")"
+for f in export.obj net_members.csv net_supports.csv; do [ -s "$WORK/exp/$f" ] || fail "export $f not written"; done
+snapshot "$WORK/exp" > "$WORK/before7"
+# Twice the load (every file differs), the same exports, then one into a folder that does not exist.
+project dome_exp_bad projects/dome/project.json '{"method": "newton", "loads": {"uniform": 2.0}, "export": [{"format": "obj", "file": "export.obj"}, {"format": "csv", "file": "net.csv"}, {"format": "stl", "file": "no_such_folder/shell.stl"}]}'
+"$FF" solve "$WORK/dome_exp_bad.json" -o "$WORK/exp" -q > "$WORK/expbad.log" 2> "$WORK/expbad.err"; rc=$?
+[ $rc -eq 1 ] || fail "a failed export exited $rc, expected 1: $(cat "$WORK/expbad.err")"
+[ "$(lines "$WORK/expbad.err")" -le 3 ] || fail "more than 3 lines on stderr: $(cat "$WORK/expbad.err")"
+grep -q 'cannot write .*no_such_folder/shell.stl' "$WORK/expbad.err" || fail "the failed export is not named: $(cat "$WORK/expbad.err")"
+grep -q 'equilibrium residual' "$WORK/expbad.log" || fail "the solve did not run before the export failed"
+snapshot "$WORK/exp" > "$WORK/after7"
+cmp -s "$WORK/before7" "$WORK/after7" || fail "a failed export changed the result folder: $(diff "$WORK/before7" "$WORK/after7")"
+ok "a failed export (missing folder) exits 1, the earlier result and its exports byte-identical"
+# An export that would overwrite a result file is refused before the solve.
+project dome_exp_clash projects/dome/project.json '{"method": "newton", "export": [{"format": "obj", "file": "./shell.obj"}]}'
+"$FF" solve "$WORK/dome_exp_clash.json" -o "$WORK/exp" -q > "$WORK/clash.log" 2> "$WORK/clash.err"; rc=$?
+[ $rc -eq 1 ] || fail "an export named shell.obj exited $rc, expected 1"
+grep -q 'export\[0\] would write .*shell.obj, a file of the result' "$WORK/clash.err" || fail "clash message: $(cat "$WORK/clash.err")"
+grep -q 'equilibrium residual' "$WORK/clash.log" && fail "the clash was found only after the solve"
+snapshot "$WORK/exp" > "$WORK/after7b"
+cmp -s "$WORK/before7" "$WORK/after7b" || fail "a refused export list changed the result folder"
+ok "an export named like a result file is refused before the solve, folder untouched"
+# The same new run without the bad export replaces every file, exports included.
+project dome_exp_2 projects/dome/project.json "{\"method\": \"newton\", \"loads\": {\"uniform\": 2.0}, \"export\": $EXPORTS}"
+"$FF" solve "$WORK/dome_exp_2.json" -o "$WORK/exp" -q > "$WORK/exp2.log" 2>&1 || fail "the doubled load does not solve: $(cat "$WORK/exp2.log")"
+snapshot "$WORK/exp" > "$WORK/after7c"
+[ "$(wc -l < "$WORK/after7c")" -eq 7 ] || fail "the folder holds other files: $(cat "$WORK/after7c")"
+for f in shell.obj vertices.csv edges.csv report.json export.obj net_members.csv net_supports.csv; do
+  b=$(grep " ./$f\$" "$WORK/before7" | cut -d' ' -f1); a=$(grep " ./$f\$" "$WORK/after7c" | cut -d' ' -f1)
+  [ -n "$a" ] && [ "$a" != "$b" ] || fail "$f was not replaced by the new run"
+done
+ok "a run that succeeds replaces the result and its exports together"
 echo "failed_solve_cli: all checks passed"

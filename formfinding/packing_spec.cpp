@@ -46,7 +46,8 @@ PackingSpec parsePackingSection(const json& j) {
   if (j.is_null()) return spec;
   if (!j.is_object()) throw Error("packing must be an object, e.g. {\"method\": \"degoes\", \"iterations\": 20}");
   static const char* const known[] = {"method",    "weighting",   "weight_update", "solver", "iterations",
-                                      "tolerance", "max_seconds", "reequilibrate", "rounds"};
+                                      "tolerance", "max_seconds", "reequilibrate", "rounds",
+                                      "reequilibrate_method"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
@@ -79,6 +80,8 @@ PackingSpec parsePackingSection(const json& j) {
     spec.reequilibrate = j["reequilibrate"].get<bool>();
   }
   if (j.contains("rounds")) spec.rounds = positiveInt(j, "rounds");
+  if (j.contains("reequilibrate_method"))
+    spec.reequilibrate_method = choice(j, "reequilibrate_method", {"equilibrium-weights", "capacity"});
   o.validate();
   return spec;
 }

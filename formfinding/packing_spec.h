@@ -11,7 +11,8 @@
 //     "tolerance": T,                                target tangency_max, number > 0, default 1e-8
 //     "max_seconds": S,                              wall-clock limit per packing, >= 0 (0: none)
 //     "reequilibrate": false,                        re-solve the shell on the packed plan, alternating
-//     "rounds": 12                                   packing / re-solve rounds, integer > 0 (stops when met)
+//     "rounds": 12,                                  packing / re-solve rounds, integer > 0 (stops when met)
+//     "reequilibrate_method": "equilibrium-weights"  or "capacity" (reequilibrate.h)
 //   }
 // Supports are not set here: a solved shell's boundary supports slide along the boundary
 // (BoundaryMode::Slide) and its interior supports (pillars) become fixed_vertices (reequilibrate.h).
@@ -19,6 +20,8 @@
 // Failure behaviour: ff::Error with one line naming the key: unknown keys
 // ("unknown key \"packing.iteratons\"; known keys: ..."), wrong types ("packing.iterations must be a
 // positive integer"), bad values ("packing.method must be \"degoes\" or \"schiftner\", not ...").
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "formfinding/sphere_packing.h"
@@ -29,6 +32,7 @@ struct PackingSpec {
   PackingOptions options;      // method, weighting, weight update, solver, iterations, tolerance
   bool reequilibrate = false;  // "reequilibrate"
   int rounds = 12;             // "rounds": packing / re-solve alternations (stops early when met)
+  std::string reequilibrate_method = "equilibrium-weights";  // or "capacity" (reequilibrate.h)
 };
 
 // Parses a "packing" section (an object; null or {} gives the defaults). Throws ff::Error as above.

@@ -3,15 +3,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <ostream>
 
 #include "formfinding/atomic_file.h"
 #include "formfinding/error.h"
+#include "formfinding/height_lift.h"
 #include "formfinding/load_map.h"
 #include "formfinding/mesh_io.h"
 #include "formfinding/result_folder.h"
 #include "formfinding/supports.h"
 #include "formfinding/tangency.h"
+#include "formfinding/weighted_triangulation.h"
 
 namespace ff {
 
@@ -67,23 +70,25 @@ PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions
 void ReequilibrateOptions::validate() const {
   packing.validate();
   solve.validate();
+  equilibrium.validate();
   if (rounds <= 0 || rounds > 1000) throw Error("reequilibrate rounds must be in 1..1000, not " + std::to_string(rounds));
 }
 
-ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
-                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options) {
-  options.validate();
-  if (!loads_on_plan) throw Error("packAndReequilibrate: no load function given (loads must be recomputed on the packed plan)");
-  const auto start = Clock::now();
-  ReequilibrateResult out;
-  out.shell = initial;
-  const double plan_z = problem.plan.n_vertices() ? problem.plan.point(*problem.plan.vertices_begin())[2] : 0.0;
-  {
-    const TangencyMeasure t = measureTangency(initial.shell);
-    out.initial_tangency_max = t.max;
-    out.initial_tension_edges = initial.tension_edges;
-  }
-  std::string failure;
+const char* toString(ReequilibrateMethod m) {
+  return m == ReequilibrateMethod::Capacity ? "capacity" : "equilibrium-weights";
+}
+
+ReequilibrateMethod parseReequilibrateMethod(const std::string& name) {
+  if (name == "equilibrium-weights") return ReequilibrateMethod::EquilibriumWeights;
+  if (name == "capacity") return ReequilibrateMethod::Capacity;
+  throw Error("reequilibrate method must be \"equilibrium-weights\" or \"capacity\", not \"" + name + "\"");
+}
+
+namespace {
+
+// Method capacity: round k packs S_k and re-solves capacity weights + heights on the packed plan.
+void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
+                  double plan_z, ReequilibrateResult& out, std::string& failure) {
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
     r.round = k;
@@ -149,11 +154,136 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
     r.max_height = solved.max_height;
     r.tension_edges = solved.tension_edges;
     r.solve_converged = solved.converged;
+    r.stress_scale = solved.stress_scale;
     out.rounds.push_back(r);
     out.shell = std::move(solved);
     out.packing = std::move(packed);
     if (r.tangency_max <= options.packing.tolerance) break;
   }
+}
+
+// Method equilibrium-weights: round k packs S_k and solves the weights that put the packed shell
+// itself in equilibrium (shell_equilibrium_weights.h). Exact and compression-only: the packed
+// shell is the result. Otherwise the compression-only least-squares weights re-lift the heights
+// (exact equilibrium, compression-only, slightly different shape) and the next round re-packs.
+void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
+                            const ReequilibrateOptions& options, double plan_z, ReequilibrateResult& out,
+                            std::string& failure) {
+  double previous_pack_tangency = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= options.rounds; ++k) {
+    ReequilibrateRound r;
+    r.round = k;
+    const auto t_pack = Clock::now();
+    PackingResult packed = packSolvedShell(out.shell, options.packing);
+    r.pack_seconds = since(t_pack);
+    r.pack_tangency_max = packed.tangency_max;
+    r.pack_tangency_rms = packed.tangency_rms;
+    r.pack_hausdorff = packed.hausdorff;
+    r.pack_min_angle_deg = packed.min_angle_deg;
+    r.pack_folded_faces = packed.folded_faces;
+    r.pack_iterations = packed.iterations;
+    r.pack_converged = packed.converged;
+    const std::string round_name = "round " + std::to_string(k);
+    if (packed.folded_faces > 0) {
+      failure = round_name + ": the packing folded " + std::to_string(packed.folded_faces) + " face(s) (" +
+                packed.message + "); kept the shell of the previous round";
+      out.packing = std::move(packed);
+      out.rounds.push_back(r);
+      return;
+    }
+    Eigen::MatrixX3d X = vertexMatrix(packed.mesh);
+    const Eigen::MatrixX3i F = faceMatrix(packed.mesh);
+    Eigen::MatrixX3d XP = X;
+    XP.col(2).setConstant(plan_z);
+    const int plan_folds = foldedPlanFaces(XP, F);
+    if (plan_folds > 0) {
+      failure = round_name + ": the packed shell folds over itself in plan (" + std::to_string(plan_folds) +
+                " face(s)); kept the shell of the previous round";
+      out.packing = std::move(packed);
+      r.folded_faces = plan_folds;
+      out.rounds.push_back(r);
+      return;
+    }
+    const TriMesh plan = buildMesh(XP, F);
+    const TriMesh shell = buildMesh(X, F);  // the packed shell with the plan's edge order
+    Eigen::VectorXd loads = loads_on_plan(plan);
+    if (loads.size() != static_cast<Eigen::Index>(plan.n_vertices()))
+      throw Error("packAndReequilibrate: the load function returned " + std::to_string(loads.size()) + " loads for " +
+                  std::to_string(plan.n_vertices()) + " vertices");
+    loads += shellSelfWeightLoads(shell, problem.self_weight);
+    const std::vector<bool> support = out.shell.support;
+    const auto t_solve = Clock::now();
+    ShellEquilibriumWeights eq;
+    ShellEquilibriumOptions eo = options.equilibrium;
+    eo.enforce_compression = false;  // the exact weights first (the square system)
+    try {
+      eq = solveShellEquilibriumWeights(shell, support, loads, out.shell.stress_scale, eo);
+    } catch (const Error& e) {
+      failure = round_name + ": no weights balance the packed shell: " + e.what() + "; kept the shell of the previous round";
+      out.packing = std::move(packed);
+      out.rounds.push_back(r);
+      return;
+    }
+    r.weights_solver = eq.solver;
+    r.weights_residual = eq.equilibrium_residual;
+    r.weights_exact_tension_edges = eq.exact_tension_edges;
+    r.weights_exact_min_dual_length = eq.exact_min_dual_length;
+    if (eq.tension_edges > 0 && options.equilibrium.enforce_compression) {
+      // How far from equilibrium the best compression-only weights of this shell are (the QP).
+      const ShellEquilibriumWeights qp =
+          solveShellEquilibriumWeights(shell, support, loads, out.shell.stress_scale, options.equilibrium);
+      r.compression_residual = qp.equilibrium_residual;
+      r.compression_status = qp.ipopt_status;
+    }
+    // The packed shell itself, in the weights that balance it exactly (tension edges if needed).
+    // converged = equilibrium here; tension is judged with require_compression in the verdict.
+    SelfSupportingResult next = shellResultFromWeights(shell, support, eq.weights, loads, eq.stress_scale, out.shell.H,
+                                                       out.shell.method, options.solve, false);
+    r.solve_seconds = since(t_solve);
+    r.solved = true;
+    const TangencyMeasure t = measureTangency(next.shell);
+    r.tangency_max = t.max;
+    r.tangency_rms = t.rms;
+    const Eigen::MatrixX3d SX = vertexMatrix(next.shell);
+    r.min_angle_deg = minimumAngleDeg(SX, F);
+    r.folded_faces = foldedPlanFaces(SX, F);
+    r.equilibrium_residual = next.equilibrium_residual;
+    r.min_dual_length = next.min_dual_length;
+    r.capacity_residual = next.capacity_residual;
+    r.max_height = next.max_height;
+    r.tension_edges = next.tension_edges;
+    r.solve_converged = next.converged;
+    r.stress_scale = next.stress_scale;
+    out.rounds.push_back(r);
+    out.shell = std::move(next);
+    out.packing = std::move(packed);
+    // The next round would re-pack this same shell: only the packing itself could still improve.
+    if (r.tangency_max <= options.packing.tolerance) return;  // packed: met, or tension that no round removes
+    if (!(r.pack_tangency_max < 0.5 * previous_pack_tangency)) return;  // the packing stalls
+    previous_pack_tangency = r.pack_tangency_max;
+  }
+}
+
+}  // namespace
+
+ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
+                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options) {
+  options.validate();
+  if (!loads_on_plan) throw Error("packAndReequilibrate: no load function given (loads must be recomputed on the packed plan)");
+  const auto start = Clock::now();
+  ReequilibrateResult out;
+  out.shell = initial;
+  const double plan_z = problem.plan.n_vertices() ? problem.plan.point(*problem.plan.vertices_begin())[2] : 0.0;
+  {
+    const TangencyMeasure t = measureTangency(initial.shell);
+    out.initial_tangency_max = t.max;
+    out.initial_tension_edges = initial.tension_edges;
+  }
+  std::string failure;
+  if (options.method == ReequilibrateMethod::Capacity)
+    capacityLoop(problem, loads_on_plan, options, plan_z, out, failure);
+  else
+    equilibriumWeightsLoop(problem, loads_on_plan, options, plan_z, out, failure);
   const TangencyMeasure t = measureTangency(out.shell.shell);
   out.tangency_max = t.max;
   out.tangency_rms = t.rms;
@@ -166,28 +296,37 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
   const bool tension_appeared =
       options.require_compression && out.shell.tension_edges > 0 && out.initial_tension_edges == 0;
   out.converged = failure.empty() && tangent && out.shell.converged && out.folded_faces == 0 && !tension_appeared;
-  char line[512];
+  char line[600];
+  const bool ew = options.method == ReequilibrateMethod::EquilibriumWeights;
+  const char* what = ew ? "packed shell (in the weights that balance it)" : "re-solved shell";
   if (!failure.empty()) {
     out.message = failure;
   } else if (!out.shell.converged) {
-    out.message = "the final re-solved shell is not self-supporting: " + out.shell.message;
+    out.message = std::string("the final ") + what + " is not self-supporting: " + out.shell.message;
   } else if (!tangent) {
     std::snprintf(line, sizeof line,
-                  "packing and equilibrium cannot both be met after %d round(s): the re-solved shell is in "
+                  "packing and equilibrium cannot both be met after %d round(s): the %s is in "
                   "equilibrium (residual %.2e) but its tangency_max %.3e is above the tolerance %.1e "
                   "(initial shell %.3e, last packing %.3e)",
-                  static_cast<int>(out.rounds.size()), out.shell.equilibrium_residual, out.tangency_max,
+                  static_cast<int>(out.rounds.size()), what, out.shell.equilibrium_residual, out.tangency_max,
                   options.packing.tolerance, out.initial_tangency_max,
                   out.rounds.empty() ? 0.0 : out.rounds.back().pack_tangency_max);
     out.message = line;
   } else if (tension_appeared) {
     std::snprintf(line, sizeof line,
-                  "packing and compression-only equilibrium cannot both be met after %d round(s): the re-solved "
-                  "shell is packed (tangency_max %.3e) and in equilibrium (residual %.2e) but needs %d tension "
+                  "packing and compression-only equilibrium cannot both be met after %d round(s): the %s "
+                  "is packed (tangency_max %.3e) and in equilibrium (residual %.2e) but needs %d tension "
                   "edge(s) (min dual length %.3e); the initial shell had none",
-                  static_cast<int>(out.rounds.size()), out.tangency_max, out.shell.equilibrium_residual,
+                  static_cast<int>(out.rounds.size()), what, out.tangency_max, out.shell.equilibrium_residual,
                   out.shell.tension_edges, out.shell.min_dual_length);
     out.message = line;
+    if (ew && !out.rounds.empty() && out.rounds.back().compression_residual >= 0) {
+      std::snprintf(line, sizeof line,
+                    "; the closest compression-only weights of that shell leave an equilibrium residual of %.3e "
+                    "(of the largest load; Ipopt %s)",
+                    out.rounds.back().compression_residual, out.rounds.back().compression_status.c_str());
+      out.message += line;
+    }
   } else {
     std::snprintf(line, sizeof line,
                   "packed and self-supporting after %d round(s): tangency_max %.3e, equilibrium residual %.2e",
@@ -264,8 +403,17 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
                         {"tension_edges", k.tension_edges},
                         {"capacity_residual", k.capacity_residual},
                         {"max_height", k.max_height},
+                        {"stress_scale", k.stress_scale},
                         {"converged", k.solve_converged},
                         {"seconds", k.solve_seconds}}}};
+    if (!k.weights_solver.empty())
+      round["weights"] = {{"solver", k.weights_solver},
+                          {"equilibrium_residual", k.weights_residual},
+                          {"exact_tension_edges", k.weights_exact_tension_edges},
+                          {"exact_min_dual_length", k.weights_exact_min_dual_length},
+                          {"compression_only_residual", k.compression_residual < 0 ? nlohmann::json(nullptr)
+                                                                                   : nlohmann::json(k.compression_residual)},
+                          {"compression_only_status", k.compression_status}};
     if (!k.solved) round["solve"] = nullptr;  // the round ended before or in the re-solve
     rounds.push_back(round);
   }
@@ -278,13 +426,15 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
                                   {"min_dual_length", r.shell.min_dual_length},
                                   {"tension_edges", r.shell.tension_edges},
                                   {"capacity_residual", r.shell.capacity_residual},
-                                  {"max_height", r.shell.max_height}};
+                                  {"max_height", r.shell.max_height},
+                                  {"stress_scale", r.shell.stress_scale}};
   // Top level: the final shell's solve report (result folders stay readable as solve results),
   // with converged / message of the combined result; the packing figures alongside.
   nlohmann::json report = solveReport(r.shell);
   report["solve_converged"] = r.shell.converged;
   report["solve_message"] = r.shell.message;
   report["reequilibrate"] = true;
+  report["reequilibrate_method"] = toString(o.method);
   report["rounds_requested"] = o.rounds;
   report["rounds"] = rounds;
   report["initial_tangency_max"] = r.initial_tangency_max;

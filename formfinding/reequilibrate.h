@@ -40,6 +40,7 @@
 
 #include "formfinding/project.h"
 #include "formfinding/self_supporting.h"
+#include "formfinding/shell_equilibrium_weights.h"
 #include "formfinding/sphere_packing.h"
 
 namespace ff {
@@ -53,9 +54,20 @@ PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions
 // Vertex loads (force, >= 0, #V) on a plan with the original vertex order.
 using LoadsOnPlan = std::function<Eigen::VectorXd(const TriMesh& plan)>;
 
+// How the packed shell is brought back into equilibrium (see the top of this header).
+enum class ReequilibrateMethod {
+  EquilibriumWeights,  // default: keep the packed shell, solve the weights that balance it
+  Capacity             // re-solve capacity weights + heights on the packed plan (the old alternation)
+};
+const char* toString(ReequilibrateMethod m);
+// "equilibrium-weights" | "capacity"; throws ff::Error naming the value otherwise.
+ReequilibrateMethod parseReequilibrateMethod(const std::string& name);
+
 struct ReequilibrateOptions {
+  ReequilibrateMethod method = ReequilibrateMethod::EquilibriumWeights;
   PackingOptions packing;        // tolerance = the tangency the final shell must meet
   SelfSupportingOptions solve;
+  ShellEquilibriumOptions equilibrium;  // method equilibrium-weights
   int rounds = 12;               // packing / re-solve alternations, > 0 (stops early when met)
   // A compression-only initial shell must stay compression-only: converged = false when the final
   // shell has tension edges (l* < 0) and the initial one had none.
@@ -79,7 +91,16 @@ struct ReequilibrateRound {
   int tension_edges = 0;
   bool solved = false;                        // false: the round ended before / in the re-solve
   bool solve_converged = false;
-  double solve_seconds = 0;
+  double solve_seconds = 0;                   // capacity: the re-solve; equilibrium-weights: weights + lift
+  double stress_scale = 1;                    // of S_{k+1}
+  // method equilibrium-weights: the weights that balance the packed shell (shell_equilibrium_weights.h)
+  std::string weights_solver;                 // "lu" or "lu+scale" (empty: capacity)
+  double weights_residual = 0;                // equilibrium residual of the packed shell in them
+  int weights_exact_tension_edges = 0;        // their tension edges
+  double weights_exact_min_dual_length = 0;
+  // when they need tension: the best compression-only weights (QP), residual left (-1: not run)
+  double compression_residual = -1;
+  std::string compression_status;             // Ipopt status of that QP
 };
 
 struct ReequilibrateResult {

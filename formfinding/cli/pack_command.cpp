@@ -39,6 +39,7 @@ struct PackArgs {
   bool quiet = false;
   std::string project;  // --project: pack the project's solved shell
   bool reequilibrate = false;
+  std::string reequilibrate_method;  // empty: the project's packing.reequilibrate_method
   int rounds = 0;       // 0: the project's packing.rounds (default 3)
 };
 
@@ -64,6 +65,8 @@ int packProject(const PackArgs& a, const std::map<std::string, bool>& given) {
   const bool reequilibrate = a.reequilibrate || spec.reequilibrate;
 
   ff::ReequilibrateOptions ro;
+  ro.method = ff::parseReequilibrateMethod(a.reequilibrate_method.empty() ? spec.reequilibrate_method
+                                                                          : a.reequilibrate_method);
   ro.packing = o;
   ro.rounds = reequilibrate ? spec.rounds : 1;
   ro.validate();
@@ -124,6 +127,10 @@ ff::cli::CommandRegistrar registrar(
                                          "project file: pack its solved shell (supports kept; its \"packing\" section)");
       sub.add_flag("--reequilibrate", a->reequilibrate,
                    "with --project: alternate packing and re-solve on the packed plan (same loads, supports, method)");
+      sub.add_option("--reequilibrate-method", a->reequilibrate_method,
+                     "with --reequilibrate: equilibrium-weights (weights that balance the packed shell, default) or "
+                     "capacity (re-solve capacity weights + heights on the packed plan)")
+          ->check(CLI::IsMember({"equilibrium-weights", "capacity"}));
       sub.add_option("--rounds", a->rounds, "with --reequilibrate: packing / re-solve rounds (default: packing.rounds or 12; stops when met)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--reference", a->reference, "surface the vertices must stay on (default: MESH itself)");
@@ -150,8 +157,8 @@ ff::cli::CommandRegistrar registrar(
       return [=]() {
         if (a->mesh.empty() == a->project.empty())
           throw ff::Error("formfind pack: give either MESH or --project PROJECT.json (not both)");
-        if (a->project.empty() && (a->reequilibrate || a->rounds > 0))
-          throw ff::Error("formfind pack: --reequilibrate and --rounds need --project PROJECT.json");
+        if (a->project.empty() && (a->reequilibrate || a->rounds > 0 || !a->reequilibrate_method.empty()))
+          throw ff::Error("formfind pack: --reequilibrate, --reequilibrate-method and --rounds need --project PROJECT.json");
         ff::prepareOutputFolder(a->out);
         if (!a->project.empty()) {
           const std::map<std::string, bool> given = {

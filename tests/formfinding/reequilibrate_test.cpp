@@ -55,10 +55,11 @@ TEST(PackSolvedShell, DomeShellPacksOnItself) {
   EXPECT_NEAR(ff::measureTangency(r.mesh).max, r.tangency_max, 1e-12);
 }
 
-TEST(PackAndReequilibrate, DomeEndsSelfSupportingWithFiguresReported) {
+TEST(PackAndReequilibrate, CapacityDomeEndsSelfSupportingWithFiguresReported) {
   const ff::ShellProblem p = smallDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
-  ff::ReequilibrateOptions o;  // default: up to 12 rounds, tangency tolerance 1e-8
+  ff::ReequilibrateOptions o;  // up to 12 rounds, tangency tolerance 1e-8
+  o.method = ff::ReequilibrateMethod::Capacity;
   const ff::ReequilibrateResult r =
       ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
   ASSERT_FALSE(r.rounds.empty());
@@ -121,6 +122,7 @@ TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
   const ff::ShellProblem p = smallDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
   ff::ReequilibrateOptions o;
+  o.method = ff::ReequilibrateMethod::Capacity;
   o.rounds = 2;
   const ff::ReequilibrateResult r =
       ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
@@ -129,6 +131,72 @@ TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(r.shell.converged);  // in equilibrium, but not a packing
   EXPECT_NE(r.message.find("cannot both be met"), std::string::npos) << r.message;
+}
+
+// Default method equilibrium-weights: the packed shell itself, in the weights that balance it
+// exactly (shell_equilibrium_weights.h). Packed and in equilibrium; compression-only or reported.
+TEST(PackAndReequilibrate, EquilibriumWeightsKeepThePackedShell) {
+  const ff::ShellProblem p = smallDome(0.6);
+  const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(initial.converged) << initial.message;
+  ff::ReequilibrateOptions o;
+  ASSERT_EQ(o.method, ff::ReequilibrateMethod::EquilibriumWeights);
+  const auto loads = [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); };
+  const ff::ReequilibrateResult r = ff::packAndReequilibrate(p, initial, loads, o);
+  ASSERT_EQ(r.rounds.size(), 1u);  // the packing met the tolerance: nothing left to alternate
+  const ff::ReequilibrateRound& k = r.rounds[0];
+  EXPECT_TRUE(k.solved);
+  EXPECT_LT(r.tangency_max, 1e-8);
+  EXPECT_NEAR(r.tangency_max, k.pack_tangency_max, 1e-12);  // the final shell is the packed shell
+  for (auto v : r.shell.shell.vertices()) {
+    const auto a = r.shell.shell.point(v), b = r.packing.mesh.point(v);
+    EXPECT_NEAR((a - b).norm(), 0.0, 1e-12) << v.idx();
+  }
+  // Exact equilibrium of the packed shell, recomputed here from q and z.
+  EXPECT_LT(r.shell.equilibrium_residual, 1e-10);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(r.shell.heights.size());
+  for (Eigen::Index e = 0; e < r.shell.edges.rows(); ++e) {
+    const int i = r.shell.edges(e, 0), j = r.shell.edges(e, 1);
+    const double f = r.shell.force_densities[e] * (r.shell.heights[i] - r.shell.heights[j]);
+    sum[i] += f;
+    sum[j] -= f;
+  }
+  for (Eigen::Index i = 0; i < sum.size(); ++i)
+    if (!r.shell.support[i]) EXPECT_NEAR(sum[i], r.shell.loads[i], 1e-10 * r.shell.loads.maxCoeff());
+  EXPECT_EQ(r.shell.stress_scale, k.stress_scale);
+  if (r.shell.tension_edges == 0) {
+    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_GE(r.shell.min_dual_length, -1e-12);
+  } else {
+    // Measured on this dome: the packed shell needs tension edges; said so with both figures.
+    EXPECT_FALSE(r.converged);
+    EXPECT_NE(r.message.find("cannot both be met"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("tension"), std::string::npos) << r.message;
+    ASSERT_GE(k.compression_residual, 0);  // the QP ran: compression-only weights leave a residual
+    EXPECT_GT(k.compression_residual, 1e-10);
+  }
+  const nlohmann::json report = ff::reequilibrateReport(r, o);
+  EXPECT_EQ(report["reequilibrate_method"], "equilibrium-weights");
+  EXPECT_TRUE(report["rounds"][0].contains("weights"));
+  EXPECT_EQ(report["final"]["tension_edges"].get<int>(), r.shell.tension_edges);
+  std::printf("equilibrium-weights: %zu vertices, tangency %.3e, residual %.2e, %d tension edges, min l* %.3e, "
+              "compression-only residual %.3e, s %.4g: %s\n",
+              p.plan.n_vertices(), r.tangency_max, r.shell.equilibrium_residual, r.shell.tension_edges,
+              r.shell.min_dual_length, k.compression_residual, r.shell.stress_scale, r.message.c_str());
+  // Compression not required: packed and in equilibrium is met.
+  ff::ReequilibrateOptions lax = o;
+  lax.require_compression = false;
+  EXPECT_TRUE(ff::packAndReequilibrate(p, initial, loads, lax).converged);
+}
+
+TEST(PackAndReequilibrate, MethodNames) {
+  EXPECT_EQ(ff::parseReequilibrateMethod("capacity"), ff::ReequilibrateMethod::Capacity);
+  EXPECT_EQ(ff::parseReequilibrateMethod("equilibrium-weights"), ff::ReequilibrateMethod::EquilibriumWeights);
+  EXPECT_STREQ(ff::toString(ff::ReequilibrateMethod::Capacity), "capacity");
+  EXPECT_THROW(ff::parseReequilibrateMethod("newton"), ff::Error);
+  EXPECT_EQ(ff::parsePackingSection(R"({"reequilibrate_method": "capacity"})"_json).reequilibrate_method, "capacity");
+  EXPECT_EQ(ff::parsePackingSection(nlohmann::json::object()).reequilibrate_method, "equilibrium-weights");
+  EXPECT_THROW(ff::parsePackingSection(R"({"reequilibrate_method": "flips"})"_json), ff::Error);
 }
 
 // Pins of a solved shell: interior supports (pillars) and boundary corners, not the rest of the rim.

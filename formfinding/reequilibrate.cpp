@@ -184,6 +184,18 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     r.pack_iterations = packed.iterations;
     r.pack_converged = packed.converged;
     const std::string round_name = "round " + std::to_string(k);
+    if (k > 1 && !(packed.tangency_max < 0.5 * previous_pack_tangency)) {
+      // Re-packing the same shell did not improve the packing: keep the previous round's shell.
+      out.rounds.push_back(r);
+      return;
+    }
+    if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
+      failure = round_name + ": the packing left " + std::to_string(packed.folded_faces) + " folded face(s), minimum angle " +
+                std::to_string(packed.min_angle_deg) + " deg (" + packed.message + "); kept the shell of the previous round";
+      out.packing = std::move(packed);
+      out.rounds.push_back(r);
+      return;
+    }
     if (packed.folded_faces > 0) {
       failure = round_name + ": the packing folded " + std::to_string(packed.folded_faces) + " face(s) (" +
                 packed.message + "); kept the shell of the previous round";
@@ -259,7 +271,6 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     out.packing = std::move(packed);
     // The next round would re-pack this same shell: only the packing itself could still improve.
     if (r.tangency_max <= options.packing.tolerance) return;  // packed: met, or tension that no round removes
-    if (!(r.pack_tangency_max < 0.5 * previous_pack_tangency)) return;  // the packing stalls
     previous_pack_tangency = r.pack_tangency_max;
   }
 }

@@ -7,28 +7,51 @@
 // supports (pillars) are fixed_vertices (appended to options.fixed_vertices), and so are boundary
 // corners (solvedShellPins), which would otherwise slide around the corner onto the next side.
 //
-// packAndReequilibrate: round k = 1..rounds:
+// packAndReequilibrate, method equilibrium-weights (default; shell_equilibrium_weights.h):
 //   1. pack the current shell S_k (packSolvedShell);
-//   2. new plan = the packed shell's x, y with the plan's z, the packed faces (= S_k's faces);
-//   3. loads recomputed on the new plan (`loads_on_plan`; the Project overload uses
-//      computeVertexLoads with the project's load spec), same supports, support heights, H spec,
-//      rise, method and self weight; solveSelfSupporting gives S_{k+1}.
-//   4. the tangency of S_{k+1} (tangency.h, from the mesh alone) is measured; the loop stops as
-//      soon as it is <= options.packing.tolerance.
-// The final shell is always a re-solved (equilibrium) shell. converged = the final solve
-// converged AND final tangency_max <= tolerance AND no folded plan face AND (require_compression)
-// no tension edge unless the initial shell had some; otherwise converged =
-// false and `message` says which of the two (packing, equilibrium) could not be met. The message
-// also names the tension edges of the final shell (method newton has no dual-length control: the
-// packed plan is in equilibrium but may need tension members).
-// Measured (407-vertex disk dome, uniform load, method newton, degoes/fixed packing): the
-// re-solved tangency contracts by about 7.5x per round (1.5 -> 4e-2 -> 2.6e-3 -> ... -> 3.5e-9 in
-// 9 rounds, 0.5 s), but the packed plan then has ~200 tension edges of ~1200 (0 before packing),
-// so with require_compression it is reported as not met. projects/dome with method newton (4196
-// vertices): 1.8 -> 3.6e-2 -> 9.3e-4 -> 3.4e-5 -> 1.3e-6 -> 5.1e-8 -> 3.3e-9 in 6 rounds, 5.8 s,
-// 2414 tension edges of ~12500.
-// Method flips changes the connectivity at every re-solve, so the packing does not carry over: it
-// diverged (tangency 1.0, 1.5, then a folding packing) on the same plan.
+//   2. loads recomputed on the packed plan (`loads_on_plan`, + self weight of the packed 3D shell);
+//   3. keep the packed 3D shell and solve the weights that put IT in equilibrium: the square sparse
+//      system sum_j (l*_ij(w)/l_ij)(z_i - z_j) = rho_i / s in the free weights (one LU; the stress
+//      scale s is changed only if that removes every tension edge); S_{k+1} = the packed shell.
+//   4. when those weights need tension, the closest compression-only weights (QP, Ipopt:
+//      min |residual|^2 s.t. l* >= 0) are solved too, as a figure: the equilibrium residual they
+//      leave (round.compression_residual) says how far compression-only equilibrium is.
+//   The final shell is the packed shell itself (tangency = the packing's), in exact equilibrium,
+//   possibly with tension edges. Another round re-packs the same shell, so rounds continue only
+//   while the packing itself improves (by 2x); a packing with folds or slivers ends the loop and
+//   keeps the previous shell.
+// packAndReequilibrate, method capacity (the earlier alternation): round k packs S_k, takes the
+// packed x, y as the new plan (same faces) and re-solves capacity weights + heights with the
+// problem's method (solveSelfSupporting); stops when the re-solved tangency <= tolerance.
+// Verdict (both methods): converged = final equilibrium AND tangency_max <= options.packing.tolerance
+// AND no folded plan face AND (require_compression) no tension edge unless the initial shell had
+// some; otherwise converged = false and `message` says which could not be met, with the figures.
+//
+// Measured (2 shared cores, Release; `formfind pack --project P --reequilibrate`):
+//   407-vertex disk dome (tests), method newton:
+//     equilibrium-weights: 1 round, 0.3 s: tangency 3.3e-12, residual 5.7e-15, 176 tension edges
+//       (min l* -0.60); compression-only weights leave a residual of 0.134.
+//     capacity: 9 rounds, 0.3 s: tangency 3.1e-9, residual 3.8e-15, 199 tension edges (min l* -0.25).
+//   projects/dome (4196 vertices, method flips for the initial solve), equilibrium-weights: 1 round,
+//     5.7 s (packing 0.55 s, LU + QP 5.1 s): tangency 2.2e-9, residual 1.4e-13, 2461 tension edges
+//     of 12,5xx (min l* -111, i.e. near-singular weights), compression-only residual 0.107 -> exit 2.
+//     capacity with method newton (earlier measurement): 6 rounds, 5.8 s, tangency 3.3e-9, 2414
+//     tension edges; with flips it diverges (tangency 1.0, 1.5, then a folding packing); with
+//     ipopt (l* >= 0 in every re-solve) Ipopt hit its iteration limit in every round and the
+//     tangency went 10.5, 15.7, 10.6, 4.9, 8.8, 24, 17, 25 in 8 rounds (1340 s).
+//   projects/pillars (2777 vertices, ipopt) and projects/courtyard (2809, flips): the packing of the
+//     solved shell does not converge (tangency 0.65 / 0.93, pins at the pillars and corners; see
+//     packSolvedShell), so neither method can meet the tolerance; the figures are in bench/README.md.
+// Why compression fails on a packed shell (measured on projects/dome): the packed plan has 2363
+// non-Delaunay edges of 12201 interior ones (the solved plan: 37) and the packed shell 2339
+// convex ("non-dome") creases (the solved shell: 129). Vertical equilibrium with l* >= 0 needs the
+// plan to be regular for near-circumcentric weights and the surface to crease downwards; the
+// incircle packing moves the vertices (along the shell) into a triangulation that is neither. The
+// weights are then unique (square system) and need tension; keeping compression needs a different
+// shape (residual 0.107 at this one). Tried and dropped: re-lifting the heights with the
+// compression-only QP weights (the stars of the active edges are ~0: max height 4022 m on the
+// 5 m dome), and a joint (weights, heights) nearest-compression-shell Ipopt problem (hit 1000
+// iterations in 16-150 s per round on 407 vertices and flattened the shell).
 // A solve that throws inside the loop ends it: the last good shell is kept, converged = false,
 // the message names the round. Bad options throw ff::Error before any work.
 #include <Eigen/Core>

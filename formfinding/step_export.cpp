@@ -8,6 +8,7 @@
 #include <cmath>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <unordered_map>
@@ -330,60 +331,67 @@ ThickenedShell thickenShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
   return out;
 }
 
-void writeStep(const ResultFolder& result, const CadExportOptions& options, const std::string& path) {
+namespace {
+
+// What writeStep and writeIges share: the unit, the data exchange lock, the shapes in a named
+// document, OCCT parameters restored afterwards, the atomic write and OCCT failures as ff::Error.
+// configure() initialises the format's controller and sets its parameters; write() transfers the
+// document and writes it to tmp, returning false on failure.
+void writeCad(const ResultFolder& result, const CadExportOptions& options, const std::string& path, const char* what,
+              const std::function<void(StaticParameters&, const UnitInfo&, const CadShapes&)>& configure,
+              const std::function<bool(const NamedDocument&, const std::string& tmp)>& write) {
   const UnitInfo unit = unitInfo(options.unit);
   std::lock_guard<std::mutex> lock(dataExchangeMutex());
   silenceOcct();
   try {
     const CadShapes shapes = buildShapes(result, options);
     NamedDocument document(shapes, unit.metres);
-    STEPControl_Controller::Init();
     StaticParameters parameters;
-    parameters.set("write.step.schema", "AP214IS");
-    parameters.set("write.step.unit", unit.occt);
-    parameters.set("xstep.cascade.unit", unit.occt);
-    parameters.set("write.step.product.name", shapes.shell_name.c_str());
-    // No 2D pcurves: every face is a plane, the 3D lines define the edges exactly, and the
-    // pcurves would double the file size and the time to write and read it.
-    parameters.set("write.surfacecurve.mode", 0);
-    writePathAtomically(
-        path,
-        [&](const std::string& tmp) {
-          STEPCAFControl_Writer writer;
-          writer.SetNameMode(true);
-          if (!writer.Transfer(document.doc(), STEPControl_AsIs)) return false;
-          return writer.Write(tmp.c_str()) == IFSelect_RetDone;
-        },
-        "STEP file");
+    configure(parameters, unit, shapes);
+    writePathAtomically(path, [&](const std::string& tmp) { return write(document, tmp); }, what);
   } catch (const Standard_Failure& e) {
     throw Error(std::string("OpenCASCADE failed writing ") + path + ": " + e.GetMessageString());
   }
 }
 
+}  // namespace
+
+void writeStep(const ResultFolder& result, const CadExportOptions& options, const std::string& path) {
+  writeCad(
+      result, options, path, "STEP file",
+      [](StaticParameters& parameters, const UnitInfo& unit, const CadShapes& shapes) {
+        STEPControl_Controller::Init();
+        parameters.set("write.step.schema", "AP214IS");
+        parameters.set("write.step.unit", unit.occt);
+        parameters.set("xstep.cascade.unit", unit.occt);
+        parameters.set("write.step.product.name", shapes.shell_name.c_str());
+        // No 2D pcurves: every face is a plane, the 3D lines define the edges exactly, and the
+        // pcurves would double the file size and the time to write and read it.
+        parameters.set("write.surfacecurve.mode", 0);
+      },
+      [](const NamedDocument& document, const std::string& tmp) {
+        STEPCAFControl_Writer writer;
+        writer.SetNameMode(true);
+        if (!writer.Transfer(document.doc(), STEPControl_AsIs)) return false;
+        return writer.Write(tmp.c_str()) == IFSelect_RetDone;
+      });
+}
+
 void writeIges(const ResultFolder& result, const CadExportOptions& options, const std::string& path) {
-  const UnitInfo unit = unitInfo(options.unit);
-  std::lock_guard<std::mutex> lock(dataExchangeMutex());
-  silenceOcct();
-  try {
-    const CadShapes shapes = buildShapes(result, options);
-    NamedDocument document(shapes, unit.metres);
-    IGESControl_Controller::Init();
-    StaticParameters parameters;
-    parameters.set("write.iges.brep.mode", 1);
-    parameters.set("write.iges.unit", unit.occt);
-    parameters.set("xstep.cascade.unit", unit.occt);
-    writePathAtomically(
-        path,
-        [&](const std::string& tmp) {
-          IGESCAFControl_Writer writer;
-          writer.SetNameMode(true);
-          if (!writer.Transfer(document.doc())) return false;
-          return writer.Write(tmp.c_str()) == Standard_True;
-        },
-        "IGES file");
-  } catch (const Standard_Failure& e) {
-    throw Error(std::string("OpenCASCADE failed writing ") + path + ": " + e.GetMessageString());
-  }
+  writeCad(
+      result, options, path, "IGES file",
+      [](StaticParameters& parameters, const UnitInfo& unit, const CadShapes&) {
+        IGESControl_Controller::Init();
+        parameters.set("write.iges.brep.mode", 1);
+        parameters.set("write.iges.unit", unit.occt);
+        parameters.set("xstep.cascade.unit", unit.occt);
+      },
+      [](const NamedDocument& document, const std::string& tmp) {
+        IGESCAFControl_Writer writer;
+        writer.SetNameMode(true);
+        if (!writer.Transfer(document.doc())) return false;
+        return writer.Write(tmp.c_str()) == Standard_True;
+      });
 }
 
 }  // namespace ff

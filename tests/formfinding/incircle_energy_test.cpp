@@ -67,68 +67,72 @@ Eigen::VectorXd betaFor(TriangleWeighting wt, const MeshTopology& t, const Eigen
   return {};
 }
 
-class IncircleEnergyGradient : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
+// Central differences along one coordinate: of f(X) at X(v, d), and of f(w) at w[v]. The
+// result has f's type (double or an Eigen vector, evaluated: no expression of temporaries).
+template <class F>
+auto centralDifference(const F& f, const Eigen::MatrixX3d& X, Eigen::Index v, int d, double eps) -> decltype(f(X)) {
+  Eigen::MatrixX3d Xp = X, Xm = X;
+  Xp(v, d) += eps;
+  Xm(v, d) -= eps;
+  return (f(Xp) - f(Xm)) / (2 * eps);
+}
+template <class F>
+auto centralDifference(const F& f, const Eigen::VectorXd& w, Eigen::Index v, double eps) -> decltype(f(w)) {
+  Eigen::VectorXd wp = w, wm = w;
+  wp[v] += eps;
+  wm[v] -= eps;
+  return (f(wp) - f(wm)) / (2 * eps);
+}
+
+// One (mesh, triangle centre, triangle weighting) combination: the mesh, its positions X, mean
+// edge length h and the energy.
+class IncircleEnergyGradient : public ::testing::TestWithParam<std::tuple<int, int, int>> {
+ protected:
+  IncircleEnergyGradient()
+      : meshes_(testMeshes()),
+        name(meshes_[std::get<0>(GetParam())].first),
+        cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
+            static_cast<TriangleWeighting>(std::get<2>(GetParam()))},
+        topo(MeshTopology::fromMesh(meshes_[std::get<0>(GetParam())].second)),
+        X(ff::vertexMatrix(meshes_[std::get<0>(GetParam())].second)),
+        h(fftest::meanEdgeLength(meshes_[std::get<0>(GetParam())].second)),
+        energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X)) {}
+
+  const std::vector<std::pair<std::string, ff::TriMesh>> meshes_;
+  const std::string name;
+  const Config cfg;
+  const MeshTopology topo;
+  const Eigen::MatrixX3d X;
+  const double h;
+  const IncircleEnergy energy;  // refers to topo
+};
 
 TEST_P(IncircleEnergyGradient, PositionGradientMatchesFiniteDifferences) {
-  const auto meshes = testMeshes();
-  const auto& [name, mesh] = meshes[std::get<0>(GetParam())];
-  const Config cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
-                   static_cast<TriangleWeighting>(std::get<2>(GetParam()))};
-  const MeshTopology topo = MeshTopology::fromMesh(mesh);
-  const Eigen::MatrixX3d X = ff::vertexMatrix(mesh);
-  const double h = fftest::meanEdgeLength(mesh);
-  const IncircleEnergy energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X));
   const Eigen::VectorXd w = randomWeights(X.rows(), 0.2 * h * h, 11);
   Eigen::MatrixX3d G;
   const double s = energy.valueAndGradient(X, w, G);
   EXPECT_NEAR(s, energy.value(X, w), 1e-14 * std::abs(s));
   ASSERT_GT(s, 0);
-  const double eps = 1e-6 * h;
+  const auto S = [&](const Eigen::MatrixX3d& Y) { return energy.value(Y, w); };
   Eigen::MatrixX3d fd(X.rows(), 3);
   for (Eigen::Index v = 0; v < X.rows(); ++v)
-    for (int d = 0; d < 3; ++d) {
-      Eigen::MatrixX3d Xp = X, Xm = X;
-      Xp(v, d) += eps;
-      Xm(v, d) -= eps;
-      fd(v, d) = (energy.value(Xp, w) - energy.value(Xm, w)) / (2 * eps);
-    }
+    for (int d = 0; d < 3; ++d) fd(v, d) = centralDifference(S, X, v, d, 1e-6 * h);
   const double rel = (fd - G).norm() / G.norm();
   EXPECT_LT(rel, 1e-6) << name << " " << toString(cfg.center) << " " << toString(cfg.weighting);
 }
 
 TEST_P(IncircleEnergyGradient, WeightGradientMatchesFiniteDifferences) {
-  const auto meshes = testMeshes();
-  const auto& [name, mesh] = meshes[std::get<0>(GetParam())];
-  const Config cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
-                   static_cast<TriangleWeighting>(std::get<2>(GetParam()))};
-  const MeshTopology topo = MeshTopology::fromMesh(mesh);
-  const Eigen::MatrixX3d X = ff::vertexMatrix(mesh);
-  const double h = fftest::meanEdgeLength(mesh);
-  const IncircleEnergy energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X));
   const Eigen::VectorXd w = randomWeights(X.rows(), 0.2 * h * h, 12);
   const Eigen::VectorXd g = energy.weightGradient(X, w);
-  const double eps = 1e-4 * h * h;
+  const auto S = [&](const Eigen::VectorXd& u) { return energy.value(X, u); };
   Eigen::VectorXd fd(X.rows());
-  for (Eigen::Index v = 0; v < X.rows(); ++v) {
-    Eigen::VectorXd wp = w, wm = w;
-    wp[v] += eps;
-    wm[v] -= eps;
-    fd[v] = (energy.value(X, wp) - energy.value(X, wm)) / (2 * eps);  // exact: S is quadratic in w
-  }
+  for (Eigen::Index v = 0; v < X.rows(); ++v) fd[v] = centralDifference(S, w, v, 1e-4 * h * h);  // exact: S is quadratic in w
   EXPECT_LT((fd - g).norm(), 1e-7 * g.norm()) << name;
   // The weight gradient of a constant shift is zero (only differences of weights matter).
   EXPECT_NEAR(g.sum(), 0.0, 1e-12 * g.cwiseAbs().sum());
 }
 
 TEST_P(IncircleEnergyGradient, OptimalWeightsAreStationaryAndEnvelopeGradientHolds) {
-  const auto meshes = testMeshes();
-  const auto& [name, mesh] = meshes[std::get<0>(GetParam())];
-  const Config cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
-                   static_cast<TriangleWeighting>(std::get<2>(GetParam()))};
-  const MeshTopology topo = MeshTopology::fromMesh(mesh);
-  const Eigen::MatrixX3d X = ff::vertexMatrix(mesh);
-  const double h = fftest::meanEdgeLength(mesh);
-  const IncircleEnergy energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X));
   ff::OptimalWeights solver(energy);
   const Eigen::VectorXd w = solver.solve(X);
   const Eigen::VectorXd g0 = energy.weightGradient(X, randomWeights(X.rows(), 0.2 * h * h, 3));
@@ -139,29 +143,17 @@ TEST_P(IncircleEnergyGradient, OptimalWeightsAreStationaryAndEnvelopeGradientHol
   // d/dx S(x, w*(x)) = dS/dx at w* (envelope theorem), checked on a few coordinates.
   Eigen::MatrixX3d G;
   energy.valueAndGradient(X, w, G);
-  const double eps = 1e-6 * h;
+  const auto S_optimal = [&](const Eigen::MatrixX3d& Y) { return energy.value(Y, solver.solve(Y)); };
   double err = 0, ref = 0;
   for (Eigen::Index v = 0; v < X.rows(); v += std::max<Eigen::Index>(1, X.rows() / 7))
     for (int d = 0; d < 3; ++d) {
-      Eigen::MatrixX3d Xp = X, Xm = X;
-      Xp(v, d) += eps;
-      Xm(v, d) -= eps;
-      const double fd = (energy.value(Xp, solver.solve(Xp)) - energy.value(Xm, solver.solve(Xm))) / (2 * eps);
-      err = std::max(err, std::abs(fd - G(v, d)));
+      err = std::max(err, std::abs(centralDifference(S_optimal, X, v, d, 1e-6 * h) - G(v, d)));
       ref = std::max(ref, std::abs(G(v, d)));
     }
   EXPECT_LT(err, 1e-6 * std::max(ref, 1e-300) + 1e-14) << name;
 }
 
 TEST_P(IncircleEnergyGradient, ResidualFormAndItsJacobiansMatch) {
-  const auto meshes = testMeshes();
-  const auto& [name, mesh] = meshes[std::get<0>(GetParam())];
-  const Config cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
-                   static_cast<TriangleWeighting>(std::get<2>(GetParam()))};
-  const MeshTopology topo = MeshTopology::fromMesh(mesh);
-  const Eigen::MatrixX3d X = ff::vertexMatrix(mesh);
-  const double h = fftest::meanEdgeLength(mesh);
-  const IncircleEnergy energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X));
   const Eigen::VectorXd w = randomWeights(X.rows(), 0.2 * h * h, 13);
   double sum = 0, err = 0, ref = 0;
   for (int f = 0; f < topo.faces.rows(); ++f) {
@@ -170,31 +162,25 @@ TEST_P(IncircleEnergyGradient, ResidualFormAndItsJacobiansMatch) {
     Eigen::Matrix3d Jw;
     ASSERT_TRUE(energy.faceResidual(X, w, f, r, Jx, Jw));
     sum += r.squaredNorm();
-    const double eps = 1e-6 * h;
+    // The residual of face f alone, as a function of the positions or of the weights.
+    const auto residual = [&](const Eigen::MatrixX3d& Y, const Eigen::VectorXd& u) {
+      Eigen::Vector3d rr;
+      Eigen::Matrix<double, 3, 9> J;
+      Eigen::Matrix3d Jw2;
+      energy.faceResidual(Y, u, f, rr, J, Jw2);
+      return rr;
+    };
+    const auto R_of_X = [&](const Eigen::MatrixX3d& Y) { return residual(Y, w); };
+    const auto R_of_w = [&](const Eigen::VectorXd& u) { return residual(X, u); };
     for (int c = 0; c < 3; ++c) {
       const int v = topo.faces(f, c);
       for (int d = 0; d < 3; ++d) {
-        Eigen::MatrixX3d Xp = X, Xm = X;
-        Xp(v, d) += eps;
-        Xm(v, d) -= eps;
-        Eigen::Vector3d rp, rm;
-        Eigen::Matrix<double, 3, 9> J;
-        Eigen::Matrix3d Jw2;
-        energy.faceResidual(Xp, w, f, rp, J, Jw2);
-        energy.faceResidual(Xm, w, f, rm, J, Jw2);
-        err = std::max(err, ((rp - rm) / (2 * eps) - Jx.col(3 * c + d)).norm());
+        const Eigen::Vector3d fd = centralDifference(R_of_X, X, v, d, 1e-6 * h);
+        err = std::max(err, (fd - Jx.col(3 * c + d)).norm());
         ref = std::max(ref, Jx.col(3 * c + d).norm());
       }
-      Eigen::VectorXd wp = w, wm = w;
-      const double ew = 1e-4 * h * h;
-      wp[v] += ew;
-      wm[v] -= ew;
-      Eigen::Vector3d rp, rm;
-      Eigen::Matrix<double, 3, 9> J;
-      Eigen::Matrix3d Jw2;
-      energy.faceResidual(X, wp, f, rp, J, Jw2);
-      energy.faceResidual(X, wm, f, rm, J, Jw2);
-      err = std::max(err, ((rp - rm) / (2 * ew) - Jw.col(c)).norm() * h);  // scaled to length units
+      const Eigen::Vector3d fd = centralDifference(R_of_w, w, v, 1e-4 * h * h);
+      err = std::max(err, (fd - Jw.col(c)).norm() * h);  // scaled to length units
     }
   }
   EXPECT_NEAR(sum, energy.value(X, w), 1e-12 * sum) << name;

@@ -45,6 +45,23 @@ namespace {
 
 const QString kDome = QStringLiteral(FF_SOURCE_DIR "/projects/dome/project.json");
 
+// Shows w in script mode (errors are returned, not shown in dialogs), waits until it is on the
+// screen and opens `project` (none when empty).
+bool showAndOpen(MainWindow& w, const QString& project = kDome) {
+  w.setScriptMode(true);
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  return project.isEmpty() || w.openProject(project);
+}
+
+// The distinct colours of every step-th pixel in both directions.
+QSet<QRgb> sampledColours(const QImage& image, int step) {
+  QSet<QRgb> colours;
+  for (int y = 0; y < image.height(); y += step)
+    for (int x = 0; x < image.width(); x += step) colours.insert(image.pixel(x, y));
+  return colours;
+}
+
 // Solves through the Solve action and waits for the result (or failure).
 bool solveAndWait(MainWindow& w, QString* message = nullptr, int timeout_ms = 300000) {
   QSignalSpy spy(&w, &MainWindow::solveFinished);
@@ -104,10 +121,7 @@ class GuiTest : public QObject {
   // Open the bundled dome, solve in the window, compare the results panel with `formfind solve`.
   void openRunMatchesCli() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     QString message;
     QVERIFY2(solveAndWait(w, &message), qPrintable(message));
     QVERIFY(w.outcome() != nullptr);
@@ -138,10 +152,7 @@ class GuiTest : public QObject {
   // Click a vertex with the Supports tool: the project gains a support; Undo removes it.
   void toggleSupportAndUndo() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     ProjectDocument* doc = w.document();
     const int before = doc->supportCount();
     QVERIFY(doc->project().supports.boundary);
@@ -186,10 +197,7 @@ class GuiTest : public QObject {
   // A brush stroke adds load where it passes; Undo restores every vertex load exactly.
   void paintLoadsAndUndo() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     ProjectDocument* doc = w.document();
     const Eigen::VectorXd original = doc->distributedLoads();
     const int v = centralFreeVertex(*doc);
@@ -222,10 +230,7 @@ class GuiTest : public QObject {
 
   void pointLoadAndUndo() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     ProjectDocument* doc = w.document();
     const int v = centralFreeVertex(*doc);
     const double total = doc->totalLoads().sum();
@@ -248,10 +253,7 @@ class GuiTest : public QObject {
   // H, rise and method through the side panel are undoable.
   void parametersUndo() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     ProjectDocument* doc = w.document();
     QVERIFY(!doc->H().has_value());
     const double a = doc->autoH();
@@ -279,10 +281,7 @@ class GuiTest : public QObject {
   // File > Export > STEP: the dialog appears, the file is written and is a STEP file.
   void exportStepThroughMenu() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     QString message;
     QVERIFY2(solveAndWait(w, &message), qPrintable(message));
     QTemporaryDir dir;
@@ -313,10 +312,7 @@ class GuiTest : public QObject {
   // The 3D view renders the shell: many distinct colours, not just the background.
   void shellViewNotBlank() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     const QImage empty = w.shellView()->grabFramebuffer();
     QString message;
     QVERIFY2(solveAndWait(w, &message), qPrintable(message));
@@ -340,10 +336,7 @@ class GuiTest : public QObject {
       QVERIFY2(fraction > 0.05, qPrintable(QString("covered %1").arg(fraction)));
     }
     // Before the solve the view was empty: (nearly) one colour.
-    QSet<QRgb> before;
-    for (int y = 0; y < empty.height(); y += 4)
-      for (int x = 0; x < empty.width(); x += 4) before.insert(empty.pixel(x, y));
-    QVERIFY(before.size() < 10);
+    QVERIFY(sampledColours(empty, 4).size() < 10);
   }
 
   // An infeasible H: the solver's message in a dialog, no result, the window still usable.
@@ -373,10 +366,7 @@ class GuiTest : public QObject {
   // Save As writes the project and the painted loads; loading it back gives the same problem.
   void saveAndReopen() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     ProjectDocument* doc = w.document();
     const int v = centralFreeVertex(*doc);
     PlanView* plan = w.planView();
@@ -408,10 +398,7 @@ class GuiTest : public QObject {
   // loop keeps running while the solver works on its thread.
   void cancelAndResponsiveness() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(FF_SOURCE_DIR "/projects/loadmap/project.json"));
+    QVERIFY(showAndOpen(w, FF_SOURCE_DIR "/projects/loadmap/project.json"));
     {
       QSignalSpy spy(&w, &MainWindow::solveFinished);
       w.solveAction()->trigger();
@@ -452,9 +439,7 @@ class GuiTest : public QObject {
   // New projects from a plan mesh and from an outline solve; the recent-files list remembers opens.
   void newProjectsAndRecent() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(showAndOpen(w, QString()));
     ProjectDocument* doc = w.document();
     doc->newFromPlanMesh(FF_SOURCE_DIR "/projects/dome/plan.obj");
     QVERIFY(doc->hasPlan());
@@ -477,10 +462,7 @@ class GuiTest : public QObject {
   // Every export format through the window's export path (the same call the menu makes).
   void exportEveryFormat() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.openProject(kDome));
+    QVERIFY(showAndOpen(w));
     QString message;
     QVERIFY2(solveAndWait(w, &message), qPrintable(message));
     QTemporaryDir dir;
@@ -502,9 +484,7 @@ class GuiTest : public QObject {
   // Solve > Sphere packing: spheres are shown, spheres.csv lands in the result folder.
   void packingShowsSpheres() {
     MainWindow w;
-    w.setScriptMode(true);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(showAndOpen(w, QString()));
     // A small disk (outline meshed at load time) keeps the packing quick.
     QTemporaryDir dir;
     {
@@ -530,11 +510,7 @@ class GuiTest : public QObject {
     auto* tangency = w.resultsPanel()->findChild<QLabel*>("packing_tangency_max");
     QVERIFY(tangency);
     QTest::qWait(100);
-    const QImage image = w.shellView()->grabFramebuffer();
-    QSet<QRgb> colours;
-    for (int y = 0; y < image.height(); y += 2)
-      for (int x = 0; x < image.width(); x += 2) colours.insert(image.pixel(x, y));
-    QVERIFY(colours.size() > 50);
+    QVERIFY(sampledColours(w.shellView()->grabFramebuffer(), 2).size() > 50);
   }
 };
 

@@ -88,6 +88,7 @@ void BM_PackCap(benchmark::State& state) {
   state.counters["seconds"] = r.seconds;
   state.counters["outer"] = r.iterations;
   state.counters["evals"] = r.evaluations;
+  state.counters["factorizations"] = r.factorizations;
   state.counters["s_per_eval"] = r.seconds / std::max(1, r.evaluations);
   state.counters["s_per_outer"] = r.seconds / std::max(1, r.iterations);
   state.counters["cotan_fact_s"] = fact;

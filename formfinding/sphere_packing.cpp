@@ -100,6 +100,42 @@ int eulerGenusHint(const MeshTopology& t) {
   return genus;
 }
 
+// A normalised energy (see PackingResult::energy) this small is zero to rounding.
+constexpr double kZeroEnergy = 1e-24;
+
+// Gauss-Newton steps solved by conjugate gradients with a stale Cholesky factor: relative
+// residual and iteration limit before falling back to a new factorisation (one CG iteration costs
+// one pair of triangular solves, about 1/15 of a factorisation at 1e5 vertices).
+constexpr double kStepTolerance = 1e-6;
+constexpr int kStepCgIterations = 8;
+constexpr double kPcgAfterRatio = 1e-4;
+
+// Solves A x = b (A: lower triangle stored, SPD) by conjugate gradients preconditioned by
+// `factor` (a factorisation of a nearby matrix). True when |b - A x| <= tol |b| within max_it.
+bool preconditionedCg(const Eigen::SparseMatrix<double>& A, const SparseCholesky& factor, const Eigen::VectorXd& b,
+                      double tol, int max_it, Eigen::VectorXd& x, int& iterations) {
+  const double bn = b.norm();
+  x.setZero(b.size());
+  if (!(bn > 0)) return true;
+  Eigen::VectorXd r = b, z = factor.solve(r), p = z, Ap(b.size());
+  double rz = r.dot(z);
+  for (int it = 0; it < max_it; ++it) {
+    Ap.noalias() = A.selfadjointView<Eigen::Lower>() * p;
+    const double pAp = p.dot(Ap);
+    if (!(pAp > 0)) return false;
+    const double alpha = rz / pAp;
+    x += alpha * p;
+    r -= alpha * Ap;
+    ++iterations;
+    if (r.norm() <= tol * bn) return true;
+    z = factor.solve(r);
+    const double rz_new = r.dot(z);
+    p = z + (rz_new / rz) * p;
+    rz = rz_new;
+  }
+  return false;
+}
+
 std::string fmt(double x) {
   std::ostringstream s;
   s.precision(3);
@@ -149,29 +185,42 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
     throw Error("the mesh has a boundary but the reference has none, so boundary vertices cannot slide on it; "
                 "give a reference with the same boundary");
 
-  // Input check: the reference must cover the mesh.
+  // Input check: the reference must cover the mesh. The closest points found here are also the
+  // initial projection and linearisation (lin_normal / lin_tangent: reference normal at each
+  // vertex's closest face, tangent of a sliding vertex's closest boundary segment).
+  Eigen::MatrixX3d lin_normal = Eigen::MatrixX3d::Zero(nv, 3), lin_tangent = Eigen::MatrixX3d::Zero(nv, 3);
+  Eigen::MatrixX3d X_projected = X;
+  bool lin_valid = true;  // lin_* describe the current X
   for (int v = 0; v < nv; ++v) {
-    const double d = projector.closestPoint(X.row(v).transpose()).distance;
+    const SurfaceProjector::SurfaceHit hit = projector.closestPoint(X.row(v).transpose());
+    const double d = hit.distance;
     if (d > options.max_reference_distance * diag)
       throw Error("the reference does not cover the mesh: vertex " + std::to_string(v) + " is " + fmt(d) +
                   " away from it (" + fmt(d / diag) + " of its diagonal, limit " + fmt(options.max_reference_distance) +
                   "); give a reference of the same surface");
+    lin_normal.row(v) = hit.normal.transpose();
+    if (kind[v] == Dof::Surface) X_projected.row(v) = hit.point.transpose();
     if (kind[v] == Dof::Curve) {
-      const double dc = projector.closestBoundaryPoint(X.row(v).transpose()).distance;
+      const SurfaceProjector::CurveHit ch = projector.closestBoundaryPoint(X.row(v).transpose());
+      const double dc = ch.distance;
       if (dc > options.max_reference_distance * diag)
         throw Error("boundary vertex " + std::to_string(v) + " is " + fmt(dc) +
                     " away from the reference's boundary; give a reference with the same boundary");
+      X_projected.row(v) = ch.point.transpose();
+      lin_tangent.row(v) = ch.tangent.transpose();
     }
   }
 
-  // Reference orientation relative to the mesh (for counting folded faces).
-  const Eigen::MatrixX3d X_input = X;
+  // Reference orientation relative to the mesh (for counting folded faces): face normals against
+  // the reference normals at their corners' closest points.
   auto referenceNormalAt = [&](const Eigen::MatrixX3d& P, Eigen::Index f) {
     const Eigen::Vector3d c = (P.row(F(f, 0)) + P.row(F(f, 1)) + P.row(F(f, 2))).transpose() / 3.0;
     return projector.closestPoint(c).normal;
   };
   double orientation = 0;
-  for (int f = 0; f < nf; ++f) orientation += faceNormalRaw(X, F, f).dot(referenceNormalAt(X, f));
+  for (int f = 0; f < nf; ++f)
+    orientation += faceNormalRaw(X, F, f).dot(
+        (lin_normal.row(F(f, 0)) + lin_normal.row(F(f, 1)) + lin_normal.row(F(f, 2))).transpose());
   const double ref_sign = orientation >= 0 ? 1.0 : -1.0;
 
   auto project = [&](Eigen::MatrixX3d& P) {
@@ -180,7 +229,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
       if (kind[v] == Dof::Curve) P.row(v) = projector.closestBoundaryPoint(P.row(v).transpose()).point.transpose();
     }
   };
-  project(X);
+  X = X_projected;
 
   const TangencyMeasure tan0 = measureTangency(X, F);
   const double h = tan0.mean_edge_length;
@@ -235,27 +284,115 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
   }
   const int nz = ndof + nw;
   SparseCholesky gn_chol;
-  std::vector<Eigen::Triplet<double>> trip;
   const double sq = std::sqrt(scale);
+  const bool gauss_newton = options.inner_solver == InnerSolver::GaussNewton && ndof > 0;
+
+  // Tangent frame of the reference at a vertex: interior vertices move in the plane of their
+  // closest reference face (T1, T2), boundary vertices along their closest boundary segment (T1).
+  auto frameFromNormal = [](const Eigen::Vector3d& n, Eigen::Vector3d& t1, Eigen::Vector3d& t2) {
+    const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    t1 = (a - a.dot(n) * n).normalized();
+    t2 = n.cross(t1);
+  };
+
+  // Gauss-Newton: the local unknowns of each residual element (a face for DeGoes, an interior
+  // quad for Schiftner) in a fixed order, and the fixed sparsity pattern of J^T J (lower
+  // triangle plus the full diagonal) with, per element, the value slot of each local pair in
+  // assembly order. Assembling a step then only adds into the value array (no triplets, no
+  // allocation), and the pattern (so CHOLMOD's symbolic analysis) is the same for every step.
+  const int n_elements = gauss_newton ? (degoes ? nf : static_cast<int>(topo.interior_quads.size())) : 0;
+  auto elementDofs = [&](int e, int* idx) {
+    int nl = 0;
+    const int corners = degoes ? 3 : 4;
+    for (int c = 0; c < corners; ++c) {
+      const int v = degoes ? F(e, c) : topo.interior_quads[e][c];
+      if (kind[v] != Dof::Fixed) idx[nl++] = dof_start[v];
+      if (kind[v] == Dof::Surface) idx[nl++] = dof_start[v] + 1;
+      if (degoes && wrow[v] >= 0) idx[nl++] = ndof + wrow[v];
+    }
+    return nl;
+  };
+  Eigen::SparseMatrix<double> gn_pattern;
+  bool gn_factor_valid = false, try_pcg = true;
+  int gn_factorizations = 0, gn_cg_iterations = 0;
+  std::vector<int> slot_begin, slots, diag_slot;
+  if (gauss_newton) {
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(static_cast<size_t>(n_elements) * 45 + nz);
+    int idx[12];
+    for (int e = 0; e < n_elements; ++e) {
+      const int nl = elementDofs(e, idx);
+      for (int a = 0; a < nl; ++a)
+        for (int b = 0; b < nl; ++b)
+          if (idx[a] >= idx[b]) trip.emplace_back(idx[a], idx[b], 1.0);
+    }
+    for (int i = 0; i < nz; ++i) trip.emplace_back(i, i, 1.0);
+    gn_pattern.resize(nz, nz);
+    gn_pattern.setFromTriplets(trip.begin(), trip.end());
+    gn_pattern.makeCompressed();
+    std::vector<Eigen::Triplet<double>>().swap(trip);
+    const int* outer_ptr = gn_pattern.outerIndexPtr();
+    const int* inner_ptr = gn_pattern.innerIndexPtr();
+    auto slotOf = [&](int row, int col) {
+      const int* p = std::lower_bound(inner_ptr + outer_ptr[col], inner_ptr + outer_ptr[col + 1], row);
+      return static_cast<int>(p - inner_ptr);
+    };
+    slot_begin.assign(n_elements + 1, 0);
+    for (int e = 0; e < n_elements; ++e) {
+      const int nl = elementDofs(e, idx);
+      slot_begin[e + 1] = slot_begin[e] + nl * (nl + 1) / 2;
+    }
+    slots.resize(slot_begin[n_elements]);
+    for (int e = 0; e < n_elements; ++e) {
+      const int nl = elementDofs(e, idx);
+      int s = slot_begin[e];
+      for (int a = 0; a < nl; ++a)
+        for (int b = 0; b < nl; ++b)
+          if (idx[a] >= idx[b]) slots[s++] = slotOf(idx[a], idx[b]);
+    }
+    diag_slot.resize(nz);
+    for (int i = 0; i < nz; ++i) diag_slot[i] = slotOf(i, i);
+  }
 
   Eigen::MatrixX3d Xu(nv, 3), G(nv, 3);
+  Eigen::MatrixX3d ref_vertex_normal(nv, 3), ref_face_normal(nf, 3), gn_positions;
+  std::vector<char> ref_face_ok(nf, 0);
   for (int outer = 1; outer <= options.max_outer_iterations; ++outer) {
     // Linearise the reference at X.
+    if (!lin_valid)
+      for (int v = 0; v < nv; ++v) {
+        if (kind[v] == Dof::Surface) lin_normal.row(v) = projector.closestPoint(X.row(v).transpose()).normal.transpose();
+        if (kind[v] == Dof::Curve)
+          lin_tangent.row(v) = projector.closestBoundaryPoint(X.row(v).transpose()).tangent.transpose();
+      }
+    lin_valid = false;
     for (int v = 0; v < nv; ++v) {
+      ref_vertex_normal.row(v).setZero();
       if (kind[v] == Dof::Surface) {
-        const Eigen::Vector3d n = projector.closestPoint(X.row(v).transpose()).normal;
-        Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-        const Eigen::Vector3d t1 = (a - a.dot(n) * n).normalized();
+        const Eigen::Vector3d n = lin_normal.row(v).transpose();
+        Eigen::Vector3d t1, t2;
+        frameFromNormal(n, t1, t2);
         T1.row(v) = t1.transpose();
-        T2.row(v) = n.cross(t1).transpose();
+        T2.row(v) = t2.transpose();
+        ref_vertex_normal.row(v) = n.transpose();
       } else if (kind[v] == Dof::Curve) {
-        T1.row(v) = projector.closestBoundaryPoint(X.row(v).transpose()).tangent.transpose();
+        T1.row(v) = lin_tangent.row(v);
         T2.row(v).setZero();
       } else {
         T1.row(v).setZero();
         T2.row(v).setZero();
       }
     }
+    // Faces oriented like the reference at their interior vertices stay so during a
+    // Gauss-Newton round (a fold barrier against the reference, besides the per-step one).
+    for (int f = 0; f < nf; ++f) {
+      ref_face_normal.row(f) =
+          ref_vertex_normal.row(F(f, 0)) + ref_vertex_normal.row(F(f, 1)) + ref_vertex_normal.row(F(f, 2));
+      ref_face_ok[f] = ref_face_normal.row(f).squaredNorm() > 0 &&
+                       ref_sign * faceNormalRaw(X, F, f).dot(ref_face_normal.row(f).transpose()) > 0;
+    }
+    gn_positions.resize(0, 3);
+    bool gn_linearised = false;
     for (int f = 0; f < nf; ++f) face_n0.row(f) = faceNormalRaw(X, F, f).normalized().transpose();
     weight_solver.refresh();
     if (degoes && options.weight_update == WeightUpdate::Alternate) w = weight_solver.solve(X);
@@ -318,25 +455,43 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
     } else if (options.inner_solver == InnerSolver::Lbfgs) {
       lr = minimizeLbfgs(objective, Eigen::VectorXd::Zero(ndof), lo, lbfgs_progress);
     } else {
-      // Levenberg-Marquardt on the residual form (sum of squares) over (u, w) jointly.
-      Eigen::VectorXd wz_full = Eigen::VectorXd::Zero(nv);
-      auto evalGN = [&](const Eigen::VectorXd& z, double& F, Eigen::VectorXd& g,
-                        Eigen::SparseMatrix<double>& H) -> bool {
+      // Levenberg-Marquardt on the residual form (sum of squares) over (u, w) jointly, on the
+      // reference itself: every trial step is projected onto the reference (surface / boundary
+      // curves) and the residual is evaluated there, and an accepted step re-linearises (new
+      // tangent frames from the faces the vertices landed on). The round thus converges to a
+      // packing of the vertices on the reference, not of their tangent-plane images.
+      // State: positions P (on the reference), frames Q1/Q2, weights wv (#V, 0 at the roots).
+      Eigen::MatrixX3d P = X, Q1 = T1, Q2 = T2, Pt(nv, 3), Q1t(nv, 3), Q2t(nv, 3);
+      Eigen::MatrixX3d N = ref_vertex_normal, Nt = Eigen::MatrixX3d::Zero(nv, 3);  // reference normals
+      Eigen::VectorXd wv = degoes ? weight_solver.solve(X) : Eigen::VectorXd::Zero(nv);
+      Eigen::VectorXd wt(nv);
+      Eigen::MatrixX3d n_step(nf, 3);  // unit face normals at P (the per-step fold barrier)
+      auto setStepNormals = [&](const Eigen::MatrixX3d& Q) {
+        for (int f = 0; f < nf; ++f) n_step.row(f) = faceNormalRaw(Q, F_, f).normalized().transpose();
+      };
+      setStepNormals(P);
+      // Evaluate F = |r|^2, g = J^T r and the values of J^T J (pattern gn_pattern) at positions Q
+      // with frames (R1, R2) and weights ww. False when a face folds (turns by more than 90 deg
+      // in the step, or against the reference at its vertices) or degenerates.
+      auto evalGN = [&](const Eigen::MatrixX3d& Q, const Eigen::MatrixX3d& R1, const Eigen::MatrixX3d& R2,
+                        const Eigen::VectorXd& ww, double& Fv, Eigen::VectorXd& g, Eigen::VectorXd& hv) -> bool {
         ++evaluations;
-        positions(z.head(ndof), Xu);
-        for (int f = 0; f < nf; ++f)
-          if (!(faceNormalRaw(Xu, F_, f).dot(face_n0.row(f).transpose()) > 1e-12 * h * h)) return false;
-        for (int v = 0; v < nv; ++v) wz_full[v] = wrow[v] >= 0 ? z[ndof + wrow[v]] : 0.0;
-        F = 0;
+        for (int f = 0; f < nf; ++f) {
+          const Eigen::Vector3d n = faceNormalRaw(Q, F_, f);
+          if (!(n.dot(n_step.row(f).transpose()) > 1e-12 * h * h)) return false;
+          if (ref_face_ok[f] && !(ref_sign * n.dot(ref_face_normal.row(f).transpose()) > 0)) return false;
+        }
+        Fv = 0;
         g.setZero(nz);
-        trip.clear();
+        hv.setZero(gn_pattern.nonZeros());
         int idx[12];
         Eigen::Matrix<double, 3, 12> Jl;
-        auto accumulate = [&](const Eigen::Vector3d& r, int nl, int rows) {
+        auto accumulate = [&](int e, const Eigen::Vector3d& r, int nl, int rows) {
+          const int* sl = slots.data() + slot_begin[e];
           for (int a = 0; a < nl; ++a) {
             g[idx[a]] += Jl.col(a).head(rows).dot(r.head(rows));
             for (int b = 0; b < nl; ++b)
-              if (idx[a] >= idx[b]) trip.emplace_back(idx[a], idx[b], Jl.col(a).head(rows).dot(Jl.col(b).head(rows)));
+              if (idx[a] >= idx[b]) hv[*sl++] += Jl.col(a).head(rows).dot(Jl.col(b).head(rows));
           }
         };
         if (degoes) {
@@ -344,17 +499,17 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
           Eigen::Matrix<double, 3, 9> Jx;
           Eigen::Matrix3d Jw;
           for (int f = 0; f < nf; ++f) {
-            if (!energy.faceResidual(Xu, wz_full, f, r, Jx, Jw)) return false;
+            if (!energy.faceResidual(Q, ww, f, r, Jx, Jw)) return false;
             r *= sq;
             int nl = 0;
             for (int c = 0; c < 3; ++c) {
               const int v = F_(f, c);
               if (kind[v] != Dof::Fixed) {
-                Jl.col(nl).head<3>() = sq * h * Jx.block<3, 3>(0, 3 * c) * T1.row(v).transpose();
+                Jl.col(nl).head<3>() = sq * h * Jx.block<3, 3>(0, 3 * c) * R1.row(v).transpose();
                 idx[nl++] = dof_start[v];
               }
               if (kind[v] == Dof::Surface) {
-                Jl.col(nl).head<3>() = sq * h * Jx.block<3, 3>(0, 3 * c) * T2.row(v).transpose();
+                Jl.col(nl).head<3>() = sq * h * Jx.block<3, 3>(0, 3 * c) * R2.row(v).transpose();
                 idx[nl++] = dof_start[v] + 1;
               }
               if (wrow[v] >= 0) {
@@ -362,11 +517,12 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
                 idx[nl++] = ndof + wrow[v];
               }
             }
-            F += r.squaredNorm();
-            accumulate(r, nl, 3);
+            Fv += r.squaredNorm();
+            accumulate(f, r, nl, 3);
           }
         } else {
-          for (const auto& q : topo.interior_quads) {
+          for (int e = 0; e < n_elements; ++e) {
+            const auto& q = topo.interior_quads[e];
             const int pairs[4][2] = {{q[0], q[3]}, {q[1], q[2]}, {q[3], q[1]}, {q[2], q[0]}};
             const double sign[4] = {1, 1, -1, -1};
             double res = 0;
@@ -374,49 +530,71 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
                                      Eigen::Vector3d::Zero()};  // d res / d x of q[0..3]
             auto slot = [&](int v) { return v == q[0] ? 0 : v == q[1] ? 1 : v == q[2] ? 2 : 3; };
             for (int p = 0; p < 4; ++p) {
-              const Eigen::Vector3d e = Xu.row(pairs[p][1]) - Xu.row(pairs[p][0]);
-              const double l = e.norm();
+              const Eigen::Vector3d d = Q.row(pairs[p][1]) - Q.row(pairs[p][0]);
+              const double l = d.norm();
               if (!(l > 0)) return false;
               res += sign[p] * l;
-              gv[slot(pairs[p][1])] += sign[p] * e / l;
-              gv[slot(pairs[p][0])] -= sign[p] * e / l;
+              gv[slot(pairs[p][1])] += sign[p] * d / l;
+              gv[slot(pairs[p][0])] -= sign[p] * d / l;
             }
             int nl = 0;
             for (int c = 0; c < 4; ++c) {
               const int v = q[c];
               if (kind[v] != Dof::Fixed) {
-                Jl(0, nl) = sq * h * gv[c].dot(T1.row(v).transpose());
+                Jl(0, nl) = sq * h * gv[c].dot(R1.row(v).transpose());
                 idx[nl++] = dof_start[v];
               }
               if (kind[v] == Dof::Surface) {
-                Jl(0, nl) = sq * h * gv[c].dot(T2.row(v).transpose());
+                Jl(0, nl) = sq * h * gv[c].dot(R2.row(v).transpose());
                 idx[nl++] = dof_start[v] + 1;
               }
             }
             const Eigen::Vector3d r(sq * res, 0, 0);
-            F += r[0] * r[0];
-            accumulate(r, nl, 1);
+            Fv += r[0] * r[0];
+            accumulate(e, r, nl, 1);
           }
         }
-        for (int i = 0; i < nz; ++i) trip.emplace_back(i, i, 0.0);  // keep every diagonal in the pattern
-        H.resize(nz, nz);
-        H.setFromTriplets(trip.begin(), trip.end());
         return true;
       };
-      Eigen::VectorXd z = Eigen::VectorXd::Zero(nz);
-      if (degoes) {
-        const Eigen::VectorXd w0 = weight_solver.solve(X);
-        for (int v = 0; v < nv; ++v)
-          if (wrow[v] >= 0) z[ndof + wrow[v]] = w0[v];
-      }
-      double Fz, Ft;
-      Eigen::VectorXd g, gt;
-      Eigen::SparseMatrix<double> H, Ht, A;
-      if (!evalGN(z, Fz, g, H)) {
+      // Trial point of a step dz from (P, Q1, Q2, wv): move in the tangent frames, project onto
+      // the reference, take the new frames there.
+      auto retract = [&](const Eigen::VectorXd& dz) {
+        for (int v = 0; v < nv; ++v) {
+          if (kind[v] == Dof::Surface) {
+            const Eigen::Vector3d q =
+                P.row(v).transpose() + h * (dz[dof_start[v]] * Q1.row(v) + dz[dof_start[v] + 1] * Q2.row(v)).transpose();
+            const SurfaceProjector::SurfaceHit hit = projector.closestPoint(q);
+            Eigen::Vector3d t1, t2;
+            frameFromNormal(hit.normal, t1, t2);
+            Pt.row(v) = hit.point.transpose();
+            Q1t.row(v) = t1.transpose();
+            Q2t.row(v) = t2.transpose();
+            Nt.row(v) = hit.normal.transpose();
+          } else if (kind[v] == Dof::Curve) {
+            const Eigen::Vector3d q = P.row(v).transpose() + h * dz[dof_start[v]] * Q1.row(v).transpose();
+            const SurfaceProjector::CurveHit hit = projector.closestBoundaryPoint(q);
+            Pt.row(v) = hit.point.transpose();
+            Q1t.row(v) = hit.tangent.transpose();
+            Q2t.row(v).setZero();
+          } else {
+            Pt.row(v) = P.row(v);
+            Q1t.row(v).setZero();
+            Q2t.row(v).setZero();
+          }
+          wt[v] = wrow[v] >= 0 ? wv[v] + dz[ndof + wrow[v]] : 0.0;
+        }
+      };
+      double Fz = 0, Ft = 0;
+      Eigen::VectorXd g(nz), gt(nz), hv(gn_pattern.nonZeros()), hvt(gn_pattern.nonZeros());
+      Eigen::SparseMatrix<double>& A = gn_pattern;  // values overwritten with J^T J + damping
+      if (!evalGN(P, Q1, Q2, wv, Fz, g, hv)) {
         lr.status = LbfgsStatus::NotFinite;
       } else {
         double lambda = 1e-6;
-        const double stop_f = options.center == TriangleCenter::Incenter ? 1e-6 * options.tolerance * options.tolerance : 0.0;
+        // Normalised residual at which a step can gain nothing (well-centring: S_b is then zero
+        // to rounding; incircles: tangency far below the tolerance).
+        const double stop_f = options.center == TriangleCenter::Incenter ? 1e-6 * options.tolerance * options.tolerance
+                                                                         : kZeroEnergy;
         int it = 0;
         lr.status = LbfgsStatus::MaxIterations;
         lr.message = "Gauss-Newton iteration limit";
@@ -434,25 +612,55 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
             lr.status = LbfgsStatus::Cancelled;
             break;
           }
-          A = H;
-          for (int i = 0; i < nz; ++i) A.coeffRef(i, i) += lambda * H.coeff(i, i) + 1e-14;
-          if (!gn_chol.analyzed()) gn_chol.analyze(A);
-          if (!gn_chol.factorize(A)) {
-            lambda *= 10;
-            if (lambda > 1e12) break;
-            continue;
+          double* av = A.valuePtr();
+          std::copy(hv.data(), hv.data() + hv.size(), av);
+          for (int i = 0; i < nz; ++i) av[diag_slot[i]] += lambda * hv[diag_slot[i]] + 1e-14;
+          // The step: conjugate gradients preconditioned by the last factor when one exists (the
+          // matrix changes little between late steps), else (or when that does not reach the
+          // tolerance in a few iterations) a new numeric factorisation.
+          Eigen::VectorXd dz;
+          bool solved = false;
+          if (gn_factor_valid && try_pcg) {
+            solved = preconditionedCg(A, gn_chol, -g, kStepTolerance, kStepCgIterations, dz, gn_cg_iterations);
+            try_pcg = solved;
           }
-          const Eigen::VectorXd dz = gn_chol.solve(Eigen::VectorXd(-g));
+          if (!solved) {
+            if (!gn_chol.analyzed()) gn_chol.analyze(A);
+            ++gn_factorizations;
+            gn_factor_valid = gn_chol.factorize(A);
+            if (!gn_factor_valid) {
+              lambda *= 10;
+              if (lambda > 1e12) break;
+              continue;
+            }
+            dz = gn_chol.solve(Eigen::VectorXd(-g));
+          }
           ++it;
-          const Eigen::VectorXd zt = z + dz;
-          const bool ok = evalGN(zt, Ft, gt, Ht);
+          retract(dz);
+          const bool ok = evalGN(Pt, Q1t, Q2t, wt, Ft, gt, hvt);
           if (ok && Ft < Fz) {
             const double decrease = (Fz - Ft) / Fz;
-            z = zt;
+            P.swap(Pt);
+            Q1.swap(Q1t);
+            Q2.swap(Q2t);
+            N.swap(Nt);
+            wv.swap(wt);
+            setStepNormals(P);
             Fz = Ft;
             g.swap(gt);
-            H.swap(Ht);
+            hv.swap(hvt);
             lambda = std::max(lambda / 5, 1e-12);
+            // Only in the fast local phase (F fell by 1e4 or more) is the last factor a good
+            // preconditioner for the next matrix; measured: 5 CG iterations to 1e-8 there, no
+            // progress in 30 iterations after a step that gained 1e2-1e3.
+            try_pcg = decrease >= 1 - kPcgAfterRatio;
+            // The iterate lies on the reference: once its tangency meets the tolerance the round
+            // (and the packing) is done, whatever F's own stopping level.
+            if (options.center == TriangleCenter::Incenter && measureTangency(P, F_).max <= options.tolerance) {
+              lr.status = LbfgsStatus::Converged;
+              lr.message = "tangency below tolerance";
+              break;
+            }
             if (options.center == TriangleCenter::Barycenter && decrease < 1e-12) {
               lr.status = LbfgsStatus::Converged;
               lr.message = "no further decrease";
@@ -460,6 +668,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
             }
           } else {
             lambda *= 8;
+            try_pcg = true;  // same J^T J, more damping: the last factor preconditions it well
             if (lambda > 1e12 || dz.lpNorm<Eigen::Infinity>() < 1e-15) {
               lr.status = LbfgsStatus::LineSearchFailed;
               lr.message = "Gauss-Newton step rejected at every damping";
@@ -469,15 +678,29 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
         }
         lr.iterations = it;
       }
-      lr.x = z.head(ndof);
+      gn_positions = P;
+      // The round's last linearisation is the next round's (the positions do not move in between).
+      for (int v = 0; v < nv; ++v) {
+        if (kind[v] == Dof::Surface) lin_normal.row(v) = N.row(v);
+        if (kind[v] == Dof::Curve) lin_tangent.row(v) = Q1.row(v);
+      }
+      gn_linearised = true;
+      lr.x = Eigen::VectorXd::Zero(ndof);
       lr.value = Fz;
     }
     if (lr.status == LbfgsStatus::NotFinite)
       throw Error("the packing energy is not finite on the start mesh (degenerate triangles); re-mesh the input");
     Eigen::MatrixX3d Xn;
-    positions(lr.x, Xn);
-    const double moved = ndof > 0 ? lr.x.cwiseAbs().maxCoeff() : 0.0;
-    project(Xn);
+    double moved = 0;
+    if (gauss_newton && gn_positions.rows() == nv) {
+      Xn = gn_positions;  // already on the reference
+      lin_valid = gn_linearised;
+      for (int v = 0; v < nv; ++v) moved = std::max(moved, (Xn.row(v) - X.row(v)).norm() / h);
+    } else {
+      positions(lr.x, Xn);
+      moved = ndof > 0 ? lr.x.cwiseAbs().maxCoeff() : 0.0;
+      project(Xn);
+    }
     X = Xn;
     result.iterations = outer;
     const TangencyMeasure tm = measureTangency(X, F);
@@ -508,7 +731,8 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
       last_tangency = tm.max;
       if (stall >= 3) break;
     } else {
-      if (std::abs(last_energy - e_now) <= options.tolerance * std::max(e_now, 1e-300) || moved < 1e-12) {
+      if (std::abs(last_energy - e_now) <= options.tolerance * std::max(e_now, 1e-300) || moved < 1e-12 ||
+          e_now <= kZeroEnergy) {
         reached = true;
         break;
       }
@@ -521,6 +745,7 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
 
   // Final figures.
   result.evaluations = evaluations;
+  result.factorizations = gn_factorizations;
   result.cancelled = cancelled;
   const TangencyMeasure tm = measureTangency(X, F);
   result.tangency_max = tm.max;
@@ -557,6 +782,8 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
     result.message = "failed: " + std::to_string(result.folded_faces) + " folded faces, minimum angle " +
                      fmt(result.min_angle_deg) + " deg (tangency_max " + fmt(result.tangency_max) +
                      "): no embedded " + what + " found for this connectivity from this start";
+    if (incircle && eulerGenusHint(topo) > 0)
+      result.message += " (a genus-" + std::to_string(eulerGenusHint(topo)) + " surface: one may not exist)";
     if (options.weighting == TriangleWeighting::CurrentArea && degoes)
       result.message += " (current-area weighting collapses triangles; try --weighting fixed)";
   } else if (reached) {
@@ -578,7 +805,6 @@ PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const Pack
       result.message += " (" + inner_note + "); try more --iterations or a smoother reference";
   }
   result.seconds = elapsed();
-  (void)X_input;
   return result;
 }
 

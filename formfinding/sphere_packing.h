@@ -14,15 +14,22 @@
 //   (l_im + l_jk - l_mj - l_ki)^2, the tangential-quad condition of touching incircles.
 //
 // Position step (InnerSolver): Levenberg-Marquardt on the residual form over tangential coordinates
-// and weights jointly (default; 8x faster than L-BFGS at 1e4 vertices, 16 against 2934
-// evaluations), or L-BFGS (LBFGSpp) on E(u) as the paper does. Both take the same outer loop.
+// and weights jointly (default; at 1e4 vertices 7 evaluations against 2934 for L-BFGS), or L-BFGS
+// (LBFGSpp) on E(u) as the paper does.
 //
-// Shape retention (both methods): each outer iteration linearises the reference at the current
-// vertices (interior vertices move in the tangent plane of their closest reference face, boundary
-// vertices along the tangent of their closest reference boundary segment, fixed vertices not at
-// all), minimises over those tangential coordinates, then projects every moved vertex back onto
-// the reference surface / boundary curves (CGAL AABB trees). Evaluations that fold a triangle
-// (normal turned by more than 90 degrees within the round) or make one degenerate return +inf.
+// Shape retention (both methods): vertices move in the tangent plane of their closest reference
+// face (interior), along the tangent of their closest reference boundary segment (boundary), or
+// not at all (fixed), and are projected back onto the reference surface / boundary curves (CGAL
+// AABB trees). L-BFGS: each outer iteration linearises at the current vertices, minimises over
+// those tangential coordinates, then projects. Gauss-Newton: every trial step is projected and
+// its residual evaluated on the reference, and an accepted step re-linearises where the vertices
+// landed, so a round converges to a packing on the reference itself (bench/README.md: the bad
+// 1e5-vertex cap packs in 1 outer iteration, 10 Levenberg-Marquardt steps). Its J^T J is
+// assembled into a fixed pattern, analysed by CHOLMOD once per run, factorised per step (the last
+// factor preconditions CG instead after a step that cut the residual 1e4-fold). Evaluations that
+// fold a triangle (normal turned by more than 90 degrees within the round, L-BFGS, or within the
+// step, Gauss-Newton, which also keeps faces oriented like the reference at their corners) or make
+// one degenerate return +inf / are rejected.
 // Outer iterations stop when tangency_max <= tolerance (tangency.h), on stall, or at the limit.
 //
 // Success (converged = true) requires tangency_max <= tolerance, no folded face (orientation
@@ -88,6 +95,7 @@ struct PackingResult {
   Eigen::VectorXd radii;        // #V sphere radii = mean corner tangent length (tangency.h)
   int iterations = 0;           // outer iterations
   int evaluations = 0;          // energy evaluations (each = one weight solve in DeGoes)
+  int factorizations = 0;       // Gauss-Newton: numeric Cholesky factorisations of J^T J (+ damping)
   double energy = 0;            // S/(h^2 mean beta) (DeGoes) or sum r^2 / h^2 (Schiftner); h = mean edge length
   double tangency_max = 0, tangency_rms = 0;
   double hausdorff = 0;         // max vertex distance to the reference / reference bbox diagonal

@@ -323,6 +323,9 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
                   options.packing.tolerance, out.initial_tangency_max,
                   out.rounds.empty() ? 0.0 : out.rounds.back().pack_tangency_max);
     out.message = line;
+    if (tension_appeared)
+      out.message += "; it also needs " + std::to_string(out.shell.tension_edges) + " tension edge(s) (min dual length " +
+                     std::to_string(out.shell.min_dual_length) + ")";
   } else if (tension_appeared) {
     std::snprintf(line, sizeof line,
                   "packing and compression-only equilibrium cannot both be met after %d round(s): the %s "

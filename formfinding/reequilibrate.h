@@ -34,14 +34,19 @@
 //     capacity: 9 rounds, 0.3 s: tangency 3.1e-9, residual 3.8e-15, 199 tension edges (min l* -0.25).
 //   projects/dome (4196 vertices, method flips for the initial solve), equilibrium-weights: 1 round,
 //     5.7 s (packing 0.55 s, LU + QP 5.1 s): tangency 2.2e-9, residual 1.4e-13, 2461 tension edges
-//     of 12,5xx (min l* -111, i.e. near-singular weights), compression-only residual 0.107 -> exit 2.
-//     capacity with method newton (earlier measurement): 6 rounds, 5.8 s, tangency 3.3e-9, 2414
-//     tension edges; with flips it diverges (tangency 1.0, 1.5, then a folding packing); with
+//     of 12393 (min l* -111, i.e. near-singular weights), compression-only residual 0.107 -> exit 2.
+//     method newton: equilibrium-weights 1 round, 3.1 s, tangency 6.9e-10, residual 5.0e-14, 2465
+//     tension edges (min l* -4.0), compression-only residual 0.112; capacity 6 rounds, 3.3 s,
+//     tangency 2.6e-9, residual 4.0e-14, 2418 tension edges (min l* -0.12: the same count with
+//     30-900x milder dual lengths than equilibrium-weights). Capacity with flips diverges (tangency 1.0, 1.5, then a folding packing); with
 //     ipopt (l* >= 0 in every re-solve) Ipopt hit its iteration limit in every round and the
 //     tangency went 10.5, 15.7, 10.6, 4.9, 8.8, 24, 17, 25 in 8 rounds (1340 s).
 //   projects/pillars (2777 vertices, ipopt) and projects/courtyard (2809, flips): the packing of the
 //     solved shell does not converge (tangency 0.65 / 0.93, pins at the pillars and corners; see
-//     packSolvedShell), so neither method can meet the tolerance; the figures are in bench/README.md.
+//     packSolvedShell), so neither method can meet the tolerance. equilibrium-weights: residual
+//     9.8e-13 / 4.4e-11, 3089 / 3813 tension edges (min l* -321 / -2772), compression-only residual
+//     1.04 / 0.28, 11 s / 67 s (a second packing of the packed shell was worse and is dropped).
+//     Table: bench/README.md, "Packing + re-equilibration".
 // Why compression fails on a packed shell (measured on projects/dome): the packed plan has 2363
 // non-Delaunay edges of 12201 interior ones (the solved plan: 37) and the packed shell 2339
 // convex ("non-dome") creases (the solved shell: 129). Vertical equilibrium with l* >= 0 needs the

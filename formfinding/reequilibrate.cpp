@@ -271,6 +271,9 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     out.packing = std::move(packed);
     // The next round would re-pack this same shell: only the packing itself could still improve.
     if (r.tangency_max <= options.packing.tolerance) return;  // packed: met, or tension that no round removes
+    // A packing that stopped before its iteration limit (stalled: e.g. pins make it impossible)
+    // would stall again on the same shell.
+    if (r.pack_iterations < options.packing.max_outer_iterations) return;
     previous_pack_tangency = r.pack_tangency_max;
   }
 }

@@ -18,8 +18,8 @@
 //      leave (round.compression_residual) says how far compression-only equilibrium is.
 //   The final shell is the packed shell itself (tangency = the packing's), in exact equilibrium,
 //   possibly with tension edges. Another round re-packs the same shell, so rounds continue only
-//   while the packing itself improves (by 2x); a packing with folds or slivers ends the loop and
-//   keeps the previous shell.
+//   while the packing stopped at its iteration limit and then improves (by 2x); a packing with
+//   folds or slivers ends the loop and keeps the previous shell.
 // packAndReequilibrate, method capacity (the earlier alternation): round k packs S_k, takes the
 // packed x, y as the new plan (same faces) and re-solves capacity weights + heights with the
 // problem's method (solveSelfSupporting); stops when the re-solved tangency <= tolerance.
@@ -45,7 +45,8 @@
 //     solved shell does not converge (tangency 0.65 / 0.93, pins at the pillars and corners; see
 //     packSolvedShell), so neither method can meet the tolerance. equilibrium-weights: residual
 //     9.8e-13 / 4.4e-11, 3089 / 3813 tension edges (min l* -321 / -2772), compression-only residual
-//     1.04 / 0.28, 11 s / 67 s (a second packing of the packed shell was worse and is dropped).
+//     1.04 / 0.28, 1 round, 11.9 s / 10.2 s (a second packing of the stalled packing took 58 s on
+//     the courtyard and ended worse, 1.13: a stalled packing is no longer repeated).
 //     Table: bench/README.md, "Packing + re-equilibration".
 // Why compression fails on a packed shell (measured on projects/dome): the packed plan has 2363
 // non-Delaunay edges of 12201 interior ones (the solved plan: 37) and the packed shell 2339

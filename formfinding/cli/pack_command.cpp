@@ -99,10 +99,14 @@ int packProject(const PackArgs& a, const std::map<std::string, bool>& given) {
       std::printf("  round %d  packing: tangency_max %.3e, hausdorff %.3e, %d folded  ->  no re-solve\n", k.round,
                   k.pack_tangency_max, k.pack_hausdorff, k.pack_folded_faces);
     else if (!a.quiet)
-      std::printf("  round %d  packing: tangency_max %.3e, hausdorff %.3e, %d folded  ->  re-solve: tangency_max %.3e, "
-                  "equilibrium residual %.2e, min dual length %.3e, %d tension edge(s), max height %.6g\n",
-                  k.round, k.pack_tangency_max, k.pack_hausdorff, k.pack_folded_faces, k.tangency_max,
-                  k.equilibrium_residual, k.min_dual_length, k.tension_edges, k.max_height);
+      std::printf("  round %d  packing: tangency_max %.3e, hausdorff %.3e, %d folded  ->  %s: tangency_max %.3e, "
+                  "equilibrium residual %.2e, min dual length %.3e, %d tension edge(s), max height %.6g%s\n",
+                  k.round, k.pack_tangency_max, k.pack_hausdorff, k.pack_folded_faces,
+                  k.weights_solver.empty() ? "re-solve" : "weights of the packed shell", k.tangency_max,
+                  k.equilibrium_residual, k.min_dual_length, k.tension_edges, k.max_height,
+                  k.compression_residual >= 0
+                      ? (", compression-only weights leave residual " + std::to_string(k.compression_residual)).c_str()
+                      : "");
   ff::writeResultFolder(a.out, r.shell);
   ff::writePackingFiles(a.out, r.packing.mesh, r.packing.radii);
   const nlohmann::json report = ff::reequilibrateReport(r, ro);

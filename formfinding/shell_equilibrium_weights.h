@@ -12,8 +12,10 @@
 // supports' weights kept at 0 this is a square sparse linear system in the free weights:
 //   A w_F = t rho_F - G_F l*(0),   A = G_F J_F   (n_F x n_F, the 1-ring pattern),
 // G = the #V x #E matrix with G(i,e) = (z_i - z_j) / l_e for e = (i,j). A is the weighted
-// Laplacian of the shell's own height creases (symmetric; definite on a dome), so it is solved
-// by one sparse LU. Horizontal equilibrium holds for any w (closed orthogonal plan dual).
+// Laplacian of the shell's own height creases (symmetric, checked in the tests; definite when
+// every crease bends downwards, indefinite otherwise: a packed dome has ~19% upward creases and
+// near-singular, tension-heavy weights), solved by one sparse LU. Horizontal equilibrium holds
+// for any w (closed orthogonal plan dual).
 //
 // Unknowns beyond the square system (ShellEquilibriumOptions):
 //   - free_stress_scale: t is a 1-D unknown: w = w0 + t w1 (two solves with one factorisation),
@@ -23,11 +25,13 @@
 //   - when the exact solution still has tension (min l* < -tolerance) and enforce_compression:
 //     min 1/2 |(A w - t rho + G l*(0)) / max rho|^2  s.t.  l*_e(w) >= 0 on edges with a free
 //     endpoint, (t > 0 when free), by Ipopt (solver/ipopt_problem.h). The result is compression-
-//     only but not in equilibrium (residual > 0): re-lift the heights with it (Delta^w z = t rho,
-//     exact) to get a compression-only shell of a slightly different shape.
+//     only but not in equilibrium (residual > 0): its residual measures how far the shell is from
+//     compression-only equilibrium. (Re-lifting the heights with these weights was measured to be
+//     useless: the active edges' stars are ~0, max height 4022 m on the 5 m packed dome.)
 //
 // Sizes: shell #V vertices (3D; the plan is its x, y), support #V flags, loads #V (force, >= 0).
-// Units: weights length^2, dual lengths length, loads force, s in force/length (q = s * l*/l). Signs: rho > 0 downwards, z up, l* >= 0 compression (DESIGN.md).
+// Units: weights length^2, dual lengths length, loads force, s in force/length (q = s * l*/l).
+// Signs: rho > 0 downwards, z up, l* >= 0 compression (DESIGN.md).
 // Residual figure: max_free |s * sum_j star_ij (z_i - z_j) - rho_i| / max_free rho (the same
 // measure as SelfSupportingResult::equilibrium_residual).
 // Failure behaviour: bad sizes, no support, no free vertex, a degenerate plan triangle or a

@@ -130,6 +130,10 @@ ff::cli::CommandRegistrar registrar(
                     r.equilibrium_residual, r.min_dual_length, r.tension_edges, r.capacity_residual);
         std::printf("  total load %.6g, total reaction %.6g; %.3f s (weights %.3f, heights %.3f)\n", r.total_load,
                     r.total_reaction, r.seconds_total, r.seconds_weights, r.seconds_heights);
+        if (r.ipopt_active_constraints > 0 && r.converged)
+          std::printf("  %d dual lengths are held at 0 by Ipopt's constraints, so the target dual areas rho/H are missed\n"
+                      "  by up to %.3g%% (capacity residual): a constrained optimum, still exactly in equilibrium\n",
+                      r.ipopt_active_constraints, 100 * r.capacity_residual);
 
         // [packing, issue 4] DIR/packed.obj, spheres.csv, packing_report.json: packed before anything is
         // written, so that the solve's and the packing's files go into DIR as one set. A shell that did

@@ -207,6 +207,63 @@ double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::
   return rho / area;
 }
 
+void computeShellFigures(const WeightedTriangulation& wt, double negative_tolerance, SelfSupportingResult& R) {
+  const int nv = wt.numVertices(), ne = wt.numEdges();
+  const Eigen::VectorXd& z = R.heights;
+  const Eigen::VectorXd& loads = R.loads;
+  const std::vector<bool>& support = R.support;
+  if (z.size() != nv || loads.size() != nv || R.weights.size() != nv || R.targets.size() != nv ||
+      static_cast<int>(support.size()) != nv)
+    throw Error("shell figures: heights, loads, weights, targets and supports need one entry per vertex (" +
+                std::to_string(nv) + ")");
+  R.edges = wt.edges();
+  R.faces = wt.faces();
+  wt.dualLengthsAndAreas(R.weights, R.dual_lengths, R.dual_areas);
+  R.stars = R.dual_lengths.cwiseQuotient(wt.edgeLengths());
+  R.force_densities = R.stress_scale * R.stars;
+  R.axial_forces.resize(ne);
+  const auto& P = wt.positions();
+  auto X = [&](int v) { return Eigen::Vector3d(P(v, 0), P(v, 1), z[v]); };
+  Eigen::VectorXd vertical = Eigen::VectorXd::Zero(nv);  // sum_j q_ij (z_i - z_j)
+  R.reactions = Eigen::MatrixX3d::Zero(nv, 3);
+  const double tol_len = negative_tolerance * wt.edgeLengths().mean();
+  R.min_dual_length = std::numeric_limits<double>::infinity();
+  R.negative_edges.clear();
+  for (int e = 0; e < ne; ++e) {
+    const int i = R.edges(e, 0), j = R.edges(e, 1);
+    const double q = R.force_densities[e];
+    const Eigen::Vector3d d = X(i) - X(j);
+    R.axial_forces[e] = q * d.norm();
+    vertical[i] += q * d[2];
+    vertical[j] -= q * d[2];
+    if (support[i]) R.reactions.row(i) -= q * d.transpose();
+    if (support[j]) R.reactions.row(j) += q * d.transpose();
+    if (!support[i] || !support[j]) {
+      R.min_dual_length = std::min(R.min_dual_length, R.dual_lengths[e]);
+      if (R.dual_lengths[e] < -tol_len) R.negative_edges.push_back({i, j});
+    }
+  }
+  if (!std::isfinite(R.min_dual_length)) R.min_dual_length = 0;
+  R.tension_edges = static_cast<int>(R.negative_edges.size());
+  double max_rho = 0, residual = 0, z_support_min = std::numeric_limits<double>::infinity();
+  R.capacity_residual = R.total_load = R.total_reaction = 0;
+  for (int v = 0; v < nv; ++v) {
+    R.total_load += loads[v];
+    if (support[v]) {
+      z_support_min = std::min(z_support_min, z[v]);
+      R.reactions(v, 2) += loads[v];
+      R.total_reaction += R.reactions(v, 2);
+      continue;
+    }
+    max_rho = std::max(max_rho, std::abs(loads[v]));
+    residual = std::max(residual, std::abs(vertical[v] - loads[v]));
+    if (R.targets[v] != 0)
+      R.capacity_residual = std::max(R.capacity_residual, std::abs(R.dual_areas[v] - R.targets[v]) / std::abs(R.targets[v]));
+  }
+  R.equilibrium_residual = residual / (max_rho > 0 ? max_rho : 1.0);
+  R.max_height = nv ? z.maxCoeff() - (std::isfinite(z_support_min) ? z_support_min : 0.0) : 0.0;
+}
+
 SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const SelfSupportingOptions& options,
                                          const SolveCallback& progress) {
   const auto t_start = Clock::now();
@@ -441,62 +498,15 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
 
   // --- the result and its checks ---
   const WeightedTriangulation wt(mesh);
-  const Eigen::VectorXd& z = R.heights;
-  const double s = R.stress_scale;
   R.weights = weights;
   R.loads = loads;
-  R.edges = wt.edges();
-  R.faces = wt.faces();
   R.shell = mesh;
   for (auto v : R.shell.vertices()) {
     auto q = R.shell.point(v);
-    q[2] = z[v.idx()];
+    q[2] = R.heights[v.idx()];
     R.shell.set_point(v, q);
   }
-  wt.dualLengthsAndAreas(weights, R.dual_lengths, R.dual_areas);
-  R.stars = R.dual_lengths.cwiseQuotient(wt.edgeLengths());
-  R.force_densities = s * R.stars;
-  const int ne = wt.numEdges();
-  R.axial_forces.resize(ne);
-  const auto& P = wt.positions();
-  auto X = [&](int v) { return Eigen::Vector3d(P(v, 0), P(v, 1), z[v]); };
-  Eigen::VectorXd vertical = Eigen::VectorXd::Zero(nv);  // sum_j q_ij (z_i - z_j)
-  R.reactions = Eigen::MatrixX3d::Zero(nv, 3);
-  const double tol_len = options.negative_tolerance * wt.edgeLengths().mean();
-  R.min_dual_length = std::numeric_limits<double>::infinity();
-  R.negative_edges.clear();
-  for (int e = 0; e < ne; ++e) {
-    const int i = R.edges(e, 0), j = R.edges(e, 1);
-    const double q = R.force_densities[e];
-    const Eigen::Vector3d d = X(i) - X(j);
-    R.axial_forces[e] = q * d.norm();
-    vertical[i] += q * d[2];
-    vertical[j] -= q * d[2];
-    if (support[i]) R.reactions.row(i) -= q * d.transpose();
-    if (support[j]) R.reactions.row(j) += q * d.transpose();
-    if (!support[i] || !support[j]) {
-      R.min_dual_length = std::min(R.min_dual_length, R.dual_lengths[e]);
-      if (R.dual_lengths[e] < -tol_len) R.negative_edges.push_back({i, j});
-    }
-  }
-  if (!std::isfinite(R.min_dual_length)) R.min_dual_length = 0;
-  R.tension_edges = static_cast<int>(R.negative_edges.size());
-  double max_rho = 0, residual = 0;
-  R.capacity_residual = 0;
-  for (int v = 0; v < nv; ++v) {
-    R.total_load += loads[v];
-    if (support[v]) {
-      R.reactions(v, 2) += loads[v];
-      R.total_reaction += R.reactions(v, 2);
-      continue;
-    }
-    max_rho = std::max(max_rho, std::abs(loads[v]));
-    residual = std::max(residual, std::abs(vertical[v] - loads[v]));
-    R.capacity_residual = std::max(R.capacity_residual, std::abs(R.dual_areas[v] - R.targets[v]) /
-                                                            std::max(std::abs(R.targets[v]), 1e-300));
-  }
-  R.equilibrium_residual = residual / (max_rho > 0 ? max_rho : 1.0);
-  R.max_height = z.maxCoeff() - z_support_min;
+  computeShellFigures(wt, options.negative_tolerance, R);
 
   // --- verdict ---
   // A failed weight solve is the one reason given (tension edges or an unsettled self weight are

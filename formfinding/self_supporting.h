@@ -113,6 +113,14 @@ struct SelfSupportingResult {
 // The automatic H of DESIGN.md for loads on `plan` with `support` flags (throws if no free load).
 double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support);
 
+// Fills the figures of a shell that follow from R.weights, R.heights, R.loads, R.support, R.targets
+// and R.stress_scale on the plan `wt` (#V vertices): edges, faces, dual lengths and areas, stars,
+// force densities, axial forces, reactions, tension edges (l* < -negative_tolerance * mean edge
+// length), min dual length, total load and reaction, equilibrium residual, capacity residual
+// (over free vertices with a non-zero target) and max height (above the lowest support). Used by
+// the solve and by re-equilibration. Throws ff::Error when a vector has the wrong size.
+void computeShellFigures(const WeightedTriangulation& wt, double negative_tolerance, SelfSupportingResult& R);
+
 SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const SelfSupportingOptions& options = {},
                                          const SolveCallback& progress = {});
 

@@ -325,8 +325,6 @@ SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vec
   SelfSupportingResult R;
   R.method = method;
   R.shell = shell;
-  R.edges = wt.edges();
-  R.faces = wt.faces();
   R.support = support;
   R.weights = weights;
   R.heights.resize(nv);
@@ -337,50 +335,7 @@ SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vec
   R.targets = Eigen::VectorXd::Zero(nv);
   for (int v = 0; v < nv; ++v)
     if (!support[v] && H > 0) R.targets[v] = loads[v] / H;
-  wt.dualLengthsAndAreas(weights, R.dual_lengths, R.dual_areas);
-  R.stars = R.dual_lengths.cwiseQuotient(wt.edgeLengths());
-  R.force_densities = s * R.stars;
-  const int ne = wt.numEdges();
-  R.axial_forces.resize(ne);
-  const Eigen::VectorXd& z = R.heights;
-  const auto& P = wt.positions();
-  auto X = [&](int v) { return Eigen::Vector3d(P(v, 0), P(v, 1), z[v]); };
-  Eigen::VectorXd vertical = Eigen::VectorXd::Zero(nv);
-  R.reactions = Eigen::MatrixX3d::Zero(nv, 3);
-  const double tol_len = options.negative_tolerance * wt.edgeLengths().mean();
-  R.min_dual_length = std::numeric_limits<double>::infinity();
-  for (int e = 0; e < ne; ++e) {
-    const int i = R.edges(e, 0), j = R.edges(e, 1);
-    const double q = R.force_densities[e];
-    const Eigen::Vector3d d = X(i) - X(j);
-    R.axial_forces[e] = q * d.norm();
-    vertical[i] += q * d[2];
-    vertical[j] -= q * d[2];
-    if (support[i]) R.reactions.row(i) -= q * d.transpose();
-    if (support[j]) R.reactions.row(j) += q * d.transpose();
-    if (!support[i] || !support[j]) {
-      R.min_dual_length = std::min(R.min_dual_length, R.dual_lengths[e]);
-      if (R.dual_lengths[e] < -tol_len) R.negative_edges.push_back({i, j});
-    }
-  }
-  if (!std::isfinite(R.min_dual_length)) R.min_dual_length = 0;
-  R.tension_edges = static_cast<int>(R.negative_edges.size());
-  double max_rho = 0, residual = 0, zmin = std::numeric_limits<double>::infinity();
-  for (int v = 0; v < nv; ++v) {
-    R.total_load += loads[v];
-    if (support[v]) {
-      zmin = std::min(zmin, z[v]);
-      R.reactions(v, 2) += loads[v];
-      R.total_reaction += R.reactions(v, 2);
-      continue;
-    }
-    max_rho = std::max(max_rho, std::abs(loads[v]));
-    residual = std::max(residual, std::abs(vertical[v] - loads[v]));
-    if (R.targets[v] != 0)
-      R.capacity_residual = std::max(R.capacity_residual, std::abs(R.dual_areas[v] - R.targets[v]) / std::abs(R.targets[v]));
-  }
-  R.equilibrium_residual = residual / (max_rho > 0 ? max_rho : 1.0);
-  R.max_height = z.maxCoeff() - (std::isfinite(zmin) ? zmin : 0.0);
+  computeShellFigures(wt, options.negative_tolerance, R);
   const bool tension_fails = require_compression && R.tension_edges > 0;
   const bool balanced = R.equilibrium_residual <= options.equilibrium_tolerance;
   R.converged = balanced && !tension_fails;

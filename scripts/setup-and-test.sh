@@ -20,3 +20,12 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # OpenCASCADE's never-freed singletons are suppressed (tests/lsan.supp); leaks in our code still fail.
 export LSAN_OPTIONS="suppressions=$(cd .. && pwd)/tests/lsan.supp:print_suppressions=0"
 ctest --output-on-failure -j"${FF_JOBS:-2}" --timeout 1800 -E '^cli\.'  # unit tests only (the CLI scripts ran above)
+
+# Fuzz step (issue 8): every libFuzzer target (clang; fuzz/CMakeLists.txt) runs FF_FUZZ_SECONDS (20 s)
+# on its seed corpus and regression inputs; a crash, leak, sanitizer report or timeout fails CI.
+cd ..
+cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFF_BUILD_FUZZERS=ON -DFF_SANITIZE=ON \
+  -DFF_BUILD_GUI=OFF -DFF_BUILD_BENCH=OFF -DFF_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build build-fuzz -j"${FF_JOBS:-2}" --target fuzzers
+cd build-fuzz
+ctest --output-on-failure -L fuzz

@@ -222,7 +222,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     if (loads.size() != static_cast<Eigen::Index>(plan.n_vertices()))
       throw Error("packAndReequilibrate: the load function returned " + std::to_string(loads.size()) + " loads for " +
                   std::to_string(plan.n_vertices()) + " vertices");
-    loads += shellSelfWeightLoads(shell, problem.self_weight);
+    loads += selfWeightLoads(vertexMatrix(shell), faceMatrix(shell), problem.self_weight);
     const std::vector<bool> support = out.shell.support;
     const auto t_solve = Clock::now();
     ShellEquilibriumWeights eq;

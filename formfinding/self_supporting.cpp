@@ -207,6 +207,18 @@ double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::
   return rho / area;
 }
 
+Eigen::VectorXd selfWeightLoads(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const SelfWeight& sw) {
+  Eigen::VectorXd loads = Eigen::VectorXd::Zero(X.rows());
+  if (!sw.enabled()) return loads;
+  const double wpa = sw.density * sw.thickness;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    for (int k = 0; k < 3; ++k) loads[F(f, k)] += wpa * area / 3;
+  }
+  return loads;
+}
+
 void computeShellFigures(const WeightedTriangulation& wt, double negative_tolerance, SelfSupportingResult& R) {
   const int nv = wt.numVertices(), ne = wt.numEdges();
   const Eigen::VectorXd& z = R.heights;
@@ -481,17 +493,9 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
       throw Error("solve cancelled by the user");
     if (outer == max_outer) break;  // keep loads consistent with z
     z_prev = z;
-    Eigen::VectorXd next = problem.loads;
-    const double wpa = problem.self_weight.density * problem.self_weight.thickness;
-    const auto& F = wt.faces();
-    const auto& P = wt.positions();
-    for (int f = 0; f < wt.numFaces(); ++f) {
-      Eigen::Vector3d X[3];
-      for (int c = 0; c < 3; ++c) X[c] = Eigen::Vector3d(P(F(f, c), 0), P(F(f, c), 1), z[F(f, c)]);
-      const double a = 0.5 * (X[1] - X[0]).cross(X[2] - X[0]).norm();
-      for (int c = 0; c < 3; ++c) next[F(f, c)] += wpa * a / 3;
-    }
-    loads = next;
+    Eigen::MatrixX3d X = wt.positions();
+    X.col(2) = z;
+    loads = problem.loads + selfWeightLoads(X, wt.faces(), problem.self_weight);
   }
   bool compression_only = R.message.empty();
   const std::string flips_message = R.message;

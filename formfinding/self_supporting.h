@@ -113,6 +113,10 @@ struct SelfSupportingResult {
 // The automatic H of DESIGN.md for loads on `plan` with `support` flags (throws if no free load).
 double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support);
 
+// Self-weight vertex loads (force, #V) of the 3D surface X (#V x 3) with faces F (#F x 3):
+// self_weight.density * thickness * 1/3 of the area of every incident triangle (zero when disabled).
+Eigen::VectorXd selfWeightLoads(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const SelfWeight& self_weight);
+
 // Fills the figures of a shell that follow from R.weights, R.heights, R.loads, R.support, R.targets
 // and R.stress_scale on the plan `wt` (#V vertices): edges, faces, dual lengths and areas, stars,
 // force densities, axial forces, reactions, tension edges (l* < -negative_tolerance * mean edge

@@ -300,20 +300,6 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
   return out;
 }
 
-Eigen::VectorXd shellSelfWeightLoads(const TriMesh& shell, const SelfWeight& sw) {
-  Eigen::VectorXd loads = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(shell.n_vertices()));
-  if (!sw.enabled()) return loads;
-  const Eigen::MatrixX3d X = vertexMatrix(shell);
-  const Eigen::MatrixX3i F = faceMatrix(shell);
-  const double wpa = sw.density * sw.thickness;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    for (int k = 0; k < 3; ++k) loads[F(f, k)] += wpa * area / 3;
-  }
-  return loads;
-}
-
 SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vector<bool>& support,
                                             const Eigen::VectorXd& weights, const Eigen::VectorXd& loads,
                                             double s, double H, CompressionMethod method,

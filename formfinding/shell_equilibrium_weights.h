@@ -116,10 +116,6 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
                                                      const Eigen::VectorXd& loads, double stress_scale,
                                                      const ShellEquilibriumOptions& options = {});
 
-// Self-weight vertex loads of a 3D shell: density * thickness * 1/3 of each incident triangle's
-// area (the solve's rule). #V, force.
-Eigen::VectorXd shellSelfWeightLoads(const TriMesh& shell, const SelfWeight& self_weight);
-
 // The SelfSupportingResult of a 3D shell in the given weights (the figures of solveSelfSupporting:
 // dual lengths, stars, q = s star, axial forces, reactions, tension edges, equilibrium residual,
 // capacity residual against targets = rho / H at free vertices). converged = residual <=

@@ -12,8 +12,11 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
+#include <array>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "gui/main_window.h"
 #include "gui/plan_view.h"
@@ -77,12 +80,19 @@ int main(int argc, char** argv) {
   }
   const QString screenshot = parser.value(shot);
   const bool do_quit = parser.isSet(quit);
-  const QStringList zoom = parser.value(plan_zoom).split(',', Qt::SkipEmptyParts);
-  if (parser.isSet(plan_zoom) && zoom.size() != 3) return fail("--plan-zoom needs F,X,Y");
+  // --plan-zoom F,X,Y: three finite numbers, F > 0 (a typo must not silently give another picture).
+  std::optional<std::array<double, 3>> zoom;
+  if (parser.isSet(plan_zoom)) {
+    const QStringList parts = parser.value(plan_zoom).split(',', Qt::SkipEmptyParts);
+    std::array<double, 3> v{};
+    bool ok = parts.size() == 3;
+    for (int k = 0; ok && k < 3; ++k) v[k] = parts[k].toDouble(&ok), ok = ok && std::isfinite(v[k]);
+    if (!ok || !(v[0] > 0)) return fail("--plan-zoom needs F,X,Y: three numbers, the factor F > 0 (e.g. 2,0.5,0)");
+    zoom = v;
+  }
   auto exit_code = std::make_shared<int>(0);  // 2: a shell came back, but not converged
   auto finish = [&window, screenshot, do_quit, zoom, exit_code]() {
-    if (zoom.size() == 3)
-      window.planView()->zoomAt(QPointF(zoom[1].toDouble(), zoom[2].toDouble()), zoom[0].toDouble());
+    if (zoom) window.planView()->zoomAt(QPointF((*zoom)[1], (*zoom)[2]), (*zoom)[0]);
     // Let the views render the result before grabbing the window.
     QTimer::singleShot(300, &window, [&window, screenshot, do_quit, exit_code] {
       if (!screenshot.isEmpty()) {

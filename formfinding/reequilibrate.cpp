@@ -86,22 +86,28 @@ ReequilibrateMethod parseReequilibrateMethod(const std::string& name) {
 
 namespace {
 
+// Round k's packing of `shell`, its figures recorded in r.
+PackingResult packRound(const SelfSupportingResult& shell, const PackingOptions& options, int k, ReequilibrateRound& r) {
+  r.round = k;
+  const auto t_pack = Clock::now();
+  PackingResult packed = packSolvedShell(shell, options);
+  r.pack_seconds = since(t_pack);
+  r.pack_tangency_max = packed.tangency_max;
+  r.pack_tangency_rms = packed.tangency_rms;
+  r.pack_hausdorff = packed.hausdorff;
+  r.pack_min_angle_deg = packed.min_angle_deg;
+  r.pack_folded_faces = packed.folded_faces;
+  r.pack_iterations = packed.iterations;
+  r.pack_converged = packed.converged;
+  return packed;
+}
+
 // Method capacity: round k packs S_k and re-solves capacity weights + heights on the packed plan.
 void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
                   double plan_z, ReequilibrateResult& out, std::string& failure) {
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
-    r.round = k;
-    const auto t_pack = Clock::now();
-    PackingResult packed = packSolvedShell(out.shell, options.packing);
-    r.pack_seconds = since(t_pack);
-    r.pack_tangency_max = packed.tangency_max;
-    r.pack_tangency_rms = packed.tangency_rms;
-    r.pack_hausdorff = packed.hausdorff;
-    r.pack_min_angle_deg = packed.min_angle_deg;
-    r.pack_folded_faces = packed.folded_faces;
-    r.pack_iterations = packed.iterations;
-    r.pack_converged = packed.converged;
+    PackingResult packed = packRound(out.shell, options.packing, k, r);
     if (packed.folded_faces > 0) {
       failure = "round " + std::to_string(k) + ": the packing folded " + std::to_string(packed.folded_faces) +
                 " face(s) (" + packed.message + "); kept the shell of the previous round";
@@ -172,17 +178,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
   double previous_pack_tangency = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
-    r.round = k;
-    const auto t_pack = Clock::now();
-    PackingResult packed = packSolvedShell(out.shell, options.packing);
-    r.pack_seconds = since(t_pack);
-    r.pack_tangency_max = packed.tangency_max;
-    r.pack_tangency_rms = packed.tangency_rms;
-    r.pack_hausdorff = packed.hausdorff;
-    r.pack_min_angle_deg = packed.min_angle_deg;
-    r.pack_folded_faces = packed.folded_faces;
-    r.pack_iterations = packed.iterations;
-    r.pack_converged = packed.converged;
+    PackingResult packed = packRound(out.shell, options.packing, k, r);
     const std::string round_name = "round " + std::to_string(k);
     if (k > 1 && !(packed.tangency_max < 0.5 * previous_pack_tangency)) {
       // Re-packing the same shell did not improve the packing: keep the previous round's shell.

@@ -12,30 +12,12 @@
 #include "formfinding/reequilibrate.h"
 #include "formfinding/supports.h"
 #include "formfinding/tangency.h"
+#include "support/disk_dome.h"
 
 namespace {
 
-// A disk of radius 5 (the dome project's outline, coarser), uniform load 1, boundary supports.
-ff::ShellProblem smallDome(double max_edge) {
-  ff::Outline outline;
-  const int n = 48;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n;
-    outline.outer.emplace_back(5 * std::cos(a), 5 * std::sin(a));
-  }
-  ff::PlanMeshOptions mo;
-  mo.max_edge = max_edge;
-  ff::ShellProblem p;
-  p.plan = ff::meshPlan(outline, mo).mesh;
-  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
-  p.support = ff::boundaryVertices(p.plan);
-  p.support_height = Eigen::VectorXd::Zero(p.plan.n_vertices());
-  p.method = ff::CompressionMethod::Newton;
-  return p;
-}
-
 TEST(PackSolvedShell, DomeShellPacksOnItself) {
-  const ff::ShellProblem p = smallDome(0.6);
+  const ff::ShellProblem p = fftest::diskDome(0.6);
   ASSERT_GT(p.plan.n_vertices(), 100u);
   ASSERT_LT(p.plan.n_vertices(), 800u);
   const ff::SelfSupportingResult shell = ff::solveSelfSupporting(p);
@@ -56,7 +38,7 @@ TEST(PackSolvedShell, DomeShellPacksOnItself) {
 }
 
 TEST(PackAndReequilibrate, CapacityDomeEndsSelfSupportingWithFiguresReported) {
-  const ff::ShellProblem p = smallDome(0.6);
+  const ff::ShellProblem p = fftest::diskDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
   ff::ReequilibrateOptions o;  // up to 12 rounds, tangency tolerance 1e-8
   o.method = ff::ReequilibrateMethod::Capacity;
@@ -119,7 +101,7 @@ TEST(PackAndReequilibrate, CapacityDomeEndsSelfSupportingWithFiguresReported) {
 
 // Fewer rounds than needed: the result says honestly that both cannot be met.
 TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
-  const ff::ShellProblem p = smallDome(0.6);
+  const ff::ShellProblem p = fftest::diskDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
   ff::ReequilibrateOptions o;
   o.method = ff::ReequilibrateMethod::Capacity;
@@ -136,7 +118,7 @@ TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
 // Default method equilibrium-weights: the packed shell itself, in the weights that balance it
 // exactly (shell_equilibrium_weights.h). Packed and in equilibrium; compression-only or reported.
 TEST(PackAndReequilibrate, EquilibriumWeightsKeepThePackedShell) {
-  const ff::ShellProblem p = smallDome(0.6);
+  const ff::ShellProblem p = fftest::diskDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
   ASSERT_TRUE(initial.converged) << initial.message;
   ff::ReequilibrateOptions o;

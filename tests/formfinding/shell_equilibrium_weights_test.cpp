@@ -14,26 +14,9 @@
 #include "formfinding/shell_equilibrium_weights.h"
 #include "formfinding/supports.h"
 #include "formfinding/weighted_triangulation.h"
+#include "support/disk_dome.h"
 
 namespace {
-
-ff::ShellProblem disk(double max_edge, ff::CompressionMethod method) {
-  ff::Outline outline;
-  const int n = 48;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n;
-    outline.outer.emplace_back(5 * std::cos(a), 5 * std::sin(a));
-  }
-  ff::PlanMeshOptions mo;
-  mo.max_edge = max_edge;
-  ff::ShellProblem p;
-  p.plan = ff::meshPlan(outline, mo).mesh;
-  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
-  p.support = ff::boundaryVertices(p.plan);
-  p.support_height = Eigen::VectorXd::Zero(p.plan.n_vertices());
-  p.method = method;
-  return p;
-}
 
 // max_free |s (Delta^w z)_i - rho_i| / max rho through the weighted Laplacian of the plan.
 double laplacianResidual(const ff::TriMesh& shell, const std::vector<bool>& support, const Eigen::VectorXd& w,
@@ -56,7 +39,7 @@ double laplacianResidual(const ff::TriMesh& shell, const std::vector<bool>& supp
 }
 
 TEST(ShellEquilibriumWeights, RecoversASolvedShellsOwnWeights) {
-  const ff::ShellProblem p = disk(0.6, ff::CompressionMethod::Newton);
+  const ff::ShellProblem p = fftest::diskDome(0.6, ff::CompressionMethod::Newton);
   const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
   ASSERT_TRUE(solved.converged) << solved.message;
   ff::ShellEquilibriumOptions o;
@@ -87,7 +70,7 @@ TEST(ShellEquilibriumWeights, RecoversASolvedShellsOwnWeights) {
 }
 
 TEST(ShellEquilibriumWeights, ShellResultMatchesTheSolve) {
-  const ff::ShellProblem p = disk(0.6, ff::CompressionMethod::Newton);
+  const ff::ShellProblem p = fftest::diskDome(0.6, ff::CompressionMethod::Newton);
   const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
   const ff::SelfSupportingResult r = ff::shellResultFromWeights(solved.shell, solved.support, solved.weights, solved.loads,
                                                                 1.0, solved.H, solved.method, {}, true);
@@ -102,7 +85,7 @@ TEST(ShellEquilibriumWeights, ShellResultMatchesTheSolve) {
 }
 
 TEST(ShellEquilibriumWeights, PackedDomeIsInCompressionOnlyEquilibriumOrSaysSo) {
-  const ff::ShellProblem p = disk(0.6, ff::CompressionMethod::Newton);
+  const ff::ShellProblem p = fftest::diskDome(0.6, ff::CompressionMethod::Newton);
   const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
   ASSERT_TRUE(solved.converged) << solved.message;
   const ff::PackingResult packed = ff::packSolvedShell(solved, {});
@@ -128,7 +111,7 @@ TEST(ShellEquilibriumWeights, PackedDomeIsInCompressionOnlyEquilibriumOrSaysSo) 
 }
 
 TEST(ShellEquilibriumWeights, BadInputsThrow) {
-  const ff::ShellProblem p = disk(1.2, ff::CompressionMethod::Newton);
+  const ff::ShellProblem p = fftest::diskDome(1.2, ff::CompressionMethod::Newton);
   const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
   EXPECT_THROW(ff::solveShellEquilibriumWeights(solved.shell, solved.support, Eigen::VectorXd::Ones(3), 1.0), ff::Error);
   EXPECT_THROW(ff::solveShellEquilibriumWeights(solved.shell, solved.support, solved.loads, 0.0), ff::Error);

@@ -28,7 +28,7 @@ class MaximiseLast : public IpoptObjective {
 }  // namespace
 
 CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, const std::vector<bool>& fixed,
-                                              const Eigen::VectorXd& fixed_weights) {
+                                              const Eigen::VectorXd& fixed_weights, double max_seconds) {
   const int nv = wt.numVertices();
   if (static_cast<int>(fixed.size()) != nv || (fixed_weights.size() && fixed_weights.size() != nv))
     throw Error("compression feasibility: fixed flags and weights need one entry per vertex (" + std::to_string(nv) + ")");
@@ -73,6 +73,7 @@ CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, c
   IpoptOptions o;
   o.tolerance = 1e-9;
   o.constraint_violation = 1e-12;
+  o.max_seconds = max_seconds;
   const IpoptResult ir = solveWithIpopt(objective, lc, x0, x_lower, x_upper, o);
 
   CompressionFeasibility result;

@@ -29,7 +29,8 @@ struct CompressionFeasibility {
   Eigen::VectorXd weights;  // #V, weights achieving t_max
 };
 
+// max_seconds: Ipopt's CPU limit for the LP (then solved = false and t_max a lower bound).
 CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, const std::vector<bool>& fixed,
-                                              const Eigen::VectorXd& fixed_weights = {});
+                                              const Eigen::VectorXd& fixed_weights = {}, double max_seconds = 1e6);
 
 }  // namespace ff

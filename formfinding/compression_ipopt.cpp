@@ -218,10 +218,13 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     return result;
   }
   std::ostringstream msg;
-  // Why? If no weights make every dual length positive, nothing Ipopt can do helps: say so.
-  const CompressionFeasibility feasible = compressionFeasibility(wt, fixed, base);
-  result.feasibility = feasible.t_max;
-  if (feasible.t_max <= kEmptyCell) {
+  // Why? If no weights make every dual length positive, nothing Ipopt can do helps: say so. The
+  // LP has every edge's constraint (no working set), so on a large plan it could cost more than
+  // the failed solve: its CPU time is capped at that of the failed solve (at least 10 s), and an
+  // LP that did not finish explains nothing.
+  const CompressionFeasibility feasible = compressionFeasibility(wt, fixed, base, std::max(10.0, seconds));
+  if (feasible.solved) result.feasibility = feasible.t_max;
+  if (feasible.solved && feasible.t_max <= kEmptyCell) {
     msg << "the plan is not a regular triangulation for these supports (no weights make every dual length "
            "positive: the best min dual length / edge length is "
         << feasible.t_max << ") and Ipopt found no compression-only weights that carry every load (" << ir.status
@@ -230,8 +233,10 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
            "(formfind mesh-plan)";
   } else if (!ir.success) {
     msg << "Ipopt failed with status " << ir.status << " after " << ir.iterations << " iterations (capacity error "
-        << result.max_rel_area_error << ", min dual length " << result.min_dual_length
-        << ", although weights with every dual length >= " << feasible.t_max << " x its edge length exist)";
+        << result.max_rel_area_error << ", min dual length " << result.min_dual_length;
+    if (feasible.solved)
+      msg << ", although weights with every dual length >= " << feasible.t_max << " x its edge length exist";
+    msg << ")";
   } else if (result.empty_cells > 0) {
     msg << "Ipopt's optimum (" << ir.status << ") leaves " << result.empty_cells
         << " loaded vertices with an empty dual cell, which cannot carry their load (capacity error "

@@ -16,7 +16,8 @@
 // Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, a dual length
 // below -tolerance afterwards, or a loaded free vertex left with an empty dual cell, a* <=
 // kEmptyCell * target, which could carry its load only with infinite heights) is returned, not
-// thrown. On failure the linear program of compression_feasibility.h tells whether any weights
+// thrown. On failure the linear program of compression_feasibility.h (its time capped at the
+// failed solve's, at least 10 s) tells whether any weights
 // make every dual length positive on this connectivity; when none do (a non-regular
 // triangulation, e.g. concentric rings zipped by angle, where Ipopt can only reach the degenerate
 // w_i = |x_i|^2 - R^2 with every dual cell empty), the message says so and points to
@@ -65,7 +66,8 @@ struct CompressionIpoptResult {
   int rounds = 0;                 // Ipopt solves (working-set rounds)
   int working_set = 0;            // edges whose constraints Ipopt saw in the last round
   int empty_cells = 0;            // loaded free vertices with a* <= kEmptyCell * target
-  double feasibility = -1;        // on failure: CompressionFeasibility::t_max (-1: not computed)
+  double feasibility = -1;        // on failure: CompressionFeasibility::t_max (-1: the LP did not
+                                  // finish within max(10 s, the failed solve's time))
 };
 
 // targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -99,7 +100,30 @@ class DxfPolylines : public DL_CreationAdapter {
   bool in_polyline_ = false;
 };
 
+// dxflib allocates arrays from element counts as read (LWPOLYLINE group 90, SPLINE 72-74, LEADER
+// 76); a huge count makes it free an array twice (found by the outline fuzzer: a "90" value of
+// 4999999999999998 crashed Debian's dxflib 3.26). So, before dxflib sees the file, every value of
+// those group codes is read the way dxflib reads it (leading integer of the stripped line,
+// whatever entity it is in) and must lie within +-10^7.
+void checkDxfCounts(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // dxflib reports the unreadable file
+  std::string code_line, value;
+  long line_number = 0;
+  while (std::getline(in, code_line) && std::getline(in, value)) {
+    line_number += 2;
+    const long code = std::strtol(code_line.c_str(), nullptr, 10);
+    if (code != 90 && code != 72 && code != 73 && code != 74 && code != 76) continue;
+    const long long n = std::strtoll(value.c_str(), nullptr, 10);  // saturates, never overflows
+    if (n > 10000000 || n < -10000000)
+      throw Error("DXF " + path + " line " + std::to_string(line_number) + ": the count of group " +
+                  std::to_string(code) + " is " + std::to_string(n) +
+                  ", not a number of elements up to 10000000; re-export the file");
+  }
+}
+
 Outline readDxfOutline(const std::string& path) {
+  checkDxfCounts(path);
   DxfPolylines reader;
   DL_Dxf dxf;
   if (!dxf.in(path, &reader)) throw Error("cannot read DXF " + path + ": not a DXF file or unreadable");

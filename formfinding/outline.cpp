@@ -1,8 +1,5 @@
 #include "formfinding/outline.h"
 
-#include <dxflib/dl_creationadapter.h>
-#include <dxflib/dl_dxf.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +9,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "formfinding/dxf_reader.h"
 #include "formfinding/error.h"
 
 namespace ff {
@@ -64,72 +62,11 @@ void appendBulge(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double bulg
   }
 }
 
-class DxfPolylines : public DL_CreationAdapter {
- public:
-  struct Line {
-    Polygon2 points;
-    std::vector<double> bulges;
-    bool closed = false;
-  };
-  std::vector<Line> lines;
-  std::vector<Polygon2> circles;
-  int other_entities = 0;
-  void addPolyline(const DL_PolylineData& data) override {
-    lines.push_back({});
-    lines.back().closed = (data.flags & 1) != 0;
-    in_polyline_ = true;
-  }
-  void addVertex(const DL_VertexData& data) override {
-    if (!in_polyline_ || lines.empty()) return;
-    lines.back().points.emplace_back(data.x, data.y);
-    lines.back().bulges.push_back(data.bulge);
-  }
-  void endSequence() override { in_polyline_ = false; }
-  void addCircle(const DL_CircleData& c) override {
-    Polygon2 p;
-    const int n = 72;  // 5 degrees per segment
-    for (int k = 0; k < n; ++k)
-      p.emplace_back(c.cx + c.radius * std::cos(2 * M_PI * k / n), c.cy + c.radius * std::sin(2 * M_PI * k / n));
-    circles.push_back(std::move(p));
-  }
-  void addLine(const DL_LineData&) override { ++other_entities; }
-  void addArc(const DL_ArcData&) override { ++other_entities; }
-  void addSpline(const DL_SplineData&) override { ++other_entities; }
-
- private:
-  bool in_polyline_ = false;
-};
-
-// dxflib allocates arrays from element counts as read (LWPOLYLINE group 90, SPLINE 72-74, LEADER
-// 76); a huge count makes it free an array twice (found by the outline fuzzer: a "90" value of
-// 4999999999999998 crashed Debian's dxflib 3.26). So, before dxflib sees the file, every value of
-// those group codes is read the way dxflib reads it (leading integer of the stripped line,
-// whatever entity it is in) and must lie within +-10^7.
-void checkDxfCounts(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return;  // dxflib reports the unreadable file
-  std::string code_line, value;
-  long line_number = 0;
-  while (std::getline(in, code_line) && std::getline(in, value)) {
-    line_number += 2;
-    const long code = std::strtol(code_line.c_str(), nullptr, 10);
-    if (code != 90 && code != 72 && code != 73 && code != 74 && code != 76) continue;
-    const long long n = std::strtoll(value.c_str(), nullptr, 10);  // saturates, never overflows
-    if (n > 10000000 || n < -10000000)
-      throw Error("DXF " + path + " line " + std::to_string(line_number) + ": the count of group " +
-                  std::to_string(code) + " is " + std::to_string(n) +
-                  ", not a number of elements up to 10000000; re-export the file");
-  }
-}
-
 Outline readDxfOutline(const std::string& path) {
-  checkDxfCounts(path);
-  DxfPolylines reader;
-  DL_Dxf dxf;
-  if (!dxf.in(path, &reader)) throw Error("cannot read DXF " + path + ": not a DXF file or unreadable");
+  DxfShapes shapes = readDxfShapes(path);
   std::vector<Polygon2> closed;
-  for (size_t k = 0; k < reader.lines.size(); ++k) {
-    auto& line = reader.lines[k];
+  for (size_t k = 0; k < shapes.polylines.size(); ++k) {
+    auto& line = shapes.polylines[k];
     if (line.points.size() > 1 && line.points.front() == line.points.back()) {
       line.points.pop_back();
       line.bulges.pop_back();
@@ -147,10 +84,16 @@ Outline readDxfOutline(const std::string& path) {
     }
     closed.push_back(std::move(poly));
   }
-  for (auto& c : reader.circles) closed.push_back(std::move(c));
+  for (const auto& c : shapes.circles) {
+    Polygon2 p;
+    const int n = 72;  // 5 degrees per segment
+    for (int k = 0; k < n; ++k)
+      p.push_back(c.centre + c.radius * Eigen::Vector2d(std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n)));
+    closed.push_back(std::move(p));
+  }
   if (closed.empty())
     throw Error(path + " has no closed LWPOLYLINE/POLYLINE or CIRCLE" +
-                (reader.other_entities ? " (only " + std::to_string(reader.other_entities) + " lines/arcs/splines)"
+                (shapes.other_entities ? " (only " + std::to_string(shapes.other_entities) + " lines/arcs/splines)"
                                        : std::string()) +
                 "; draw the outline and holes as closed polylines");
   size_t outer = 0;

@@ -13,7 +13,7 @@ set(FF_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzzer runs in its CTest test"
 
 # The readers under test and what they need, instrumented for coverage: a library of their own,
 # so a fuzz build does not compile the whole formfinding library (OCCT, Ipopt, packing) with clang.
-set(_readers project outline csv load_map mesh_io mesh supports plan_mesher shell_problem atomic_file)
+set(_readers project outline dxf_reader isolated_call csv load_map mesh_io mesh supports plan_mesher shell_problem atomic_file)
 set(_reader_sources)
 foreach(r ${_readers})
   list(APPEND _reader_sources ${CMAKE_SOURCE_DIR}/formfinding/${r}.cpp)

@@ -188,6 +188,19 @@ def main():
         json.dump({"plan": {"outline": "outline.json", "max_edge": 0.3}}, f)
         f.write("\n")
 
+    # DXF outlines that Debian's dxflib 3.26 cannot read safely (found by the outline fuzzer): an
+    # LWPOLYLINE vertex count it would overflow on, once plainly and once hidden behind a line longer
+    # than dxflib's 1023-byte line pieces (the text reader pairs the lines differently), and garbage.
+    d = case("malformed_dxf")
+    head = "0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n"
+    tail = "70\n1\n10\n0\n20\n0\n10\n1\n20\n0\n10\n0\n20\n1\n0\nENDSEC\n0\nEOF\n"
+    with open(os.path.join(d, "huge_count.dxf"), "w") as f:
+        f.write(head + "8\n0\n90\n4999999999999998\n" + tail)
+    with open(os.path.join(d, "count_behind_long_line.dxf"), "w") as f:
+        f.write(head + "8\n" + "A" * 1023 + "90\n1234567890\n" + tail)
+    with open(os.path.join(d, "garbage.dxf"), "wb") as f:
+        f.write(data)
+
     d = case("unknown_key")
     write_obj(os.path.join(d, "plan.obj"), V, F)
     project(d, loads={"unifrom": 1.0})

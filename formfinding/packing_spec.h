@@ -11,8 +11,8 @@
 //     "tolerance": T,                                target tangency_max, number > 0, default 1e-8
 //     "max_seconds": S,                              wall-clock limit per packing, >= 0 (0: none)
 //     "reequilibrate": false,                        re-solve the shell on the packed plan, alternating
-//     "rounds": 12,                                  packing / re-solve rounds, integer > 0 (stops when met)
-//     "reequilibrate_method": "equilibrium-weights"  or "capacity" (reequilibrate.h)
+//     "rounds": 20,                                  packing / re-solve rounds, integer > 0 (stops when met)
+//     "reequilibrate_method": "capacity"             or "equilibrium-weights" (reequilibrate.h)
 //   }
 // Supports are not set here: a solved shell's boundary supports slide along the boundary
 // (BoundaryMode::Slide) and its interior supports (pillars) become fixed_vertices (reequilibrate.h).
@@ -31,8 +31,8 @@ namespace ff {
 struct PackingSpec {
   PackingOptions options;      // method, weighting, weight update, solver, iterations, tolerance
   bool reequilibrate = false;  // "reequilibrate"
-  int rounds = 12;             // "rounds": packing / re-solve alternations (stops early when met)
-  std::string reequilibrate_method = "equilibrium-weights";  // or "capacity" (reequilibrate.h)
+  int rounds = 20;             // "rounds": packing / re-solve alternations (stops early when met)
+  std::string reequilibrate_method = "capacity";  // or "equilibrium-weights" (reequilibrate.h)
 };
 
 // Parses a "packing" section (an object; null or {} gives the defaults). Throws ff::Error as above.

@@ -86,6 +86,12 @@ ReequilibrateMethod parseReequilibrateMethod(const std::string& name) {
 
 namespace {
 
+// Records a finished round and reports it (long runs show progress round by round).
+void pushRound(ReequilibrateResult& out, const ReequilibrateRound& r, const RoundProgress& progress) {
+  out.rounds.push_back(r);
+  if (progress) progress(r);
+}
+
 // Round k's packing of `shell`, its figures recorded in r.
 PackingResult packRound(const SelfSupportingResult& shell, const PackingOptions& options, int k, ReequilibrateRound& r) {
   r.round = k;
@@ -104,7 +110,7 @@ PackingResult packRound(const SelfSupportingResult& shell, const PackingOptions&
 
 // Method capacity: round k packs S_k and re-solves capacity weights + heights on the packed plan.
 void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
-                  double plan_z, ReequilibrateResult& out, std::string& failure) {
+                  const RoundProgress& progress, double plan_z, ReequilibrateResult& out, std::string& failure) {
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
     PackingResult packed = packRound(out.shell, options.packing, k, r);
@@ -112,7 +118,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
       failure = "round " + std::to_string(k) + ": the packing folded " + std::to_string(packed.folded_faces) +
                 " face(s) (" + packed.message + "); kept the shell of the previous round";
       out.packing = std::move(packed);
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
       break;
     }
     // The packed plan: packed x, y; the plan's z; the packed (= current shell's) faces.
@@ -125,7 +131,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
                 std::to_string(plan_folds) + " face(s)); kept the shell of the previous round";
       out.packing = std::move(packed);
       r.folded_faces = plan_folds;
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
       break;
     }
     ShellProblem next = problem;
@@ -142,11 +148,19 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
       failure = "round " + std::to_string(k) + ": the re-solve on the packed plan failed: " + e.what() +
                 "; kept the shell of the previous round";
       out.packing = std::move(packed);
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
+      break;
+    }
+    r.solve_seconds = since(t_solve);
+    if (!solved.converged) {  // its best iterate is no shell to pack again
+      failure = "round " + std::to_string(k) + ": the re-solve on the packed plan did not converge (" + solved.message +
+                "); kept the shell of the previous round";
+      r.solve_converged = false;
+      out.packing = std::move(packed);
+      pushRound(out, r, progress);
       break;
     }
     r.solved = true;
-    r.solve_seconds = since(t_solve);
     const TangencyMeasure t = measureTangency(solved.shell);
     r.tangency_max = t.max;
     r.tangency_rms = t.rms;
@@ -161,7 +175,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
     r.tension_edges = solved.tension_edges;
     r.solve_converged = solved.converged;
     r.stress_scale = solved.stress_scale;
-    out.rounds.push_back(r);
+    pushRound(out, r, progress);
     out.shell = std::move(solved);
     out.packing = std::move(packed);
     if (r.tangency_max <= options.packing.tolerance) break;
@@ -173,8 +187,8 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
 // shell is the result. Otherwise the compression-only least-squares weights re-lift the heights
 // (exact equilibrium, compression-only, slightly different shape) and the next round re-packs.
 void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
-                            const ReequilibrateOptions& options, double plan_z, ReequilibrateResult& out,
-                            std::string& failure) {
+                            const ReequilibrateOptions& options, const RoundProgress& progress, double plan_z,
+                            ReequilibrateResult& out, std::string& failure) {
   double previous_pack_tangency = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
@@ -182,21 +196,14 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     const std::string round_name = "round " + std::to_string(k);
     if (k > 1 && !(packed.tangency_max < 0.5 * previous_pack_tangency)) {
       // Re-packing the same shell did not improve the packing: keep the previous round's shell.
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
       return;
     }
     if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
       failure = round_name + ": the packing left " + std::to_string(packed.folded_faces) + " folded face(s), minimum angle " +
                 std::to_string(packed.min_angle_deg) + " deg (" + packed.message + "); kept the shell of the previous round";
       out.packing = std::move(packed);
-      out.rounds.push_back(r);
-      return;
-    }
-    if (packed.folded_faces > 0) {
-      failure = round_name + ": the packing folded " + std::to_string(packed.folded_faces) + " face(s) (" +
-                packed.message + "); kept the shell of the previous round";
-      out.packing = std::move(packed);
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
       return;
     }
     Eigen::MatrixX3d X = vertexMatrix(packed.mesh);
@@ -209,7 +216,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
                 " face(s)); kept the shell of the previous round";
       out.packing = std::move(packed);
       r.folded_faces = plan_folds;
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
       return;
     }
     const TriMesh plan = buildMesh(XP, F);
@@ -229,7 +236,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     } catch (const Error& e) {
       failure = round_name + ": no weights balance the packed shell: " + e.what() + "; kept the shell of the previous round";
       out.packing = std::move(packed);
-      out.rounds.push_back(r);
+      pushRound(out, r, progress);
       return;
     }
     r.weights_solver = eq.solver;
@@ -262,7 +269,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     r.tension_edges = next.tension_edges;
     r.solve_converged = next.converged;
     r.stress_scale = next.stress_scale;
-    out.rounds.push_back(r);
+    pushRound(out, r, progress);
     out.shell = std::move(next);
     out.packing = std::move(packed);
     // The next round would re-pack this same shell: only the packing itself could still improve.
@@ -277,7 +284,8 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
 }  // namespace
 
 ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
-                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options) {
+                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
+                                         const RoundProgress& progress) {
   options.validate();
   if (!loads_on_plan) throw Error("packAndReequilibrate: no load function given (loads must be recomputed on the packed plan)");
   const auto start = Clock::now();
@@ -291,9 +299,9 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
   }
   std::string failure;
   if (options.method == ReequilibrateMethod::Capacity)
-    capacityLoop(problem, loads_on_plan, options, plan_z, out, failure);
+    capacityLoop(problem, loads_on_plan, options, progress, plan_z, out, failure);
   else
-    equilibriumWeightsLoop(problem, loads_on_plan, options, plan_z, out, failure);
+    equilibriumWeightsLoop(problem, loads_on_plan, options, progress, plan_z, out, failure);
   const TangencyMeasure t = measureTangency(out.shell.shell);
   out.tangency_max = t.max;
   out.tangency_rms = t.rms;
@@ -333,6 +341,8 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
                   static_cast<int>(out.rounds.size()), what, out.tangency_max, out.shell.equilibrium_residual,
                   out.shell.tension_edges, out.shell.min_dual_length);
     out.message = line;
+    if (out.shell.method == CompressionMethod::Newton)
+      out.message += " (method newton does not control dual lengths: method ipopt keeps every l* >= 0 in the re-solves)";
     if (ew && !out.rounds.empty() && out.rounds.back().compression_residual >= 0) {
       std::snprintf(line, sizeof line,
                     "; the closest compression-only weights of that shell leave an equilibrium residual of %.3e "
@@ -353,13 +363,14 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
   return out;
 }
 
-ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options) {
+ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options,
+                                         const RoundProgress& progress) {
   options.validate();
   const ShellProblem problem = buildShellProblem(project);
   const SelfSupportingResult initial = solveSelfSupporting(problem, options.solve);
   const LoadSpec spec = project.loads;
   return packAndReequilibrate(problem, initial, [spec](const TriMesh& plan) { return computeVertexLoads(plan, spec); },
-                              options);
+                              options, progress);
 }
 
 nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {

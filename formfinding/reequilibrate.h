@@ -7,57 +7,48 @@
 // supports (pillars) are fixed_vertices (appended to options.fixed_vertices), and so are boundary
 // corners (solvedShellPins), which would otherwise slide around the corner onto the next side.
 //
-// packAndReequilibrate, method equilibrium-weights (default; shell_equilibrium_weights.h):
-//   1. pack the current shell S_k (packSolvedShell);
-//   2. loads recomputed on the packed plan (`loads_on_plan`, + self weight of the packed 3D shell);
-//   3. keep the packed 3D shell and solve the weights that put IT in equilibrium: the square sparse
-//      system sum_j (l*_ij(w)/l_ij)(z_i - z_j) = rho_i / s in the free weights (one LU; the stress
-//      scale s is changed only if that removes every tension edge); S_{k+1} = the packed shell.
-//   4. when those weights need tension, the closest compression-only weights (QP, Ipopt:
-//      min |residual|^2 s.t. l* >= 0) are solved too, as a figure: the equilibrium residual they
-//      leave (round.compression_residual) says how far compression-only equilibrium is.
-//   The final shell is the packed shell itself (tangency = the packing's), in exact equilibrium,
-//   possibly with tension edges. Another round re-packs the same shell, so rounds continue only
-//   while the packing stopped at its iteration limit and then improves (by 2x); a packing with
-//   folds or slivers ends the loop and keeps the previous shell.
-// packAndReequilibrate, method capacity (the earlier alternation): round k packs S_k, takes the
-// packed x, y as the new plan (same faces) and re-solves capacity weights + heights with the
-// problem's method (solveSelfSupporting); stops when the re-solved tangency <= tolerance.
+// packAndReequilibrate, method capacity (default): round k packs S_k, takes the packed x, y as the
+// new plan (same faces), recomputes the loads on it (`loads_on_plan`) and re-solves weights and
+// heights with the problem's own method, H and rise (solveSelfSupporting): S_{k+1}. The packing
+// moves vertices along the shell, the re-solve moves them only vertically, so the alternation
+// contracts: it stops when S_{k+1} itself has tangency_max <= options.packing.tolerance. A re-solve
+// that does not converge ends the loop and keeps S_k (its best iterate is no shell to pack again).
+// packAndReequilibrate, method equilibrium-weights (shell_equilibrium_weights.h): one round packs S_1,
+//   keeps the packed 3D shell and solves the square sparse system for the weights that put IT in
+//   equilibrium, sum_j (l*_ij(w)/l_ij)(z_i - z_j) = rho_i / s (one LU; the stress scale s changes
+//   only if that removes every tension edge). When those weights need tension, the closest
+//   compression-only weights (QP, Ipopt: min |residual|^2 s.t. l* >= 0) are solved as a figure
+//   (round.compression_residual). Another round re-packs the same shell, so rounds continue only
+//   while the packing stopped at its iteration limit and then improves (by 2x).
 // Verdict (both methods): converged = final equilibrium AND tangency_max <= options.packing.tolerance
 // AND no folded plan face AND (require_compression) no tension edge unless the initial shell had
 // some; otherwise converged = false and `message` says which could not be met, with the figures.
 //
-// Measured (2 shared cores, Release; `formfind pack --project P --reequilibrate`):
-//   407-vertex disk dome (tests), method newton:
-//     equilibrium-weights: 1 round, 0.3 s: tangency 3.3e-12, residual 5.7e-15, 176 tension edges
-//       (min l* -0.60); compression-only weights leave a residual of 0.134.
-//     capacity: 9 rounds, 0.3 s: tangency 3.1e-9, residual 3.8e-15, 199 tension edges (min l* -0.25).
-//   projects/dome (4196 vertices, method flips for the initial solve), equilibrium-weights: 1 round,
-//     5.7 s (packing 0.55 s, LU + QP 5.1 s): tangency 2.2e-9, residual 1.4e-13, 2461 tension edges
-//     of 12393 (min l* -111, i.e. near-singular weights), compression-only residual 0.107 -> exit 2.
-//     method newton: equilibrium-weights 1 round, 3.1 s, tangency 6.9e-10, residual 5.0e-14, 2465
-//     tension edges (min l* -4.0), compression-only residual 0.112; capacity 6 rounds, 3.3 s,
-//     tangency 2.6e-9, residual 4.0e-14, 2418 tension edges (min l* -0.12: the same count with
-//     30-900x milder dual lengths than equilibrium-weights). Capacity with flips diverges (tangency 1.0, 1.5, then a folding packing); with
-//     ipopt (l* >= 0 in every re-solve) Ipopt hit its iteration limit in every round and the
-//     tangency went 10.5, 15.7, 10.6, 4.9, 8.8, 24, 17, 25 in 8 rounds (1340 s).
-//   projects/pillars (2777 vertices, ipopt) and projects/courtyard (2809, flips): the packing of the
-//     solved shell does not converge (tangency 0.65 / 0.93, pins at the pillars and corners; see
-//     packSolvedShell), so neither method can meet the tolerance. equilibrium-weights: residual
-//     9.8e-13 / 4.4e-11, 3089 / 3813 tension edges (min l* -321 / -2772), compression-only residual
-//     1.04 / 0.28, 1 round, 11.9 s / 10.2 s (a second packing of the stalled packing took 58 s on
-//     the courtyard and ended worse, 1.13: a stalled packing is no longer repeated).
-//     Table: bench/README.md, "Packing + re-equilibration".
-// Why compression fails on a packed shell (measured on projects/dome): the packed plan has 2363
-// non-Delaunay edges of 12201 interior ones (the solved plan: 37) and the packed shell 2339
-// convex ("non-dome") creases (the solved shell: 129). Vertical equilibrium with l* >= 0 needs the
-// plan to be regular for near-circumcentric weights and the surface to crease downwards; the
-// incircle packing moves the vertices (along the shell) into a triangulation that is neither. The
-// weights are then unique (square system) and need tension; keeping compression needs a different
-// shape (residual 0.107 at this one). Tried and dropped: re-lifting the heights with the
-// compression-only QP weights (the stars of the active edges are ~0: max height 4022 m on the
-// 5 m dome), and a joint (weights, heights) nearest-compression-shell Ipopt problem (hit 1000
-// iterations in 16-150 s per round on 407 vertices and flattened the shell).
+// Measured (2 shared cores, Release; tests/formfinding/reequilibrate_test.cpp, bench/README.md):
+//   407-vertex disk dome (radius 5, CGAL mesh, max edge 0.6), capacity, tolerance 1e-8:
+//     rise 3 (rise / span 0.3): newton, ipopt and flips all meet both in 6 rounds (tangency 0.93 ->
+//       6e-10, about 10x per round; 0 tension edges, min dual length 0.036; 0.1 s each).
+//     rise 4: newton needs 33 tension edges (min l* -0.055) after 6 rounds; ipopt meets both in 7
+//       (min l* 4e-11: its constraints are active). rise 4.5: ipopt 8 rounds, both met.
+//     rise 5 (H auto, rise / span 0.5): newton 9 rounds, packed but 199 tension edges; Ipopt's first
+//       re-solve on the packed plan diverges (1000 iterations, capacity error 4e29) -> loop ends.
+//   469-vertex equilateral (hexagonal-lattice) dome: newton meets both up to rise 2.5 with either
+//     method; ipopt meets both even at rise 5.06 (H auto, 10 rounds, tangency contracting ~6x).
+//   projects/dome (4196 vertices): see bench/README.md, "Packing + re-equilibration".
+//   projects/pillars and projects/courtyard: the packing of the solved shell itself stalls
+//     (tangency 0.65 / 0.93 with the pillars and corners pinned), so no round can meet the tolerance.
+//   Equilibrium-weights on the same 407-vertex H-auto dome: 1 round, tangency 3.3e-12, residual
+//   5.7e-15, 176 tension edges, compression-only residual 0.134. On the rise-2 projects/dome it
+//   leaves 30 tension edges where the capacity alternation meets both in 4 rounds: capacity is the
+//   default, equilibrium-weights the one-round answer "what does THIS packed shell need".
+// Why steep packed shells need tension: the packing moves vertices along the shell into a plan
+// that is far from regular for near-circumcentric weights (projects/dome at H auto: 2363 of 12201
+// interior plan edges non-Delaunay after packing, 37 before) and creases the surface upwards; the
+// flatter the shell, the closer the packed plan stays to the solved one (a planar incircle packing
+// is itself regular: weights r_i^2 put every dual vertex at an incenter, inside its triangle).
+// Tried and dropped: re-lifting the heights with the compression-only QP weights (stars of active
+// edges ~0: max height 4022 m on the 5 m dome) and a joint (weights, heights) nearest-compression
+// Ipopt problem (1000 iterations in 16-150 s per round on 407 vertices, flattened shell).
 // A solve that throws inside the loop ends it: the last good shell is kept, converged = false,
 // the message names the round. Bad options throw ff::Error before any work.
 #include <Eigen/Core>
@@ -85,19 +76,19 @@ using LoadsOnPlan = std::function<Eigen::VectorXd(const TriMesh& plan)>;
 
 // How the packed shell is brought back into equilibrium (see the top of this header).
 enum class ReequilibrateMethod {
-  EquilibriumWeights,  // default: keep the packed shell, solve the weights that balance it
-  Capacity             // re-solve capacity weights + heights on the packed plan (the old alternation)
+  Capacity,            // default: re-solve weights + heights on the packed plan, alternating with packing
+  EquilibriumWeights   // keep the packed shell, solve the weights that balance it (one round)
 };
 const char* toString(ReequilibrateMethod m);
 // "equilibrium-weights" | "capacity"; throws ff::Error naming the value otherwise.
 ReequilibrateMethod parseReequilibrateMethod(const std::string& name);
 
 struct ReequilibrateOptions {
-  ReequilibrateMethod method = ReequilibrateMethod::EquilibriumWeights;
+  ReequilibrateMethod method = ReequilibrateMethod::Capacity;
   PackingOptions packing;        // tolerance = the tangency the final shell must meet
   SelfSupportingOptions solve;
   ShellEquilibriumOptions equilibrium;  // method equilibrium-weights
-  int rounds = 12;               // packing / re-solve alternations, > 0 (stops early when met)
+  int rounds = 20;               // packing / re-solve alternations, > 0 (stops early when met)
   // A compression-only initial shell must stay compression-only: converged = false when the final
   // shell has tension edges (l* < 0) and the initial one had none.
   bool require_compression = true;
@@ -146,11 +137,16 @@ struct ReequilibrateResult {
   double seconds = 0;
 };
 
+// Called after every round (also one that ended the loop), from the calling thread.
+using RoundProgress = std::function<void(const ReequilibrateRound&)>;
+
 // `initial`: the solved shell of `problem` (solveSelfSupporting(problem, options.solve)).
 ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
-                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options);
+                                         const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
+                                         const RoundProgress& progress = {});
 // Builds the problem from the project, solves it, and runs the loop with the project's load spec.
-ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options);
+ReequilibrateResult packAndReequilibrate(const Project& project, const ReequilibrateOptions& options,
+                                         const RoundProgress& progress = {});
 
 // report.json content: the final shell's solveReport at the top level (converged / message = the
 // combined result; solve_converged / solve_message = the solve alone), "rounds" (packing and solve

@@ -204,7 +204,10 @@ double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::
   const double rho = freeLoadSum(loads, support);
   if (!(rho > 0)) throw Error("the free vertices carry no load: give a positive load (e.g. \"uniform\": 1)");
   if (!(area > 0)) throw Error("the free vertices' circumcentric dual area is not positive; give H explicitly");
-  return rho / area;
+  // Obtuse triangles at the boundary give support cells negative circumcentric area, so the free
+  // cells' share can reach or pass the plan area (an infeasible H; met on packed plans): the free
+  // cells then get 99% of it.
+  return rho / std::min(area, 0.99 * meshArea(plan));
 }
 
 Eigen::VectorXd selfWeightLoads(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const SelfWeight& sw) {

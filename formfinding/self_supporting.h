@@ -110,7 +110,9 @@ struct SelfSupportingResult {
   double seconds_weights = 0, seconds_heights = 0, seconds_total = 0;
 };
 
-// The automatic H of DESIGN.md for loads on `plan` with `support` flags (throws if no free load).
+// The automatic H of DESIGN.md for loads on `plan` with `support` flags: free load / the free
+// vertices' circumcentric dual area, that area capped at 99% of the plan area (obtuse boundary
+// triangles can push it past the plan area, which no H allows). Throws if no free load.
 double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support);
 
 // Self-weight vertex loads (force, #V) of the 3D surface X (#V x 3) with faces F (#F x 3):

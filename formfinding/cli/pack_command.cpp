@@ -4,9 +4,9 @@
 // packs the solved shell (supports kept, reequilibrate.h) with the project's "packing" section
 // (packing_spec.h; options given on the command line override it) and, with --reequilibrate (or
 // "reequilibrate": true), alternates packing and re-solve on the packed plan. Writes the final
-// shell's solve result folder (shell.obj, vertices.csv, edges.csv), packed.obj + spheres.csv of the
-// last packing, and report.json with both the packing and the solve figures (exit 2 when both
-// cannot be met).
+// shell's solve result folder (shell.obj, vertices.csv, edges.csv), packed.obj + spheres.csv of that
+// same final shell, and report.json with both the packing and the solve figures (exit 2 when both
+// cannot be met). Each round is printed when it ends.
 // Exit 0: packed; 2: no packing within tolerance without folds/slivers (report written, message on
 // stderr); 1: bad input or options.
 #include <cstdio>
@@ -92,9 +92,7 @@ int packProject(const PackArgs& a, const std::map<std::string, bool>& given) {
     return 0;
   }
   const ff::LoadSpec load_spec = project.loads;
-  const ff::ReequilibrateResult r = ff::packAndReequilibrate(
-      problem, initial, [&](const ff::TriMesh& plan) { return ff::computeVertexLoads(plan, load_spec); }, ro);
-  for (const auto& k : r.rounds)
+  const auto print_round = [&](const ff::ReequilibrateRound& k) {
     if (!a.quiet && !k.solved)
       std::printf("  round %d  packing: tangency_max %.3e, hausdorff %.3e, %d folded  ->  no re-solve\n", k.round,
                   k.pack_tangency_max, k.pack_hausdorff, k.pack_folded_faces);
@@ -107,8 +105,14 @@ int packProject(const PackArgs& a, const std::map<std::string, bool>& given) {
                   k.compression_residual >= 0
                       ? (", compression-only weights leave residual " + std::to_string(k.compression_residual)).c_str()
                       : "");
+    std::fflush(stdout);
+  };
+  const ff::ReequilibrateResult r = ff::packAndReequilibrate(
+      problem, initial, [&](const ff::TriMesh& plan) { return ff::computeVertexLoads(plan, load_spec); }, ro,
+      print_round);
+  // packed.obj and spheres.csv describe the final shell (= shell.obj), whose tangency is reported.
   ff::writeResultFolder(a.out, r.shell);
-  ff::writePackingFiles(a.out, r.packing.mesh, r.packing.radii);
+  ff::writePackingFiles(a.out, r.shell.shell, r.radii);
   const nlohmann::json report = ff::reequilibrateReport(r, ro);
   ff::writeFileAtomically(a.out + "/report.json", [&](std::ostream& s) { s << report.dump(2) << "\n"; });
   std::printf("pack --reequilibrate: %s, final tangency_max %.3e, equilibrium residual %.2e, min angle %.2f deg, "
@@ -132,10 +136,10 @@ ff::cli::CommandRegistrar registrar(
       sub.add_flag("--reequilibrate", a->reequilibrate,
                    "with --project: alternate packing and re-solve on the packed plan (same loads, supports, method)");
       sub.add_option("--reequilibrate-method", a->reequilibrate_method,
-                     "with --reequilibrate: equilibrium-weights (weights that balance the packed shell, default) or "
-                     "capacity (re-solve capacity weights + heights on the packed plan)")
+                     "with --reequilibrate: capacity (re-solve weights + heights on the packed plan with the project's "
+                     "method, default) or equilibrium-weights (keep the packed shell, solve the weights that balance it)")
           ->check(CLI::IsMember({"equilibrium-weights", "capacity"}));
-      sub.add_option("--rounds", a->rounds, "with --reequilibrate: packing / re-solve rounds (default: packing.rounds or 12; stops when met)")
+      sub.add_option("--rounds", a->rounds, "with --reequilibrate: packing / re-solve rounds (default: packing.rounds or 20; stops when met)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--reference", a->reference, "surface the vertices must stay on (default: MESH itself)");
       auto* opt_method = sub.add_option("--method", a->method, "degoes (S_i + Poisson weights, default) or schiftner (tangential quads)")

@@ -330,6 +330,6 @@ TEST_P(BundledProject, BuildsAValidShellProblem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Projects, BundledProject,
-                         ::testing::Values("dome", "loadmap", "courtyard", "pillars", "outline"));
+                         ::testing::Values("dome", "loadmap", "courtyard", "pillars", "outline", "packed_dome"));
 
 }  // namespace

@@ -99,6 +99,84 @@ TEST(PackAndReequilibrate, CapacityDomeEndsSelfSupportingWithFiguresReported) {
               r.shell.equilibrium_residual, r.message.c_str());
 }
 
+// The default alternation on a dome of rise / span 0.3 (rise 3 on the 10 m disk) with each of the
+// three methods: packed to 1e-8 AND compression-only (every dual length >= 0), in exact
+// equilibrium under the loads recomputed on the packed plan. Measured: 6 rounds for all three,
+// tangency contracting ~10x per round, min dual length 0.024.
+TEST(PackAndReequilibrate, ModerateRiseDomeEndsPackedAndCompressionOnly) {
+  for (const auto method : {ff::CompressionMethod::Newton, ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
+    ff::ShellProblem p = fftest::diskDome(0.6, method);
+    p.rise = 3.0;
+    const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+    ASSERT_TRUE(initial.converged) << initial.message;
+    const ff::ReequilibrateOptions o;  // defaults: capacity alternation, tangency 1e-8, 20 rounds
+    const ff::ReequilibrateResult r =
+        ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
+    const char* name = ff::toString(method);
+    EXPECT_TRUE(r.converged) << name << ": " << r.message;
+    EXPECT_GT(r.rounds.size(), 1u) << name;  // a real alternation: one packing is not enough
+    EXPECT_LT(r.tangency_max, 1e-8) << name;
+    EXPECT_NEAR(ff::measureTangency(r.shell.shell).max, r.tangency_max, 1e-14) << name;
+    EXPECT_EQ(r.shell.tension_edges, 0) << name;
+    EXPECT_GE(r.shell.min_dual_length, -1e-12) << name;
+    EXPECT_LT(r.shell.equilibrium_residual, 1e-10) << name;
+    EXPECT_NEAR(r.shell.max_height, 3.0, 1e-9) << name;  // the rise is kept in every re-solve
+    EXPECT_EQ(r.folded_faces, 0) << name;
+    EXPECT_GT(r.min_angle_deg, 5.0) << name;
+    EXPECT_NE(r.message.find("packed and self-supporting"), std::string::npos) << r.message;
+    std::printf("reequilibrate %s, rise 3: %zu rounds, tangency %.3e -> %.3e, min dual length %.3e, residual %.2e\n",
+                name, r.rounds.size(), r.initial_tangency_max, r.tangency_max, r.shell.min_dual_length,
+                r.shell.equilibrium_residual);
+  }
+}
+
+// Rise / span 0.4: with method newton the re-solved packed shells need tension edges (measured: 33,
+// min dual length -0.055), which is reported as not met with the hint; method ipopt keeps every
+// dual length >= 0 in each re-solve and meets both (measured: 7 rounds, min dual length 4e-11).
+TEST(PackAndReequilibrate, SteeperDomeNeedsIpoptToStayCompressionOnly) {
+  const auto run = [](ff::CompressionMethod method) {
+    ff::ShellProblem p = fftest::diskDome(0.6, method);
+    p.rise = 4.0;
+    const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+    EXPECT_TRUE(initial.converged) << initial.message;
+    EXPECT_EQ(initial.tension_edges, 0);
+    return ff::packAndReequilibrate(p, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); },
+                                    ff::ReequilibrateOptions());
+  };
+  const ff::ReequilibrateResult newton = run(ff::CompressionMethod::Newton);
+  EXPECT_FALSE(newton.converged);
+  EXPECT_LT(newton.tangency_max, 1e-8);
+  EXPECT_GT(newton.shell.tension_edges, 0);
+  EXPECT_NE(newton.message.find("cannot both be met"), std::string::npos) << newton.message;
+  EXPECT_NE(newton.message.find("method ipopt keeps every l* >= 0"), std::string::npos) << newton.message;
+  const ff::ReequilibrateResult ipopt = run(ff::CompressionMethod::Ipopt);
+  EXPECT_TRUE(ipopt.converged) << ipopt.message;
+  EXPECT_LT(ipopt.tangency_max, 1e-8);
+  EXPECT_EQ(ipopt.shell.tension_edges, 0);
+  EXPECT_GE(ipopt.shell.min_dual_length, -1e-12);
+  EXPECT_LT(ipopt.shell.equilibrium_residual, 1e-10);
+  EXPECT_NEAR(ipopt.shell.max_height, 4.0, 1e-9);
+}
+
+// A re-solve that does not converge ends the alternation: its best iterate is not packed again,
+// the previous shell is kept and the message names the round.
+TEST(PackAndReequilibrate, UnconvergedResolveEndsTheLoop) {
+  ff::ShellProblem p = fftest::diskDome(0.6, ff::CompressionMethod::Ipopt);
+  p.rise = 3.0;
+  const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(initial.converged) << initial.message;
+  ff::ShellProblem capped = p;
+  capped.max_iterations = 2;  // the re-solves only (the initial solve is given)
+  const ff::ReequilibrateOptions o;
+  const ff::ReequilibrateResult r =
+      ff::packAndReequilibrate(capped, initial, [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); }, o);
+  ASSERT_EQ(r.rounds.size(), 1u);
+  EXPECT_FALSE(r.rounds[0].solved);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("round 1: the re-solve on the packed plan did not converge"), std::string::npos) << r.message;
+  EXPECT_EQ(ff::vertexMatrix(r.shell.shell), ff::vertexMatrix(initial.shell));  // the initial shell kept
+}
+
 // Fewer rounds than needed: the result says honestly that both cannot be met.
 TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
   const ff::ShellProblem p = fftest::diskDome(0.6);
@@ -115,14 +193,14 @@ TEST(PackAndReequilibrate, TooFewRoundsIsReportedNotHidden) {
   EXPECT_NE(r.message.find("cannot both be met"), std::string::npos) << r.message;
 }
 
-// Default method equilibrium-weights: the packed shell itself, in the weights that balance it
-// exactly (shell_equilibrium_weights.h). Packed and in equilibrium; compression-only or reported.
+// Method equilibrium-weights: the packed shell itself, in the weights that balance it exactly
+// (shell_equilibrium_weights.h). Packed and in equilibrium; compression-only or reported.
 TEST(PackAndReequilibrate, EquilibriumWeightsKeepThePackedShell) {
   const ff::ShellProblem p = fftest::diskDome(0.6);
   const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
   ASSERT_TRUE(initial.converged) << initial.message;
   ff::ReequilibrateOptions o;
-  ASSERT_EQ(o.method, ff::ReequilibrateMethod::EquilibriumWeights);
+  o.method = ff::ReequilibrateMethod::EquilibriumWeights;
   const auto loads = [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); };
   const ff::ReequilibrateResult r = ff::packAndReequilibrate(p, initial, loads, o);
   ASSERT_EQ(r.rounds.size(), 1u);  // the packing met the tolerance: nothing left to alternate
@@ -177,7 +255,8 @@ TEST(PackAndReequilibrate, MethodNames) {
   EXPECT_STREQ(ff::toString(ff::ReequilibrateMethod::Capacity), "capacity");
   EXPECT_THROW(ff::parseReequilibrateMethod("newton"), ff::Error);
   EXPECT_EQ(ff::parsePackingSection(R"({"reequilibrate_method": "capacity"})"_json).reequilibrate_method, "capacity");
-  EXPECT_EQ(ff::parsePackingSection(nlohmann::json::object()).reequilibrate_method, "equilibrium-weights");
+  EXPECT_EQ(ff::parsePackingSection(nlohmann::json::object()).reequilibrate_method, "capacity");
+  EXPECT_EQ(ff::ReequilibrateOptions().method, ff::ReequilibrateMethod::Capacity);
   EXPECT_THROW(ff::parsePackingSection(R"({"reequilibrate_method": "flips"})"_json), ff::Error);
 }
 

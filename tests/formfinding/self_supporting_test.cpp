@@ -135,6 +135,30 @@ TEST(SelfSupporting, InfeasibleHIsRefusedWithTheSmallestAdmissibleH) {
   }
 }
 
+// One free vertex whose three triangles are obtuse at it: its circumcentric cell is 1.067x the
+// plan area, so the plain definition of H "auto" (rho / free circumcentric area) is infeasible.
+// "auto" stays feasible (the free cell gets 99% of the plan) and every method solves.
+TEST(SelfSupporting, AutoHIsFeasibleWhenTheFreeCircumcentricAreaExceedsThePlan) {
+  Eigen::MatrixX3d V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 2 * std::cos(2 * M_PI / 3), 2 * std::sin(2 * M_PI / 3), 0, std::cos(4 * M_PI / 3),
+      std::sin(4 * M_PI / 3), 0;
+  Eigen::MatrixX3i F(3, 3);
+  F << 0, 1, 2, 0, 2, 3, 0, 3, 1;
+  const ff::TriMesh plan = ff::buildMesh(V, F);
+  const ff::WeightedTriangulation wt(plan);
+  const double free_cell = wt.dualAreas(Eigen::VectorXd::Zero(4))[0];
+  ASSERT_GT(free_cell, 1.05 * ff::meshArea(plan));
+  for (auto method : kMethods) {
+    const ff::ShellProblem p = uniformProblem(plan, 1.0, method);
+    const double H = ff::automaticH(p.plan, p.loads, p.support);
+    EXPECT_NEAR(H, p.loads[0] / (0.99 * ff::meshArea(plan)), 1e-12 * H);
+    const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
+    EXPECT_TRUE(r.converged) << ff::toString(method) << ": " << r.message;
+    EXPECT_LT(recomputedResidual(r), 1e-10) << ff::toString(method);
+    EXPECT_NEAR(r.dual_areas[0], 0.99 * ff::meshArea(plan), 1e-9) << ff::toString(method);
+  }
+}
+
 TEST(SelfSupporting, GivenHSlightlyAboveAutoConvergesForAllMethods) {
   for (auto method : kMethods) {
     ff::ShellProblem p = uniformProblem(fftest::delaunayDisk(8), 1.0, method);

@@ -165,6 +165,17 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     ir = solveWithIpopt(objective, lc, x, {}, {}, options.ipopt, progress);
     total_iterations += ir.iterations;
     seconds += ir.seconds;
+    if (!ir.success && set.size() < constrained.size() && ir.status != "User_Requested_Stop") {
+      // Without the left-out constraints C (a cubic) can be unbounded below: Ipopt then runs off
+      // to |w| ~ 1e15 (measured with working_set_star 0.05 on the obtuse plan with a hole). Solve
+      // again with every constraint, from the last good point (x is only updated on success).
+      for (int e : constrained)
+        if (!in_set[e]) {
+          in_set[e] = 1;
+          set.push_back(e);
+        }
+      continue;
+    }
     if (!ir.success) break;
     x = ir.x;
     const Eigen::VectorXd& w = objective.expand(x);

@@ -46,7 +46,8 @@ struct CompressionIpoptOptions {
   // (1 - working_set_star) l^2). After each solve the left-out constraints are checked: if none
   // is violated, the solution minimises C over a superset of the feasible set while being
   // feasible, so it is the full problem's minimiser; otherwise every near edge is added and Ipopt
-  // runs again. Off: every edge from the start.
+  // runs again. A round that fails (the relaxed problem can be unbounded below: C is a cubic) is
+  // repeated with every constraint. Off: every edge from the start.
   bool working_set = true;
   double working_set_star = 0.1;
   IpoptOptions ipopt;              // tolerances, iteration limit, print level

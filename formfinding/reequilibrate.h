@@ -30,8 +30,10 @@
 //       6e-10, about 10x per round; 0 tension edges, min dual length 0.036; 0.1 s each).
 //     rise 4: newton needs 33 tension edges (min l* -0.055) after 6 rounds; ipopt meets both in 7
 //       (min l* 4e-11: its constraints are active). rise 4.5: ipopt 8 rounds, both met.
-//     rise 5 (H auto, rise / span 0.5): newton 9 rounds, packed but 199 tension edges; Ipopt's first
-//       re-solve on the packed plan diverges (1000 iterations, capacity error 4e29) -> loop ends.
+//     rise 5 (H auto, rise / span 0.5): newton 9 rounds, packed but 199 tension edges; ipopt
+//       re-solves the packed plan compression-only, but that shell's tangency is 0.88 and the next
+//       packing folds a face -> loop ends, exit 2. (With Ipopt's default monotone barrier update
+//       the re-solve itself ran off to |w| ~ 1e12; IpoptOptions::mu_strategy is now adaptive.)
 //   469-vertex equilateral (hexagonal-lattice) dome: newton meets both up to rise 2.5 with either
 //     method; ipopt meets both even at rise 5.06 (H auto, 10 rounds, tangency contracting ~6x).
 //   projects/dome (4196 vertices): see bench/README.md, "Packing + re-equilibration".

@@ -19,6 +19,8 @@ void IpoptOptions::validate() const {
   if (max_iterations < 0) throw std::invalid_argument("ipopt max_iterations must be >= 0");
   if (print_level < 0 || print_level > 12) throw std::invalid_argument("ipopt print_level must lie in 0..12");
   if (!(max_seconds > 0)) throw std::invalid_argument("ipopt max_seconds must be positive");
+  if (mu_strategy != "adaptive" && mu_strategy != "monotone")
+    throw std::invalid_argument("ipopt mu_strategy must be \"adaptive\" or \"monotone\", not \"" + mu_strategy + "\"");
 }
 
 namespace {
@@ -219,6 +221,7 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
   o.SetIntegerValue("print_level", options.print_level);
   o.SetNumericValue("max_cpu_time", options.max_seconds);
   o.SetStringValue("linear_solver", options.linear_solver);
+  o.SetStringValue("mu_strategy", options.mu_strategy);
   o.SetStringValue("jac_c_constant", "yes");
   o.SetStringValue("jac_d_constant", "yes");
   o.SetStringValue("sb", "yes");  // no banner

@@ -40,6 +40,11 @@ struct IpoptOptions {
   int print_level = 0;                   // 0 silent .. 12
   double max_seconds = 1e6;              // "max_cpu_time"
   std::string linear_solver = "mumps";
+  // "mu_strategy": "adaptive" (default here) or Ipopt's own default "monotone". Measured on a
+  // packed (non-Delaunay) 412-vertex dome plan: monotone ran off to |w| ~ 1e12 in 1000 iterations
+  // at H = 1.01, 1.05, 1.5 and 3 (only 1.2 solved); adaptive solved all four. On the disk plans of
+  // bench/ both take the same iterations (15 at 1e4, 18 at 1e5 vertices).
+  std::string mu_strategy = "adaptive";
   void validate() const;                 // throws std::invalid_argument naming the bad option
 };
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "formfinding/capacity_weights.h"
 #include "formfinding/error.h"
 #include "support/fixtures.h"
@@ -121,14 +123,25 @@ TEST(CompressionIpopt, WorkingSetGivesTheFullProblemsSolution) {
   const Eigen::VectorXd t = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs();
   ff::CompressionIpoptOptions full, ws;
   full.working_set = false;
-  ws.working_set = true;
-  ws.working_set_star = 0.05;
+  ws.working_set = true;  // default working_set_star
   const auto a = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, full);
   const auto b = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, ws);
+  ASSERT_TRUE(a.success) << a.message;
+  ASSERT_TRUE(b.success) << b.message;
   EXPECT_EQ(a.rounds, 1);
   EXPECT_LT(b.working_set, a.working_set);
   EXPECT_LT((a.weights - b.weights).cwiseAbs().maxCoeff(), 1e-7 * a.weights.cwiseAbs().maxCoeff());
   EXPECT_GE(b.min_dual_length, -1e-12);
+  // A very small working set leaves C unbounded below on the relaxed problem (Ipopt ran off to
+  // |w| ~ 1e15): the failed round is repeated with every constraint, and the answer is the same.
+  ff::CompressionIpoptOptions tiny = ws;
+  tiny.working_set_star = 0.05;
+  const auto c = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, tiny);
+  ASSERT_TRUE(c.success) << c.message;
+  EXPECT_LT((a.weights - c.weights).cwiseAbs().maxCoeff(), 1e-7 * a.weights.cwiseAbs().maxCoeff());
+  EXPECT_GE(c.min_dual_length, -1e-12);
+  std::printf("working set: default %d of %d constraints in %d round(s); star 0.05: %d in %d round(s)\n",
+              b.working_set, a.working_set, b.rounds, c.working_set, c.rounds);
 }
 
 }  // namespace

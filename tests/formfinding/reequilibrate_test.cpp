@@ -9,9 +9,11 @@
 #include "formfinding/load_map.h"
 #include "formfinding/packing_spec.h"
 #include "formfinding/plan_mesher.h"
+#include "formfinding/project.h"
 #include "formfinding/reequilibrate.h"
 #include "formfinding/supports.h"
 #include "formfinding/tangency.h"
+#include "formfinding/weighted_triangulation.h"
 #include "support/disk_dome.h"
 
 namespace {
@@ -156,6 +158,39 @@ TEST(PackAndReequilibrate, SteeperDomeNeedsIpoptToStayCompressionOnly) {
   EXPECT_GE(ipopt.shell.min_dual_length, -1e-12);
   EXPECT_LT(ipopt.shell.equilibrium_residual, 1e-10);
   EXPECT_NEAR(ipopt.shell.max_height, 4.0, 1e-9);
+}
+
+// The re-solve of a steep (H auto) dome's packed plan: the packing leaves it far from Delaunay, and
+// Ipopt with its default monotone barrier update ran off to |w| ~ 1e12 there (1000 iterations at
+// H = 1.01, 1.05, 1.5 and 3). With mu_strategy adaptive (IpoptOptions default) it solves, and the
+// result is compression-only and in equilibrium.
+TEST(PackAndReequilibrate, IpoptSolvesThePackedPlanOfASteepDome) {
+  // The bundled dome outline meshed at 0.6 (412 vertices), as `formfind pack --project` meshes it.
+  const ff::ShellProblem p = ff::buildShellProblem(ff::parseProject(
+      {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.6}}}, {"method", "ipopt"}}, FF_SOURCE_DIR "/projects/dome"));
+  ASSERT_EQ(p.plan.n_vertices(), 412u);
+  const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(initial.converged) << initial.message;
+  const ff::PackingResult packed = ff::packSolvedShell(initial, ff::PackingOptions());
+  ASSERT_TRUE(packed.converged) << packed.message;
+  Eigen::MatrixX3d X = ff::vertexMatrix(packed.mesh);
+  X.col(2).setZero();
+  ff::ShellProblem q = p;
+  q.plan = ff::buildMesh(X, ff::faceMatrix(packed.mesh));
+  q.loads = ff::uniformVertexLoads(q.plan, 1.0);
+  const ff::WeightedTriangulation wt(q.plan);
+  int negative_at_zero = 0;  // the packed plan is not Delaunay: w = 0 has negative dual lengths
+  const Eigen::VectorXd l0 = wt.dualLengths(Eigen::VectorXd::Zero(wt.numVertices()));
+  for (int e = 0; e < wt.numEdges(); ++e) negative_at_zero += l0[e] < -1e-9;
+  EXPECT_GT(negative_at_zero, 10);
+  for (const double H : {0.0, 1.05, 1.5, 3.0}) {  // 0: auto
+    if (H > 0) q.H = H;
+    const ff::SelfSupportingResult r = ff::solveSelfSupporting(q);
+    EXPECT_TRUE(r.converged) << "H " << H << ": " << r.message;
+    EXPECT_EQ(r.tension_edges, 0) << "H " << H;
+    EXPECT_GE(r.min_dual_length, -1e-12) << "H " << H;
+    EXPECT_LT(r.equilibrium_residual, 1e-10) << "H " << H;
+  }
 }
 
 // A re-solve that does not converge ends the alternation: its best iterate is not packed again,

@@ -114,9 +114,10 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
     PackingResult packed = packRound(out.shell, options.packing, k, r);
-    if (packed.folded_faces > 0) {
-      failure = "round " + std::to_string(k) + ": the packing folded " + std::to_string(packed.folded_faces) +
-                " face(s) (" + packed.message + "); kept the shell of the previous round";
+    if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
+      failure = "round " + std::to_string(k) + ": the packing left " + std::to_string(packed.folded_faces) +
+                " folded face(s), minimum angle " + std::to_string(packed.min_angle_deg) + " deg (" + packed.message +
+                "); kept the shell of the previous round";
       out.packing = std::move(packed);
       pushRound(out, r, progress);
       break;
@@ -183,9 +184,8 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
 }
 
 // Method equilibrium-weights: round k packs S_k and solves the weights that put the packed shell
-// itself in equilibrium (shell_equilibrium_weights.h). Exact and compression-only: the packed
-// shell is the result. Otherwise the compression-only least-squares weights re-lift the heights
-// (exact equilibrium, compression-only, slightly different shape) and the next round re-packs.
+// itself in equilibrium (shell_equilibrium_weights.h); the packed shell, in those weights, is the
+// result (tension edges if they need them; then the compression-only QP residual is recorded).
 void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
                             const ReequilibrateOptions& options, const RoundProgress& progress, double plan_z,
                             ReequilibrateResult& out, std::string& failure) {

@@ -43,7 +43,8 @@ struct IpoptOptions {
   // "mu_strategy": "adaptive" (default here) or Ipopt's own default "monotone". Measured on a
   // packed (non-Delaunay) 412-vertex dome plan: monotone ran off to |w| ~ 1e12 in 1000 iterations
   // at H = 1.01, 1.05, 1.5 and 3 (only 1.2 solved); adaptive solved all four. On the disk plans of
-  // bench/ both take the same iterations (15 at 1e4, 18 at 1e5 vertices).
+  // bench/ (1e3 .. 1e6 vertices) adaptive took 9 / 12 / 15 / 34 iterations, monotone 12 / 15 / 18 /
+  // 18; time per reference solve 23 / 25 / 47 / 37x against 11 / 46 / 52 / 40x (bench/README.md).
   std::string mu_strategy = "adaptive";
   void validate() const;                 // throws std::invalid_argument naming the bad option
 };

@@ -10,6 +10,10 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FF_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 set(FF_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzzer runs in its CTest test")
+# A fixed seed makes the CTest run explore the same inputs in the same order on every machine (a
+# slower one runs a prefix of them), so CI does not turn red on a finding that depends on luck;
+# 0 = a new random seed each run (for longer exploratory runs: -DFF_FUZZ_SECONDS=600 -DFF_FUZZ_SEED=0).
+set(FF_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the CTest runs (0: random)")
 
 # The readers under test and what they need, instrumented for coverage: a library of their own,
 # so a fuzz build does not compile the whole formfinding library (OCCT, Ipopt, packing) with clang.
@@ -38,6 +42,6 @@ foreach(f ${FF_FUZZERS})
   add_test(NAME fuzz.${f}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:${f}>
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${f} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${f}
-                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/${f} ${FF_FUZZ_SECONDS})
+                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/${f} ${FF_FUZZ_SECONDS} ${FF_FUZZ_SEED})
   set_tests_properties(fuzz.${f} PROPERTIES LABELS fuzz TIMEOUT 600)
 endforeach()

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Runs one libFuzzer target for a bounded time: bash run_fuzzer.sh FUZZER SEED_DIR REGRESSION_DIR WORK_DIR SECONDS
+# Runs one libFuzzer target for a bounded time:
+#   bash run_fuzzer.sh FUZZER SEED_DIR REGRESSION_DIR WORK_DIR SECONDS [RANDOM_SEED (default 0: random)]
 # New inputs go to WORK_DIR/corpus (never into the source tree); a crash, leak, sanitizer report,
 # timeout (> 10 s per input) or memory blow-up (> 2 GB) fails the test and leaves the input in
 # WORK_DIR (crash-*, leak-*, timeout-*, oom-*): add it to the catalogue (tests/bad_inputs/).
 set -euo pipefail
-fuzzer=$1 seeds=$2 regressions=$3 work=$4 seconds=$5
+fuzzer=$1 seeds=$2 regressions=$3 work=$4 seconds=$5 seed=${6:-0}
 rm -rf "$work"
 mkdir -p "$work/corpus"
 dirs=("$work/corpus" "$seeds")
@@ -12,7 +13,7 @@ dirs=("$work/corpus" "$seeds")
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 set +e
-"$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+"$fuzzer" -seed="$seed" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
   -artifact_prefix="$work/" "${dirs[@]}" > "$work/log.txt" 2>&1
 rc=$?
 set -e

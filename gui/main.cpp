@@ -86,7 +86,10 @@ int main(int argc, char** argv) {
     const QStringList parts = parser.value(plan_zoom).split(',', Qt::SkipEmptyParts);
     std::array<double, 3> v{};
     bool ok = parts.size() == 3;
-    for (int k = 0; ok && k < 3; ++k) v[k] = parts[k].toDouble(&ok), ok = ok && std::isfinite(v[k]);
+    for (int k = 0; ok && k < 3; ++k) {
+      v[k] = parts[k].toDouble(&ok);
+      ok = ok && std::isfinite(v[k]);
+    }
     if (!ok || !(v[0] > 0)) return fail("--plan-zoom needs F,X,Y: three numbers, the factor F > 0 (e.g. 2,0.5,0)");
     zoom = v;
   }

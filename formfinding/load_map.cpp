@@ -285,8 +285,10 @@ double ImageLoadMap::intensity(double x, double y) const {
   const int W = image_.width, H = image_.height;
   double u = (x - x0_) / sx_ - 0.5;  // column coordinate of pixel centres
   double v = (y0_ - y) / sy_ - 0.5;  // row coordinate, row 0 at the top (largest y)
-  u = std::min(std::max(u, 0.0), double(W - 1));
-  v = std::min(std::max(v, 0.0), double(H - 1));
+  // Clamped to the image, NaN (an infinite extent over an infinite pixel size) to its first pixel:
+  // the casts below see only values in [0, W - 1] and [0, H - 1].
+  u = u > 0 ? std::min(u, double(W - 1)) : 0.0;
+  v = v > 0 ? std::min(v, double(H - 1)) : 0.0;
   const int c0 = std::min(static_cast<int>(u), std::max(W - 2, 0));
   const int r0 = std::min(static_cast<int>(v), std::max(H - 2, 0));
   const int c1 = std::min(c0 + 1, W - 1), r1 = std::min(r0 + 1, H - 1);
@@ -309,7 +311,8 @@ Eigen::VectorXd imageVertexLoads(const TriMesh& plan, const GreyImage& image, do
   const double pixel = map.pixelSize();
   auto wanted = [&](const Eigen::Vector2d* p) {
     const double h = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
-    return std::min(16, std::max(1, static_cast<int>(std::ceil(2.0 * h / pixel))));
+    const double n = std::ceil(2.0 * h / pixel);
+    return n < 16 ? std::max(1, static_cast<int>(n)) : 16;  // (NaN and inf give 16: no cast out of range)
   };
   double samples = 0;
   for (const auto& f : plan.faces()) {

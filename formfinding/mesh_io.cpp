@@ -18,6 +18,7 @@
 
 #include "formfinding/atomic_file.h"
 #include "formfinding/error.h"
+#include "formfinding/format_number.h"
 
 namespace ff {
 
@@ -136,10 +137,11 @@ std::string readWholeFile(const std::string& path) {
   throw Error(where + ": " + message + kReadHint);
 }
 
-std::string polygonMessage(long long face, long long count) {
+// `count` is a double: a PLY list length is read as one and may be out of any integer's range.
+std::string polygonMessage(long long face, double count) {
   if (count < 3)
-    return "face " + std::to_string(face) + " has " + std::to_string(count) + " vertices: a face needs 3";
-  return "face " + std::to_string(face) + " has " + std::to_string(count) +
+    return "face " + std::to_string(face) + " has " + exactNumber(count) + " vertices: a face needs 3";
+  return "face " + std::to_string(face) + " has " + exactNumber(count) +
          " vertices: only triangles are supported (triangulate it first)";
 }
 
@@ -212,7 +214,7 @@ TriangleSoup readObj(const std::string& path, const std::string& data) {
     } else if (key == "f") {
       const long long face = static_cast<long long>(faces.size() / 3);
       const size_t count = tokens.size() - 1;
-      if (count != 3) fail(path, reader.line(), polygonMessage(face, static_cast<long long>(count)));
+      if (count != 3) fail(path, reader.line(), polygonMessage(face, static_cast<double>(count)));
       for (size_t c = 1; c <= 3; ++c) {
         std::string_view t = tokens[c];
         const size_t slash = t.find('/');
@@ -223,7 +225,7 @@ TriangleSoup readObj(const std::string& path, const std::string& data) {
         const long long nv = static_cast<long long>(coords.size() / 3);
         if (index == 0) fail(path, reader.line(), "vertex index 0 in face " + std::to_string(face) + " (OBJ indices start at 1)");
         if (index < 0) {
-          if (-index > nv)
+          if (index < -nv)  // (not -index > nv: -index overflows for the most negative long long)
             fail(path, reader.line(), "face " + std::to_string(face) + " has relative index " + std::to_string(index) +
                                           " but only " + std::to_string(nv) + " vertices precede it");
           index = nv + index;
@@ -300,7 +302,7 @@ TriangleSoup readOff(const std::string& path, const std::string& data) {
     long long count = 0;
     if (!parseInteger(tokens[0], count) || count < 0)
       fail(path, reader.line(), "'" + printable(tokens[0]) + "' is not a vertex count of face " + std::to_string(f));
-    if (count != 3) fail(path, reader.line(), polygonMessage(f, count));
+    if (count != 3) fail(path, reader.line(), polygonMessage(f, static_cast<double>(count)));
     if (tokens.size() < 4) fail(path, reader.line(), "face " + std::to_string(f) + " lists fewer than 3 vertices");
     for (size_t c = 1; c <= 3; ++c) {
       long long index = 0;
@@ -547,18 +549,22 @@ TriangleSoup readPly(const std::string& path, const std::string& data) {
               if (static_cast<int>(k) == xyz[c]) p[c] = value;
           continue;
         }
+        // Values are range-checked as doubles before any conversion to an integer type (an ASCII
+        // file may hold 1e300 where an index belongs), and printed as the doubles they are.
         const double count_value = body.read(prop.count_type, e.name, i, e.count);
         if (count_value < 0) fail(path, body.line(), "negative list length in " + e.name + " " + std::to_string(i));
-        const long long count = static_cast<long long>(count_value);
         const bool indices = is_face && static_cast<int>(k) == index_list;
-        if (indices && count != 3) fail(path, body.line(), polygonMessage(i, count));
+        if (indices && count_value != 3) fail(path, body.line(), polygonMessage(i, count_value));
+        if (count_value > static_cast<double>(body.remaining()))
+          fail(path, body.line(), "truncated: " + e.name + " " + std::to_string(i) + " has a list of " +
+                                      exactNumber(count_value) + " values, more than the file holds");
+        const long long count = static_cast<long long>(count_value);
         for (long long j = 0; j < count; ++j) {
           const double value = body.read(prop.type, e.name, i, e.count);
           if (indices) {
-            if (value < 0 || value >= static_cast<double>(vertex->count))
-              fail(path, body.line(), "face " + std::to_string(i) + " refers to vertex " +
-                                          std::to_string(static_cast<long long>(value)) + " but the file has " +
-                                          std::to_string(vertex->count) + " vertices");
+            if (!(value >= 0 && value < static_cast<double>(vertex->count)))
+              fail(path, body.line(), "face " + std::to_string(i) + " refers to vertex " + exactNumber(value) +
+                                          " but the file has " + std::to_string(vertex->count) + " vertices");
             faces.push_back(static_cast<int>(value));
           }
         }

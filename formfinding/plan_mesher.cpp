@@ -47,12 +47,26 @@ bool inside(const Polygon2& poly, double x, double y) {
   return in;
 }
 
-// Roughly how many vertices a size bound gives: refined meshes have edges of about 0.7 max_edge
-// on average (lattice-seeded ones the lattice spacing), each vertex owning two near-equilateral
-// triangles.
-double estimateVertices(double area, const PlanMeshOptions& o) {
-  const double l = (o.lattice_seed ? o.lattice_spacing : 0.7) * o.max_edge;
-  return area / (std::sqrt(3.0) / 2.0 * l * l);
+// Roughly how many vertices a size bound m gives: a / m^2 + p / m. Refined meshes have interior
+// edges of about 0.7 m on average (lattice-seeded ones the lattice spacing), each vertex owning
+// two near-equilateral triangles; the outline adds about perimeter / m vertices of its own (a long
+// thin outline has few interior vertices, and this also bounds the lattice's grid of buckets).
+struct VertexEstimate {
+  double a = 0, p = 0;  // the area and perimeter coefficients
+  double at(double m) const { return a / (m * m) + p / m; }
+  double smallestBound(double limit) const { return (p + std::sqrt(p * p + 4 * limit * a)) / (2 * limit); }
+};
+
+VertexEstimate estimateVertices(const Outline& outline, double area, const PlanMeshOptions& o) {
+  const double k = o.lattice_seed ? o.lattice_spacing : 0.7;
+  VertexEstimate e;
+  e.a = area / (std::sqrt(3.0) / 2.0 * k * k);
+  auto addPolygon = [&](const Polygon2& poly) {
+    for (size_t i = 0; i < poly.size(); ++i) e.p += (poly[(i + 1) % poly.size()] - poly[i]).norm();
+  };
+  addPolygon(outline.outer);
+  for (const auto& h : outline.holes) addPolygon(h);
+  return e;
 }
 
 
@@ -162,9 +176,10 @@ PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) 
   options.validate();
   validateOutline(outline);
   const double area = outlineArea(outline);
-  const double estimate = estimateVertices(area, options);
+  const VertexEstimate vertices = estimateVertices(outline, area, options);
+  const double estimate = vertices.at(options.max_edge);
   if (estimate > static_cast<double>(options.max_vertices)) {
-    const double smallest = options.max_edge * std::sqrt(estimate / options.max_vertices);
+    const double smallest = vertices.smallestBound(static_cast<double>(options.max_vertices));
     throw Error("max_edge " + fmt(options.max_edge) + " would give about " + fmt(estimate) + " vertices (limit " +
                 std::to_string(options.max_vertices) + "); use max_edge >= " + fmt(smallest));
   }

@@ -9,6 +9,7 @@
 #include <dlfcn.h>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -259,8 +260,8 @@ Study parseStudy(const ojson& j, const std::string& base_dir) {
     s.common_overrides = j["overrides"];
   }
   if (j.contains("jobs")) {
-    if (!j["jobs"].is_number_integer() || j["jobs"].get<long long>() < 1)
-      throw Error("jobs must be a positive integer");
+    if (!j["jobs"].is_number_integer() || j["jobs"].get<long long>() < 1 || j["jobs"].get<long long>() > 4096)
+      throw Error("jobs must be a positive integer (at most 4096)");
     s.jobs = j["jobs"].get<int>();
   }
   std::set<std::string> names;
@@ -653,8 +654,9 @@ MergeResult mergeStudies(const std::vector<std::string>& inputs, const std::stri
         throw Error(in + " holds a different study than " + inputs.front() + " (base, columns or case count differ)");
     }
     for (const json& row : s["cases"]) {
-      if (!row.contains("index") || !row["index"].is_number_integer() || !row.contains("case"))
-        throw Error(path + ": a case row without index or name");
+      if (!row.contains("index") || !row["index"].is_number_integer() || !row.contains("case") ||
+          row["index"].get<long long>() < 0 || row["index"].get<long long>() > std::numeric_limits<int>::max())
+        throw Error(path + ": a case row without a valid index (0 or more) or name");
       const int idx = row["index"].get<int>();
       auto it = rows.find(idx);
       if (it != rows.end()) {

@@ -2,22 +2,20 @@
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFF_BUILD_FUZZERS=ON \
 #         -DFF_SANITIZE=ON -DFF_BUILD_GUI=OFF -DFF_BUILD_BENCH=OFF -DFF_BUILD_PYTHON=OFF
 #   cmake --build build-fuzz --target fuzzers && ctest --test-dir build-fuzz -L fuzz
-# Each target links libFuzzer's main and an instrumented copy of the readers (below). CTest runs every target for FF_FUZZ_SECONDS on its seed corpus
-# (fuzz/corpus/<target>; new inputs go to a scratch folder, never into the source tree) plus
-# fuzz/regressions/<target>. Inputs that crashed a reader also become cases of the bad-input
-# catalogue (tests/bad_inputs/cases.json), which the normal build's test cli.bad_inputs_cli runs.
+# Each target links libFuzzer's main and an instrumented copy of the readers (below).
+# CTest (label fuzz) *replays* every target over its committed corpus (fuzz/corpus/<target>) and its
+# regression inputs (fuzz/regressions/<target>): every input once, in a fixed order, so the result is
+# the same on every machine. *Exploration* (random seeds, a time budget, new inputs merged into the
+# corpus, findings into the regressions) is scripts/fuzz-explore.sh TARGET SECONDS. Inputs that
+# crashed a reader also become cases of the bad-input catalogue (tests/bad_inputs/cases.json),
+# which the normal build's test cli.bad_inputs_cli runs.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FF_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
-set(FF_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzzer runs in its CTest test")
-# A fixed seed makes the CTest run explore the same inputs in the same order on every machine (a
-# slower one runs a prefix of them), so CI does not turn red on a finding that depends on luck;
-# 0 = a new random seed each run (for longer exploratory runs: -DFF_FUZZ_SECONDS=600 -DFF_FUZZ_SEED=0).
-set(FF_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the CTest runs (0: random)")
 
 # The readers under test and what they need, instrumented for coverage: a library of their own,
 # so a fuzz build does not compile the whole formfinding library (OCCT, Ipopt, packing) with clang.
-set(_readers project outline dxf_reader isolated_call csv load_map mesh_io mesh supports plan_mesher shell_problem atomic_file)
+set(_readers project outline dxf_reader isolated_call csv load_map mesh_io mesh supports plan_mesher shell_problem atomic_file format_number)
 set(_reader_sources)
 foreach(r ${_readers})
   list(APPEND _reader_sources ${CMAKE_SOURCE_DIR}/formfinding/${r}.cpp)
@@ -40,8 +38,8 @@ foreach(f ${FF_FUZZERS})
   target_link_options(${f} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzzers ${f})
   add_test(NAME fuzz.${f}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:${f}>
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay.sh $<TARGET_FILE:${f}>
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${f} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${f}
-                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/${f} ${FF_FUZZ_SECONDS} ${FF_FUZZ_SEED})
+                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/${f})
   set_tests_properties(fuzz.${f} PROPERTIES LABELS fuzz TIMEOUT 600)
 endforeach()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the seed corpora fuzz/corpus/<target>/ from projects/ and the bad-input catalogue.
+"""Writes the seed inputs of the corpora fuzz/corpus/<target>/ from projects/ and the bad-input catalogue.
 
 Deterministic; the output is committed. Run: python3 fuzz/make_corpus.py
 mesh_fuzzer and outline_fuzzer inputs start with one selector byte (see their sources).
@@ -16,9 +16,10 @@ CAT = os.path.join(SRC, "tests", "bad_inputs")
 
 
 def out_dir(target):
+    # The folder also holds the inputs that scripts/fuzz-explore.sh merged in (named by their SHA-1):
+    # only the seeds' own files are rewritten, nothing is removed.
     d = os.path.join(HERE, "corpus", target)
-    shutil.rmtree(d, ignore_errors=True)
-    os.makedirs(d)
+    os.makedirs(d, exist_ok=True)
     return d
 
 

@@ -201,6 +201,27 @@ def main():
     with open(os.path.join(d, "garbage.dxf"), "wb") as f:
         f.write(data)
 
+    # Numbers out of every integer type's range where a mesh file holds a count or an index (found by
+    # the mesh fuzzer: a PLY face index beyond 2^63 was cast to long long for its message, undefined
+    # behaviour). The readers compare them as doubles and print them as the doubles they are.
+    d = case("huge_numbers")
+    ply_head = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                "element face 1\n")
+    verts = "0 0 0\n1 0 0\n0 1 0\n"
+    index_list = "property list uchar int vertex_indices\nend_header\n"
+    with open(os.path.join(d, "huge_index.ply"), "w") as f:
+        f.write(ply_head + index_list + verts + "3 0 1 7" + "3" * 80 + "\n")
+    with open(os.path.join(d, "huge_negative_index.ply"), "w") as f:
+        f.write(ply_head + index_list + verts + "3 0 1 -1e300\n")
+    with open(os.path.join(d, "huge_face_size.ply"), "w") as f:
+        f.write(ply_head + index_list + verts + "1e300 0 1 2\n")
+    with open(os.path.join(d, "infinite_face_size.ply"), "w") as f:
+        f.write(ply_head + index_list + verts + "inf 0 1 2\n")
+    with open(os.path.join(d, "huge_list_length.ply"), "w") as f:
+        f.write(ply_head + "property list int int other\n" + index_list + verts + "1e300 5 3 0 1 2\n")
+    with open(os.path.join(d, "most_negative_index.obj"), "w") as f:
+        f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -9223372036854775808 2 3\n")
+
     d = case("unknown_key")
     write_obj(os.path.join(d, "plan.obj"), V, F)
     project(d, loads={"unifrom": 1.0})

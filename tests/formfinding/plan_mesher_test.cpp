@@ -164,6 +164,26 @@ TEST(PlanMesher, RefusesBadOutlines) {
   EXPECT_THROW(ff::meshPlan({square(0, 0, 10, 10), {}}, options), ff::Error);
 }
 
+// A long thin outline has few interior vertices but perimeter / max_edge on its boundary: the
+// estimate counts them (before, 1e6 x 1e-3 with max_edge 0.1 passed the check with an estimate
+// of 2.4e5 and the mesher set out to put 2e7 vertices on the outline). The suggested size bound is
+// one the estimate accepts: about perimeter / limit here.
+TEST(PlanMesher, RefusesLongThinOutlinesByTheirPerimeter) {
+  ff::PlanMeshOptions options;
+  options.max_edge = 0.1;
+  try {
+    ff::meshPlan({square(0, 0, 1e6, 1e-3), {}}, options);
+    FAIL() << "a 1e6 long outline with max_edge 0.1 was meshed";
+  } catch (const ff::Error& e) {
+    const std::string m = e.what();
+    ASSERT_NE(m.find("would give about 2.0"), std::string::npos) << m;
+    const double suggested = std::stod(m.substr(m.find("use max_edge >= ") + 16));
+    const double perimeter_bound = 2e6 / static_cast<double>(options.max_vertices);
+    EXPECT_GE(suggested, perimeter_bound) << m;
+    EXPECT_LE(suggested, 1.01 * perimeter_bound) << m;
+  }
+}
+
 TEST(PlanMesher, ReadsJsonAndDxfOutlines) {
   const fs::path dir = fs::path(FF_BINARY_DIR) / "test_tmp" / "plan_mesher_files";
   fs::remove_all(dir);

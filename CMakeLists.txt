@@ -22,8 +22,13 @@ option(FF_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OF
 option(FF_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 if(FF_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # clang's "undefined" includes float-cast-overflow (a double out of an integer's range); gcc's does not.
+  set(_ubsan undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set(_ubsan undefined,float-cast-overflow)
+  endif()
+  add_compile_options(-fsanitize=address,${_ubsan} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,${_ubsan})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)

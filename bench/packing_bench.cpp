@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "formfinding/sphere_packing.h"
-#include "formfinding/weighted_triangulation.h"
+#include "formfinding/packing/sphere_packing.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 #include "solver/sparse_cholesky.h"
-#include "tests/formfinding/packing_meshes.h"
+#include "tests/formfinding/packing/packing_meshes.h"
 
 namespace {
 

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "formfinding/laplacian.h"
-#include "formfinding/plan_mesher.h"
-#include "formfinding/self_supporting.h"
-#include "formfinding/weighted_triangulation.h"
+#include "formfinding/mesh/laplacian.h"
+#include "formfinding/plan/plan_mesher.h"
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 #include "solver/sparse_cholesky.h"
 
 namespace {

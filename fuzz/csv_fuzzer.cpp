@@ -1,5 +1,5 @@
 // libFuzzer target: CSV tables and per-vertex value files (formfinding/csv.h).
-#include "formfinding/csv.h"
+#include "formfinding/base/csv.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

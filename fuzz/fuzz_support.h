@@ -14,7 +14,7 @@
 #include <fstream>
 #include <string>
 
-#include "formfinding/error.h"
+#include "formfinding/base/error.h"
 
 namespace ff_fuzz {
 

@@ -2,7 +2,7 @@
 // must be a luminance in [0, 1].
 #include <cmath>
 
-#include "formfinding/load_map.h"
+#include "formfinding/shell/load_map.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

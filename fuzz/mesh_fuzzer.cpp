@@ -1,7 +1,7 @@
 // libFuzzer target: mesh loading and validation (formfinding/mesh_io.h) for every format. The
 // first byte selects the extension (obj, off, ply, stl by value % 4), the rest is the file. A
 // soup that validates must build a mesh with the same vertex and face counts.
-#include "formfinding/mesh_io.h"
+#include "formfinding/mesh/mesh_io.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

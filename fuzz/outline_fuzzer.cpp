@@ -1,6 +1,6 @@
 // libFuzzer target: plan outlines (formfinding/outline.h), JSON or DXF (first byte selects:
 // even = .json, odd = .dxf; the rest is the file).
-#include "formfinding/outline.h"
+#include "formfinding/plan/outline.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

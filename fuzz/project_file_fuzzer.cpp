@@ -1,6 +1,6 @@
 // libFuzzer target: project files (formfinding/project.h), read through loadProject as the CLI
 // does, then written back and re-parsed (toJson/parseProject must round-trip what they accept).
-#include "formfinding/project.h"
+#include "formfinding/io/project.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -8,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "formfinding/load_map.h"
-#include "formfinding/shell_problem.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/shell/shell_problem.h"
 
 namespace ffgui {
 

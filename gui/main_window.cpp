@@ -22,9 +22,9 @@
 #include <cmath>
 #include <iostream>
 
-#include "formfinding/error.h"
-#include "formfinding/export.h"
-#include "formfinding/outline.h"
+#include "formfinding/base/error.h"
+#include "formfinding/export/export.h"
+#include "formfinding/plan/outline.h"
 #include "gui/background_job.h"
 #include "gui/colour_map.h"
 #include "gui/export_dialog.h"

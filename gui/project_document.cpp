@@ -7,13 +7,13 @@
 #include <cmath>
 #include <set>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/csv.h"
-#include "formfinding/error.h"
-#include "formfinding/load_map.h"
-#include "formfinding/self_supporting.h"
-#include "formfinding/supports.h"
-#include "formfinding/weighted_triangulation.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/csv.h"
+#include "formfinding/base/error.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/supports.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 
 namespace ffgui {
 

@@ -19,8 +19,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "formfinding/project.h"
-#include "formfinding/shell_problem.h"
+#include "formfinding/io/project.h"
+#include "formfinding/shell/shell_problem.h"
 
 namespace ffgui {
 

@@ -1,7 +1,7 @@
 #include "gui/solve_outcome.h"
 
-#include "formfinding/mesh.h"
-#include "formfinding/weighted_triangulation.h"
+#include "formfinding/mesh/mesh.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 
 namespace ffgui {
 

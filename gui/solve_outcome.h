@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "formfinding/result_folder_reader.h"
+#include "formfinding/io/result_folder_reader.h"
 
 namespace ffgui {
 

@@ -4,13 +4,13 @@
 
 #include <cstdio>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/error.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/result_folder.h"
-#include "formfinding/mesh.h"
-#include "formfinding/self_supporting.h"
-#include "formfinding/sphere_packing.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/result_folder.h"
+#include "formfinding/mesh/mesh.h"
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/packing/sphere_packing.h"
 
 namespace ffgui {
 

@@ -7,7 +7,7 @@
 
 #include <memory>
 
-#include "formfinding/shell_problem.h"
+#include "formfinding/shell/shell_problem.h"
 #include "gui/background_job.h"
 #include "gui/shell_view.h"
 #include "gui/solve_outcome.h"

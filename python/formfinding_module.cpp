@@ -20,14 +20,14 @@
 
 #include <filesystem>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/error.h"
-#include "formfinding/export.h"
-#include "formfinding/mesh.h"
-#include "formfinding/project.h"
-#include "formfinding/result_folder.h"
-#include "formfinding/self_supporting.h"
-#include "formfinding/sphere_packing.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/error.h"
+#include "formfinding/export/export.h"
+#include "formfinding/mesh/mesh.h"
+#include "formfinding/io/project.h"
+#include "formfinding/io/result_folder.h"
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/packing/sphere_packing.h"
 
 namespace py = pybind11;
 using json = nlohmann::json;

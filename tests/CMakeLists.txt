@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # One GoogleTest executable per layer; tests mirror the source tree.
 foreach(layer solver formfinding)
-  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   file(GLOB _support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
   if(_tests)
     add_executable(${layer}_tests ${_tests} ${_support})
@@ -30,4 +30,10 @@ endforeach()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt AND FF_BUILD_GUI)
   add_subdirectory(gui)
+endif()
+
+# The include arrows point one way (docs/ARCHITECTURE.md).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR})
 endif()

@@ -6,14 +6,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/atomic_file_set.h"
-#include "formfinding/capacity_weights.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
+#include "formfinding/weights/capacity_weights.h"
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/csv.h"
-#include "formfinding/error.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/operator_files.h"
+#include "formfinding/base/csv.h"
+#include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/operator_files.h"
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/export.h"
-#include "formfinding/members_csv.h"
-#include "formfinding/result_folder_reader.h"
+#include "formfinding/export/export.h"
+#include "formfinding/export/members_csv.h"
+#include "formfinding/io/result_folder_reader.h"
 
 namespace {
 

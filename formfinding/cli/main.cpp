@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/error.h"
+#include "formfinding/base/error.h"
 
 namespace ff::cli {
 std::vector<CommandSpec>& commandRegistry() {

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/outline.h"
-#include "formfinding/plan_mesher.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/plan/outline.h"
+#include "formfinding/plan/plan_mesher.h"
 
 namespace {
 

@@ -3,12 +3,12 @@
 // stays whole when a write fails). Exit 0, or 1 with the reason on stderr (nothing written).
 #include <iostream>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/atomic_file_set.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/csv.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/operator_files.h"
+#include "formfinding/base/csv.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/operator_files.h"
 
 namespace {
 

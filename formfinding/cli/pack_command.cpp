@@ -14,18 +14,19 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/atomic_file_set.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/error.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/packing_spec.h"
-#include "formfinding/project.h"
-#include "formfinding/reequilibrate.h"
-#include "formfinding/result_folder.h"
-#include "formfinding/sphere_packing.h"
-#include "formfinding/tangency.h"
-#include "formfinding/load_map.h"
+#include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/packing_spec.h"
+#include "formfinding/io/project.h"
+#include "formfinding/io/packing_files.h"
+#include "formfinding/shell/reequilibrate.h"
+#include "formfinding/io/result_folder.h"
+#include "formfinding/packing/sphere_packing.h"
+#include "formfinding/packing/tangency.h"
+#include "formfinding/shell/load_map.h"
 
 namespace {
 

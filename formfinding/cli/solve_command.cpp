@@ -18,18 +18,19 @@
 #include <memory>
 #include <vector>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/atomic_file_set.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/error.h"
-#include "formfinding/export.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/packing_spec.h"
-#include "formfinding/project.h"
-#include "formfinding/reequilibrate.h"
-#include "formfinding/result_folder.h"
-#include "formfinding/result_folder_reader.h"
-#include "formfinding/self_supporting.h"
+#include "formfinding/base/error.h"
+#include "formfinding/export/export.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/packing_spec.h"
+#include "formfinding/io/project.h"
+#include "formfinding/io/packing_files.h"
+#include "formfinding/shell/reequilibrate.h"
+#include "formfinding/io/result_folder.h"
+#include "formfinding/io/result_folder_reader.h"
+#include "formfinding/shell/self_supporting.h"
 
 namespace {
 

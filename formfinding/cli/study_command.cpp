@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/error.h"
-#include "formfinding/study.h"
+#include "formfinding/base/error.h"
+#include "formfinding/study/study.h"
 
 namespace {
 

@@ -7,12 +7,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "formfinding/atomic_file.h"
-#include "formfinding/atomic_file_set.h"
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
-#include "formfinding/error.h"
-#include "formfinding/mesh_io.h"
-#include "formfinding/well_centering.h"
+#include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/packing/well_centering.h"
 
 namespace {
 

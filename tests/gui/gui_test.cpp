@@ -30,8 +30,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "formfinding/load_map.h"
-#include "formfinding/project.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/io/project.h"
 #include "gui/export_dialog.h"
 #include "gui/main_window.h"
 #include "gui/plan_view.h"

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "formfinding/load_map.h"
-#include "formfinding/plan_mesher.h"
-#include "formfinding/supports.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/plan/plan_mesher.h"
+#include "formfinding/shell/supports.h"
 
 namespace fftest {
 

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "formfinding/mesh.h"
+#include "formfinding/mesh/mesh.h"
 
 namespace fftest {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <random>
 
-#include "formfinding/weighted_triangulation.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 
 namespace fftest {
 

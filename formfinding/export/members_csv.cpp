@@ -1,0 +1,80 @@
+#include "formfinding/export/members_csv.h"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <ostream>
+
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/csv.h"
+#include "formfinding/base/error.h"
+#include "formfinding/io/result_folder_reader.h"
+
+namespace ff {
+
+std::pair<std::string, std::string> membersCsvPaths(const std::string& output_file) {
+  std::string stem = output_file;
+  if (stem.size() >= 4) {
+    std::string ext = stem.substr(stem.size() - 4);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".csv") stem.resize(stem.size() - 4);
+  }
+  return {stem + "_members.csv", stem + "_supports.csv"};
+}
+
+namespace {
+
+void requireForces(const ResultFolder& r) {
+  if (!r.has_solve_data)
+    throw Error(r.dir + " is a packing folder without forces: export csv from the folder of formfind solve");
+}
+
+}  // namespace
+
+void writeMembersTable(const ResultFolder& r, std::ostream& out) {
+  requireForces(r);
+  out << "i,j,length,force_density,axial_force\n";
+  for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
+    const int i = r.edge_vertices(e, 0), j = r.edge_vertices(e, 1);
+    const double length = (r.V.row(j) - r.V.row(i)).norm();
+    out << i << ',' << j << ',' << formatDouble(length) << ',' << formatDouble(r.force_density[e]) << ','
+        << formatDouble(r.axial_force[e]) << '\n';
+  }
+}
+
+void writeSupportsTable(const ResultFolder& r, std::ostream& out) {
+  requireForces(r);
+  out << "id,x,y,z,reaction_x,reaction_y,reaction_z\n";
+  for (int i = 0; i < r.numVertices(); ++i) {
+    if (!r.support[i]) continue;
+    out << i << ',' << formatDouble(r.V(i, 0)) << ',' << formatDouble(r.V(i, 1)) << ',' << formatDouble(r.V(i, 2))
+        << ',' << formatDouble(r.reaction(i, 0)) << ',' << formatDouble(r.reaction(i, 1)) << ','
+        << formatDouble(r.reaction(i, 2)) << '\n';
+  }
+}
+
+void writeMembersCsv(const ResultFolder& r, const std::string& output_file) {
+  requireForces(r);
+  const auto [members_path, supports_path] = membersCsvPaths(output_file);
+  auto writeMembers = [&](std::ostream& out) { writeMembersTable(r, out); };
+  auto writeSupports = [&](std::ostream& out) { writeSupportsTable(r, out); };
+  // The members file is complete and checked in its temporary before the supports file is
+  // written; only then are both renamed (supports first). A failure anywhere before leaves both
+  // names untouched.
+  writePathAtomically(
+      members_path,
+      [&](const std::string& tmp) {
+        {
+          std::ofstream out(tmp, std::ios::trunc);
+          if (!out) return false;
+          writeMembers(out);
+          out.close();
+          if (out.fail()) return false;
+        }
+        writeFileAtomically(supports_path, writeSupports);
+        return true;
+      },
+      "members CSV");
+}
+
+}  // namespace ff

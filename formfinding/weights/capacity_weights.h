@@ -1,0 +1,48 @@
+#pragma once
+// Weights w with prescribed dual cell areas (de Goes et al. 2014, §5.1, Theorem 13): Newton on
+// the convex capacity energy C (Eq. 16) over the free vertices, the other weights held fixed.
+//
+// - With no fixed vertex, the targets must sum to the mesh area (Eq. 15); the gauge (w up to a
+//   constant) is fixed during the solve and the result is normalised to mean 0.
+// - With fixed vertices (e.g. the supports of a shell, w = 0), only free vertices have targets;
+//   the fixed vertices' cells take the remaining area.
+// - The line search keeps the iterates inside the dual metric polytope (Eq. 8) unless
+//   enforce_dual_metric is false, which lets C leave its convex domain (a designer's option).
+// Units: targets and areas in length^2, weights in length^2. Never throws for a non-convergent
+// solve: the result says converged = false with a message; throws ff::Error for bad arguments.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "formfinding/mesh/weighted_triangulation.h"
+#include "solver/newton.h"
+
+namespace ff {
+
+struct CapacityOptions {
+  bool enforce_dual_metric = true;
+  // Converged when max_i |a*_i - target_i| <= relative_tolerance * mean target area.
+  double relative_tolerance = 1e-13;
+  int max_iterations = 100;
+  void validate() const;
+};
+
+struct CapacityResult {
+  Eigen::VectorXd weights;      // #V
+  Eigen::VectorXd dual_areas;   // #V, a*(weights)
+  int iterations = 0;
+  bool converged = false;
+  double max_abs_area_error = 0;   // over free vertices
+  double max_rel_area_error = 0;   // over free vertices, |a* - target| / |target|
+  double seconds = 0;
+  NewtonStatus status = NewtonStatus::MaxIterations;
+  std::string message;
+};
+
+// targets: #V (entries of fixed vertices are ignored). fixed: #V flags, or empty for all free.
+// initial: #V starting weights (fixed entries are the prescribed values), or empty for zeros.
+CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                    const std::vector<bool>& fixed = {}, const Eigen::VectorXd& initial = {},
+                                    const CapacityOptions& options = {}, const NewtonProgress& progress = {});
+
+}  // namespace ff

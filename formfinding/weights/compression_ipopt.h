@@ -1,0 +1,82 @@
+#pragma once
+// Compression-only capacity weights by Ipopt (de Goes et al. 2014, §6.1, as in de Goes et al. 2013):
+//
+//   min_w C(w)  over the free weights, supports held at w = 0 (more generally at `fixed_weights`),
+//   s.t.  l*_e(w) >= 0           on every edge e with a free endpoint (l* is affine in w),
+//         |w_i - w_j| <= l_ij^2  (Eq. 8) on those edges, only when options.dual_metric is set.
+//
+// Exact gradient a* - target and exact Hessian 1/2 Delta^w_FF (free-free block). On the feasible
+// set every edge at a free vertex has l* >= 0, so Delta^w_FF is a Laplacian with non-negative
+// edge weights (PSD) and C is convex there: a KKT point is the global constrained minimum. At
+// infeasible iterates C may be non-convex; Ipopt's inertia correction handles that. When the
+// targets are reachable with all l* >= 0 the minimiser meets them; otherwise constraints are
+// active and the result's capacity error says by how much the targets are missed.
+// Start from good weights (e.g. plain Newton's) for a small working set (see the options).
+// Internally the weights are scaled by the squared mean edge length, so the problem is O(1).
+// Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, a dual length
+// below -tolerance afterwards, or a loaded free vertex left with an empty dual cell, a* <=
+// kEmptyCell * target, which could carry its load only with infinite heights) is returned, not
+// thrown. On failure the linear program of compression_feasibility.h (its time capped at the
+// failed solve's, at least 10 s) tells whether any weights
+// make every dual length positive on this connectivity; when none do (a non-regular
+// triangulation, e.g. concentric rings zipped by angle, where Ipopt can only reach the degenerate
+// w_i = |x_i|^2 - R^2 with every dual cell empty), the message says so and points to
+// method flips or re-meshing. The result: success = false, `message` says why in one line
+// (with Ipopt's status), and `weights` is the last iterate (the best Ipopt had),
+// so that the caller can write it marked not converged. Never a silently wrong shell: callers
+// must check `success`. Bad arguments throw ff::Error.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "formfinding/weights/compression_feasibility.h"
+#include "formfinding/mesh/weighted_triangulation.h"
+#include "solver/ipopt_problem.h"
+
+namespace ff {
+
+// A free vertex whose dual area is at most this fraction of its (positive) target is "empty".
+constexpr double kEmptyCell = 1e-6;
+
+struct CompressionIpoptOptions {
+  bool dual_metric = false;        // add Eq. 8 as linear constraints
+  double min_dual_length = 0;      // lower bound on l*_e / mean edge length (>= 0)
+  // Working set: Ipopt sees only the constraints of edges that may become active (l*/l below
+  // working_set_star at the start or at w = 0; with Eq. 8 also edges whose |w_i - w_j| exceeds
+  // (1 - working_set_star) l^2). After each solve the left-out constraints are checked: if none
+  // is violated, the solution minimises C over a superset of the feasible set while being
+  // feasible, so it is the full problem's minimiser; otherwise every near edge is added and Ipopt
+  // runs again. A round that fails (the relaxed problem can be unbounded below: C is a cubic) is
+  // repeated with every constraint. Off: every edge from the start.
+  bool working_set = true;
+  double working_set_star = 0.1;
+  IpoptOptions ipopt;              // tolerances, iteration limit, print level
+  void validate() const;
+};
+
+struct CompressionIpoptResult {
+  bool success = false;           // Ipopt succeeded and every l* >= -tolerance
+  std::string message;            // why not, one line (empty on success)
+  Eigen::VectorXd weights;        // #V (fixed entries as given); the last iterate on failure
+  std::string status;             // Ipopt's return code
+  int iterations = 0;
+  double seconds = 0;
+  double min_dual_length = 0;     // over edges with a free endpoint (length units)
+  double max_rel_area_error = 0;  // over free vertices, |a* - target| / target
+  int active_constraints = 0;     // l* constraints within 1e-9 mean edge length of their bound
+  int rounds = 0;                 // Ipopt solves (working-set rounds)
+  int working_set = 0;            // edges whose constraints Ipopt saw in the last round
+  int empty_cells = 0;            // loaded free vertices with a* <= kEmptyCell * target
+  double feasibility = -1;        // on failure: CompressionFeasibility::t_max (-1: the LP did not
+                                  // finish within max(10 s, the failed solve's time))
+};
+
+// targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V
+// (empty: zeros); initial: #V starting weights (empty: fixed_weights).
+CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                             const std::vector<bool>& fixed, const Eigen::VectorXd& fixed_weights = {},
+                                             const Eigen::VectorXd& initial = {},
+                                             const CompressionIpoptOptions& options = {},
+                                             const IpoptProgress& progress = {});
+
+}  // namespace ff

@@ -1,0 +1,147 @@
+// Compression-only weights by Ipopt: l* >= 0 on every edge with a free endpoint, the optional
+// Eq. 8 constraints hold, KKT agrees with Newton when nothing is active, and a generic Ipopt
+// problem through the adapter.
+#include "formfinding/weights/compression_ipopt.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "formfinding/weights/capacity_weights.h"
+#include "formfinding/base/error.h"
+#include "support/fixtures.h"
+
+namespace {
+
+// min (x0 - 1)^2 + (x1 - 2)^2 + x0 x1 s.t. x0 + x1 <= 1, x0 >= 0: solution by hand (KKT):
+// on x0 + x1 = 1: f = (x0-1)^2 + (1-x0-2)^2 + x0(1-x0) = x0^2 - 2x0 + 1 + x0^2 + 2x0 + 1 + x0 - x0^2
+// = x0^2 + x0 + 2, minimised at x0 = -1/2 < 0, so x0 = 0, x1 = 1 (f = 2).
+class Quadratic : public ff::IpoptObjective {
+ public:
+  double value(const Eigen::VectorXd& x) override {
+    return (x[0] - 1) * (x[0] - 1) + (x[1] - 2) * (x[1] - 2) + x[0] * x[1];
+  }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
+    g.resize(2);
+    g << 2 * (x[0] - 1) + x[1], 2 * (x[1] - 2) + x[0];
+  }
+  void hessian(const Eigen::VectorXd&, Eigen::SparseMatrix<double>& H) override {
+    H.resize(2, 2);
+    std::vector<Eigen::Triplet<double>> t = {{0, 0, 2.0}, {1, 0, 1.0}, {0, 1, 1.0}, {1, 1, 2.0}};
+    H.setFromTriplets(t.begin(), t.end());
+  }
+};
+
+TEST(IpoptProblem, SolvesASmallQpWithLinearConstraintAndBound) {
+  Quadratic f;
+  ff::LinearConstraints c;
+  c.A.resize(1, 2);
+  c.A.insert(0, 0) = 1;
+  c.A.insert(0, 1) = 1;
+  c.lower = Eigen::VectorXd::Constant(1, -std::numeric_limits<double>::infinity());
+  c.upper = Eigen::VectorXd::Constant(1, 1.0);
+  Eigen::VectorXd lo(2), hi(2);
+  lo << 0, -std::numeric_limits<double>::infinity();
+  hi << std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity();
+  const ff::IpoptResult r = ff::solveWithIpopt(f, c, Eigen::Vector2d(0.3, 0.3), lo, hi);
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.status, "Solve_Succeeded");
+  EXPECT_NEAR(r.x[0], 0, 1e-8);
+  EXPECT_NEAR(r.x[1], 1, 1e-8);
+  EXPECT_NEAR(r.value, 2, 1e-8);
+  EXPECT_GT(r.iterations, 0);
+}
+
+TEST(IpoptProblem, IterationLimitIsAReportedFailure) {
+  Quadratic f;
+  ff::LinearConstraints c;
+  c.A.resize(0, 2);
+  ff::IpoptOptions o;
+  o.max_iterations = 0;
+  const ff::IpoptResult r = ff::solveWithIpopt(f, c, Eigen::Vector2d(5, 5), {}, {}, o);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "Maximum_Iterations_Exceeded");
+}
+
+TEST(CompressionIpopt, DualLengthsNonNegativeOnNonDelaunayPlan) {
+  const ff::WeightedTriangulation wt(fftest::obtuseWithHole());
+  const std::vector<bool> fixed = wt.isBoundaryVertex();
+  const Eigen::VectorXd a0 = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices()));
+  ASSERT_LT(wt.dualLengths(Eigen::VectorXd::Zero(wt.numVertices())).minCoeff(), -1e-3);
+  for (bool eq8 : {false, true}) {
+    ff::CompressionIpoptOptions o;
+    o.dual_metric = eq8;
+    const auto r = ff::solveCompressionIpopt(wt, a0.cwiseAbs(), fixed, {}, {}, o);
+    EXPECT_EQ(r.status, "Solve_Succeeded");
+    const Eigen::VectorXd ls = wt.dualLengths(r.weights);
+    for (int e = 0; e < wt.numEdges(); ++e) {
+      const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
+      if (!fixed[i] || !fixed[j]) EXPECT_GE(ls[e], -1e-12) << "edge " << e;
+      if (eq8) EXPECT_LE(std::abs(r.weights[i] - r.weights[j]), wt.edgeLengths()[e] * wt.edgeLengths()[e] * (1 + 1e-9));
+    }
+    EXPECT_GE(r.min_dual_length, -1e-12);
+    EXPECT_GT(r.active_constraints, 0);  // w = 0 meets these targets, but is not compression-only
+    for (int v = 0; v < wt.numVertices(); ++v)
+      if (fixed[v]) EXPECT_EQ(r.weights[v], 0);
+  }
+}
+
+TEST(CompressionIpopt, AgreesWithNewtonWhenConstraintsAreInactive) {
+  const ff::WeightedTriangulation wt(fftest::delaunayDisk(6));
+  const std::vector<bool> fixed = wt.isBoundaryVertex();
+  Eigen::VectorXd t = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices()));
+  for (int v = 0; v < t.size(); ++v) t[v] *= 1 + 0.1 * std::cos(2 * wt.positions()(v, 0));
+  const auto n = ff::solveCapacityWeights(wt, t, fixed);
+  ASSERT_TRUE(n.converged);
+  ASSERT_GT(wt.dualLengths(n.weights).minCoeff(), 0);
+  const auto r = ff::solveCompressionIpopt(wt, t, fixed);
+  EXPECT_LT((r.weights - n.weights).cwiseAbs().maxCoeff(), 1e-9 * n.weights.cwiseAbs().maxCoeff());
+  EXPECT_LT(r.max_rel_area_error, 1e-8);
+  EXPECT_EQ(r.active_constraints, 0);
+}
+
+TEST(CompressionIpopt, FailureIsReportedNotAWrongShell) {
+  const ff::WeightedTriangulation wt(fftest::obtuseWithHole());
+  const std::vector<bool> fixed = wt.isBoundaryVertex();
+  ff::CompressionIpoptOptions o;
+  o.ipopt.max_iterations = 1;
+  const auto r = ff::solveCompressionIpopt(wt, wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs(),
+                                           fixed, {}, {}, o);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("Maximum_Iterations_Exceeded"), std::string::npos) << r.message;
+  ASSERT_EQ(r.weights.size(), wt.numVertices());  // the last iterate, for a result marked not converged
+  EXPECT_TRUE(r.weights.allFinite());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CompressionIpopt, WorkingSetGivesTheFullProblemsSolution) {
+  const ff::WeightedTriangulation wt(fftest::obtuseWithHole());
+  const std::vector<bool> fixed = wt.isBoundaryVertex();
+  const Eigen::VectorXd t = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs();
+  ff::CompressionIpoptOptions full, ws;
+  full.working_set = false;
+  ws.working_set = true;  // default working_set_star
+  const auto a = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, full);
+  const auto b = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, ws);
+  ASSERT_TRUE(a.success) << a.message;
+  ASSERT_TRUE(b.success) << b.message;
+  EXPECT_EQ(a.rounds, 1);
+  EXPECT_LT(b.working_set, a.working_set);
+  EXPECT_LT((a.weights - b.weights).cwiseAbs().maxCoeff(), 1e-7 * a.weights.cwiseAbs().maxCoeff());
+  EXPECT_GE(b.min_dual_length, -1e-12);
+  // A very small working set leaves C unbounded below on the relaxed problem (Ipopt ran off to
+  // |w| ~ 1e15): the failed round is repeated with every constraint, and the answer is the same.
+  ff::CompressionIpoptOptions tiny = ws;
+  tiny.working_set_star = 0.05;
+  const auto c = ff::solveCompressionIpopt(wt, t, fixed, {}, {}, tiny);
+  ASSERT_TRUE(c.success) << c.message;
+  EXPECT_LT((a.weights - c.weights).cwiseAbs().maxCoeff(), 1e-7 * a.weights.cwiseAbs().maxCoeff());
+  EXPECT_GE(c.min_dual_length, -1e-12);
+  std::printf("working set: default %d of %d constraints in %d round(s); star 0.05: %d in %d round(s)\n",
+              b.working_set, a.working_set, b.rounds, c.working_set, c.rounds);
+}
+
+}  // namespace

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/laplacian.h"
@@ -163,6 +164,31 @@ Eigen::MatrixX3d WeightedTriangulation::dualVertices(const Eigen::VectorXd& w) c
 
 Eigen::MatrixX3d WeightedTriangulation::circumcenters() const {
   return dualVertices(Eigen::VectorXd::Zero(num_vertices_));
+}
+
+WeightedTriangulation::DualSegments WeightedTriangulation::dualSegments(const Eigen::VectorXd& w) const {
+  const Eigen::MatrixX3d c = dualVertices(w);
+  const Eigen::VectorXd d = edgeSplits(w);
+  const int ne = numEdges();
+  std::vector<int> f0(ne, -1), f1(ne, -1);  // the faces of each edge, lower-numbered first
+  for (int f = 0; f < numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int e = face_edges_(f, k);
+      (f0[e] < 0 ? f0[e] : f1[e]) = f;
+    }
+  DualSegments s;
+  s.from.resize(ne, 3);
+  s.to.resize(ne, 3);
+  for (int e = 0; e < ne; ++e) {
+    s.from.row(e) = c.row(f0[e]);
+    if (f1[e] >= 0) {
+      s.to.row(e) = c.row(f1[e]);
+    } else {
+      const Eigen::Vector3d xi = positions_.row(edges_(e, 0)), xj = positions_.row(edges_(e, 1));
+      s.to.row(e) = (xi + d[e] * (xj - xi) / lengths_[e]).transpose();
+    }
+  }
+  return s;
 }
 
 Eigen::MatrixX3d WeightedTriangulation::dualVerticesFromGradient(const Eigen::VectorXd& w) const {

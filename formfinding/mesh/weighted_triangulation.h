@@ -70,6 +70,16 @@ class WeightedTriangulation {
   Eigen::MatrixX3d dualVerticesFromGradient(const Eigen::VectorXd& w) const;
   Eigen::MatrixX3d circumcenters() const;
 
+  // The orthogonal dual as one segment per edge (#E rows each, 3D points): edge e's segment runs
+  // from the dual vertex of the lower-numbered face containing e to the dual vertex of its other
+  // face, or on a boundary edge to the edge's power point x_i + d_ij e_ij / l_ij (i < j, Eq. 2).
+  // Every segment is orthogonal to its edge (Prop. 1); on a planar mesh its length is |l*_e|
+  // (on a boundary edge always). Drawn in the plan, it is the force diagram (the paper's Fig. 1).
+  struct DualSegments {
+    Eigen::MatrixX3d from, to;
+  };
+  DualSegments dualSegments(const Eigen::VectorXd& w) const;
+
   // The weighted Laplacian Delta^w (#V x #V, symmetric, rows sum to zero, PSD under Eq. 8).
   Eigen::SparseMatrix<double> laplacian(const Eigen::VectorXd& w) const;
 

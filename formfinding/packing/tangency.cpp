@@ -46,4 +46,26 @@ TangencyMeasure measureTangency(const Eigen::MatrixX3d& X, const Eigen::MatrixX3
 
 TangencyMeasure measureTangency(const TriMesh& mesh) { return measureTangency(vertexMatrix(mesh), faceMatrix(mesh)); }
 
+Incircles faceIncircles(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
+  Incircles circles;
+  circles.centre.resize(F.rows(), 3);
+  circles.radius.resize(F.rows());
+  circles.normal.resize(F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d A = X.row(F(f, 0)), B = X.row(F(f, 1)), C = X.row(F(f, 2));
+    const double a = (B - C).norm(), b = (C - A).norm(), c = (A - B).norm(), s = a + b + c;
+    const Eigen::Vector3d n = (B - A).cross(C - A);
+    if (!(s > 0) || !(n.norm() > 0) || !std::isfinite(n.norm() / s)) {
+      circles.centre.row(f) = ((A + B + C) / 3).transpose();
+      circles.radius[f] = 0;
+      circles.normal.row(f).setZero();
+      continue;
+    }
+    circles.centre.row(f) = ((a * A + b * B + c * C) / s).transpose();
+    circles.radius[f] = n.norm() / s;  // 2 area / perimeter
+    circles.normal.row(f) = n.normalized().transpose();
+  }
+  return circles;
+}
+
 }  // namespace ff

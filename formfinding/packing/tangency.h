@@ -25,4 +25,17 @@ struct TangencyMeasure {
 TangencyMeasure measureTangency(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F);
 TangencyMeasure measureTangency(const TriMesh& mesh);
 
+// The incircle of every face (#F rows; X: #V x 3, F: #F x 3): with a, b, c the lengths of the
+// sides opposite corners x_i, x_j, x_k, centre = (a x_i + b x_j + c x_k) / (a + b + c) (the
+// incentre), radius = 2 area / perimeter (length), normal = the unit normal of the corner order,
+// (x_j - x_i) x (x_k - x_i) normalised. The circle touches side jk at distance t_j = s - b from
+// x_j (s = half perimeter), as tangency.h's t. A degenerate face (zero area, or coordinates that
+// are not finite) gets radius 0, normal (0, 0, 0) and the mean of its corners as centre.
+struct Incircles {
+  Eigen::MatrixX3d centre;
+  Eigen::VectorXd radius;
+  Eigen::MatrixX3d normal;
+};
+Incircles faceIncircles(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F);
+
 }  // namespace ff

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <vector>
 
 #include "support/fixtures.h"
 #include "support/random_weights.h"
@@ -170,6 +171,42 @@ TEST_P(WeightedTriangulationOnFixtures, DualLengthJacobianIsExact) {
   const Eigen::SparseMatrix<double> J = wt.dualLengthJacobian();
   const Eigen::VectorXd l0 = wt.dualLengths(Eigen::VectorXd::Zero(wt.numVertices()));
   EXPECT_LT((l0 + J * w - wt.dualLengths(w)).lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
+TEST_P(WeightedTriangulationOnFixtures, DualSegmentsJoinDualVerticesOrthogonallyToTheirEdges) {
+  WeightedTriangulation wt(mesh_);
+  const Eigen::VectorXd w = fftest::randomDualMetricWeights(wt, 7);
+  const WeightedTriangulation::DualSegments s = wt.dualSegments(w);
+  ASSERT_EQ(s.from.rows(), wt.numEdges());
+  ASSERT_EQ(s.to.rows(), wt.numEdges());
+  const Eigen::MatrixX3d c = wt.dualVertices(w);
+  const Eigen::VectorXd d = wt.edgeSplits(w), lstar = wt.dualLengths(w);
+  const auto& X = wt.positions();
+  // The faces of each edge, lower-numbered first.
+  std::vector<std::vector<int>> faces_of(wt.numEdges());
+  for (int f = 0; f < wt.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) faces_of[wt.faceEdges()(f, k)].push_back(f);
+  for (int e = 0; e < wt.numEdges(); ++e) {
+    const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
+    const Eigen::Vector3d xi = X.row(i).transpose(), eij = X.row(j).transpose() - xi;
+    const double l = eij.norm();
+    const Eigen::Vector3d from = s.from.row(e).transpose(), to = s.to.row(e).transpose();
+    ASSERT_FALSE(faces_of[e].empty());
+    EXPECT_EQ(from, Eigen::Vector3d(c.row(faces_of[e][0]).transpose())) << name_ << " edge " << e;
+    if (wt.isBoundaryEdge()[e]) {
+      ASSERT_EQ(faces_of[e].size(), 1u);
+      // The power point: on the edge, at d_ij from x_i.
+      EXPECT_LT((to - xi).cross(eij).norm(), 1e-12 * l * l) << name_ << " edge " << e;
+      EXPECT_NEAR((to - xi).dot(eij) / l, d[e], 1e-12 * l) << name_ << " edge " << e;
+    } else {
+      ASSERT_EQ(faces_of[e].size(), 2u);
+      EXPECT_EQ(to, Eigen::Vector3d(c.row(faces_of[e][1]).transpose())) << name_ << " edge " << e;
+    }
+    // Prop. 1: orthogonal to the primal edge.
+    EXPECT_NEAR((to - from).dot(eij) / l, 0.0, 1e-11 * l) << name_ << " edge " << e;
+    // Its length is |l*| in the plane, and on a boundary edge of any surface.
+    if (planar() || wt.isBoundaryEdge()[e]) EXPECT_NEAR((to - from).norm(), std::abs(lstar[e]), 1e-11 * l) << name_;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, WeightedTriangulationOnFixtures, ::testing::Range(0, 4));

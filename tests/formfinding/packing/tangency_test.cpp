@@ -74,4 +74,75 @@ TEST(Tangency, VanishesTogetherWithTheIncircleEnergyAtOptimalWeights) {
   }
 }
 
+// The point where the incircle (centre o) touches the line through a and b: the foot of o on it.
+Eigen::Vector3d touchPoint(const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d u = (b - a).normalized();
+  return a + (o - a).dot(u) * u;
+}
+
+TEST(Incircles, TouchEverySideAtTheTangentLengthsOnACurvedMesh) {
+  const ff::TriMesh m = fftest::slideOnUnitSphere(fftest::icosphere(2), 0.2, 4);
+  const Eigen::MatrixX3d X = ff::vertexMatrix(m);
+  const Eigen::MatrixX3i F = ff::faceMatrix(m);
+  const ff::Incircles c = ff::faceIncircles(X, F);
+  ASSERT_EQ(c.centre.rows(), F.rows());
+  ASSERT_EQ(c.radius.size(), F.rows());
+  ASSERT_EQ(c.normal.rows(), F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d p[3] = {X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))};
+    const Eigen::Vector3d o = c.centre.row(f), n = c.normal.row(f);
+    const Eigen::Vector3d cross = (p[1] - p[0]).cross(p[2] - p[0]);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-14);
+    EXPECT_NEAR(n.dot(cross), cross.norm(), 1e-14);   // oriented as the corners
+    EXPECT_NEAR((o - p[0]).dot(n), 0.0, 1e-14);        // in the face's plane
+    double l[3];  // l[k]: the side opposite corner k
+    for (int k = 0; k < 3; ++k) l[k] = (p[(k + 2) % 3] - p[(k + 1) % 3]).norm();
+    const double s = 0.5 * (l[0] + l[1] + l[2]);
+    EXPECT_NEAR(c.radius[f], cross.norm() / (2 * s), 1e-15);  // 2 area / perimeter
+    for (int k = 0; k < 3; ++k) {
+      // Side from corner k to corner k+1: touched at distance r from o, t_k = s - l_k from corner k.
+      const Eigen::Vector3d a = p[k], b = p[(k + 1) % 3];
+      const Eigen::Vector3d touch = touchPoint(o, a, b);
+      EXPECT_NEAR((touch - o).norm(), c.radius[f], 1e-13) << "face " << f;
+      EXPECT_NEAR((touch - a).norm(), s - l[k], 1e-13) << "face " << f;
+      EXPECT_GT((touch - a).dot(b - a), 0.0);  // between the corners: inside the triangle
+      EXPECT_GT((b - touch).dot(b - a), 0.0);
+    }
+  }
+}
+
+TEST(Incircles, OfAPackingTouchAcrossEveryInteriorEdge) {
+  const std::vector<double> r = {0.4, 0.6, 0.3, 0.5, 0.45, 0.7, 0.25, 0.55, 0.5};
+  const ff::TriMesh m = fftest::packedStrip(r);
+  const Eigen::MatrixX3d X = ff::vertexMatrix(m);
+  const ff::Incircles c = ff::faceIncircles(X, ff::faceMatrix(m));
+  int shared = 0;
+  for (auto e : m.edges()) {
+    if (m.is_boundary(e)) continue;
+    const auto h = m.halfedge_handle(e, 0);
+    const int f = m.face_handle(h).idx(), g = m.face_handle(m.opposite_halfedge_handle(h)).idx();
+    const Eigen::Vector3d a = X.row(m.from_vertex_handle(h).idx()), b = X.row(m.to_vertex_handle(h).idx());
+    EXPECT_LT((touchPoint(c.centre.row(f), a, b) - touchPoint(c.centre.row(g), a, b)).norm(), 1e-13);
+    ++shared;
+  }
+  EXPECT_GT(shared, 5);
+}
+
+TEST(Incircles, DegenerateFaceHasRadiusAndNormalZero) {
+  Eigen::MatrixX3d X(4, 3);
+  X << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0;
+  Eigen::MatrixX3i F(3, 3);
+  F << 0, 1, 2,  // collinear
+      0, 0, 0,   // one point
+      0, 1, 3;
+  const ff::Incircles c = ff::faceIncircles(X, F);
+  for (int f = 0; f < 2; ++f) {
+    EXPECT_EQ(c.radius[f], 0.0);
+    EXPECT_EQ(c.normal.row(f).norm(), 0.0);
+    EXPECT_LT((c.centre.row(f) - (X.row(F(f, 0)) + X.row(F(f, 1)) + X.row(F(f, 2))) / 3).norm(), 1e-15);
+  }
+  EXPECT_NEAR(c.radius[2], 1.0 / (2 + std::sqrt(2.0)), 1e-15);  // right isosceles triangle, legs 1
+  EXPECT_EQ(c.normal.row(2), Eigen::RowVector3d(0, 0, 1));
+}
+
 }  // namespace

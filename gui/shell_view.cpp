@@ -5,11 +5,9 @@
 #include <QPainter>
 #include <QWheelEvent>
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <unordered_map>
+#include <cstddef>
 
 namespace ffgui {
 
@@ -51,22 +49,6 @@ void main() {
 }
 )";
 
-using Vec3 = Eigen::Vector3d;
-
-inline void put(float* dst, const Vec3& v) {
-  dst[0] = static_cast<float>(v[0]);
-  dst[1] = static_cast<float>(v[1]);
-  dst[2] = static_cast<float>(v[2]);
-}
-
-inline Vec3 rgb(const QColor& c) { return {c.redF(), c.greenF(), c.blueF()}; }
-
-// Any unit vector perpendicular to a.
-Vec3 perpendicular(const Vec3& a) {
-  const Vec3 t = std::abs(a[0]) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-  return a.cross(t).normalized();
-}
-
 }  // namespace
 
 // The legend and key, drawn by a transparent child widget over the GL frame (composited by Qt,
@@ -103,10 +85,15 @@ ShellView::~ShellView() {
   doneCurrent();
 }
 
+void ShellView::changed() {
+  dirty_ = true;
+  update();
+}
+
 void ShellView::setResult(SolveOutcomePtr outcome, const QString& length_unit) {
   const bool first = !outcome_;
   outcome_ = std::move(outcome);
-  unit_ = length_unit;
+  settings_.length_unit = length_unit;
   packing_.reset();
   dirty_ = true;
   if (first) fit();
@@ -115,285 +102,24 @@ void ShellView::setResult(SolveOutcomePtr outcome, const QString& length_unit) {
 
 void ShellView::setPacking(std::shared_ptr<const PackingDisplay> packing) {
   packing_ = std::move(packing);
-  dirty_ = true;
-  update();
+  changed();
 }
 
 void ShellView::clear() {
   outcome_.reset();
   packing_.reset();
-  dirty_ = true;
-  update();
+  changed();
 }
 
 void ShellView::setColourBy(ColourBy c) {
-  colour_by_ = c;
-  dirty_ = true;
-  update();
+  settings_.colour_by = c;
+  changed();
 }
-void ShellView::setShowMembers(bool on) { show_members_ = on; dirty_ = true; update(); }
-void ShellView::setShowReactions(bool on) { show_reactions_ = on; dirty_ = true; update(); }
-void ShellView::setShowSupports(bool on) { show_supports_ = on; dirty_ = true; update(); }
-void ShellView::setShowSpheres(bool on) { show_spheres_ = on; dirty_ = true; update(); }
-void ShellView::setShowIncircles(bool on) { show_incircles_ = on; dirty_ = true; update(); }
-
-void ShellView::rebuild() {
-  triangles_.clear();
-  lines_.clear();
-  have_scale_ = false;
-  if (!outcome_ || outcome_->result.numFaces() == 0) return;
-  const ff::ResultFolder& r = outcome_->result;
-  const Eigen::MatrixX3d& V = r.V;
-  const Eigen::MatrixX3i& F = r.F;
-  const int nv = r.numVertices(), nf = r.numFaces();
-
-  // Scene size and mean edge length.
-  const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
-  const double diag = std::max((hi - lo).norm(), 1e-12);
-  double mean_edge = 0;
-  for (int f = 0; f < nf; ++f) mean_edge += (V.row(F(f, 0)) - V.row(F(f, 1))).norm();
-  mean_edge /= std::max(nf, 1);
-
-  // Vertex normals (area weighted).
-  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(nv, 3);
-  Eigen::MatrixX3d FN(nf, 3);
-  for (int f = 0; f < nf; ++f) {
-    const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Vec3 n = (b - a).cross(c - a);
-    FN.row(f) = n.normalized();
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
-  }
-  for (int i = 0; i < nv; ++i) {
-    const double l = N.row(i).norm();
-    N.row(i) = l > 0 ? Vec3(N.row(i) / l) : Vec3(0, 0, 1);
-  }
-
-  // Edge lookup (vertex pair -> edges.csv row).
-  std::unordered_map<long long, int> edge_index;
-  const bool edges = r.has_solve_data && r.edge_vertices.rows() > 0;
-  if (edges) {
-    edge_index.reserve(r.edge_vertices.rows() * 2);
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
-      const long long a = std::min(r.edge_vertices(e, 0), r.edge_vertices(e, 1));
-      const long long b = std::max(r.edge_vertices(e, 0), r.edge_vertices(e, 1));
-      edge_index[a * nv + b] = static_cast<int>(e);
-    }
-  }
-  // Edges between two supports carry nothing the shell needs (the supports take it): they are
-  // left out of the colour range and the members, as the report leaves them out of its figures.
-  std::vector<char> active(edges ? r.edge_vertices.rows() : 0, 1);
-  if (edges && r.support.size() == nv)
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e)
-      active[e] = !(r.support[r.edge_vertices(e, 0)] && r.support[r.edge_vertices(e, 1)]);
-  auto edgeOf = [&](int i, int j) {
-    const long long a = std::min(i, j), b = std::max(i, j);
-    auto it = edge_index.find(a * nv + b);
-    return it == edge_index.end() ? -1 : it->second;
-  };
-
-  // Surface colours.
-  ColourBy mode = colour_by_;
-  if (!edges && mode != ColourBy::Height) mode = ColourBy::Height;
-  std::vector<Vec3> corner_colour(static_cast<size_t>(nf) * 3);
-  if (mode == ColourBy::Height) {
-    scale_ = ColourScale::fromRange(Ramp::Sequential, V.col(2).minCoeff(), V.col(2).maxCoeff(),
-                                    tr("height z [%1]").arg(unit_));
-    for (int f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) corner_colour[3 * f + k] = rgb(scale_.colour(V(F(f, k), 2)));
-  } else {
-    const Eigen::VectorXd& q = mode == ColourBy::ForceDensity ? r.force_density : r.dual_length;
-    // A robust range (1st to 99th percentile) so a few outliers do not flatten the colours.
-    std::vector<double> values;
-    values.reserve(q.size());
-    for (Eigen::Index e = 0; e < q.size(); ++e)
-      if (active[e]) values.push_back(q[e]);
-    double mn = 0, mx = 0;
-    if (!values.empty()) {
-      const size_t lo_k = values.size() / 100, hi_k = values.size() - 1 - values.size() / 100;
-      std::nth_element(values.begin(), values.begin() + lo_k, values.end());
-      mn = values[lo_k];
-      std::nth_element(values.begin(), values.begin() + hi_k, values.end());
-      mx = values[hi_k];
-    }
-    QString title = mode == ColourBy::ForceDensity ? tr("force density q [kN/%1]").arg(unit_)
-                                                   : tr("dual length l* [%1]").arg(unit_);
-    if (values.size() >= 100) title += tr(", 1-99 %");
-    // Signed (tension present): diverging about 0; otherwise sequential over the actual range.
-    const bool signed_values = mn < -1e-9 * std::max(std::abs(mn), std::abs(mx));
-    scale_ = ColourScale::fromRange(signed_values ? Ramp::Diverging : Ramp::Sequential, mn, mx, title);
-    for (int f = 0; f < nf; ++f) {
-      double sum = 0;
-      int count = 0;
-      for (int k = 0; k < 3; ++k) {
-        const int e = edgeOf(F(f, k), F(f, (k + 1) % 3));
-        if (e >= 0 && active[e]) {
-          sum += q[e];
-          ++count;
-        }
-      }
-      const Vec3 c = count ? rgb(scale_.colour(sum / count)) : Vec3(0.75, 0.75, 0.75);
-      for (int k = 0; k < 3; ++k) corner_colour[3 * f + k] = c;
-    }
-  }
-  have_scale_ = true;
-
-  auto tri = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& na, const Vec3& nb, const Vec3& nc,
-                 const Vec3& ca, const Vec3& cb, const Vec3& cc) {
-    Vertex v[3];
-    put(v[0].p, a); put(v[0].n, na); put(v[0].c, ca);
-    put(v[1].p, b); put(v[1].n, nb); put(v[1].c, cb);
-    put(v[2].p, c); put(v[2].n, nc); put(v[2].c, cc);
-    triangles_.insert(triangles_.end(), v, v + 3);
-  };
-  auto flat = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& col) {
-    Vec3 n = (b - a).cross(c - a);
-    n = n.norm() > 0 ? n.normalized() : Vec3(0, 0, 1);
-    tri(a, b, c, n, n, n, col, col, col);
-  };
-  auto line = [&](const Vec3& a, const Vec3& b, const Vec3& col) {
-    Vertex v[2];
-    put(v[0].p, a); put(v[0].n, Vec3(0, 0, 1)); put(v[0].c, col);
-    put(v[1].p, b); put(v[1].n, Vec3(0, 0, 1)); put(v[1].c, col);
-    lines_.insert(lines_.end(), v, v + 2);
-  };
-
-  // The shell (or, after a packing, the packed mesh in place of it).
-  const bool packed = packing_ && packing_->V.rows() > 0;
-  if (!packed) {
-    triangles_.reserve(static_cast<size_t>(nf) * 3 + (edges ? r.edge_vertices.rows() * 6 : 0));
-    for (int f = 0; f < nf; ++f)
-      tri(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), N.row(F(f, 0)), N.row(F(f, 1)), N.row(F(f, 2)),
-          corner_colour[3 * f], corner_colour[3 * f + 1], corner_colour[3 * f + 2]);
-  }
-
-  // Members: ribbons along the edges, lifted slightly off the surface on its normal side.
-  if (show_members_ && edges && !packed) {
-    double amax = 0;
-    for (Eigen::Index e = 0; e < r.axial_force.size(); ++e)
-      if (active[e]) amax = std::max(amax, std::abs(r.axial_force[e]));
-    const double wmax = 0.3 * mean_edge, lift = 0.004 * diag;
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
-      if (!active[e]) continue;
-      const int i = r.edge_vertices(e, 0), j = r.edge_vertices(e, 1);
-      const double t = amax > 0 ? std::abs(r.axial_force[e]) / amax : 0.0;
-      if (t < 1e-3) continue;
-      const Vec3 xi = V.row(i), xj = V.row(j);
-      const Vec3 n = (Vec3(N.row(i)) + Vec3(N.row(j))).normalized();
-      const Vec3 d = (xj - xi).normalized();
-      const Vec3 side = d.cross(n).normalized() * (0.5 * wmax * t);  // width proportional to |axial force|
-      const Vec3 up = n * lift;
-      const bool tension = r.axial_force[e] < 0;
-      const Vec3 col = tension ? Vec3(0.85, 0.1, 0.1) : Vec3(0.2, 0.22, 0.3);
-      const Vec3 a = xi - side + up, b = xi + side + up, c = xj + side + up, dd = xj - side + up;
-      tri(a, b, c, n, n, n, col, col, col);
-      tri(a, c, dd, n, n, n, col, col, col);
-    }
-  }
-
-  // Supports: pyramids below the support points; reactions: arrows ending at the support.
-  if (r.support.size() == nv) {
-    const double s = 0.45 * mean_edge;
-    const Vec3 red(0.65, 0.08, 0.08);
-    if (show_supports_) {
-      for (int i = 0; i < nv; ++i) {
-        if (!r.support[i]) continue;
-        const Vec3 x = V.row(i);
-        const Vec3 b0 = x + Vec3(-s, -s, -1.4 * s), b1 = x + Vec3(s, -s, -1.4 * s), b2 = x + Vec3(s, s, -1.4 * s),
-                   b3 = x + Vec3(-s, s, -1.4 * s);
-        flat(x, b0, b1, red);
-        flat(x, b1, b2, red);
-        flat(x, b2, b3, red);
-        flat(x, b3, b0, red);
-        flat(b0, b2, b1, red);
-        flat(b0, b3, b2, red);
-      }
-    }
-    if (show_reactions_ && r.has_solve_data) {
-      double rmax = 0;
-      for (int i = 0; i < nv; ++i)
-        if (r.support[i]) rmax = std::max(rmax, r.reaction.row(i).norm());
-      const Vec3 orange(0.95, 0.55, 0.05);
-      const int sides = 8;
-      // With many supports, every k-th one gets its arrow (about 60 arrows stay legible).
-      int count = 0;
-      for (int i = 0; i < nv; ++i) count += r.support[i] ? 1 : 0;
-      reaction_stride_ = std::max(1, count / 60);
-      int seen = 0;
-      for (int i = 0; rmax > 0 && i < nv; ++i) {
-        if (!r.support[i]) continue;
-        const bool pillar = !r.shell.is_boundary(r.shell.vertex_handle(i));
-        if (seen++ % reaction_stride_ != 0 && !pillar) continue;  // pillars always get theirs
-        const Vec3 R = r.reaction.row(i);
-        const double m = R.norm() / rmax;
-        if (m < 1e-3) continue;
-        const Vec3 dir = R.normalized();
-        const double len = 0.07 * diag * m, rad = 0.0035 * diag * std::sqrt(m), head = std::min(0.3 * len, 9 * rad);
-        const Vec3 tip = V.row(i);
-        const Vec3 tail = tip - dir * len, neck = tip - dir * head;
-        const Vec3 u = perpendicular(dir), w = dir.cross(u);
-        for (int k = 0; k < sides; ++k) {
-          const double a0 = 2 * M_PI * k / sides, a1 = 2 * M_PI * (k + 1) / sides;
-          const Vec3 r0 = u * std::cos(a0) + w * std::sin(a0), r1 = u * std::cos(a1) + w * std::sin(a1);
-          // shaft
-          tri(tail + rad * r0, neck + rad * r0, neck + rad * r1, r0, r0, r1, orange, orange, orange);
-          tri(tail + rad * r0, neck + rad * r1, tail + rad * r1, r0, r1, r1, orange, orange, orange);
-          // head cone
-          const Vec3 h0 = neck + 2.4 * rad * r0, h1 = neck + 2.4 * rad * r1;
-          tri(h0, tip, h1, r0, dir, r1, orange, orange, orange);
-          flat(neck, h1, h0, orange);
-        }
-      }
-    }
-  }
-
-  // Packing: the packed mesh, its spheres and incircles.
-  if (packed) {
-    const PackingDisplay& pk = *packing_;
-    const Vec3 grey(0.78, 0.78, 0.80);
-    for (Eigen::Index f = 0; f < pk.F.rows(); ++f) {
-      const Vec3 a = pk.V.row(pk.F(f, 0)), b = pk.V.row(pk.F(f, 1)), c = pk.V.row(pk.F(f, 2));
-      flat(a, b, c, grey);
-    }
-    if (show_spheres_ && pk.radii.size() == pk.V.rows()) {
-      const int rings = pk.V.rows() > 20000 ? 5 : 8, segs = 2 * rings;
-      const Vec3 blue(0.25, 0.45, 0.85);
-      for (Eigen::Index i = 0; i < pk.V.rows(); ++i) {
-        const Vec3 c = pk.V.row(i);
-        const double rad = 0.999 * pk.radii[i];
-        if (!(rad > 0)) continue;
-        auto point = [&](int ring, int seg) {
-          const double th = M_PI * ring / rings, ph = 2 * M_PI * seg / segs;
-          return Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
-        };
-        for (int a = 0; a < rings; ++a)
-          for (int b = 0; b < segs; ++b) {
-            const Vec3 p00 = point(a, b), p01 = point(a, b + 1), p10 = point(a + 1, b), p11 = point(a + 1, b + 1);
-            tri(c + rad * p00, c + rad * p10, c + rad * p11, p00, p10, p11, blue, blue, blue);
-            tri(c + rad * p00, c + rad * p11, c + rad * p01, p00, p11, p01, blue, blue, blue);
-          }
-      }
-    }
-    if (show_incircles_) {
-      const Vec3 ink(0.05, 0.05, 0.05);
-      const int segs = 24;
-      for (Eigen::Index f = 0; f < pk.F.rows(); ++f) {
-        const Vec3 A = pk.V.row(pk.F(f, 0)), B = pk.V.row(pk.F(f, 1)), C = pk.V.row(pk.F(f, 2));
-        const double a = (B - C).norm(), b = (C - A).norm(), c = (A - B).norm(), s = a + b + c;
-        const Vec3 n = (B - A).cross(C - A);
-        if (!(s > 0) || n.norm() == 0) continue;
-        const Vec3 centre = (a * A + b * B + c * C) / s;
-        const double rad = n.norm() / s;  // 2 area / perimeter
-        const Vec3 u = (B - A).normalized(), w = n.normalized().cross(u);
-        const Vec3 off = n.normalized() * (0.002 * diag);
-        for (int k = 0; k < segs; ++k) {
-          const double t0 = 2 * M_PI * k / segs, t1 = 2 * M_PI * (k + 1) / segs;
-          line(centre + off + rad * (std::cos(t0) * u + std::sin(t0) * w),
-               centre + off + rad * (std::cos(t1) * u + std::sin(t1) * w), ink);
-        }
-      }
-    }
-  }
-}
+void ShellView::setShowMembers(bool on) { settings_.members = on; changed(); }
+void ShellView::setShowReactions(bool on) { settings_.reactions = on; changed(); }
+void ShellView::setShowSupports(bool on) { settings_.supports = on; changed(); }
+void ShellView::setShowSpheres(bool on) { settings_.spheres = on; changed(); }
+void ShellView::setShowIncircles(bool on) { settings_.incircles = on; changed(); }
 
 void ShellView::initializeGL() {
   initializeOpenGLFunctions();
@@ -410,9 +136,10 @@ void ShellView::initializeGL() {
     glEnableVertexAttribArray(0);
     glEnableVertexAttribArray(1);
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, p)));
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, n)));
-    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, c)));
+    const GLsizei stride = sizeof(SceneVertex);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(SceneVertex, p)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(SceneVertex, n)));
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(SceneVertex, c)));
     vao.release();
     vbo.release();
   };
@@ -423,14 +150,16 @@ void ShellView::initializeGL() {
 }
 
 void ShellView::upload() {
+  const std::vector<SceneVertex>& triangles = scene_.triangles;
+  const std::vector<SceneVertex>& lines = scene_.lines;
   tri_vbo_.bind();
-  tri_vbo_.allocate(triangles_.data(), static_cast<int>(triangles_.size() * sizeof(Vertex)));
+  tri_vbo_.allocate(triangles.data(), static_cast<int>(triangles.size() * sizeof(SceneVertex)));
   tri_vbo_.release();
   line_vbo_.bind();
-  line_vbo_.allocate(lines_.data(), static_cast<int>(lines_.size() * sizeof(Vertex)));
+  line_vbo_.allocate(lines.data(), static_cast<int>(lines.size() * sizeof(SceneVertex)));
   line_vbo_.release();
-  tri_count_ = static_cast<int>(triangles_.size());
-  line_count_ = static_cast<int>(lines_.size());
+  tri_count_ = static_cast<int>(triangles.size());
+  line_count_ = static_cast<int>(lines.size());
 }
 
 void ShellView::resizeGL(int, int) { overlay_->setGeometry(rect()); }
@@ -454,8 +183,8 @@ QMatrix4x4 ShellView::projectionMatrix() const {
 void ShellView::fit() {
   if (outcome_ && outcome_->result.numVertices() > 0) {
     const Eigen::MatrixX3d& V = outcome_->result.V;
-    const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
-    const Vec3 c = 0.5 * (lo + hi);
+    const Eigen::Vector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
     target_ = QVector3D(c[0], c[1], c[2]);
     radius_ = static_cast<float>(std::max(0.5 * (hi - lo).norm(), 1e-9));
   } else {
@@ -471,7 +200,7 @@ void ShellView::fit() {
 
 void ShellView::paintGL() {
   if (dirty_) {
-    rebuild();
+    scene_ = outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_) : ShellScene{};
     upload();
     dirty_ = false;
   }
@@ -510,18 +239,19 @@ void ShellView::paintOverlay(QPainter& p) {
     p.drawText(rect(), Qt::AlignCenter, tr("The 3D shell appears here after a solve."));
     return;
   }
-  if (have_scale_ && !(packing_ && packing_->V.rows() > 0)) drawLegend(p, QRect(10, 10, 120, 170), scale_);
+  if (scene_.has_scale && !packed()) drawLegend(p, QRect(10, 10, 120, 170), scene_.scale);
   QFont font = p.font();
   font.setPointSizeF(9);
   p.setFont(font);
   QStringList key;
-  if (packing_ && packing_->V.rows() > 0) key << tr("packed mesh: spheres (blue) and incircles");
+  if (packed()) key << tr("packed mesh: spheres (blue) and incircles");
   else {
-    if (show_members_) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
-    if (show_reactions_)
-      key << (reaction_stride_ > 1 ? tr("orange arrows: support reactions (force on the shell), one arrow per %1 supports")
-                                         .arg(reaction_stride_)
-                                   : tr("orange arrows: support reactions (force on the shell)"));
+    if (settings_.members) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
+    if (settings_.reactions)
+      key << (scene_.reaction_stride > 1
+                  ? tr("orange arrows: support reactions (force on the shell), one arrow per %1 supports")
+                        .arg(scene_.reaction_stride)
+                  : tr("orange arrows: support reactions (force on the shell)"));
   }
   key << tr("drag: orbit · right drag: pan · wheel: zoom · F: fit");
   p.setPen(QColor(60, 60, 60));

@@ -6,7 +6,8 @@
 // length proportional to its magnitude), and after a packing its spheres and incircles.
 //
 // Mouse: left drag orbits, right/middle drag (or Shift+left) pans, wheel zooms, double click or
-// F fits. Geometry is rebuilt on the CPU only when the data or the display options change.
+// F fits. The scene is rebuilt on the CPU (buildShellScene, shell_scene.h) only when the data or
+// the display options change, and uploaded as it is.
 #include <QMatrix4x4>
 #include <QOpenGLBuffer>
 #include <QOpenGLExtraFunctions>
@@ -14,26 +15,17 @@
 #include <QOpenGLVertexArrayObject>
 #include <QOpenGLWidget>
 
-#include <Eigen/Core>
 #include <memory>
-#include <vector>
 
-#include "gui/colour_map.h"
+#include "gui/shell_scene.h"
 #include "gui/solve_outcome.h"
 
 namespace ffgui {
 
-// A packing to show: the packed mesh (positions, faces) and one sphere radius per vertex.
-struct PackingDisplay {
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  Eigen::VectorXd radii;
-};
-
 class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   Q_OBJECT
  public:
-  enum class ColourBy { Height, ForceDensity, DualLength };
+  using ColourBy = ffgui::ColourBy;
 
   explicit ShellView(QWidget* parent = nullptr);
   ~ShellView() override;
@@ -43,7 +35,7 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void clear();
   bool hasResult() const { return outcome_ != nullptr; }
 
-  ColourBy colourBy() const { return colour_by_; }
+  ColourBy colourBy() const { return settings_.colour_by; }
   void setColourBy(ColourBy c);
   void setShowMembers(bool on);
   void setShowReactions(bool on);
@@ -66,29 +58,19 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void keyPressEvent(QKeyEvent*) override;
 
  private:
-  struct Vertex {
-    float p[3], n[3], c[3];
-  };
   class Overlay;
-  void rebuild();
+  void changed();  // the scene must be rebuilt
   void upload();
   void paintOverlay(QPainter& painter);
   Overlay* overlay_ = nullptr;
   QMatrix4x4 viewMatrix() const;
   QMatrix4x4 projectionMatrix() const;
+  bool packed() const { return packing_ && packing_->V.rows() > 0; }
 
   SolveOutcomePtr outcome_;
   std::shared_ptr<const PackingDisplay> packing_;
-  QString unit_ = "m";
-  ColourBy colour_by_ = ColourBy::Height;
-  bool show_members_ = true, show_reactions_ = true, show_supports_ = true, show_spheres_ = true,
-       show_incircles_ = true;
-  ColourScale scale_;
-  bool have_scale_ = false;
-  int reaction_stride_ = 1;
-
-  std::vector<Vertex> triangles_;   // lit triangle list
-  std::vector<Vertex> lines_;       // unlit line list
+  ShellSceneSettings settings_;
+  ShellScene scene_;
   bool dirty_ = true;
   bool gl_ready_ = false;
   std::unique_ptr<QOpenGLShaderProgram> program_;

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -30,19 +31,15 @@ int fail(const QString& message) {
   return 1;
 }
 
-}  // namespace
+// The command line, as given (an option that was not given: nullopt).
+struct CommandLine {
+  std::optional<QString> open, size, colour, plan_zoom;
+  QString screenshot, view;
+  bool run = false, pack = false, quit = false;
+  bool scripted() const { return run || !screenshot.isEmpty() || quit; }
+};
 
-int main(int argc, char** argv) {
-  QSurfaceFormat format;
-  format.setVersion(3, 3);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  format.setSamples(4);
-  QSurfaceFormat::setDefaultFormat(format);
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("formfinding");
-  QApplication::setApplicationName("formfind-gui");
-
+CommandLine parseCommandLine(const QApplication& app) {
   QCommandLineParser parser;
   parser.setApplicationDescription("Self-supporting shells from weighted triangulations (de Goes et al. 2014).");
   parser.addHelpOption();
@@ -58,84 +55,127 @@ int main(int argc, char** argv) {
                                "F,X,Y");
   parser.addOptions({open, run, pack, shot, quit, view, size, colour, plan_zoom});
   parser.process(app);
+  const auto given = [&parser](const QCommandLineOption& o) {
+    return parser.isSet(o) ? std::optional<QString>(parser.value(o)) : std::nullopt;
+  };
+  return CommandLine{given(open),         given(size),        given(colour),      given(plan_zoom),
+                     parser.value(shot),  parser.value(view), parser.isSet(run),  parser.isSet(pack),
+                     parser.isSet(quit)};
+}
 
-  ffgui::MainWindow window;
-  const bool scripted = parser.isSet(run) || parser.isSet(shot) || parser.isSet(quit);
-  window.setScriptMode(scripted);
-  window.setViewLayout(parser.value(view));
-  if (parser.isSet(size)) {
-    const QStringList wh = parser.value(size).split('x');
+// --size and --colour. Returns false for an unknown colouring.
+bool configureWindow(ffgui::MainWindow& window, const CommandLine& c) {
+  window.setScriptMode(c.scripted());
+  window.setViewLayout(c.view);
+  if (c.size) {
+    const QStringList wh = c.size->split('x');
     if (wh.size() == 2) window.resize(wh[0].toInt(), wh[1].toInt());
   }
-  if (parser.isSet(colour)) {
-    const QString c = parser.value(colour);
-    if (c == "force-density") window.shellView()->setColourBy(ffgui::ShellView::ColourBy::ForceDensity);
-    else if (c == "dual-length") window.shellView()->setColourBy(ffgui::ShellView::ColourBy::DualLength);
-    else if (c != "height") return fail("--colour must be height, force-density or dual-length");
+  if (c.colour) {
+    if (*c.colour == "force-density") window.shellView()->setColourBy(ffgui::ShellView::ColourBy::ForceDensity);
+    else if (*c.colour == "dual-length") window.shellView()->setColourBy(ffgui::ShellView::ColourBy::DualLength);
+    else if (*c.colour != "height") return false;
   }
-  window.show();
+  return true;
+}
 
-  if (parser.isSet(open) && !window.openProject(parser.value(open))) {
-    if (scripted) return 1;
+// --plan-zoom F,X,Y: three finite numbers, F > 0 (a typo must not silently give another picture).
+// Returns false for anything else.
+bool parsePlanZoom(const QString& text, std::array<double, 3>& v) {
+  const QStringList parts = text.split(',', Qt::SkipEmptyParts);
+  bool ok = parts.size() == 3;
+  for (int k = 0; ok && k < 3; ++k) {
+    v[k] = parts[k].toDouble(&ok);
+    ok = ok && std::isfinite(v[k]);
   }
-  const QString screenshot = parser.value(shot);
-  const bool do_quit = parser.isSet(quit);
-  // --plan-zoom F,X,Y: three finite numbers, F > 0 (a typo must not silently give another picture).
-  std::optional<std::array<double, 3>> zoom;
-  if (parser.isSet(plan_zoom)) {
-    const QStringList parts = parser.value(plan_zoom).split(',', Qt::SkipEmptyParts);
-    std::array<double, 3> v{};
-    bool ok = parts.size() == 3;
-    for (int k = 0; ok && k < 3; ++k) {
-      v[k] = parts[k].toDouble(&ok);
-      ok = ok && std::isfinite(v[k]);
+  return ok && v[0] > 0;
+}
+
+using Zoom = std::optional<std::array<double, 3>>;
+
+// The last scripted step: zoom the plan, let the views render the result, save the screenshot and
+// quit with *exit_code.
+void finish(ffgui::MainWindow& window, const QString& screenshot, bool do_quit, const Zoom& zoom,
+            const std::shared_ptr<int>& exit_code) {
+  if (zoom) window.planView()->zoomAt(QPointF((*zoom)[1], (*zoom)[2]), (*zoom)[0]);
+  QTimer::singleShot(300, &window, [&window, screenshot, do_quit, exit_code] {
+    if (!screenshot.isEmpty()) {
+      const QImage image = window.grab().toImage();
+      if (image.isNull() || !image.save(screenshot)) {
+        fail("cannot write the screenshot " + screenshot);
+        return;
+      }
+      std::cout << "formfind-gui: screenshot " << screenshot.toStdString() << " (" << image.width() << "x"
+                << image.height() << ")" << std::endl;
     }
-    if (!ok || !(v[0] > 0)) return fail("--plan-zoom needs F,X,Y: three numbers, the factor F > 0 (e.g. 2,0.5,0)");
+    if (do_quit) QCoreApplication::exit(*exit_code);
+  });
+}
+
+// --run: solve (and with --pack, pack) once the event loop runs, then finish.
+void scriptSolve(ffgui::MainWindow& window, bool do_pack, const std::function<void()>& done,
+                 const std::shared_ptr<int>& exit_code) {
+  QObject::connect(&window, &ffgui::MainWindow::solveFinished, &window,
+                   [&window, done, do_pack, exit_code](bool ok, const QString& message) {
+                     if (!ok) {
+                       fail("solve failed: " + message);
+                       return;
+                     }
+                     if (window.outcome() && !window.outcome()->result.converged) {
+                       std::cerr << "formfind-gui: the shell is not converged: " << message.toStdString() << std::endl;
+                       *exit_code = 2;
+                     }
+                     if (do_pack) window.runPacking();
+                     else done();
+                   });
+  QObject::connect(&window, &ffgui::MainWindow::packingFinished, &window, [done](bool ok, const QString& message) {
+    if (!ok) {
+      fail("packing failed: " + message);
+      return;
+    }
+    done();
+  });
+  QTimer::singleShot(0, &window, &ffgui::MainWindow::solve);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setSamples(4);
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("formfinding");
+  QApplication::setApplicationName("formfind-gui");
+  const CommandLine c = parseCommandLine(app);
+
+  ffgui::MainWindow window;
+  if (!configureWindow(window, c)) return fail("--colour must be height, force-density or dual-length");
+  window.show();
+  if (c.open && !window.openProject(*c.open)) {
+    if (c.scripted()) return 1;
+  }
+  Zoom zoom;
+  if (c.plan_zoom) {
+    std::array<double, 3> v{};
+    if (!parsePlanZoom(*c.plan_zoom, v))
+      return fail("--plan-zoom needs F,X,Y: three numbers, the factor F > 0 (e.g. 2,0.5,0)");
     zoom = v;
   }
   auto exit_code = std::make_shared<int>(0);  // 2: a shell came back, but not converged
-  auto finish = [&window, screenshot, do_quit, zoom, exit_code]() {
-    if (zoom) window.planView()->zoomAt(QPointF((*zoom)[1], (*zoom)[2]), (*zoom)[0]);
-    // Let the views render the result before grabbing the window.
-    QTimer::singleShot(300, &window, [&window, screenshot, do_quit, exit_code] {
-      if (!screenshot.isEmpty()) {
-        const QImage image = window.grab().toImage();
-        if (image.isNull() || !image.save(screenshot)) {
-          fail("cannot write the screenshot " + screenshot);
-          return;
-        }
-        std::cout << "formfind-gui: screenshot " << screenshot.toStdString() << " (" << image.width() << "x"
-                  << image.height() << ")" << std::endl;
-      }
-      if (do_quit) QCoreApplication::exit(*exit_code);
-    });
+  const QString screenshot = c.screenshot;
+  const bool do_quit = c.quit;
+  const auto done = [&window, screenshot, do_quit, zoom, exit_code] {
+    finish(window, screenshot, do_quit, zoom, exit_code);
   };
-  if (parser.isSet(run)) {
-    if (!parser.isSet(open)) return fail("--run needs --open PROJECT");
-    const bool do_pack = parser.isSet(pack);
-    QObject::connect(&window, &ffgui::MainWindow::solveFinished, &window,
-                     [&window, finish, do_pack, exit_code](bool ok, const QString& message) {
-                       if (!ok) {
-                         fail("solve failed: " + message);
-                         return;
-                       }
-                       if (window.outcome() && !window.outcome()->result.converged) {
-                         std::cerr << "formfind-gui: the shell is not converged: " << message.toStdString() << std::endl;
-                         *exit_code = 2;
-                       }
-                       if (do_pack) window.runPacking();
-                       else finish();
-                     });
-    QObject::connect(&window, &ffgui::MainWindow::packingFinished, &window, [finish](bool ok, const QString& message) {
-      if (!ok) {
-        fail("packing failed: " + message);
-        return;
-      }
-      finish();
-    });
-    QTimer::singleShot(0, &window, &ffgui::MainWindow::solve);
+  if (c.run) {
+    if (!c.open) return fail("--run needs --open PROJECT");
+    scriptSolve(window, c.pack, done, exit_code);
   } else if (!screenshot.isEmpty() || do_quit) {
-    finish();
+    done();
   }
   return app.exec();
 }

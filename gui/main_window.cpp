@@ -126,7 +126,22 @@ MainWindow::~MainWindow() {
 }
 
 void MainWindow::buildMenus() {
-  // --- File ---
+  buildFileMenu();
+  buildEditMenu();
+  buildViewMenu();
+  buildSolveMenu();
+  buildHelpMenu();
+  QToolBar* tools = addToolBar(tr("Main"));
+  tools->setObjectName("main_toolbar");
+  tools->addAction(undo_action_);
+  tools->addAction(redo_action_);
+  tools->addSeparator();
+  tools->addAction(solve_action_);
+  tools->addAction(cancel_action_);
+  tools->addAction(pack_action_);
+}
+
+void MainWindow::buildFileMenu() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("New from &plan mesh..."), this, &MainWindow::newFromPlan);
   file->addAction(tr("New from &outline..."), this, &MainWindow::newFromOutline);
@@ -149,19 +164,21 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   updateRecentMenu();
+}
 
-  // --- Edit ---
+void MainWindow::buildEditMenu() {
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  QAction* undo = undo_->createUndoAction(this, tr("&Undo"));
-  undo->setShortcut(QKeySequence::Undo);
-  undo->setObjectName("undo");
-  QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
-  redo->setShortcut(QKeySequence::Redo);
-  redo->setObjectName("redo");
-  edit->addAction(undo);
-  edit->addAction(redo);
+  undo_action_ = undo_->createUndoAction(this, tr("&Undo"));
+  undo_action_->setShortcut(QKeySequence::Undo);
+  undo_action_->setObjectName("undo");
+  redo_action_ = undo_->createRedoAction(this, tr("&Redo"));
+  redo_action_->setShortcut(QKeySequence::Redo);
+  redo_action_->setObjectName("redo");
+  edit->addAction(undo_action_);
+  edit->addAction(redo_action_);
+}
 
-  // --- View ---
+void MainWindow::buildViewMenu() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QMenu* plan_layers = view->addMenu(tr("Plan &layers"));
   const std::pair<PlanView::Layer, const char*> layers[] = {
@@ -210,8 +227,9 @@ void MainWindow::buildMenus() {
   view->addAction(tr("Plan and shell"), this, [this] { setViewLayout("both"); });
   view->addAction(tr("Plan only"), this, [this] { setViewLayout("plan"); });
   view->addAction(tr("Shell only"), this, [this] { setViewLayout("shell"); });
+}
 
-  // --- Solve ---
+void MainWindow::buildSolveMenu() {
   QMenu* solve = menuBar()->addMenu(tr("&Solve"));
   solve_action_ = solve->addAction(tr("&Solve"), this, &MainWindow::solve);
   solve_action_->setShortcut(Qt::Key_F5);
@@ -223,7 +241,9 @@ void MainWindow::buildMenus() {
   pack_action_ = solve->addAction(tr("Sphere &packing of the shell"), this, &MainWindow::runPacking);
   pack_action_->setObjectName("pack_action");
   pack_action_->setEnabled(false);
+}
 
+void MainWindow::buildHelpMenu() {
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&About"), this, [this] {
     QMessageBox::about(this, tr("About formfind-gui"),
@@ -231,15 +251,6 @@ void MainWindow::buildMenus() {
                           "(de Goes, Memari, Mullen, Desbrun 2014, §6.1, §6.3).<br>"
                           "Loads are forces in kN, lengths in the project's unit."));
   });
-
-  QToolBar* tools = addToolBar(tr("Main"));
-  tools->setObjectName("main_toolbar");
-  tools->addAction(undo);
-  tools->addAction(redo);
-  tools->addSeparator();
-  tools->addAction(solve_action_);
-  tools->addAction(cancel_action_);
-  tools->addAction(pack_action_);
 }
 
 QAction* MainWindow::exportAction(const QString& format) const {
@@ -403,10 +414,7 @@ void MainWindow::solve() {
   job_->start("solve", [shared, revision, dir](const BackgroundJob::Report& report) -> std::any {
     return runSolve(*shared, revision, dir, report);
   });
-  params_->setSolving(true);
-  solve_action_->setEnabled(false);
-  cancel_action_->setEnabled(true);
-  pack_action_->setEnabled(false);
+  setBusy(true);
   status_label_->setText(tr("Solving (%1)...").arg(ff::toString(doc_->method())));
 }
 
@@ -416,11 +424,15 @@ void MainWindow::runPacking() {
   job_->start("packing", [solved](const BackgroundJob::Report& report) -> std::any {
     return std::make_shared<PackingOutcome>(ffgui::runPacking(*solved, 30, report));
   });
-  params_->setSolving(true);
-  solve_action_->setEnabled(false);
-  cancel_action_->setEnabled(true);
-  pack_action_->setEnabled(false);
+  setBusy(true);
   status_label_->setText(tr("Sphere packing..."));
+}
+
+void MainWindow::setBusy(bool busy) {
+  params_->setSolving(busy);
+  solve_action_->setEnabled(!busy);
+  cancel_action_->setEnabled(busy);
+  pack_action_->setEnabled(!busy && outcome_ != nullptr);
 }
 
 void MainWindow::cancelJob() {
@@ -435,9 +447,7 @@ void MainWindow::jobProgress(const QString& stage, int iteration, double error) 
 }
 
 void MainWindow::jobSucceeded() {
-  params_->setSolving(false);
-  solve_action_->setEnabled(true);
-  cancel_action_->setEnabled(false);
+  setBusy(false);
   if (job_->name() == "solve") {
     auto outcome = std::any_cast<SolveOutcomePtr>(job_->result());
     setOutcome(outcome);
@@ -452,7 +462,6 @@ void MainWindow::jobSucceeded() {
     emit solveFinished(true, msg);
   } else {
     auto packing = std::any_cast<std::shared_ptr<PackingOutcome>>(job_->result());
-    pack_action_->setEnabled(true);
     shell_->setPacking(packing->display);
     packing_report_ = packing->report;
     results_->setPackingReport(packing->report);
@@ -467,10 +476,7 @@ void MainWindow::jobSucceeded() {
 }
 
 void MainWindow::jobFailed(const QString& message) {
-  params_->setSolving(false);
-  solve_action_->setEnabled(true);
-  cancel_action_->setEnabled(false);
-  pack_action_->setEnabled(outcome_ != nullptr);
+  setBusy(false);
   const bool solving = job_->name() == "solve";
   params_->setStatusText(solving ? tr("The solve failed: %1").arg(message) : tr("The packing failed: %1").arg(message));
   status_label_->setText(tr("Failed: %1").arg(message));
@@ -480,10 +486,7 @@ void MainWindow::jobFailed(const QString& message) {
 }
 
 void MainWindow::jobCancelled() {
-  params_->setSolving(false);
-  solve_action_->setEnabled(true);
-  cancel_action_->setEnabled(false);
-  pack_action_->setEnabled(outcome_ != nullptr);
+  setBusy(false);
   params_->setStatusText(tr("Cancelled."));
   status_label_->setText(tr("Cancelled."));
   if (job_->name() == "solve") emit solveFinished(false, tr("cancelled"));

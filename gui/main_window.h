@@ -73,7 +73,15 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent*) override;
 
  private:
-  void buildMenus();
+  void buildMenus();  // the menus below and the tool bar
+  void buildFileMenu();
+  void buildEditMenu();
+  void buildViewMenu();
+  void buildSolveMenu();
+  void buildHelpMenu();
+  // While a job runs: Solve and Sphere packing disabled, Cancel enabled (and the panel's buttons);
+  // afterwards the reverse, Sphere packing only with a result to pack.
+  void setBusy(bool busy);
   void showError(const QString& title, const QString& message);
   bool maybeSave();
   void updateTitle();
@@ -104,6 +112,8 @@ class MainWindow : public QMainWindow {
   QLabel* status_label_;
   QMenu* recent_menu_ = nullptr;
   QMenu* export_menu_ = nullptr;
+  QAction* undo_action_ = nullptr;
+  QAction* redo_action_ = nullptr;
   QAction* solve_action_ = nullptr;
   QAction* cancel_action_ = nullptr;
   QAction* pack_action_ = nullptr;

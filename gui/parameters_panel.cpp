@@ -26,8 +26,25 @@ namespace ffgui {
 ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanView* plan, QWidget* parent)
     : QWidget(parent), doc_(doc), undo_(undo), plan_(plan) {
   auto* layout = new QVBoxLayout(this);
+  layout->addWidget(buildShellGroup());
+  connectShellGroup();
+  layout->addWidget(buildToolsGroup());
+  summary_ = new QLabel(this);
+  summary_->setObjectName("plan_summary");
+  summary_->setWordWrap(true);
+  layout->addWidget(summary_);
+  layout->addWidget(buildSolveGroup());
+  layout->addStretch(1);
+  connect(solve_, &QPushButton::clicked, this, &ParametersPanel::solveRequested);
+  connect(cancel_, &QPushButton::clicked, this, &ParametersPanel::cancelRequested);
+  connect(doc_, &ProjectDocument::reset, this, &ParametersPanel::refresh);
+  connect(doc_, &ProjectDocument::parametersChanged, this, &ParametersPanel::refresh);
+  connect(doc_, &ProjectDocument::supportsChanged, this, &ParametersPanel::refresh);
+  connect(doc_, &ProjectDocument::loadsChanged, this, &ParametersPanel::refresh);
+  refresh();
+}
 
-  // --- shell parameters ---
+QGroupBox* ParametersPanel::buildShellGroup() {
   auto* shell = new QGroupBox(tr("Shell"), this);
   auto* form = new QFormLayout(shell);
   h_auto_ = new QRadioButton(tr("auto"), shell);
@@ -70,8 +87,11 @@ ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanVie
   method_help_->setWordWrap(true);
   method_help_->setStyleSheet("color: #555;");
   form->addRow(method_help_);
-  layout->addWidget(shell);
+  return shell;
 
+}
+
+void ParametersPanel::connectShellGroup() {
   connect(h_auto_, &QRadioButton::toggled, this, [this](bool on) {
     if (updating_ || !on) return;
     undo_->push(SetParameterCommand::setH(doc_, std::nullopt));
@@ -105,8 +125,9 @@ ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanVie
     if (updating_) return;
     undo_->push(SetParameterCommand::setMethod(doc_, static_cast<ff::CompressionMethod>(method_->currentData().toInt())));
   });
+}
 
-  // --- edit tools ---
+QGroupBox* ParametersPanel::buildToolsGroup() {
   auto* tools = new QGroupBox(tr("Edit the plan"), this);
   auto* tform = new QFormLayout(tools);
   tools_ = new QButtonGroup(this);
@@ -146,14 +167,11 @@ ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanVie
   auto* hint = new QLabel(tr("Wheel: zoom · right drag: pan · F or double click: fit"), tools);
   hint->setStyleSheet("color: #555;");
   tform->addRow(hint);
-  layout->addWidget(tools);
+  return tools;
 
-  summary_ = new QLabel(this);
-  summary_->setObjectName("plan_summary");
-  summary_->setWordWrap(true);
-  layout->addWidget(summary_);
+}
 
-  // --- solve ---
+QGroupBox* ParametersPanel::buildSolveGroup() {
   auto* solve = new QGroupBox(tr("Solve"), this);
   auto* sl = new QVBoxLayout(solve);
   auto* brow = new QHBoxLayout;
@@ -174,16 +192,7 @@ ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanVie
   progress_label_ = new QLabel(tr("Ready."), solve);
   progress_label_->setWordWrap(true);
   sl->addWidget(progress_label_);
-  layout->addWidget(solve);
-  layout->addStretch(1);
-  connect(solve_, &QPushButton::clicked, this, &ParametersPanel::solveRequested);
-  connect(cancel_, &QPushButton::clicked, this, &ParametersPanel::cancelRequested);
-
-  connect(doc_, &ProjectDocument::reset, this, &ParametersPanel::refresh);
-  connect(doc_, &ProjectDocument::parametersChanged, this, &ParametersPanel::refresh);
-  connect(doc_, &ProjectDocument::supportsChanged, this, &ParametersPanel::refresh);
-  connect(doc_, &ProjectDocument::loadsChanged, this, &ParametersPanel::refresh);
-  refresh();
+  return solve;
 }
 
 void ParametersPanel::pushH() {
@@ -258,12 +267,10 @@ void ParametersPanel::setSolving(bool solving) {
   }
 }
 
+void ParametersPanel::setStatusText(const QString& text) { progress_label_->setText(text); }
+
 void ParametersPanel::setProgress(const QString& stage, int iteration, double error) {
   progress_label_->setText(tr("%1: iteration %2, error %3").arg(stage).arg(iteration).arg(formatNumber(error)));
 }
 
-}  // namespace ffgui
-
-namespace ffgui {
-void ParametersPanel::setStatusText(const QString& text) { progress_label_->setText(text); }
 }  // namespace ffgui

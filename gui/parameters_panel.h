@@ -9,6 +9,7 @@ class QButtonGroup;
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QGroupBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -41,6 +42,11 @@ class ParametersPanel : public QWidget {
   void cancelRequested();
 
  private:
+  // The three groups of the panel (they set the member widgets below).
+  QGroupBox* buildShellGroup();
+  void connectShellGroup();  // H, rise and method edits become undo commands
+  QGroupBox* buildToolsGroup();
+  QGroupBox* buildSolveGroup();
   void pushH();
   void pushRise();
 

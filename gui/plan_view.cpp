@@ -146,14 +146,32 @@ void PlanView::render(QImage& image) const {
                tr("No project.\nFile > Open a project, or File > New from a plan mesh or an outline."));
     return;
   }
+  // The steps share one painter: each leaves its pen, brush and font to the next.
   QPainter p(&image);
   const Eigen::MatrixX3d& V = doc_->planVertices();
-  const Eigen::MatrixX3i& F = doc_->planFaces();
   std::vector<QPointF> S(V.rows());
   for (Eigen::Index i = 0; i < V.rows(); ++i) S[i] = toScreen(V(i, 0), V(i, 1));
   const double edge_px = doc_->meanEdgeLength() * scale_;
+  const ColourScale load_scale = drawFaces(p, S);
+  p.setRenderHint(QPainter::Antialiasing, true);
+  if (layer(Mesh) && edge_px > 3) drawEdges(p, S, edge_px);  // hidden when denser than 3 px
+  const bool have_result = outcome_ && outcome_->result.has_solve_data &&
+                           outcome_->result.numVertices() == doc_->numVertices();
+  if (have_result && layer(Weights)) drawWeights(p, S);
+  if (have_result && layer(ForceDiagram)) drawForceDiagram(p, edge_px);
+  if (layer(Supports)) drawSupports(p, S, edge_px);
+  drawPointLoads(p, S);
+  const int width = image.width() / image.devicePixelRatio();
+  if (layer(Legend)) drawLegends(p, width, load_scale, have_result);
+  if (have_result && outcome_->document_revision != doc_->revision()) {
+    p.setPen(QColor(160, 80, 0));
+    p.drawText(QPointF(10, 20), tr("Result out of date: the project changed since the solve (Solve again)."));
+  }
+  drawScaleBar(p, image.height() / image.devicePixelRatio() - 16);
+}
 
-  // Load map: faces filled with the mean intensity of their vertices.
+ColourScale PlanView::drawFaces(QPainter& p, const std::vector<QPointF>& S) const {
+  const Eigen::MatrixX3i& F = doc_->planFaces();
   ColourScale load_scale;
   const Eigen::VectorXd q = doc_->loadIntensity();
   if (layer(Loads)) {
@@ -176,140 +194,129 @@ void PlanView::render(QImage& image) const {
       p.drawPolygon(tri, 3);
     }
   }
-  p.setRenderHint(QPainter::Antialiasing, true);
+  return load_scale;
+}
 
-  // Mesh edges (hidden when they would be denser than 3 px).
+void PlanView::drawEdges(QPainter& p, const std::vector<QPointF>& S, double edge_px) const {
+  // A current result's triangulation (after flips) in place of the plan's.
   const bool current_result = outcome_ && outcome_->document_revision == doc_->revision() &&
                               outcome_->result.numVertices() == doc_->numVertices() && !result_edges_.empty();
-  if (layer(Mesh) && edge_px > 3) {
-    const std::vector<std::pair<int, int>>& edges = current_result ? result_edges_ : edges_;
-    std::vector<QLineF> lines;
-    lines.reserve(edges.size());
-    for (const auto& e : edges) lines.emplace_back(S[e.first], S[e.second]);
-    p.setPen(QPen(QColor(110, 110, 110, 120), edge_px > 12 ? 0.9 : 0.6));
-    p.drawLines(lines.data(), static_cast<int>(lines.size()));
-  }
+  const std::vector<std::pair<int, int>>& edges = current_result ? result_edges_ : edges_;
+  std::vector<QLineF> lines;
+  lines.reserve(edges.size());
+  for (const auto& e : edges) lines.emplace_back(S[e.first], S[e.second]);
+  p.setPen(QPen(QColor(110, 110, 110, 120), edge_px > 12 ? 0.9 : 0.6));
+  p.drawLines(lines.data(), static_cast<int>(lines.size()));
+}
 
-  const bool have_result = outcome_ && outcome_->result.has_solve_data &&
-                           outcome_->result.numVertices() == doc_->numVertices();
-  // Weights: circles of radius sqrt|w| (plan units), blue for w > 0, red for w < 0.
-  if (have_result && layer(Weights)) {
-    // Outlines only: where |w| exceeds the squared edge length the circles overlap, and fills
-    // would pile up into a blot.
-    const Eigen::VectorXd& w = outcome_->result.weight;
-    const QPen pos_pen(QColor(20, 70, 200, 150), 0.8), neg_pen(QColor(210, 30, 30, 150), 0.8);
+void PlanView::drawWeights(QPainter& p, const std::vector<QPointF>& S) const {
+  // Outlines only: where |w| exceeds the squared edge length the circles overlap, and fills
+  // would pile up into a blot.
+  const Eigen::VectorXd& w = outcome_->result.weight;
+  const QPen pos_pen(QColor(20, 70, 200, 150), 0.8), neg_pen(QColor(210, 30, 30, 150), 0.8);
+  p.setBrush(Qt::NoBrush);
+  for (Eigen::Index i = 0; i < w.size(); ++i) {
+    if (w[i] == 0) continue;
+    const double r = std::sqrt(std::abs(w[i])) * scale_;
+    if (r < 0.5) continue;
+    p.setPen(w[i] > 0 ? pos_pen : neg_pen);
+    p.drawEllipse(S[i], r, r);
+  }
+}
+
+void PlanView::drawForceDiagram(QPainter& p, double edge_px) const {
+  const ffgui::ForceDiagram& fd = outcome_->force_diagram;
+  std::vector<QLineF> pos, neg;
+  pos.reserve(fd.segments.size());
+  for (size_t k = 0; k < fd.segments.size(); ++k) {
+    const QLineF& l = fd.segments[k];
+    const QLineF s(toScreen(l.p1().x(), l.p1().y()), toScreen(l.p2().x(), l.p2().y()));
+    (fd.negative[k] ? neg : pos).push_back(s);
+  }
+  p.setPen(QPen(QColor(10, 90, 40), edge_px > 12 ? 1.4 : 0.9));
+  p.drawLines(pos.data(), static_cast<int>(pos.size()));
+  p.setPen(QPen(QColor(220, 0, 0), 1.8));
+  p.drawLines(neg.data(), static_cast<int>(neg.size()));
+}
+
+void PlanView::drawSupports(QPainter& p, const std::vector<QPointF>& S, double edge_px) const {
+  const std::vector<bool>& sup = doc_->supports();
+  const std::vector<bool>& bnd = doc_->boundary();
+  const double r = std::clamp(0.18 * edge_px, 2.0, 5.0);
+  p.setPen(QPen(QColor(90, 0, 0), 0.8));
+  p.setBrush(QColor(220, 30, 30));
+  for (size_t i = 0; i < S.size(); ++i) {
+    if (!sup[i]) continue;
+    const double ri = bnd[i] ? r : r + 2;
+    p.drawRect(QRectF(S[i].x() - ri, S[i].y() - ri, 2 * ri, 2 * ri));
+  }
+}
+
+void PlanView::drawPointLoads(QPainter& p, const std::vector<QPointF>& S) const {
+  QFont font = p.font();
+  font.setPointSizeF(8);
+  p.setFont(font);
+  for (const ff::PointLoad& pl : doc_->pointLoads()) {
+    if (pl.vertex < 0 || pl.vertex >= static_cast<int>(S.size())) continue;
+    const QPointF c = S[pl.vertex];
+    p.setPen(QPen(QColor(230, 120, 0), 2));
+    p.setBrush(QColor(255, 200, 80));
+    p.drawEllipse(c, 6, 6);
+    p.drawLine(c + QPointF(-4, -4), c + QPointF(4, 4));
+    p.drawLine(c + QPointF(-4, 4), c + QPointF(4, -4));
+    p.setPen(QColor(120, 60, 0));
+    p.drawText(c + QPointF(8, -8), formatNumber(pl.load) + " kN");
+  }
+}
+
+void PlanView::drawLegends(QPainter& p, int width, const ColourScale& load_scale, bool have_result) const {
+  int y = 10;
+  if (layer(Loads)) {
+    drawLegend(p, QRect(width - 130, y, 120, 170), load_scale);
+    y += 190;
+  }
+  if (!have_result || !(layer(ForceDiagram) || layer(Weights))) return;
+  const int x = width - 170;
+  QFont font = p.font();
+  font.setPointSizeF(9);
+  p.setFont(font);
+  const int lines = 2 + (layer(Weights) ? 2 : 0);
+  p.setPen(QColor(0, 0, 0, 60));
+  p.setBrush(QColor(255, 255, 255, 215));
+  p.drawRoundedRect(QRect(x, y, 160, 18 * lines + 8), 4, 4);
+  int row = y + 16;
+  auto key = [&](const QColor& c, bool circle, const QString& text) {
+    p.setPen(QPen(c, 2));
     p.setBrush(Qt::NoBrush);
-    for (Eigen::Index i = 0; i < w.size(); ++i) {
-      if (w[i] == 0) continue;
-      const double r = std::sqrt(std::abs(w[i])) * scale_;
-      if (r < 0.5) continue;
-      p.setPen(w[i] > 0 ? pos_pen : neg_pen);
-      p.drawEllipse(S[i], r, r);
-    }
+    if (circle) p.drawEllipse(QPointF(x + 16, row - 4), 5, 5);
+    else p.drawLine(x + 8, row - 4, x + 24, row - 4);
+    p.setPen(Qt::black);
+    p.drawText(x + 32, row, text);
+    row += 18;
+  };
+  if (layer(ForceDiagram)) {
+    key(QColor(10, 90, 40), false, tr("force diagram (l* ≥ 0)"));
+    key(QColor(220, 0, 0), false, tr("tension (l* < 0): %1").arg(outcome_->force_diagram.negative_count));
   }
-  // Force diagram: the orthogonal dual, dark for compression (l* >= 0), red for tension.
-  if (have_result && layer(ForceDiagram)) {
-    const ffgui::ForceDiagram& fd = outcome_->force_diagram;
-    std::vector<QLineF> pos, neg;
-    pos.reserve(fd.segments.size());
-    for (size_t k = 0; k < fd.segments.size(); ++k) {
-      const QLineF& l = fd.segments[k];
-      const QLineF s(toScreen(l.p1().x(), l.p1().y()), toScreen(l.p2().x(), l.p2().y()));
-      (fd.negative[k] ? neg : pos).push_back(s);
-    }
-    p.setPen(QPen(QColor(10, 90, 40), edge_px > 12 ? 1.4 : 0.9));
-    p.drawLines(pos.data(), static_cast<int>(pos.size()));
-    p.setPen(QPen(QColor(220, 0, 0), 1.8));
-    p.drawLines(neg.data(), static_cast<int>(neg.size()));
+  if (layer(Weights)) {
+    key(QColor(20, 70, 200), true, tr("weight > 0, radius √w"));
+    key(QColor(210, 30, 30), true, tr("weight < 0, radius √-w"));
   }
+}
 
-  // Supports: red squares; interior supports (pillars) larger.
-  if (layer(Supports)) {
-    const std::vector<bool>& sup = doc_->supports();
-    const std::vector<bool>& bnd = doc_->boundary();
-    const double r = std::clamp(0.18 * edge_px, 2.0, 5.0);
-    p.setPen(QPen(QColor(90, 0, 0), 0.8));
-    p.setBrush(QColor(220, 30, 30));
-    for (Eigen::Index i = 0; i < V.rows(); ++i) {
-      if (!sup[i]) continue;
-      const double ri = bnd[i] ? r : r + 2;
-      p.drawRect(QRectF(S[i].x() - ri, S[i].y() - ri, 2 * ri, 2 * ri));
-    }
-  }
-  // Point loads: downward arrows (seen from above: a circled cross) with their value.
-  {
-    QFont font = p.font();
-    font.setPointSizeF(8);
-    p.setFont(font);
-    for (const ff::PointLoad& pl : doc_->pointLoads()) {
-      if (pl.vertex < 0 || pl.vertex >= V.rows()) continue;
-      const QPointF c = S[pl.vertex];
-      p.setPen(QPen(QColor(230, 120, 0), 2));
-      p.setBrush(QColor(255, 200, 80));
-      p.drawEllipse(c, 6, 6);
-      p.drawLine(c + QPointF(-4, -4), c + QPointF(4, 4));
-      p.drawLine(c + QPointF(-4, 4), c + QPointF(4, -4));
-      p.setPen(QColor(120, 60, 0));
-      p.drawText(c + QPointF(8, -8), formatNumber(pl.load) + " kN");
-    }
-  }
-
-  // Legends and key.
-  if (layer(Legend)) {
-    int y = 10;
-    if (layer(Loads)) {
-      drawLegend(p, QRect(image.width() / image.devicePixelRatio() - 130, y, 120, 170), load_scale);
-      y += 190;
-    }
-    if (have_result && (layer(ForceDiagram) || layer(Weights))) {
-      const int x = image.width() / image.devicePixelRatio() - 170;
-      QFont font = p.font();
-      font.setPointSizeF(9);
-      p.setFont(font);
-      const int lines = 2 + (layer(Weights) ? 2 : 0);
-      p.setPen(QColor(0, 0, 0, 60));
-      p.setBrush(QColor(255, 255, 255, 215));
-      p.drawRoundedRect(QRect(x, y, 160, 18 * lines + 8), 4, 4);
-      int row = y + 16;
-      auto key = [&](const QColor& c, bool circle, const QString& text) {
-        p.setPen(QPen(c, 2));
-        p.setBrush(Qt::NoBrush);
-        if (circle) p.drawEllipse(QPointF(x + 16, row - 4), 5, 5);
-        else p.drawLine(x + 8, row - 4, x + 24, row - 4);
-        p.setPen(Qt::black);
-        p.drawText(x + 32, row, text);
-        row += 18;
-      };
-      if (layer(ForceDiagram)) {
-        key(QColor(10, 90, 40), false, tr("force diagram (l* ≥ 0)"));
-        key(QColor(220, 0, 0), false, tr("tension (l* < 0): %1").arg(outcome_->force_diagram.negative_count));
-      }
-      if (layer(Weights)) {
-        key(QColor(20, 70, 200), true, tr("weight > 0, radius √w"));
-        key(QColor(210, 30, 30), true, tr("weight < 0, radius √-w"));
-      }
-    }
-  }
-  if (have_result && outcome_->document_revision != doc_->revision()) {
-    p.setPen(QColor(160, 80, 0));
-    p.drawText(QPointF(10, 20), tr("Result out of date: the project changed since the solve (Solve again)."));
-  }
-  // Scale bar.
-  {
-    const double target_px = 120;
-    const double raw = target_px / scale_;
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    double len = mag;
-    for (double m : {1.0, 2.0, 5.0})
-      if (m * mag <= raw) len = m * mag;
-    const double px = len * scale_;
-    const double y = image.height() / image.devicePixelRatio() - 16;
-    p.setPen(QPen(Qt::black, 2));
-    p.drawLine(QPointF(14, y), QPointF(14 + px, y));
-    p.drawLine(QPointF(14, y - 4), QPointF(14, y + 4));
-    p.drawLine(QPointF(14 + px, y - 4), QPointF(14 + px, y + 4));
-    p.drawText(QPointF(20 + px, y + 4), formatNumber(len) + " " + doc_->lengthUnit());
-  }
+void PlanView::drawScaleBar(QPainter& p, double y) const {
+  const double target_px = 120;
+  const double raw = target_px / scale_;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double len = mag;
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * mag <= raw) len = m * mag;
+  const double px = len * scale_;
+  p.setPen(QPen(Qt::black, 2));
+  p.drawLine(QPointF(14, y), QPointF(14 + px, y));
+  p.drawLine(QPointF(14, y - 4), QPointF(14, y + 4));
+  p.drawLine(QPointF(14 + px, y - 4), QPointF(14 + px, y + 4));
+  p.drawText(QPointF(20 + px, y + 4), formatNumber(len) + " " + doc_->lengthUnit());
 }
 
 void PlanView::paintEvent(QPaintEvent*) {

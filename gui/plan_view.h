@@ -20,6 +20,7 @@
 #include "gui/colour_map.h"
 #include "gui/solve_outcome.h"
 
+class QPainter;
 class QUndoStack;
 
 namespace ffgui {
@@ -74,7 +75,17 @@ class PlanView : public QWidget {
  private:
   void documentReset();
   void invalidate();
+  // The cached picture: faces (load map), edges, weights, force diagram, supports, point loads,
+  // legends, the out-of-date note and the scale bar, in this order (later ones on top).
   void render(QImage& image) const;
+  ColourScale drawFaces(QPainter& p, const std::vector<QPointF>& screen) const;  // returns the load scale
+  void drawEdges(QPainter& p, const std::vector<QPointF>& screen, double edge_px) const;
+  void drawWeights(QPainter& p, const std::vector<QPointF>& screen) const;
+  void drawForceDiagram(QPainter& p, double edge_px) const;
+  void drawSupports(QPainter& p, const std::vector<QPointF>& screen, double edge_px) const;
+  void drawPointLoads(QPainter& p, const std::vector<QPointF>& screen) const;
+  void drawLegends(QPainter& p, int width, const ColourScale& load_scale, bool have_result) const;
+  void drawScaleBar(QPainter& p, double y) const;
   void paintDab(const QPointF& screen, bool subtract);
   void finishStroke();
   void clickPointLoad(int v, bool remove);

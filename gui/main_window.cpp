@@ -24,6 +24,7 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/export/export.h"
+#include "formfinding/io/packing_spec.h"
 #include "formfinding/plan/outline.h"
 #include "gui/background_job.h"
 #include "gui/colour_map.h"
@@ -420,9 +421,17 @@ void MainWindow::solve() {
 
 void MainWindow::runPacking() {
   if (!outcome_ || job_->isRunning()) return;
+  ff::PackingOptions options;
+  try {
+    options = ff::parsePackingSection(doc_->project().packing).options;
+  } catch (const std::exception& e) {
+    showError(tr("Cannot pack"), QString::fromUtf8(e.what()));
+    emit packingFinished(false, QString::fromUtf8(e.what()));
+    return;
+  }
   auto solved = outcome_;
-  job_->start("packing", [solved](const BackgroundJob::Report& report) -> std::any {
-    return std::make_shared<PackingOutcome>(ffgui::runPacking(*solved, 30, report));
+  job_->start("packing", [solved, options](const BackgroundJob::Report& report) -> std::any {
+    return std::make_shared<PackingOutcome>(ffgui::runPacking(*solved, options, report));
   });
   setBusy(true);
   status_label_->setText(tr("Sphere packing..."));
@@ -464,7 +473,7 @@ void MainWindow::jobSucceeded() {
     auto packing = std::any_cast<std::shared_ptr<PackingOutcome>>(job_->result());
     shell_->setPacking(packing->display);
     packing_report_ = packing->report;
-    results_->setPackingReport(packing->report);
+    results_->setPackingReport(packing->report, doc_->lengthUnit());
     params_->setStatusText(tr("packing %1 in %2 s, tangency %3")
                                .arg(packing->converged ? tr("converged") : tr("not converged"))
                                .arg(job_->seconds(), 0, 'f', 2)
@@ -509,7 +518,7 @@ void MainWindow::refreshResultsPanel() {
     return;
   }
   results_->setReport(outcome_->result.report, doc_->lengthUnit(), outcome_->document_revision != doc_->revision());
-  if (!packing_report_.is_null()) results_->setPackingReport(packing_report_);
+  if (!packing_report_.is_null()) results_->setPackingReport(packing_report_, doc_->lengthUnit());
 }
 
 void MainWindow::saveResultFolderDialog() {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <vector>
 
 namespace ffgui {
 
@@ -17,7 +18,7 @@ struct KeyInfo {
   const char* unit;  // "L" = length unit, "1/L", "F" = force; empty = none
 };
 
-const KeyInfo kSolveKeys[] = {
+const std::vector<KeyInfo> kSolveKeys = {
     {"method", "method", ""},
     {"converged", "converged", ""},
     {"message", "message", ""},
@@ -35,11 +36,27 @@ const KeyInfo kSolveKeys[] = {
     {"max_height", "max height", "L"},
 };
 
+// The packing report's figures first (ff::packingReport), then its settings.
+const std::vector<KeyInfo> kPackingKeys = {
+    {"converged", "converged", ""},
+    {"message", "message", ""},
+    {"tangency_max", "tangency max", ""},
+    {"tangency_rms", "tangency rms", ""},
+    {"tolerance", "tolerance", ""},
+    {"hausdorff", "hausdorff", "L"},
+    {"min_angle_deg", "min angle", "deg"},
+    {"folded_faces", "folded faces", ""},
+    {"iterations", "iterations", ""},
+    {"evaluations", "evaluations", ""},
+    {"seconds", "seconds", "s"},
+};
+
 QString unitText(const char* unit, const QString& L) {
   const QString u(unit);
   if (u == "L") return L;
   if (u == "1/L") return "1/" + L;
   if (u == "F") return "kN";
+  if (u == "s" || u == "deg") return u;
   return {};
 }
 
@@ -101,10 +118,9 @@ void ResultsPanel::fill(QFormLayout* form, const nlohmann::json& report, const Q
     form->addRow(label, l);
     shown[key] = true;
   };
-  if (prefix == "result_") {
-    for (const KeyInfo& k : kSolveKeys)
-      if (report.contains(k.key)) add(k.key, tr(k.label), unitText(k.unit, L), report[k.key]);
-  }
+  const bool solve = prefix == "result_";
+  for (const KeyInfo& k : solve ? kSolveKeys : kPackingKeys)
+    if (report.contains(k.key)) add(k.key, tr(k.label), unitText(k.unit, L), report[k.key]);
   for (auto it = report.begin(); it != report.end(); ++it) {
     if (shown.count(it.key())) continue;
     if (it.value().is_object()) {
@@ -126,10 +142,10 @@ void ResultsPanel::setReport(const nlohmann::json& report, const QString& length
   fill(form_, report, "result_", length_unit);
 }
 
-void ResultsPanel::setPackingReport(const nlohmann::json& report) {
+void ResultsPanel::setPackingReport(const nlohmann::json& report, const QString& length_unit) {
   packing_header_->setText(tr("<b>Sphere packing</b>"));
   packing_header_->setVisible(true);
-  fill(packing_form_, report, "packing_", QString());
+  fill(packing_form_, report, "packing_", length_unit);
 }
 
 }  // namespace ffgui

@@ -2,8 +2,11 @@
 // The results panel: the figures of the solve's report.json (method, H, stress scale,
 // convergence, iterations, flips, Ipopt status, tension edges, equilibrium and capacity
 // residuals, minimum dual length, total load and reaction, maximum height, timings), with units,
-// and the packing's figures when a packing ran. Each value label is named "result_<key>" so tests
-// and scripts can read it; formatReportValue() is the one formatting both use.
+// and the packing report's (ff::packingReport: convergence, tangency, Hausdorff distance, minimum
+// angle, folded faces, iterations, timing, then the settings) when a packing ran; the known keys
+// first, then the report's other keys as they are. Each value label is named "result_<key>"
+// ("packing_<key>") so tests and scripts can read it; formatReportValue() is the one formatting
+// both use.
 #include <QWidget>
 
 #include <nlohmann/json.hpp>
@@ -18,7 +21,7 @@ class ResultsPanel : public QWidget {
  public:
   explicit ResultsPanel(QWidget* parent = nullptr);
   void setReport(const nlohmann::json& report, const QString& length_unit, bool out_of_date);
-  void setPackingReport(const nlohmann::json& report);
+  void setPackingReport(const nlohmann::json& report, const QString& length_unit);
   void clear();
   // The text shown for a report value: numbers with 4 significant digits (exponent form for
   // small/large magnitudes), booleans yes/no, strings as they are.

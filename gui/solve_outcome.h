@@ -1,7 +1,8 @@
 #pragma once
 // What the views show after a solve: the result folder as read back (ff::ResultFolder: shell,
 // weights, stars, force densities, axial forces, reactions, report) plus the force diagram
-// derived from it. Built off the GUI thread (solve_job.h) and shared read-only afterwards.
+// derived from it, and the solve's own result (for the packing). Built off the GUI thread
+// (solve_runner.h) and shared read-only afterwards.
 #include <QLineF>
 #include <QString>
 
@@ -9,12 +10,14 @@
 #include <vector>
 
 #include "formfinding/io/result_folder_reader.h"
+#include "formfinding/shell/self_supporting.h"
 
 namespace ffgui {
 
 // The orthogonal dual of the weighted plan triangulation (de Goes et al. 2014, Fig. 1): one
-// segment per primal edge, between the weighted circumcentres of its two faces (on a boundary
-// edge: from the face's dual vertex to the edge's power point x_i + d_ij e_ij / l_ij). Its
+// segment per primal edge (ff::WeightedTriangulation::dualSegments), between the weighted
+// circumcentres of its two faces (on a boundary edge: from the face's dual vertex to the edge's
+// power point x_i + d_ij e_ij / l_ij), in the edge order of the plan's triangulation. Its
 // length is the dual length l*, i.e. the horizontal force of the member for unit stress scale:
 // this is the thrust network's force diagram, drawn in place (rotated by 90 degrees).
 struct ForceDiagram {
@@ -29,6 +32,7 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result);
 
 struct SolveOutcome {
   ff::ResultFolder result;
+  ff::SelfSupportingResult solved;  // the solve as computed, before writing: what a packing packs
   ForceDiagram force_diagram;
   QString result_dir;      // where the folder lives (a temporary folder unless saved)
   int document_revision = 0;  // the document revision it was solved for

@@ -1,15 +1,16 @@
 #pragma once
 // The GUI's calls into formfinding/ for its long operations, run on a BackgroundJob's thread.
-// No numerics here: solveSelfSupporting / packMesh do the work; this file only moves their
+// No numerics here: solveSelfSupporting / packSolvedShell do the work; this file only moves their
 // results into what the views show and into a result folder (so export reads exactly what the
 // CLI would write).
 #include <QString>
 
 #include <memory>
 
+#include "formfinding/packing/sphere_packing.h"
 #include "formfinding/shell/shell_problem.h"
 #include "gui/background_job.h"
-#include "gui/shell_view.h"
+#include "gui/shell_scene.h"
 #include "gui/solve_outcome.h"
 
 namespace ffgui {
@@ -24,13 +25,18 @@ SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QS
 
 struct PackingOutcome {
   std::shared_ptr<const PackingDisplay> display;
-  nlohmann::json report;
+  nlohmann::json report;  // ff::packingReport of the packing
   QString message;
   bool converged = false;
 };
 
-// Sphere packing of a solved shell (its supports held fixed, boundary vertices sliding on the
-// boundary); writes packed.obj and spheres.csv beside the solve's files in result_dir.
-PackingOutcome runPacking(const SolveOutcome& solve, int max_outer_iterations, const BackgroundJob::Report& report);
+// Sphere packing of a solved shell as `formfind pack --project` does it without --reequilibrate:
+// ff::packSolvedShell of solve.solved with `options` (the project's "packing" section; supports
+// and boundary corners pinned, boundary vertices sliding on the boundary), packed.obj and
+// spheres.csv written beside the solve's files in solve.result_dir (ff::writePackingFiles), the
+// report from ff::packingReport. Throws ff::Error for bad options, a failed write, or
+// "cancelled" after report() returned false.
+PackingOutcome runPacking(const SolveOutcome& solve, const ff::PackingOptions& options,
+                          const BackgroundJob::Report& report);
 
 }  // namespace ffgui

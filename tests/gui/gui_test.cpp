@@ -25,8 +25,11 @@
 #include <QtTest/QtTest>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -108,6 +111,32 @@ void onNextModal(std::function<void(QWidget*)> fill) {
     fill(modal);
   };
   QTimer::singleShot(50, *attempt);
+}
+
+// Writes DIR/outline.json (a polygon of the given corners, counter-clockwise) and DIR/project.json
+// meshing it at load time with max_edge 0.6 (small, so that packings are quick); returns the project.
+QString writeOutlineProject(const QTemporaryDir& dir, const std::vector<std::array<double, 2>>& corners) {
+  nlohmann::json outline = {{"outer", nlohmann::json::array()}};
+  for (const auto& c : corners) outline["outer"].push_back({c[0], c[1]});
+  std::ofstream(dir.filePath("outline.json").toStdString()) << outline.dump();
+  const nlohmann::json project = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.6}}},
+                                  {"loads", {{"uniform", 1.0}}}};
+  std::ofstream(dir.filePath("project.json").toStdString()) << project.dump();
+  return dir.filePath("project.json");
+}
+
+// Runs Solve > Sphere packing and waits for it; false when it failed.
+bool packAndWait(MainWindow& w, QString* message) {
+  QSignalSpy spy(&w, &MainWindow::packingFinished);
+  w.packAction()->trigger();
+  if (!spy.wait(600000)) return false;
+  *message = spy.at(0).at(1).toString();
+  return spy.at(0).at(0).toBool();
+}
+
+QByteArray fileBytes(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray("<cannot read " + path.toUtf8() + ">");
 }
 
 }  // namespace
@@ -487,30 +516,71 @@ class GuiTest : public QObject {
     QVERIFY(showAndOpen(w, QString()));
     // A small disk (outline meshed at load time) keeps the packing quick.
     QTemporaryDir dir;
-    {
-      nlohmann::json outline = {{"outer", nlohmann::json::array()}};
-      for (int k = 0; k < 24; ++k)
-        outline["outer"].push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
-      std::ofstream(dir.filePath("outline.json").toStdString()) << outline.dump();
-      const nlohmann::json project = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.6}}},
-                                      {"loads", {{"uniform", 1.0}}}};
-      std::ofstream(dir.filePath("project.json").toStdString()) << project.dump();
-    }
-    QVERIFY(w.openProject(dir.filePath("project.json")));
+    std::vector<std::array<double, 2>> disk;
+    for (int k = 0; k < 24; ++k) disk.push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
+    QVERIFY(w.openProject(writeOutlineProject(dir, disk)));
     QVERIFY(w.document()->numVertices() < 400);
     QString message;
     QVERIFY2(solveAndWait(w, &message), qPrintable(message));
     QVERIFY(w.packAction()->isEnabled());
-    QSignalSpy spy(&w, &MainWindow::packingFinished);
-    w.packAction()->trigger();
-    QVERIFY(spy.wait(600000));
-    QVERIFY2(spy.at(0).at(0).toBool(), qPrintable(spy.at(0).at(1).toString()));
+    QVERIFY2(packAndWait(w, &message), qPrintable(message));
     QVERIFY(QFile::exists(w.resultFolder() + "/spheres.csv"));
     QVERIFY(QFile::exists(w.resultFolder() + "/packed.obj"));
     auto* tangency = w.resultsPanel()->findChild<QLabel*>("packing_tangency_max");
     QVERIFY(tangency);
     QTest::qWait(100);
     QVERIFY(sampledColours(w.shellView()->grabFramebuffer(), 2).size() > 50);
+  }
+
+  // The window's packing of a solved shell is `formfind pack --project`'s on the same project:
+  // the same packed.obj and spheres.csv, the same report figures in the results panel. A square
+  // plan has boundary corners, which both pin (they would slide round the corner otherwise).
+  void packingMatchesCli() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w, QString()));
+    QTemporaryDir dir;
+    const QString project = writeOutlineProject(dir, {{-3, -3}, {3, -3}, {3, 3}, {-3, 3}});
+    QVERIFY(w.openProject(project));
+    QVERIFY(w.document()->numVertices() < 400);
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY2(packAndWait(w, &message), qPrintable(message));
+
+    QTemporaryDir out;
+    QProcess cli;
+    cli.start(FF_FORMFIND, {"pack", "--project", project, "-q", "-o", out.path()});
+    QVERIFY(cli.waitForFinished(600000));
+    QVERIFY2(cli.exitCode() == 0 || cli.exitCode() == 2, cli.readAllStandardError().constData());  // 2: not packed
+    for (const char* name : {"packed.obj", "spheres.csv"}) {
+      const QByteArray gui = fileBytes(w.resultFolder() + "/" + name), pack = fileBytes(out.filePath(name));
+      QVERIFY2(!gui.isEmpty() && gui == pack, name);
+    }
+    std::ifstream in(out.filePath("report.json").toStdString());
+    const nlohmann::json report = nlohmann::json::parse(in);
+    QCOMPARE(report.value("converged", false), cli.exitCode() == 0);
+    const std::pair<const char*, const char*> shown[] = {
+        {"converged", ""},     {"message", ""},         {"tangency_max", ""}, {"tangency_rms", ""},
+        {"hausdorff", " m"},   {"min_angle_deg", " deg"}, {"folded_faces", ""}, {"iterations", ""},
+        {"evaluations", ""},   {"pinned", ""},          {"method", ""},       {"solver", ""}};
+    for (const auto& [key, unit] : shown) {
+      auto* label = w.resultsPanel()->findChild<QLabel*>(QString("packing_") + key);
+      QVERIFY2(label, key);
+      QCOMPARE(label->text(), ResultsPanel::formatReportValue(report[key]) + unit);
+    }
+    // The square's corners stayed where the solve put them.
+    const Eigen::MatrixX3d& solved = w.outcome()->result.V;
+    std::ifstream spheres(out.filePath("spheres.csv").toStdString());
+    std::string line;
+    std::getline(spheres, line);  // header
+    int corners = 0;
+    for (int i = 0; std::getline(spheres, line); ++i) {
+      if (std::abs(std::abs(solved(i, 0)) - 3) > 1e-12 || std::abs(std::abs(solved(i, 1)) - 3) > 1e-12) continue;
+      double x = 0, y = 0, z = 0;
+      QVERIFY(std::sscanf(line.c_str(), "%*d,%lf,%lf,%lf", &x, &y, &z) == 3);
+      QCOMPARE(Eigen::Vector3d(x, y, z), Eigen::Vector3d(solved.row(i).transpose()));
+      ++corners;
+    }
+    QCOMPARE(corners, 4);
   }
 };
 

@@ -17,7 +17,7 @@ endfunction()
 set(FF_OCCT_LIBS TKernel TKMath TKG3d TKBRep TKGeomBase TKGeomAlgo TKTopAlgo TKPrim TKBO TKShHealing
                  TKOffset TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKIGES TKBool TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 
-ff_layer(base PUBLIC Eigen3::Eigen Threads::Threads)
+ff_layer(base PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)
 ff_layer(mesh PUBLIC ff_base OpenMeshCore)
 ff_layer(plan PUBLIC ff_mesh nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PkgConfig::DXFLIB)
 ff_layer(weights PUBLIC ff_mesh ffsolver)

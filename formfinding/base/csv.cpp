@@ -34,6 +34,21 @@ std::string joinHeader(const std::vector<std::string>& header) {
   return out;
 }
 
+// A field without its leading '+', and "FILE:LINE: column NAME" for messages.
+struct Field {
+  const std::string& text;
+  std::string_view digits;
+  std::string where;
+};
+
+Field fieldOf(const CsvTable& t, size_t row, int col) {
+  const std::string& text = t.rows.at(row).at(static_cast<size_t>(col));
+  std::string_view digits = text;
+  if (!digits.empty() && digits[0] == '+') digits.remove_prefix(1);
+  return {text, digits,
+          t.path + ":" + std::to_string(t.line_numbers.at(row)) + ": column " + t.header[static_cast<size_t>(col)]};
+}
+
 }  // namespace
 
 int CsvTable::column(const std::string& name) const {
@@ -44,10 +59,7 @@ int CsvTable::column(const std::string& name) const {
 }
 
 double CsvTable::number(size_t row, int col) const {
-  const std::string& field = rows.at(row).at(static_cast<size_t>(col));
-  const std::string where = path + ":" + std::to_string(line_numbers.at(row)) + ": column " + header[static_cast<size_t>(col)];
-  std::string_view s = field;
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  const auto [field, s, where] = fieldOf(*this, row, col);
   double value = 0;
   const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
   if (s.empty() || result.ec == std::errc::invalid_argument || result.ptr != s.data() + s.size())
@@ -61,10 +73,7 @@ double CsvTable::number(size_t row, int col) const {
 }
 
 long CsvTable::integer(size_t row, int col) const {
-  const std::string& field = rows.at(row).at(static_cast<size_t>(col));
-  const std::string where = path + ":" + std::to_string(line_numbers.at(row)) + ": column " + header[static_cast<size_t>(col)];
-  std::string_view s = field;
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  const auto [field, s, where] = fieldOf(*this, row, col);
   long value = 0;
   const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
   if (s.empty() || result.ec == std::errc::invalid_argument || result.ptr != s.data() + s.size())
@@ -154,6 +163,39 @@ Eigen::VectorXd readVertexValues(const std::string& path, const std::string& val
                     std::to_string(num_vertices) + " vertices: vertex " + std::to_string(i) +
                     " has no value (give one row per vertex)");
   return values;
+}
+
+void CsvWriter::row(const std::vector<std::string>& fields) {
+  for (size_t k = 0; k < fields.size(); ++k) {
+    if (k) buffer_ += ',';
+    buffer_ += fields[k];
+  }
+  endRow();
+}
+
+void CsvWriter::flush() {
+  out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  buffer_.clear();
+}
+
+void CsvWriter::appendDouble(double value) {
+  char text[32];
+  buffer_.append(text, std::to_chars(text, text + sizeof text, value, std::chars_format::general, 17).ptr);
+}
+
+void CsvWriter::endRow() {
+  buffer_ += '\n';
+  if (buffer_.size() > (1u << 22)) flush();
+}
+
+std::string csvQuoted(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) {
+    if (ch == '"') quoted += '"';
+    quoted += ch;
+  }
+  return quoted + "\"";
 }
 
 std::string formatDouble(double value) {

@@ -1,9 +1,15 @@
 #pragma once
-// A small strict CSV reader for our input files (loads, supports, per-vertex values): a header
+// CSV files.
+// Reading: a small strict reader for our input files (loads, supports, per-vertex values): a header
 // line, then rows of comma-separated fields. No quoting: fields must not contain commas.
 // Whitespace (and a trailing \r) around every field is trimmed; blank lines and lines whose first
 // non-blank character is '#' are skipped. Every error is an ff::Error naming file:line.
+// Writing: CsvWriter, rows of numbers and text in the form the reader and the snapshot tests expect.
+#include <charconv>
+#include <ostream>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,5 +47,55 @@ Eigen::VectorXd readVertexValues(const std::string& path, const std::string& val
 // Text that reads back to exactly the same double (%.17g, locale-independent; "nan"/"inf"/"-inf"
 // for non-finite values).
 std::string formatDouble(double value);
+
+// Writes CSV rows to a stream, buffered (the stream gets the text every few MiB, at flush() and at
+// destruction; check the stream's state after flush()). One row is one line ending in '\n', fields
+// joined by ','. A field is an integer (decimal), a floating-point number (as printf's "%.17g",
+// locale-independent: reads back bitwise-equal; non-finite values as printf prints them: "nan",
+// "-nan", "inf", "-inf") or text, written as given: quote text that may hold ',', '"' or a line
+// break with csvQuoted() first.
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::ostream& out) : out_(out) {}
+  ~CsvWriter() { flush(); }
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  template <typename... Fields>
+  void row(const Fields&... fields) {
+    bool first = true;
+    ((separate(first), append(fields)), ...);
+    endRow();
+  }
+  void row(const std::vector<std::string>& fields);
+  void flush();
+
+ private:
+  void separate(bool& first) {
+    if (!first) buffer_ += ',';
+    first = false;
+  }
+  template <typename T>
+  void append(const T& value) {
+    static_assert(!std::is_same_v<T, bool>, "write a bool as 0/1 or as text");
+    if constexpr (std::is_integral_v<T>) {
+      char text[24];
+      buffer_.append(text, std::to_chars(text, text + sizeof text, value).ptr);
+    } else if constexpr (std::is_floating_point_v<T>) {
+      appendDouble(static_cast<double>(value));
+    } else {
+      buffer_ += std::string_view(value);
+    }
+  }
+  void appendDouble(double value);
+  void endRow();
+
+  std::ostream& out_;
+  std::string buffer_;
+};
+
+// RFC 4180 quoting: `text` as it is unless it holds ',', '"', '\n' or '\r'; then in double
+// quotes, with every '"' doubled.
+std::string csvQuoted(const std::string& text);
 
 }  // namespace ff

@@ -17,9 +17,11 @@ endif()
 # The fuzzers link the domain layers (ff_io brings shell, plan, mesh and base), built once in this
 # build tree for the unit tests and the fuzzers alike (CI's sanitizer build). Only the readers'
 # own sources carry libFuzzer's coverage instrumentation; the numerics stay as fast as ASan lets them.
-set(_reader_sources base/csv.cpp base/isolated_call.cpp base/format_number.cpp mesh/mesh.cpp mesh/mesh_io.cpp
-    plan/outline.cpp plan/dxf_reader.cpp plan/plan_mesher.cpp shell/load_map.cpp shell/supports.cpp
-    shell/shell_problem.cpp io/project.cpp io/packing_spec.cpp)
+set(_reader_sources base/csv.cpp base/isolated_call.cpp base/format_number.cpp base/json_file.cpp mesh/mesh.cpp
+    mesh/mesh_io.cpp mesh/mesh_text.cpp mesh/obj_reader.cpp mesh/off_reader.cpp mesh/ply_reader.cpp
+    mesh/stl_reader.cpp mesh/mesh_validation.cpp plan/outline.cpp plan/polygon_predicates.cpp plan/dxf_reader.cpp
+    plan/plan_mesher.cpp shell/load_map.cpp shell/supports.cpp shell/shell_problem.cpp io/project.cpp
+    io/packing_spec.cpp)
 list(TRANSFORM _reader_sources PREPEND ${CMAKE_SOURCE_DIR}/formfinding/)
 set_source_files_properties(${_reader_sources} DIRECTORY ${CMAKE_SOURCE_DIR}/formfinding
                             PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)

@@ -13,6 +13,7 @@
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/io/result_folder_reader.h"
 #include "formfinding/export/step_export.h"
 

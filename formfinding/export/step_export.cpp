@@ -48,6 +48,7 @@
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
@@ -256,30 +257,6 @@ void silenceOcct() {
 
 }  // namespace
 
-Eigen::MatrixX3d vertexNormals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
-  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(V.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
-    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double len = n.norm();
-    if (!(len > 0)) continue;
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector3d u = (p[(c + 1) % 3] - p[c]).normalized();
-      const Eigen::Vector3d v = (p[(c + 2) % 3] - p[c]).normalized();
-      const double angle = std::atan2(u.cross(v).norm(), u.dot(v));
-      N.row(F(f, c)) += (angle / len) * n.transpose();
-    }
-  }
-  for (Eigen::Index i = 0; i < N.rows(); ++i) {
-    const double len = N.row(i).norm();
-    if (!(len > 1e-12))
-      throw Error("vertex " + std::to_string(i) +
-                  " has no normal (unused, or its faces fold back onto each other): repair the mesh");
-    N.row(i) /= len;
-  }
-  return N;
-}
-
 ThickenedShell thickenShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double thickness) {
   if (!(thickness > 0) || !std::isfinite(thickness))
     throw Error("thickness " + std::to_string(thickness) + " must be a positive number");
@@ -294,10 +271,10 @@ ThickenedShell thickenShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
   // against its original. Refuse that rather than write a self-intersecting solid.
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::Vector3d normal = (b - a).cross(c - a);
+    const Eigen::Vector3d normal = triangleNormal(a, b, c);
     for (const Eigen::Index o : {Eigen::Index(0), n}) {
       const Eigen::Vector3d A = out.V.row(F(f, 0) + o), B = out.V.row(F(f, 1) + o), C = out.V.row(F(f, 2) + o);
-      if (!((B - A).cross(C - A).dot(normal) > 0))
+      if (!(triangleNormal(A, B, C).dot(normal) > 0))
         throw Error("thickness " + std::to_string(thickness) + " folds the " + (o == 0 ? "upper" : "lower") +
                     " skin over at triangle " + std::to_string(f) +
                     " (thicker than the curvature there allows): use a smaller --thickness");

@@ -4,7 +4,7 @@
 // Geometry: one planar face per triangle, bounded by straight edges that are shared between
 // neighbouring faces (built directly from the mesh's vertex/edge map, no sewing tolerance
 // involved), all in ONE shell. With thickness > 0 the shell is replaced by one closed solid: the
-// two skins x ± (thickness/2)·n (n = angle-weighted vertex normal, so the result shell is the
+// two skins x ± (thickness/2)·n (n = vertexNormals of mesh/mesh_geometry.h, so the result shell is the
 // middle surface) and two triangles per boundary edge on the side, outward oriented (volume > 0).
 // With spheres, the packing's spheres are solids "sphere_<id>" in an assembly "spheres" beside
 // the shape "shell" (or "shell_solid").
@@ -35,10 +35,6 @@ struct ThickenedShell {
   Eigen::MatrixX3i F;
 };
 ThickenedShell thickenShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double thickness);
-
-// Angle-weighted unit vertex normals (#V x 3) of an oriented triangle mesh; the normal side is
-// the side the ccw faces face. Throws ff::Error for a vertex where they cancel or that is unused.
-Eigen::MatrixX3d vertexNormals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
 struct CadExportOptions {
   double thickness = 0;      // > 0: the closed solid instead of the shell

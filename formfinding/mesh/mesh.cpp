@@ -1,6 +1,7 @@
 #include "formfinding/mesh/mesh.h"
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
@@ -45,7 +46,7 @@ double meshArea(const TriMesh& mesh) {
     const auto& a = mesh.point(mesh.from_vertex_handle(h));
     const auto& b = mesh.point(mesh.to_vertex_handle(h));
     const auto& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
-    area += 0.5 * OpenMesh::cross(b - a, c - a).norm();
+    area += triangleArea(toEigen(a), toEigen(b), toEigen(c));
   }
   return area;
 }

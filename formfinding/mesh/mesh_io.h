@@ -2,6 +2,8 @@
 // Reading, checking and writing triangle meshes: OBJ, OFF, PLY (ascii and binary), STL (ascii and
 // binary). Our own readers (not OpenMesh's, which silently drop non-manifold faces and may reorder
 // vertices): vertex and face order are kept exactly, coordinates are read in double precision.
+// One reader per format (obj_reader.h, off_reader.h, ply_reader.h, stl_reader.h, sharing
+// mesh_text.h); the manifold checks are mesh_validation.h.
 //
 // Failure behaviour: every problem throws ff::Error with one line naming the file and the problem
 // (with the line number for text formats) and ending with a hint on how to fix it.
@@ -12,14 +14,10 @@
 #include <Eigen/Core>
 
 #include "formfinding/mesh/mesh.h"
+#include "formfinding/mesh/mesh_validation.h"
+#include "formfinding/mesh/triangle_soup.h"
 
 namespace ff {
-
-// Raw arrays as read from a file: #V x 3 positions, #F x 3 0-based vertex indices, in file order.
-struct TriangleSoup {
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-};
 
 // File extensions readTriangleSoup/saveMesh understand (lower case, with the dot).
 const std::vector<std::string>& supportedMeshExtensions();
@@ -34,16 +32,8 @@ const std::vector<std::string>& supportedMeshExtensions();
 //      by first appearance.
 // Throws ff::Error for a missing, empty, truncated or malformed file, non-finite coordinates,
 // face indices out of range, or an unknown extension. Does not check manifoldness
-// (validateTriangles does).
+// (validateTriangles, mesh_validation.h, does).
 TriangleSoup readTriangleSoup(const std::string& path);
-
-// Checks that the soup is an oriented 2-manifold triangle mesh (with or without boundary) that
-// buildMesh accepts, in O(F log F). Throws ff::Error naming the first offending element for:
-// no faces; index out of range; a vertex repeated in a face; a degenerate (zero-area) face;
-// duplicate faces; a non-manifold edge (in more than 2 faces); inconsistent orientation (an edge
-// used twice in the same direction); a non-manifold vertex (its faces form more than one fan);
-// a vertex not used by any face.
-void validateTriangles(const TriangleSoup& soup);
 
 // validateTriangles + buildMesh: vertex i and face f of the soup are vertex i and face f of the mesh.
 TriMesh meshFromSoup(const TriangleSoup& soup);

@@ -6,6 +6,7 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/laplacian.h"
+#include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
@@ -54,7 +55,7 @@ WeightedTriangulation::WeightedTriangulation(const TriMesh& mesh) {
     face_edges_(fi, 1) = mesh.edge_handle(h2).idx();
     const Eigen::Vector3d p[3] = {positions_.row(faces_(fi, 0)), positions_.row(faces_(fi, 1)),
                                   positions_.row(faces_(fi, 2))};
-    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const Eigen::Vector3d n = triangleNormal(p[0], p[1], p[2]);
     const double twice_area = n.norm();
     const double scale = (p[1] - p[0]).squaredNorm() + (p[2] - p[1]).squaredNorm() + (p[0] - p[2]).squaredNorm();
     if (!(twice_area > 1e-14 * scale))

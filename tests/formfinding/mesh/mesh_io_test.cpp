@@ -1,5 +1,5 @@
-// Mesh reading, validation and writing: round trips through every format, every bad input gives
-// a one-line ff::Error naming the problem, the fixture meshes are valid.
+// Mesh reading and writing (mesh_io.h and the readers of each format): round trips through every
+// format, every bad input gives a one-line ff::Error naming the problem, the fixture meshes are valid.
 #include "formfinding/mesh/mesh_io.h"
 
 #include <gtest/gtest.h>
@@ -21,57 +21,21 @@
 
 #include "formfinding/base/error.h"
 #include "support/fixtures.h"
+#include "support/test_files.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh, empty folder for this test.
-std::string freshDir() {
-  static int counter = 0;
-  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("ff_mesh_io_" + std::to_string(::getpid()) + "_" +
-                                                    std::to_string(counter++) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string freshDir() { return fftest::freshTestDir("ff_mesh_io"); }
 
-std::string writeFile(const std::string& dir, const std::string& name, const std::string& content) {
-  const std::string path = dir + "/" + name;
-  std::ofstream out(path, std::ios::binary);
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  return path;
-}
-
-// Runs f, expects an ff::Error whose single-line message contains every one of `words`.
-template <class F>
-void expectError(F&& f, const std::vector<std::string>& words) {
-  try {
-    f();
-    ADD_FAILURE() << "no ff::Error thrown; expected one mentioning '" << words.front() << "'";
-  } catch (const ff::Error& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
-    for (const auto& w : words) EXPECT_NE(message.find(w), std::string::npos) << "'" << w << "' not in: " << message;
-  }
-}
+using fftest::expectError;
+using fftest::writeTestFile;
 
 void expectReadError(const std::string& path, const std::vector<std::string>& words) {
   std::vector<std::string> all = words;
   all.push_back(path);
   expectError([&] { ff::readTriangleSoup(path); }, all);
-}
-
-ff::TriangleSoup soup(const std::vector<std::array<double, 3>>& v, const std::vector<std::array<int, 3>>& f) {
-  ff::TriangleSoup s;
-  s.V.resize(static_cast<Eigen::Index>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i)
-    for (int c = 0; c < 3; ++c) s.V(static_cast<Eigen::Index>(i), c) = v[i][static_cast<size_t>(c)];
-  s.F.resize(static_cast<Eigen::Index>(f.size()), 3);
-  for (size_t i = 0; i < f.size(); ++i)
-    for (int c = 0; c < 3; ++c) s.F(static_cast<Eigen::Index>(i), c) = f[i][static_cast<size_t>(c)];
-  return s;
 }
 
 bool bitwiseEqual(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
@@ -224,7 +188,7 @@ TEST(MeshIoRoundTrip, SaveFailsCleanly) {
 
 TEST(MeshIoRead, ObjVariants) {
   const std::string dir = freshDir();
-  const std::string path = writeFile(dir, "variants.obj",
+  const std::string path = writeTestFile(dir, "variants.obj",
                                      "# comment\r\n"
                                      "mtllib x.mtl\n"
                                      "o thing\n"
@@ -252,9 +216,9 @@ TEST(MeshIoRead, ObjVariants) {
 TEST(MeshIoRead, OffVariants) {
   const std::string dir = freshDir();
   const ff::TriangleSoup a = ff::readTriangleSoup(
-      writeFile(dir, "a.off", "OFF\n# comment\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0.1e1 1 -0\n3 0 1 2\n3 0 2 3\n"));
+      writeTestFile(dir, "a.off", "OFF\n# comment\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0.1e1 1 -0\n3 0 1 2\n3 0 2 3\n"));
   const ff::TriangleSoup b =
-      ff::readTriangleSoup(writeFile(dir, "b.OFF", "OFF 4 2 5\r\n0 0 0\r\n1 0 0\r\n1 1 0\r\n1 1 0\r\n3 0 1 2\r\n3 0 2 3\r\n"));
+      ff::readTriangleSoup(writeTestFile(dir, "b.OFF", "OFF 4 2 5\r\n0 0 0\r\n1 0 0\r\n1 1 0\r\n1 1 0\r\n3 0 1 2\r\n3 0 2 3\r\n"));
   EXPECT_EQ(a.F, b.F);
   EXPECT_EQ(a.V.rows(), 4);
   EXPECT_EQ(a.V(3, 0), 1.0);
@@ -304,7 +268,7 @@ std::string binaryPly(bool big_endian, bool truncate = false) {
 TEST(MeshIoRead, PlyBinaryBothEndiansAndAnyTypes) {
   const std::string dir = freshDir();
   for (bool big : {false, true}) {
-    const ff::TriangleSoup s = ff::readTriangleSoup(writeFile(dir, big ? "big.ply" : "little.ply", binaryPly(big)));
+    const ff::TriangleSoup s = ff::readTriangleSoup(writeTestFile(dir, big ? "big.ply" : "little.ply", binaryPly(big)));
     ASSERT_EQ(s.V.rows(), 4);
     ASSERT_EQ(s.F.rows(), 2);
     EXPECT_EQ(s.V(1, 0), 1.5);
@@ -313,12 +277,12 @@ TEST(MeshIoRead, PlyBinaryBothEndiansAndAnyTypes) {
     EXPECT_EQ(s.V(2, 2), 3.0);
     EXPECT_EQ(s.F.row(1), Eigen::RowVector3i(0, 2, 3));
   }
-  expectReadError(writeFile(dir, "truncated.ply", binaryPly(false, true)), {"truncated", "face"});
+  expectReadError(writeTestFile(dir, "truncated.ply", binaryPly(false, true)), {"truncated", "face"});
 }
 
 TEST(MeshIoRead, PlyAsciiWithExtraElementsAndProperties) {
   const std::string dir = freshDir();
-  const std::string path = writeFile(dir, "a.ply",
+  const std::string path = writeTestFile(dir, "a.ply",
                                      "ply\r\nformat ascii 1.0\r\nelement material 1\r\nproperty list uchar uchar name\r\n"
                                      "element vertex 3\r\nproperty double x\r\nproperty double y\r\nproperty double z\r\n"
                                      "property float confidence\r\nelement face 1\r\nproperty list uchar int vertex_indices\r\n"
@@ -336,7 +300,7 @@ TEST(MeshIoRead, StlAsciiAndBinaryWeldInFirstAppearanceOrder) {
       " facet normal 0 0 1\n  outer loop\n   vertex 1 1 0\n   vertex 0 0 0\n   vertex 1 0 0\n  endloop\n endfacet\n"
       " facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n   vertex 0 1 -0\n  endloop\n endfacet\n"
       "endsolid square\n";
-  const ff::TriangleSoup a = ff::readTriangleSoup(writeFile(dir, "a.stl", ascii));
+  const ff::TriangleSoup a = ff::readTriangleSoup(writeTestFile(dir, "a.stl", ascii));
   ASSERT_EQ(a.V.rows(), 4);
   EXPECT_EQ(a.V.row(0), Eigen::RowVector3d(1, 1, 0));
   EXPECT_EQ(a.F.row(0), Eigen::RowVector3i(0, 1, 2));
@@ -353,10 +317,10 @@ TEST(MeshIoRead, StlAsciiAndBinaryWeldInFirstAppearanceOrder) {
       for (float c : p) put<float>(bin, c, false);
     put<uint16_t>(bin, 0, false);
   }
-  const ff::TriangleSoup b = ff::readTriangleSoup(writeFile(dir, "b.STL", bin));
+  const ff::TriangleSoup b = ff::readTriangleSoup(writeTestFile(dir, "b.STL", bin));
   EXPECT_EQ(b.F, a.F);
   EXPECT_EQ(b.V, a.V);
-  expectReadError(writeFile(dir, "cut.stl", bin.substr(0, bin.size() - 7)), {"2 triangles", "bytes", "truncated"});
+  expectReadError(writeTestFile(dir, "cut.stl", bin.substr(0, bin.size() - 7)), {"2 triangles", "bytes", "truncated"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -365,10 +329,10 @@ TEST(MeshIoRead, StlAsciiAndBinaryWeldInFirstAppearanceOrder) {
 TEST(MeshIoErrors, MissingEmptyAndUnknownFiles) {
   const std::string dir = freshDir();
   expectReadError(dir + "/nothing.obj", {"no such file"});
-  for (const std::string ext : {".obj", ".off", ".ply", ".stl"}) expectReadError(writeFile(dir, "e" + ext, ""), {"empty"});
-  expectReadError(writeFile(dir, "blank.obj", "\n  \n"), {"empty"});
-  expectReadError(writeFile(dir, "m.xyz", "v 0 0 0\n"), {"unknown file type '.xyz'", ".obj, .off, .ply, .stl"});
-  expectReadError(writeFile(dir, "noext", "v 0 0 0\n"), {"unknown file type"});
+  for (const std::string ext : {".obj", ".off", ".ply", ".stl"}) expectReadError(writeTestFile(dir, "e" + ext, ""), {"empty"});
+  expectReadError(writeTestFile(dir, "blank.obj", "\n  \n"), {"empty"});
+  expectReadError(writeTestFile(dir, "m.xyz", "v 0 0 0\n"), {"unknown file type '.xyz'", ".obj, .off, .ply, .stl"});
+  expectReadError(writeTestFile(dir, "noext", "v 0 0 0\n"), {"unknown file type"});
   fs::create_directories(dir + "/folder.obj");
   expectReadError(dir + "/folder.obj", {"folder"});
   expectError([&] { ff::loadMesh(dir + "/nothing.off"); }, {"nothing.off", "no such file"});
@@ -379,113 +343,79 @@ TEST(MeshIoErrors, Garbage) {
   std::string junk;
   std::mt19937 rng(9);
   for (int i = 0; i < 1000; ++i) junk += static_cast<char>(rng() % 256);
-  expectReadError(writeFile(dir, "g.obj", "hello world\n"), {":1:", "'hello' is not an OBJ statement"});
-  expectReadError(writeFile(dir, "g2.obj", junk), {"not an OBJ statement"});
-  expectReadError(writeFile(dir, "g.off", "hello world\n"), {":1:", "not an OFF header"});
-  expectReadError(writeFile(dir, "g.ply", junk), {"not a PLY file"});
-  expectReadError(writeFile(dir, "g.stl", junk), {"bytes"});
-  expectReadError(writeFile(dir, "g2.stl", "solid x\nfacet normal 0 0 1\nbanana\n"), {":3:", "banana"});
-  expectReadError(writeFile(dir, "s.stl", "short"), {"too short"});
-  expectReadError(writeFile(dir, "v.obj", "v 0 0\n"), {":1:", "3 coordinates"});
-  expectReadError(writeFile(dir, "v2.obj", "v 0 0 1,5\n"), {":1:", "'1,5' is not a number"});
-  expectReadError(writeFile(dir, "h.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nend_header\n0\n"),
+  expectReadError(writeTestFile(dir, "g.obj", "hello world\n"), {":1:", "'hello' is not an OBJ statement"});
+  expectReadError(writeTestFile(dir, "g2.obj", junk), {"not an OBJ statement"});
+  expectReadError(writeTestFile(dir, "g.off", "hello world\n"), {":1:", "not an OFF header"});
+  expectReadError(writeTestFile(dir, "g.ply", junk), {"not a PLY file"});
+  expectReadError(writeTestFile(dir, "g.stl", junk), {"bytes"});
+  expectReadError(writeTestFile(dir, "g2.stl", "solid x\nfacet normal 0 0 1\nbanana\n"), {":3:", "banana"});
+  expectReadError(writeTestFile(dir, "s.stl", "short"), {"too short"});
+  expectReadError(writeTestFile(dir, "v.obj", "v 0 0\n"), {":1:", "3 coordinates"});
+  expectReadError(writeTestFile(dir, "v2.obj", "v 0 0 1,5\n"), {":1:", "'1,5' is not a number"});
+  expectReadError(writeTestFile(dir, "h.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nend_header\n0\n"),
                   {"no property y"});
-  expectReadError(writeFile(dir, "h2.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), {"end_header"});
-  expectReadError(writeFile(dir, "h3.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
+  expectReadError(writeTestFile(dir, "h2.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), {"end_header"});
+  expectReadError(writeTestFile(dir, "h3.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
                                            "property double z\nend_header\n0 0 zero\n"),
                   {":8:", "'zero' is not a number"});
-  expectReadError(writeFile(dir, "c.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"), {"ends after 2 of 3 vertices"});
-  expectReadError(writeFile(dir, "c2.off", "OFF\n3000000000 1 0\n0 0 0\n"), {"more than the file can hold"});
-  expectReadError(writeFile(dir, "c.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+  expectReadError(writeTestFile(dir, "c.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"), {"ends after 2 of 3 vertices"});
+  expectReadError(writeTestFile(dir, "c2.off", "OFF\n3000000000 1 0\n0 0 0\n"), {"more than the file can hold"});
+  expectReadError(writeTestFile(dir, "c.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
                                           "property double z\nend_header\n0 0 0\n1 0 0\n"),
                   {"truncated", "vertex 2 of 3"});
-  expectReadError(writeFile(dir, "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
+  expectReadError(writeTestFile(dir, "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
                                              "property double x\nproperty double y\nproperty double z\nend_header\n"),
                   {"truncated", "2000000000"});
 }
 
 TEST(MeshIoErrors, NonFiniteCoordinates) {
   const std::string dir = freshDir();
-  expectReadError(writeFile(dir, "n.obj", "v 0 0 0\nv nan 0 0\n"), {":2:", "vertex 1", "non-finite", "nan"});
-  expectReadError(writeFile(dir, "n.off", "OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n"), {":4:", "vertex 1", "inf"});
-  expectReadError(writeFile(dir, "n.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+  expectReadError(writeTestFile(dir, "n.obj", "v 0 0 0\nv nan 0 0\n"), {":2:", "vertex 1", "non-finite", "nan"});
+  expectReadError(writeTestFile(dir, "n.off", "OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n"), {":4:", "vertex 1", "inf"});
+  expectReadError(writeTestFile(dir, "n.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
                                           "property double z\nend_header\n0 0 0\n0 -inf 0\n"),
                   {":9:", "vertex 1", "non-finite"});
-  expectReadError(writeFile(dir, "n.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n"),
+  expectReadError(writeTestFile(dir, "n.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n"),
                   {":5:", "non-finite"});
   std::string bin(80, ' ');
   put<uint32_t>(bin, 1, false);
   for (int k = 0; k < 12; ++k) put<float>(bin, k == 7 ? std::numeric_limits<float>::infinity() : 0.f, false);
   put<uint16_t>(bin, 0, false);
-  expectReadError(writeFile(dir, "n2.stl", bin), {"non-finite"});
+  expectReadError(writeTestFile(dir, "n2.stl", bin), {"non-finite"});
 }
 
 TEST(MeshIoErrors, BadIndicesAndPolygons) {
   const std::string dir = freshDir();
   const std::string square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
-  expectReadError(writeFile(dir, "q.obj", square + "f 1 2 3 4\n"),
+  expectReadError(writeTestFile(dir, "q.obj", square + "f 1 2 3 4\n"),
                   {":5:", "face 0 has 4 vertices: only triangles are supported (triangulate it first)"});
-  expectReadError(writeFile(dir, "r.obj", square + "f 1 2 3\nf 1 3 9\n"), {":6:", "face 1 refers to vertex 9", "4 vertices"});
-  expectReadError(writeFile(dir, "z.obj", square + "f 0 1 2\n"), {":5:", "index 0"});
-  expectReadError(writeFile(dir, "neg.obj", square + "f -1 -2 -5\n"), {":5:", "relative index -5"});
-  expectReadError(writeFile(dir, "l.obj", square + "f 1 2\n"), {"face 0 has 2 vertices"});
-  expectReadError(writeFile(dir, "x.obj", square + "f 1 2 x\n"), {"'x' is not a vertex index"});
-  expectReadError(writeFile(dir, "q.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"),
+  expectReadError(writeTestFile(dir, "r.obj", square + "f 1 2 3\nf 1 3 9\n"), {":6:", "face 1 refers to vertex 9", "4 vertices"});
+  expectReadError(writeTestFile(dir, "z.obj", square + "f 0 1 2\n"), {":5:", "index 0"});
+  expectReadError(writeTestFile(dir, "neg.obj", square + "f -1 -2 -5\n"), {":5:", "relative index -5"});
+  expectReadError(writeTestFile(dir, "l.obj", square + "f 1 2\n"), {"face 0 has 2 vertices"});
+  expectReadError(writeTestFile(dir, "x.obj", square + "f 1 2 x\n"), {"'x' is not a vertex index"});
+  expectReadError(writeTestFile(dir, "q.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"),
                   {":7:", "face 0 has 4 vertices", "triangulate"});
-  expectReadError(writeFile(dir, "r.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n"), {"refers to vertex 3"});
+  expectReadError(writeTestFile(dir, "r.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n"), {"refers to vertex 3"});
   const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n"
                                "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                                "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
-  expectReadError(writeFile(dir, "q.ply", ply_head + "4 0 1 2 3\n"), {":14:", "face 0 has 4 vertices", "triangulate"});
-  expectReadError(writeFile(dir, "r.ply", ply_head + "3 0 1 4\n"), {":14:", "refers to vertex 4"});
-  expectReadError(writeFile(dir, "r2.ply", ply_head + "3 0 -1 2\n"), {"refers to vertex -1"});
-  expectReadError(writeFile(dir, "e.ply", ply_head + "3 0 1 2 5\n"), {":14:", "extra value"});
-  expectReadError(writeFile(dir, "q.stl",
+  expectReadError(writeTestFile(dir, "q.ply", ply_head + "4 0 1 2 3\n"), {":14:", "face 0 has 4 vertices", "triangulate"});
+  expectReadError(writeTestFile(dir, "r.ply", ply_head + "3 0 1 4\n"), {":14:", "refers to vertex 4"});
+  expectReadError(writeTestFile(dir, "r2.ply", ply_head + "3 0 -1 2\n"), {"refers to vertex -1"});
+  expectReadError(writeTestFile(dir, "e.ply", ply_head + "3 0 1 2 5\n"), {":14:", "extra value"});
+  expectReadError(writeTestFile(dir, "q.stl",
                             "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\n"
                             "vertex 0 1 0\nendloop\nendfacet\nendsolid a\n"),
                   {":7:", "only triangles"});
 }
 
 // ---------------------------------------------------------------------------------------------
-// validateTriangles
-
-TEST(MeshIoValidate, RejectsEveryKindOfBadMesh) {
-  const std::vector<std::array<double, 3>> square = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}};
-  const std::string hint = "(repair the mesh, e.g. in MeshLab)";
-  auto check = [&](const ff::TriangleSoup& s, std::vector<std::string> words) {
-    words.push_back(hint);
-    expectError([&] { ff::validateTriangles(s); }, words);
-    expectError([&] { ff::meshFromSoup(s); }, words);
-  };
-  check(soup(square, {}), {"no faces"});
-  check(soup(square, {{0, 1, 7}}), {"face 0 (0 1 7)", "refers to vertex 7"});
-  check(soup(square, {{0, 1, -1}}), {"refers to vertex -1"});
-  check(soup(square, {{0, 1, 1}}), {"face 0", "uses a vertex twice"});
-  check(soup(square, {{0, 1, 2}, {0, 1, 4}}), {"face 1 (0 1 4)", "degenerate"});
-  check(soup({{0, 0, 0}, {1, 0, 0}, {0, 0, 0}}, {{0, 1, 2}}), {"face 0", "degenerate"});
-  check(soup(square, {{0, 1, 2}, {0, 2, 3}, {1, 2, 0}}), {"faces 0 and 2 are duplicates"});
-  check(soup(square, {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}}), {"faces 0 and 2 are duplicates"});
-  // Three faces on edge 0-1.
-  check(soup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}),
-        {"non-manifold edge between vertices 0 and 1", "3 faces (0, 1, 2)"});
-  check(soup(square, {{0, 1, 2}, {0, 3, 2}}), {"inconsistent orientation", "faces 0 and 1", "edge 2->0"});
-  // Two open fans meeting at vertex 0 (a bow tie).
-  check(soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}}),
-        {"vertex 0 is non-manifold", "more than one fan", "faces 0 and 1"});
-  // Two closed tetrahedra sharing vertex 0: every edge is manifold, the vertex is not.
-  check(soup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}},
-             {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}}),
-        {"vertex 0 is non-manifold"});
-  check(soup(square, {{0, 1, 2}, {0, 2, 3}}), {"vertex 4 is not used by any face"});
-  ff::TriangleSoup nan = soup(square, {{0, 1, 2}, {0, 2, 3}, {1, 4, 2}});
-  nan.V(2, 1) = std::nan("");
-  check(nan, {"vertex 2", "non-finite"});
-  EXPECT_NO_THROW(ff::validateTriangles(soup(square, {{0, 1, 2}, {0, 2, 3}, {1, 4, 2}})));
-}
+// validateTriangles through the readers (the checks themselves: mesh_validation_test.cpp)
 
 TEST(MeshIoValidate, LoadMeshNamesTheFile) {
   const std::string dir = freshDir();
-  const std::string path = writeFile(dir, "bowtie.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n");
+  const std::string path = writeTestFile(dir, "bowtie.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n");
   expectError([&] { ff::loadMesh(path); }, {path, "vertex 0 is non-manifold", "MeshLab"});
 }
 

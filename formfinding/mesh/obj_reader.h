@@ -1,0 +1,18 @@
+#pragma once
+// Wavefront OBJ: "v x y z" and "f a b c" lines (a, b, c as v, v/vt, v/vt/vn or v//vn; 1-based, or
+// negative = relative to the last vertex so far); comments (#) and the other OBJ statements are
+// ignored. Vertex and face order are kept; coordinates in double precision.
+//
+// `data` is the whole file, `path` names it in messages. Throws ff::Error "PATH:LINE: ..." for a
+// statement that is not OBJ, a 'v' line without 3 numbers, a non-finite coordinate, a face with
+// other than 3 vertices (triangulate first), an index that is not an integer, 0, or out of range
+// (relative indices before the first vertex included), or a file without vertices.
+#include <string>
+
+#include "formfinding/mesh/triangle_soup.h"
+
+namespace ff {
+
+TriangleSoup readObj(const std::string& path, const std::string& data);
+
+}  // namespace ff

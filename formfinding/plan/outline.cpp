@@ -2,15 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <numeric>
-#include <sstream>
 
-#include "formfinding/plan/dxf_reader.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
+#include "formfinding/base/json_file.h"
+#include "formfinding/plan/dxf_reader.h"
+#include "formfinding/plan/polygon_predicates.h"
 
 namespace ff {
 
@@ -22,9 +21,7 @@ std::string lower(std::string s) {
 }
 
 std::string pointText(const Eigen::Vector2d& p) {
-  char buf[80];
-  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
-  return buf;
+  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ")";
 }
 
 Polygon2 polygonFromJson(const nlohmann::json& j, const std::string& where) {
@@ -106,45 +103,135 @@ Outline readDxfOutline(const std::string& path) {
   return outline;
 }
 
-double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
-
-bool onSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
-  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
-         p.y() <= std::max(a.y(), b.y());
-}
-
-int sign(double v) { return (v > 0) - (v < 0); }
-
-// Closed-segment intersection (touching counts).
-bool segmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                       const Eigen::Vector2d& d) {
-  const int o1 = sign(orient(a, b, c)), o2 = sign(orient(a, b, d));
-  const int o3 = sign(orient(c, d, a)), o4 = sign(orient(c, d, b));
-  if (o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0) {
-    if (o1 != 0 || o2 != 0) return true;
-  }
-  if (o1 == 0 && onSegment(a, b, c)) return true;
-  if (o2 == 0 && onSegment(a, b, d)) return true;
-  if (o3 == 0 && onSegment(c, d, a)) return true;
-  if (o4 == 0 && onSegment(c, d, b)) return true;
-  return false;
-}
-
-bool pointInPolygon(const Polygon2& poly, const Eigen::Vector2d& p) {
-  bool inside = false;
-  const size_t n = poly.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const auto& a = poly[i];
-    const auto& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
 std::string polygonName(int k) { return k < 0 ? "outer" : "hole " + std::to_string(k); }
+
+// The outer polygon, then the holes; polygon k of the list is named polygonName(k - 1).
+std::vector<const Polygon2*> polygonsOf(const Outline& outline) {
+  std::vector<const Polygon2*> polys{&outline.outer};
+  for (const auto& h : outline.holes) polys.push_back(&h);
+  return polys;
+}
+
+// At least 3 points, finite, no point repeated by the next; returns the largest |coordinate|.
+double checkPolygonPoints(const std::vector<const Polygon2*>& polys, const std::string& what) {
+  double extent = 0;
+  for (size_t k = 0; k < polys.size(); ++k) {
+    const Polygon2& p = *polys[k];
+    const std::string name = polygonName(static_cast<int>(k) - 1);
+    if (p.size() < 3)
+      throw Error(what + ": " + name + " has " + std::to_string(p.size()) + " points; a polygon needs at least 3");
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!std::isfinite(p[i].x()) || !std::isfinite(p[i].y()))
+        throw Error(what + ": " + name + " point " + std::to_string(i) + " is not finite");
+      extent = std::max({extent, std::abs(p[i].x()), std::abs(p[i].y())});
+      if (p[i] == p[(i + 1) % p.size()])
+        throw Error(what + ": " + name + " repeats point " + std::to_string(i) + " " + pointText(p[i]) +
+                    "; remove the duplicate");
+    }
+  }
+  return extent;
+}
+
+// Segment `index` of polygon `poly` (in polygonsOf order), from a to b.
+struct Segment {
+  int poly, index;
+  Eigen::Vector2d a, b;
+};
+
+std::string describe(const std::vector<const Polygon2*>& polys, const Segment& s) {
+  const int n = static_cast<int>(polys[static_cast<size_t>(s.poly)]->size());
+  return "segment " + std::to_string(s.index) + " (points " + std::to_string(s.index) + "-" +
+         std::to_string((s.index + 1) % n) + ", " + pointText(s.a) + "-" + pointText(s.b) + ")";
+}
+
+// Throws when two segments whose x ranges overlap conflict: adjacent ones of a polygon that fold
+// back onto each other, other ones of a polygon that cross or touch (self-intersection), or ones
+// of two polygons that cross or touch.
+void checkSegmentPair(const std::vector<const Polygon2*>& polys, const Segment& S, const Segment& T,
+                      const std::string& what) {
+  if (S.poly != T.poly) {
+    if (!segmentsIntersect(S.a, S.b, T.a, T.b)) return;
+    const Segment& lo = S.poly < T.poly ? S : T;
+    const Segment& hi = S.poly < T.poly ? T : S;
+    throw Error(what + ": " + polygonName(lo.poly - 1) + " " + describe(polys, lo) + " crosses or touches " +
+                polygonName(hi.poly - 1) + " " + describe(polys, hi) +
+                "; holes must lie strictly inside the outer polygon and apart from each other");
+  }
+  const int n = static_cast<int>(polys[static_cast<size_t>(S.poly)]->size());
+  const bool next = (S.index + 1) % n == T.index, prev = (T.index + 1) % n == S.index;
+  if (next || prev) {
+    // Adjacent segments share one point; they conflict only if they fold back onto each other.
+    const Segment& first = next ? S : T;
+    const Segment& second = next ? T : S;
+    if (foldsBack(first.a, first.b, second.b))
+      throw Error(what + ": " + polygonName(S.poly - 1) + " folds back on itself at point " +
+                  std::to_string(second.index) + " " + pointText(second.a) + "; remove the spike");
+    return;
+  }
+  if (!segmentsIntersect(S.a, S.b, T.a, T.b)) return;
+  const Segment& lo = S.index < T.index ? S : T;
+  const Segment& hi = S.index < T.index ? T : S;
+  throw Error(what + ": " + polygonName(S.poly - 1) + " is self-intersecting: " + describe(polys, lo) + " crosses " +
+              describe(polys, hi) + "; fix the polygon so its edges do not cross");
+}
+
+// All segments, swept in order of their smallest x: only pairs whose x ranges overlap are tested.
+void checkCrossings(const std::vector<const Polygon2*>& polys, const std::string& what) {
+  std::vector<Segment> segs;
+  for (size_t k = 0; k < polys.size(); ++k) {
+    const Polygon2& p = *polys[k];
+    for (size_t i = 0; i < p.size(); ++i)
+      segs.push_back({static_cast<int>(k), static_cast<int>(i), p[i], p[(i + 1) % p.size()]});
+  }
+  std::vector<int> order(segs.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto xmin = [&](int s) { return std::min(segs[s].a.x(), segs[s].b.x()); };
+  auto xmax = [&](int s) { return std::max(segs[s].a.x(), segs[s].b.x()); };
+  std::sort(order.begin(), order.end(), [&](int l, int r) { return xmin(l) < xmin(r); });
+  std::vector<int> active;
+  for (int s : order) {
+    const double x = xmin(s);
+    active.erase(std::remove_if(active.begin(), active.end(), [&](int t) { return xmax(t) < x; }), active.end());
+    for (int t : active) checkSegmentPair(polys, segs[s], segs[t], what);
+    active.push_back(s);
+  }
+}
+
+void checkAreas(const std::vector<const Polygon2*>& polys, double extent, const std::string& what) {
+  for (size_t k = 0; k < polys.size(); ++k) {
+    const double a = std::abs(signedArea(*polys[k]));
+    if (!(a > 1e-14 * extent * extent))
+      throw Error(what + ": " + polygonName(static_cast<int>(k) - 1) +
+                  " has zero area; its points are collinear or it folds onto itself");
+  }
+}
+
+// Interior points: strictly inside the outer polygon, strictly outside every hole, distinct.
+void checkInteriorPoints(const Outline& outline, const std::string& what) {
+  for (size_t k = 0; k < outline.points.size(); ++k) {
+    const Eigen::Vector2d& p = outline.points[k];
+    const std::string name = what + ": points[" + std::to_string(k) + "] " + pointText(p);
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) throw Error(name + " is not finite");
+    bool in = sideOfPolygon(outline.outer, p) == PolygonSide::Inside;
+    for (const auto& h : outline.holes) in = in && sideOfPolygon(h, p) == PolygonSide::Outside;
+    if (!in) throw Error(name + " is not strictly inside the plan (outside, in a hole or on an edge)");
+    for (size_t m = 0; m < k; ++m)
+      if (outline.points[m] == p) throw Error(name + " repeats points[" + std::to_string(m) + "]");
+  }
+}
+
+// With no crossings, one point of a hole decides where the hole lies.
+void checkHolesInside(const Outline& outline, const std::string& what) {
+  for (size_t k = 0; k < outline.holes.size(); ++k) {
+    const Eigen::Vector2d& corner = outline.holes[k].front();
+    if (sideOfPolygon(outline.outer, corner) != PolygonSide::Inside)
+      throw Error(what + ": hole " + std::to_string(k) + " is outside the outer polygon; holes must lie inside it");
+    for (size_t m = 0; m < outline.holes.size(); ++m)
+      if (m != k && sideOfPolygon(outline.holes[m], corner) == PolygonSide::Inside)
+        throw Error(what + ": hole " + std::to_string(k) + " lies inside hole " + std::to_string(m) +
+                    "; nested holes are not supported (an island in a hole is a separate plan)");
+  }
+}
 
 }  // namespace
 
@@ -208,18 +295,7 @@ Outline readOutline(const std::string& path) {
   if (ext == ".dxf") {
     outline = readDxfOutline(path);
   } else if (ext == ".json") {
-    std::ifstream in(path);
-    if (!in) throw Error("cannot open outline " + path);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
-      std::string what = e.what();  // drop nlohmann's "[json.exception.parse_error.101] "
-      if (what.rfind("[json.exception", 0) == 0 && what.find("] ") != std::string::npos)
-        what = what.substr(what.find("] ") + 2);
-      throw Error("outline " + path + " is not valid JSON: " + what);
-    }
-    outline = outlineFromJson(j, path);
+    outline = outlineFromJson(readJsonFile(path, "outline"), path);
   } else {
     throw Error("outline " + path + ": unknown extension \"" + ext + "\"; use .json or .dxf");
   }
@@ -228,111 +304,12 @@ Outline readOutline(const std::string& path) {
 }
 
 void validateOutline(const Outline& outline, const std::string& what) {
-  std::vector<const Polygon2*> polys{&outline.outer};
-  for (const auto& h : outline.holes) polys.push_back(&h);
-  double extent = 0;
-  for (size_t k = 0; k < polys.size(); ++k) {
-    const Polygon2& p = *polys[k];
-    const std::string name = polygonName(static_cast<int>(k) - 1);
-    if (p.size() < 3)
-      throw Error(what + ": " + name + " has " + std::to_string(p.size()) +
-                  " points; a polygon needs at least 3");
-    for (size_t i = 0; i < p.size(); ++i) {
-      if (!std::isfinite(p[i].x()) || !std::isfinite(p[i].y()))
-        throw Error(what + ": " + name + " point " + std::to_string(i) + " is not finite");
-      extent = std::max({extent, std::abs(p[i].x()), std::abs(p[i].y())});
-      if (p[i] == p[(i + 1) % p.size()])
-        throw Error(what + ": " + name + " repeats point " + std::to_string(i) + " " + pointText(p[i]) +
-                    "; remove the duplicate");
-    }
-  }
-
-  // All segments, swept in order of their smallest x: only pairs whose x ranges overlap are tested.
-  struct Seg {
-    int poly, index;
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Seg> segs;
-  for (size_t k = 0; k < polys.size(); ++k) {
-    const Polygon2& p = *polys[k];
-    for (size_t i = 0; i < p.size(); ++i) segs.push_back({static_cast<int>(k), static_cast<int>(i), p[i], p[(i + 1) % p.size()]});
-  }
-  std::vector<int> order(segs.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto xmin = [&](int s) { return std::min(segs[s].a.x(), segs[s].b.x()); };
-  auto xmax = [&](int s) { return std::max(segs[s].a.x(), segs[s].b.x()); };
-  std::sort(order.begin(), order.end(), [&](int l, int r) { return xmin(l) < xmin(r); });
-  auto describe = [&](const Seg& s) {
-    const int n = static_cast<int>(polys[s.poly]->size());
-    return "segment " + std::to_string(s.index) + " (points " + std::to_string(s.index) + "-" +
-           std::to_string((s.index + 1) % n) + ", " + pointText(s.a) + "-" + pointText(s.b) + ")";
-  };
-  std::vector<int> active;
-  for (int s : order) {
-    const double x = xmin(s);
-    active.erase(std::remove_if(active.begin(), active.end(), [&](int t) { return xmax(t) < x; }), active.end());
-    const Seg& S = segs[s];
-    for (int t : active) {
-      const Seg& T = segs[t];
-      if (S.poly == T.poly) {
-        const int n = static_cast<int>(polys[S.poly]->size());
-        const bool next = (S.index + 1) % n == T.index, prev = (T.index + 1) % n == S.index;
-        if (next || prev) {
-          // Adjacent segments share one point; they conflict only if they fold back onto each other.
-          const Seg& first = next ? S : T;
-          const Seg& second = next ? T : S;
-          const Eigen::Vector2d u = first.a - first.b, v = second.b - second.a;
-          if (u.x() * v.y() - u.y() * v.x() == 0 && u.dot(v) > 0)
-            throw Error(what + ": " + polygonName(S.poly - 1) + " folds back on itself at point " +
-                        std::to_string(second.index) + " " + pointText(second.a) + "; remove the spike");
-          continue;
-        }
-        if (segmentsIntersect(S.a, S.b, T.a, T.b)) {
-          const Seg& lo = S.index < T.index ? S : T;
-          const Seg& hi = S.index < T.index ? T : S;
-          throw Error(what + ": " + polygonName(S.poly - 1) + " is self-intersecting: " + describe(lo) + " crosses " +
-                      describe(hi) + "; fix the polygon so its edges do not cross");
-        }
-      } else if (segmentsIntersect(S.a, S.b, T.a, T.b)) {
-        const Seg& lo = S.poly < T.poly ? S : T;
-        const Seg& hi = S.poly < T.poly ? T : S;
-        throw Error(what + ": " + polygonName(lo.poly - 1) + " " + describe(lo) + " crosses or touches " +
-                    polygonName(hi.poly - 1) + " " + describe(hi) + "; holes must lie strictly inside the outer "
-                    "polygon and apart from each other");
-      }
-    }
-    active.push_back(s);
-  }
-  for (size_t k = 0; k < polys.size(); ++k) {
-    const std::string name = polygonName(static_cast<int>(k) - 1);
-    const double a = std::abs(signedArea(*polys[k]));
-    if (!(a > 1e-14 * extent * extent))
-      throw Error(what + ": " + name + " has zero area; its points are collinear or it folds onto itself");
-  }
-  // Interior points: strictly inside, off every segment, distinct.
-  for (size_t k = 0; k < outline.points.size(); ++k) {
-    const Eigen::Vector2d& p = outline.points[k];
-    const std::string name = what + ": points[" + std::to_string(k) + "] " + pointText(p);
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) throw Error(name + " is not finite");
-    bool in = pointInPolygon(outline.outer, p);
-    for (const auto& h : outline.holes) in = in && !pointInPolygon(h, p);
-    for (const Polygon2* poly : polys)
-      for (size_t i = 0; i < poly->size() && in; ++i)
-        if (segmentsIntersect((*poly)[i], (*poly)[(i + 1) % poly->size()], p, p)) in = false;
-    if (!in) throw Error(name + " is not strictly inside the plan (outside, in a hole or on an edge)");
-    for (size_t m = 0; m < k; ++m)
-      if (outline.points[m] == p) throw Error(name + " repeats points[" + std::to_string(m) + "]");
-  }
-  // No crossings: one point decides containment.
-  for (size_t k = 0; k < outline.holes.size(); ++k) {
-    const auto& hole = outline.holes[k];
-    if (!pointInPolygon(outline.outer, hole.front()))
-      throw Error(what + ": hole " + std::to_string(k) + " is outside the outer polygon; holes must lie inside it");
-    for (size_t m = 0; m < outline.holes.size(); ++m)
-      if (m != k && pointInPolygon(outline.holes[m], hole.front()))
-        throw Error(what + ": hole " + std::to_string(k) + " lies inside hole " + std::to_string(m) +
-                    "; nested holes are not supported (an island in a hole is a separate plan)");
-  }
+  const std::vector<const Polygon2*> polys = polygonsOf(outline);
+  const double extent = checkPolygonPoints(polys, what);
+  checkCrossings(polys, what);
+  checkAreas(polys, extent, what);
+  checkInteriorPoints(outline, what);
+  checkHolesInside(outline, what);
 }
 
 }  // namespace ff

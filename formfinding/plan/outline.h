@@ -45,7 +45,8 @@ nlohmann::json toJson(const Outline& outline);
 double signedArea(const Polygon2& polygon);
 // Area of the domain: |outer| - sum |holes|.
 double outlineArea(const Outline& outline);
-// See the failure behaviour above. O(n log n) typical (sweep over x-sorted segments).
+// See the failure behaviour above. Crossings, touching and containment use exact predicates
+// (polygon_predicates.h). O(n log n) typical (sweep over x-sorted segments).
 void validateOutline(const Outline& outline, const std::string& what = "outline");
 
 }  // namespace ff

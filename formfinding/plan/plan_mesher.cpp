@@ -7,16 +7,16 @@
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <list>
 #include <unordered_map>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
+#include "formfinding/mesh/mesh_geometry.h"
+#include "formfinding/plan/polygon_predicates.h"
 
 namespace ff {
 
@@ -30,22 +30,6 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds>;
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
 using Point = CDT::Point;
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-bool inside(const Polygon2& poly, double x, double y) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const auto& a = poly[i];
-    const auto& b = poly[j];
-    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) in = !in;
-  }
-  return in;
-}
 
 // Roughly how many vertices a size bound m gives: a / m^2 + p / m. Refined meshes have interior
 // edges of about 0.7 m on average (lattice-seeded ones the lattice spacing), each vertex owning
@@ -164,12 +148,12 @@ std::vector<Point> latticePoints(const Outline& outline, double s) {
 
 void PlanMeshOptions::validate() const {
   if (!std::isfinite(max_edge) || max_edge <= 0)
-    throw Error("max_edge = " + fmt(max_edge) + " must be a positive length (plan units)");
+    throw Error("max_edge = " + formatNumber(max_edge, 4) + " must be a positive length (plan units)");
   if (!(min_angle_deg > 0) || min_angle_deg > 30)
-    throw Error("minimum angle " + fmt(min_angle_deg) + " degrees is out of range: use a bound in (0, 30]");
+    throw Error("minimum angle " + formatNumber(min_angle_deg, 4) + " degrees is out of range: use a bound in (0, 30]");
   if (max_vertices < 3) throw Error("max_vertices must be at least 3");
   if (lattice_seed && !(lattice_spacing > 0.3 && lattice_spacing < 1))
-    throw Error("lattice_spacing " + fmt(lattice_spacing) + " must be in (0.3, 1) (a fraction of max_edge)");
+    throw Error("lattice_spacing " + formatNumber(lattice_spacing, 4) + " must be in (0.3, 1) (a fraction of max_edge)");
 }
 
 PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) {
@@ -180,8 +164,8 @@ PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) 
   const double estimate = vertices.at(options.max_edge);
   if (estimate > static_cast<double>(options.max_vertices)) {
     const double smallest = vertices.smallestBound(static_cast<double>(options.max_vertices));
-    throw Error("max_edge " + fmt(options.max_edge) + " would give about " + fmt(estimate) + " vertices (limit " +
-                std::to_string(options.max_vertices) + "); use max_edge >= " + fmt(smallest));
+    throw Error("max_edge " + formatNumber(options.max_edge, 4) + " would give about " + formatNumber(estimate, 4) + " vertices (limit " +
+                std::to_string(options.max_vertices) + "); use max_edge >= " + formatNumber(smallest, 4));
   }
 
   CDT cdt;
@@ -204,7 +188,7 @@ PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) 
     bool found = false;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end() && !found; ++f) {
       const Point c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-      if (inside(hole, c.x(), c.y())) {
+      if (sideOfPolygon(hole, Eigen::Vector2d(c.x(), c.y())) == PolygonSide::Inside) {
         seeds.push_back(c);
         found = true;
       }
@@ -249,8 +233,7 @@ PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) 
   for (size_t f = 0; f < faces.size(); ++f) {
     F.row(f) << faces[f][0], faces[f][1], faces[f][2];
     // CGAL's finite faces are counter-clockwise; guard anyway.
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    if ((b - a).cross(c - a).z() < 0) std::swap(F(f, 1), F(f, 2));
+    if (faceNormal(V, F, static_cast<Eigen::Index>(f)).z() < 0) std::swap(F(f, 1), F(f, 2));
   }
   PlanMeshResult result;
   result.mesh = buildMesh(V, F);
@@ -260,20 +243,7 @@ PlanMeshResult meshPlan(const Outline& outline, const PlanMeshOptions& options) 
   return result;
 }
 
-double minAngleDegrees(const TriMesh& mesh) {
-  double smallest = 180;
-  for (const auto& f : mesh.faces()) {
-    Eigen::Vector3d p[3];
-    int k = 0;
-    for (const auto& v : mesh.fv_range(f)) p[k++] = toEigen(mesh.point(v));
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector3d u = p[(c + 1) % 3] - p[c], w = p[(c + 2) % 3] - p[c];
-      const double angle = std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI;
-      smallest = std::min(smallest, angle);
-    }
-  }
-  return smallest;
-}
+double minAngleDegrees(const TriMesh& mesh) { return minimumAngleDegrees(vertexMatrix(mesh), faceMatrix(mesh)); }
 
 double maxEdgeLength(const TriMesh& mesh) {
   double longest = 0;

@@ -108,8 +108,9 @@ void ProjectDocument::saveAs(const QString& path) {
     const std::string csv = QDir(info.absolutePath()).filePath(info.completeBaseName() + "-loads.csv").toStdString();
     const Eigen::VectorXd loads = distributed_;
     ff::writeFileAtomically(csv, [&](std::ostream& out) {
-      out << "id,load\n";
-      for (Eigen::Index i = 0; i < loads.size(); ++i) out << i << ',' << ff::formatDouble(loads[i]) << '\n';
+      ff::CsvWriter table(out);
+      table.row("id", "load");
+      for (Eigen::Index i = 0; i < loads.size(); ++i) table.row(i, loads[i]);
     });
     project.loads.kind = ff::LoadSpec::Kind::Csv;
     project.loads.csv_path = csv;

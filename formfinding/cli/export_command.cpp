@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formfinding/base/format_number.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/export/export.h"
 #include "formfinding/export/members_csv.h"
@@ -23,12 +24,6 @@ void warnIfNotConverged(const std::string& dir) {
   if (report.is_object() && report.value("converged", true) == false)
     std::fprintf(stderr, "formfind export: warning: %s is marked \"converged\": false (see its report.json); exporting it anyway\n",
                  dir.c_str());
-}
-
-std::string thicknessText(double t) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", t);
-  return buf;
 }
 
 struct ExportArgs {
@@ -71,7 +66,7 @@ ff::cli::CommandRegistrar registrar(
           written = m + " and " + s;
         }
         std::printf("export: %s%s%s%s -> %s (%.2f s)\n", ff::exportFormatName(options.format).c_str(),
-                    options.thickness > 0 ? (", solid of thickness " + thicknessText(options.thickness)).c_str() : "",
+                    options.thickness > 0 ? (", solid of thickness " + ff::formatNumber(options.thickness)).c_str() : "",
                     options.spheres ? ", spheres" : "", options.members ? ", members" : "", written.c_str(), seconds);
         return 0;
       };

@@ -14,6 +14,7 @@
 #include "formfinding/base/atomic_file_set.h"
 #include "formfinding/export/dxf_export.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
 #include "formfinding/export/members_csv.h"
 #include "formfinding/export/mesh_export.h"
 #include "formfinding/io/result_folder_reader.h"
@@ -28,12 +29,6 @@ namespace {
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
-}
-
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 bool knownUnit(const std::string& unit) {
@@ -95,7 +90,7 @@ ExportFormat exportFormatFromFileName(const std::string& file) {
 
 void ExportOptions::validate() const {
   if (!std::isfinite(thickness) || thickness < 0)
-    throw Error("thickness must be a number >= 0 (0 = the surface), not " + number(thickness));
+    throw Error("thickness must be a number >= 0 (0 = the surface), not " + formatNumber(thickness));
   if (thickness > 0 && !isCad(format))
     throw Error("thickness applies to step and iges exports only, not " + exportFormatName(format));
   if (spheres && !(isCad(format) || format == ExportFormat::Dxf))

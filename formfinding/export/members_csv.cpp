@@ -33,24 +33,21 @@ void requireForces(const ResultFolder& r) {
 
 void writeMembersTable(const ResultFolder& r, std::ostream& out) {
   requireForces(r);
-  out << "i,j,length,force_density,axial_force\n";
+  CsvWriter csv(out);
+  csv.row("i", "j", "length", "force_density", "axial_force");
   for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
     const int i = r.edge_vertices(e, 0), j = r.edge_vertices(e, 1);
-    const double length = (r.V.row(j) - r.V.row(i)).norm();
-    out << i << ',' << j << ',' << formatDouble(length) << ',' << formatDouble(r.force_density[e]) << ','
-        << formatDouble(r.axial_force[e]) << '\n';
+    csv.row(i, j, (r.V.row(j) - r.V.row(i)).norm(), r.force_density[e], r.axial_force[e]);
   }
 }
 
 void writeSupportsTable(const ResultFolder& r, std::ostream& out) {
   requireForces(r);
-  out << "id,x,y,z,reaction_x,reaction_y,reaction_z\n";
-  for (int i = 0; i < r.numVertices(); ++i) {
-    if (!r.support[i]) continue;
-    out << i << ',' << formatDouble(r.V(i, 0)) << ',' << formatDouble(r.V(i, 1)) << ',' << formatDouble(r.V(i, 2))
-        << ',' << formatDouble(r.reaction(i, 0)) << ',' << formatDouble(r.reaction(i, 1)) << ','
-        << formatDouble(r.reaction(i, 2)) << '\n';
-  }
+  CsvWriter csv(out);
+  csv.row("id", "x", "y", "z", "reaction_x", "reaction_y", "reaction_z");
+  for (int i = 0; i < r.numVertices(); ++i)
+    if (r.support[i])
+      csv.row(i, r.V(i, 0), r.V(i, 1), r.V(i, 2), r.reaction(i, 0), r.reaction(i, 1), r.reaction(i, 2));
 }
 
 void writeMembersCsv(const ResultFolder& r, const std::string& output_file) {

@@ -28,19 +28,14 @@ void writeOperatorFiles(AtomicFileSet& files, const std::string& dir, const Weig
       }
   }); });
   files.write(dir + "/vertices.csv", [&](const std::string& path) { writeFileAtomically(path, [&](std::ostream& out) {
-    out << "id,weight,dual_area\n";
-    for (int v = 0; v < wt.numVertices(); ++v) {
-      std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g\n", v, weights[v], dual_areas[v]);
-      out << buf;
-    }
+    CsvWriter csv(out);
+    csv.row("id", "weight", "dual_area");
+    for (int v = 0; v < wt.numVertices(); ++v) csv.row(v, weights[v], dual_areas[v]);
   }); });
   files.write(dir + "/edges.csv", [&](const std::string& path) { writeFileAtomically(path, [&](std::ostream& out) {
-    out << "i,j,dual_length,star\n";
-    for (int e = 0; e < wt.numEdges(); ++e) {
-      std::snprintf(buf, sizeof buf, "%d,%d,%.17g,%.17g\n", wt.edges()(e, 0), wt.edges()(e, 1), dual_lengths[e],
-                    stars[e]);
-      out << buf;
-    }
+    CsvWriter csv(out);
+    csv.row("i", "j", "dual_length", "star");
+    for (int e = 0; e < wt.numEdges(); ++e) csv.row(wt.edges()(e, 0), wt.edges()(e, 1), dual_lengths[e], stars[e]);
   }); });
 }
 

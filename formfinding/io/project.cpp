@@ -4,15 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <sstream>
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
+#include "formfinding/base/json_file.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/plan/plan_mesher.h"
 
@@ -22,12 +21,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 std::string join(std::initializer_list<const char*> keys) {
   std::string s;
@@ -55,13 +48,13 @@ double number(const json& j, const std::string& path) {
 
 double nonNegative(const json& j, const std::string& path) {
   const double v = number(j, path);
-  if (v < 0) throw Error(path + " = " + fmt(v) + " must be >= 0");
+  if (v < 0) throw Error(path + " = " + formatNumber(v) + " must be >= 0");
   return v;
 }
 
 double positive(const json& j, const std::string& path) {
   const double v = number(j, path);
-  if (!(v > 0)) throw Error(path + " = " + fmt(v) + " must be > 0");
+  if (!(v > 0)) throw Error(path + " = " + formatNumber(v) + " must be > 0");
   return v;
 }
 
@@ -226,12 +219,6 @@ void parseLoads(const json& j, const std::string& base_dir, LoadSpec& loads, Sel
   }
 }
 
-std::string errorWithoutPrefix(const std::string& what) {
-  // nlohmann messages start with "[json.exception.parse_error.101] ".
-  const auto pos = what.find("] ");
-  return pos != std::string::npos && what.rfind("[json.exception", 0) == 0 ? what.substr(pos + 2) : what;
-}
-
 }  // namespace
 
 double metresPerUnit(const std::string& units) {
@@ -302,14 +289,7 @@ Project parseProject(const json& j, const std::string& base_dir) {
 }
 
 Project loadProject(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open project " + path + ": " + (fs::exists(path) ? "not readable" : "no such file"));
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
-    throw Error(path + " is not valid JSON: " + errorWithoutPrefix(e.what()));
-  }
+  const json j = readJsonFile(path, "project");
   try {
     Project p = parseProject(j, fs::absolute(path).parent_path().string());
     p.path = path;
@@ -405,7 +385,7 @@ TriMesh loadPlan(const PlanSpec& spec, const std::vector<Eigen::Vector2d>& extra
   const double zmin = V.col(2).minCoeff(), zmax = V.col(2).maxCoeff();
   const double size = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
   if (zmax - zmin > 1e-12 * size)
-    throw Error("plan is not planar: z ranges from " + fmt(zmin) + " to " + fmt(zmax) +
+    throw Error("plan is not planar: z ranges from " + formatNumber(zmin) + " to " + formatNumber(zmax) +
                 "; a plan must have all z equal (" + what + ")");
   if (zmax != zmin)
     for (const auto& v : mesh.vertices()) {

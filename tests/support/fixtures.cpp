@@ -202,11 +202,21 @@ ff::TriMesh torus(int n, int m) {
   return fromLists(points, faces);
 }
 
-std::vector<std::pair<std::string, ff::TriMesh>> fixtureMeshes() {
+std::vector<FixtureMesh> fixtureMeshes() {
   return {{"delaunay_disk", delaunayDisk()},
           {"obtuse_with_hole", obtuseWithHole()},
           {"closed_sphere", closedSphere()},
           {"open_cap", openCap()}};
 }
 
+std::string fixtureName(const ::testing::TestParamInfo<FixtureMesh>& info) { return info.param.first; }
+
 }  // namespace fftest
+
+namespace ff {
+
+void PrintTo(const TriMesh& mesh, std::ostream* os) {
+  *os << mesh.n_vertices() << " vertices, " << mesh.n_faces() << " faces";
+}
+
+}  // namespace ff

@@ -2,9 +2,12 @@
 // The shared fixture of test meshes, generated in code (no files). All faces are counter-clockwise:
 // planar meshes have normals +z, closed meshes outward normals. Built with ff::buildMesh, so the
 // meshes are valid oriented 2-manifolds (ff::validateTriangles passes on each).
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "formfinding/mesh/mesh.h"
 
@@ -33,8 +36,23 @@ ff::TriMesh openCap();
 // tube, each quad split into two triangles. n * m vertices. n, m >= 3.
 ff::TriMesh torus(int n = 12, int m = 8);
 
+// A named fixture mesh.
+using FixtureMesh = std::pair<std::string, ff::TriMesh>;
+
 // {"delaunay_disk", delaunayDisk()}, {"obtuse_with_hole", obtuseWithHole()},
 // {"closed_sphere", closedSphere()}, {"open_cap", openCap()}.
-std::vector<std::pair<std::string, ff::TriMesh>> fixtureMeshes();
+std::vector<FixtureMesh> fixtureMeshes();
+
+// For suites over the fixtures: a TestWithParam<FixtureMesh> instantiated as
+//   INSTANTIATE_TEST_SUITE_P(Fixtures, Suite, ::testing::ValuesIn(fftest::fixtureMeshes()), fftest::fixtureName);
+// names each test after its mesh (Fixtures/Suite.Test/closed_sphere).
+std::string fixtureName(const ::testing::TestParamInfo<FixtureMesh>& info);
 
 }  // namespace fftest
+
+namespace ff {
+
+// How GoogleTest prints a mesh parameter: its size, not its bytes.
+void PrintTo(const TriMesh& mesh, std::ostream* os);
+
+}  // namespace ff

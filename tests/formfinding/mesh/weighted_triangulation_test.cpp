@@ -14,12 +14,11 @@ namespace {
 
 using ff::WeightedTriangulation;
 
-class WeightedTriangulationOnFixtures : public ::testing::TestWithParam<int> {
+class WeightedTriangulationOnFixtures : public ::testing::TestWithParam<fftest::FixtureMesh> {
  protected:
   void SetUp() override {
-    auto meshes = fftest::fixtureMeshes();
-    name_ = meshes[GetParam()].first;
-    mesh_ = meshes[GetParam()].second;
+    name_ = GetParam().first;
+    mesh_ = GetParam().second;
   }
   bool planar() const {
     const Eigen::MatrixX3d X = ff::vertexMatrix(mesh_);
@@ -209,6 +208,7 @@ TEST_P(WeightedTriangulationOnFixtures, DualSegmentsJoinDualVerticesOrthogonally
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Fixtures, WeightedTriangulationOnFixtures, ::testing::Range(0, 4));
+INSTANTIATE_TEST_SUITE_P(Fixtures, WeightedTriangulationOnFixtures, ::testing::ValuesIn(fftest::fixtureMeshes()),
+                         fftest::fixtureName);
 
 }  // namespace

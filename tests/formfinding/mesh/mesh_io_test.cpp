@@ -20,6 +20,10 @@
 #include <Eigen/Geometry>
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/obj_reader.h"
+#include "formfinding/mesh/off_reader.h"
+#include "formfinding/mesh/ply_reader.h"
+#include "formfinding/mesh/stl_reader.h"
 #include "support/fixtures.h"
 #include "support/test_files.h"
 
@@ -321,6 +325,26 @@ TEST(MeshIoRead, StlAsciiAndBinaryWeldInFirstAppearanceOrder) {
   EXPECT_EQ(b.F, a.F);
   EXPECT_EQ(b.V, a.V);
   expectReadError(writeTestFile(dir, "cut.stl", bin.substr(0, bin.size() - 7)), {"2 triangles", "bytes", "truncated"});
+}
+
+TEST(MeshIoRead, EachFormatsReaderParsesABuffer) {
+  // The per-format readers take the file's bytes; the path only names it in messages.
+  const ff::TriangleSoup obj = ff::readObj("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -1\n");
+  const ff::TriangleSoup off = ff::readOff("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const ff::TriangleSoup ply = ff::readPly(
+      "a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+               "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const ff::TriangleSoup stl = ff::readStl(
+      "a.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+               "endsolid s\n");
+  for (const ff::TriangleSoup* s : {&obj, &off, &ply, &stl}) {
+    ASSERT_EQ(s->V.rows(), 3);
+    ASSERT_EQ(s->F.rows(), 1);
+    EXPECT_EQ(s->V(1, 0), 1.0);
+    EXPECT_EQ(s->V(2, 1), 1.0);
+    EXPECT_EQ(s->F.row(0), Eigen::RowVector3i(0, 1, 2));
+  }
+  expectError([] { ff::readOff("b.off", "OFF\n3 1 0\n0 0 0\n"); }, {"b.off:3", "ends after 1 of 3 vertices"});
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
+#include "formfinding/base/error.h"
+
 namespace {
 
 using ff::PolygonSide;
@@ -48,6 +53,32 @@ TEST(PolygonPredicates, FoldsBackOnlyWhenThePathReturnsAlongItself) {
   EXPECT_FALSE(ff::foldsBack(V2(0, 0), V2(1, 0), V2(1, 1)));  // a turn
   EXPECT_FALSE(ff::foldsBack(V2(0, 0), V2(3, 1), V2(1.5, std::nextafter(0.5, 1.0))));
   EXPECT_TRUE(ff::foldsBack(V2(0, 0), V2(3, 1), V2(1.5, 0.5)));
+}
+
+// validateOutline decides touching and containment with these predicates: a hole corner exactly on
+// a slanted outer edge touches it, one ulp inside does not.
+TEST(PolygonPredicates, OutlineValidationSeesExactTouching) {
+  auto error = [](const ff::Outline& o) {
+    try {
+      ff::validateOutline(o, "plan");
+    } catch (const ff::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const ff::Polygon2 outer{{0, 0}, {3, 1}, {0, 1}};
+  const double above = std::nextafter(0.5, 1.0);
+  const ff::Outline touching{outer, {{{1.5, 0.5}, {1.0, 0.8}, {0.5, 0.8}}}, {}};
+  EXPECT_NE(error(touching).find("plan: outer segment 0 (points 0-1, (0, 0)-(3, 1)) crosses or touches hole 0"),
+            std::string::npos)
+      << error(touching);
+  const ff::Outline inside{outer, {{{1.5, above}, {1.0, 0.8}, {0.5, 0.8}}}, {}};
+  EXPECT_EQ(error(inside), "");
+  const ff::Outline on_edge{outer, {}, {{1.5, 0.5}}};
+  EXPECT_NE(error(on_edge).find("points[0] (1.5, 0.5) is not strictly inside the plan"), std::string::npos)
+      << error(on_edge);
+  const ff::Outline just_in{outer, {}, {{1.5, above}}};
+  EXPECT_EQ(error(just_in), "");
 }
 
 }  // namespace

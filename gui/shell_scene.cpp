@@ -6,6 +6,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/packing/tangency.h"
 
 namespace ffgui {
@@ -44,7 +45,7 @@ class SceneWriter {
   }
   // One colour, the face's own normal (+z when degenerate).
   void flat(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& col) {
-    Vec3 n = (b - a).cross(c - a);
+    Vec3 n = ff::triangleNormal(a, b, c);
     n = n.norm() > 0 ? n.normalized() : Vec3(0, 0, 1);
     triangle(a, b, c, n, n, n, col, col, col);
   }
@@ -77,7 +78,7 @@ ShellGeometry shellGeometry(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
   g.N = Eigen::MatrixX3d::Zero(nv, 3);
   for (int f = 0; f < nf; ++f) {
     const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Vec3 n = (b - a).cross(c - a);
+    const Vec3 n = ff::triangleNormal(a, b, c);
     for (int k = 0; k < 3; ++k) g.N.row(F(f, k)) += n;
   }
   for (int i = 0; i < nv; ++i) {

@@ -1,0 +1,37 @@
+#include "solver/conjugate_gradient.h"
+
+namespace ff {
+
+ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatrix<double>& A,
+                                                        const SparseCholesky& preconditioner, const Eigen::VectorXd& b,
+                                                        double tolerance, int max_iterations, Eigen::VectorXd& x) {
+  ConjugateGradientResult result;
+  const double bn = b.norm();
+  x.setZero(b.size());
+  if (!(bn > 0)) {
+    result.converged = true;
+    return result;
+  }
+  Eigen::VectorXd r = b, z = preconditioner.solve(r), p = z, Ap(b.size());
+  double rz = r.dot(z);
+  for (int it = 0; it < max_iterations; ++it) {
+    Ap.noalias() = A.selfadjointView<Eigen::Lower>() * p;
+    const double pAp = p.dot(Ap);
+    if (!(pAp > 0)) return result;
+    const double alpha = rz / pAp;
+    x += alpha * p;
+    r -= alpha * Ap;
+    ++result.iterations;
+    if (r.norm() <= tolerance * bn) {
+      result.converged = true;
+      return result;
+    }
+    z = preconditioner.solve(r);
+    const double rz_new = r.dot(z);
+    p = z + (rz_new / rz) * p;
+    rz = rz_new;
+  }
+  return result;
+}
+
+}  // namespace ff

@@ -1,0 +1,28 @@
+#pragma once
+// Conjugate gradients for A x = b, A symmetric positive definite (n x n; only the lower triangle
+// is read), preconditioned by the Cholesky factor of a nearby SPD matrix (e.g. the factor of an
+// earlier matrix with the same pattern): one product with A and one pair of triangular solves
+// per iteration, against one numeric factorisation for a direct solve.
+//
+// Starts from x = 0. Converged when |b - A x|_2 <= tolerance |b|_2 after an iteration (b = 0
+// gives x = 0 at once). Not converged after max_iterations iterations, or when a search direction
+// has p^T A p <= 0 (A not positive definite, or not finite); x then holds the last iterate.
+// Failure is the returned flag, never thrown.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "solver/sparse_cholesky.h"
+
+namespace ff {
+
+struct ConjugateGradientResult {
+  bool converged = false;
+  int iterations = 0;  // iterations done (products with A)
+};
+
+// x is resized to b.size(); `preconditioner` must hold a factor of an n x n matrix.
+ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatrix<double>& A,
+                                                        const SparseCholesky& preconditioner, const Eigen::VectorXd& b,
+                                                        double tolerance, int max_iterations, Eigen::VectorXd& x);
+
+}  // namespace ff

@@ -38,19 +38,25 @@
 // Bad input throws ff::Error (one line): non-finite coordinates, unused vertices, a reference that
 // does not cover the mesh (a vertex farther than max_reference_distance * reference diagonal),
 // boundary sliding on a reference without boundary, fixed-vertex ids out of range.
+//
+// The pieces: surface_retraction.h (vertex freedoms, tangent frames, projection onto the
+// reference), packing_residuals.h (both energies in residual form with their Jacobians),
+// normal_equations_assembly.h and packing_least_squares.h (a Gauss-Newton round), face_orientation.h
+// (fold tests), packing_verdict.h (status and message); the numerics are solver/levenberg_marquardt.h,
+// solver/conjugate_gradient.h and solver/lbfgs_minimizer.h.
 #include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "formfinding/packing/incircle_energy.h"
 #include "formfinding/mesh/mesh.h"
+#include "formfinding/packing/incircle_energy.h"
+#include "formfinding/packing/surface_retraction.h"
 
 namespace ff {
 
 enum class PackingMethod { DeGoes, Schiftner };
 enum class WeightUpdate { EveryEvaluation, Alternate };
-enum class BoundaryMode { Slide, Fixed, Free };
 // Position step of each outer iteration: L-BFGS on E(u) (weights re-solved per evaluation), or
 // Levenberg-Marquardt on the residual form over tangential coordinates and weights jointly (one
 // sparse Cholesky per step; far fewer evaluations on large meshes).
@@ -89,6 +95,10 @@ struct PackingIterate {
 // Called after every evaluation and every outer iteration; return false to cancel.
 using PackingProgress = std::function<bool(const PackingIterate&)>;
 
+// How a packing ended (packing_verdict.h); converged == (status == Packed).
+enum class PackingStatus { Packed, Folded, TimeLimit, Cancelled, NotConverged };
+const char* toString(PackingStatus s);
+
 struct PackingResult {
   TriMesh mesh;                 // the packed mesh (input connectivity, new positions)
   Eigen::VectorXd weights;      // #V, w*(x) of the final mesh (length^2; DeGoes / well-centring)
@@ -104,6 +114,7 @@ struct PackingResult {
   double seconds = 0;
   bool converged = false;
   bool cancelled = false;
+  PackingStatus status = PackingStatus::NotConverged;
   std::string message;
   std::vector<PackingIterate> history;  // one entry per outer iteration
 };

@@ -39,13 +39,7 @@ std::vector<std::pair<std::string, ff::TriMesh>> testMeshes() {
   return m;
 }
 
-Eigen::VectorXd randomWeights(int n, double scale, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Eigen::VectorXd w(n);
-  for (int i = 0; i < n; ++i) w[i] = u(rng);
-  return w;
-}
+Eigen::VectorXd randomWeights(int n, double scale, unsigned seed) { return fftest::uniformRandomVector(n, scale, seed); }
 
 Eigen::VectorXd faceAreas(const MeshTopology& t, const Eigen::MatrixX3d& X) {
   Eigen::VectorXd a(t.faces.rows());

@@ -113,6 +113,15 @@ inline ff::TriMesh torus(int n, int m, double R = 1.0, double r = 0.4, double ji
   return ff::buildMesh(X, F);
 }
 
+// n values drawn uniformly from [-scale, scale] (std::mt19937 seeded with `seed`).
+inline Eigen::VectorXd uniformRandomVector(Eigen::Index n, double scale, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Eigen::VectorXd v(n);
+  for (Eigen::Index i = 0; i < n; ++i) v[i] = u(rng);
+  return v;
+}
+
 inline double meanEdgeLength(const ff::TriMesh& m) {
   double s = 0;
   for (auto e : m.edges()) s += m.calc_edge_length(e);

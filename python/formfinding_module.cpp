@@ -4,7 +4,7 @@
 //   r = formfinding.solve(p, overrides={"loads": {"uniform": 2}})  -> dict of numpy arrays + "report"
 //       (project may also be a path or a project dict; base_dir resolves a dict's relative paths;
 //        output_dir writes the result folder there, for export / pack on disk)
-//   k = formfinding.pack(r, {"method": "degoes", "max_outer_iterations": 30})   sphere packing
+//   k = formfinding.pack(r, {"method": "degoes", "iterations": 30})   sphere packing (packing_spec.h keys)
 //   formfinding.export("out/dome", "step", "out/dome/shell.step", thickness=0.1)
 //
 // Arrays (copies, float64 unless stated): positions #V x 3, weights/heights/loads #V,
@@ -24,6 +24,8 @@
 #include "formfinding/base/error.h"
 #include "formfinding/export/export.h"
 #include "formfinding/mesh/mesh.h"
+#include "formfinding/io/packing_files.h"
+#include "formfinding/io/packing_spec.h"
 #include "formfinding/io/project.h"
 #include "formfinding/io/result_folder.h"
 #include "formfinding/shell/self_supporting.h"
@@ -126,50 +128,9 @@ ff::TriMesh meshFrom(const py::object& obj) {
   return ff::buildMesh(V, F);
 }
 
+// Python's pack options: a dict with the keys of packing_spec.h (None: the defaults).
 ff::PackingOptions packingOptions(const py::object& options) {
-  ff::PackingOptions o;
-  if (options.is_none()) return o;
-  const json j = toJson(options);
-  if (!j.is_object()) throw ff::Error("pack options must be a dict");
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string& k = it.key();
-    const json& v = it.value();
-    if (k == "method") {
-      const std::string m = v.get<std::string>();
-      if (m == "degoes") o.method = ff::PackingMethod::DeGoes;
-      else if (m == "schiftner") o.method = ff::PackingMethod::Schiftner;
-      else throw ff::Error("pack option method must be \"degoes\" or \"schiftner\"");
-    } else if (k == "boundary") {
-      const std::string b = v.get<std::string>();
-      if (b == "slide") o.boundary = ff::BoundaryMode::Slide;
-      else if (b == "fixed") o.boundary = ff::BoundaryMode::Fixed;
-      else if (b == "free") o.boundary = ff::BoundaryMode::Free;
-      else throw ff::Error("pack option boundary must be \"slide\", \"fixed\" or \"free\"");
-    } else if (k == "inner_solver") {
-      const std::string b = v.get<std::string>();
-      if (b == "lbfgs") o.inner_solver = ff::InnerSolver::Lbfgs;
-      else if (b == "gauss-newton") o.inner_solver = ff::InnerSolver::GaussNewton;
-      else throw ff::Error("pack option inner_solver must be \"lbfgs\" or \"gauss-newton\"");
-    } else if (k == "max_outer_iterations") {
-      o.max_outer_iterations = v.get<int>();
-    } else if (k == "max_inner_iterations") {
-      o.max_inner_iterations = v.get<int>();
-    } else if (k == "tolerance") {
-      o.tolerance = v.get<double>();
-    } else if (k == "max_seconds") {
-      o.max_seconds = v.get<double>();
-    } else if (k == "fixed_vertices") {
-      o.fixed_vertices = v.get<std::vector<int>>();
-    } else if (k == "sliver_angle_deg") {
-      o.sliver_angle_deg = v.get<double>();
-    } else {
-      throw ff::Error("unknown pack option \"" + k +
-                      "\"; known: method, boundary, inner_solver, max_outer_iterations, max_inner_iterations, tolerance, "
-                      "max_seconds, fixed_vertices, sliver_angle_deg");
-    }
-  }
-  o.validate();
-  return o;
+  return options.is_none() ? ff::PackingOptions() : ff::parsePackingOptions(toJson(options));
 }
 
 }  // namespace
@@ -244,18 +205,16 @@ PYBIND11_MODULE(formfinding, m) {
         d["faces"] = ff::faceMatrix(r.mesh);
         d["weights"] = r.weights;
         d["radii"] = r.radii;
-        json rep = {{"method", ff::toString(o.method)}, {"inner_solver", ff::toString(o.inner_solver)}, {"converged", r.converged}, {"cancelled", r.cancelled},
-                    {"message", r.message}, {"iterations", r.iterations}, {"evaluations", r.evaluations},
-                    {"energy", r.energy}, {"tangency_max", r.tangency_max}, {"tangency_rms", r.tangency_rms},
-                    {"hausdorff", r.hausdorff}, {"min_angle_deg", r.min_angle_deg},
-                    {"folded_faces", r.folded_faces}, {"seconds", r.seconds}};
+        json rep = ff::packingReport(r, o);
+        rep["cancelled"] = r.cancelled;
         d["report"] = toPython(rep);
         return d;
       },
       py::arg("mesh"), py::arg("options") = py::none(), py::arg("reference") = py::none(),
       "Sphere packing (§6.3) of a mesh (solve result dict or (V, F)) on a reference surface (default: the mesh "
-      "itself). options: method, boundary, inner_solver, max_outer_iterations, max_inner_iterations, tolerance, max_seconds, "
-      "fixed_vertices, sliver_angle_deg.");
+      "itself). options (the names of a project file's \"packing\" section): method, weighting, solver, weight_update, "
+      "iterations, inner_iterations, tolerance, max_seconds, sliver_angle_deg, boundary, pins. report: the packing "
+      "report of formfind pack, plus cancelled.");
 
   m.def(
       "export",

@@ -23,7 +23,6 @@
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/base/error.h"
 #include "formfinding/export/export.h"
-#include "formfinding/mesh/mesh_io.h"
 #include "formfinding/io/packing_spec.h"
 #include "formfinding/io/project.h"
 #include "formfinding/io/packing_files.h"
@@ -57,6 +56,39 @@ void checkExportFiles(const std::string& dir, const std::vector<ff::ExportReques
       taken.emplace_back(key(file), where);
     }
   }
+}
+
+// [packing, issue 4] The solved shell packed with the project's "packing" section (`pack`: the
+// project has one). A shell that did not converge is not packed.
+std::optional<ff::PackingResult> packShell(const ff::SelfSupportingResult& r, const ff::PackingSpec& packing, bool pack) {
+  if (!pack) return std::nullopt;
+  if (!r.converged) {
+    std::printf("  packing: skipped, the shell did not converge\n");
+    return std::nullopt;
+  }
+  ff::PackingResult pr = ff::packSolvedShell(r, packing.options);
+  std::printf("  packing: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %.2f s%s\n",
+              pr.converged ? "packed" : "NOT packed", pr.tangency_max, pr.hausdorff, pr.min_angle_deg, pr.folded_faces,
+              pr.seconds, packing.reequilibrate ? " (re-equilibrium: formfind pack --project PROJECT --reequilibrate)" : "");
+  return pr;
+}
+
+// Stages DIR/packed.obj, spheres.csv and packing_report.json of the packing, or, without one, removes
+// those of an earlier result (they belong to another shell) with the set's commit.
+void stagePacking(ff::AtomicFileSet& files, const std::string& dir, const ff::SelfSupportingResult& r,
+                  const ff::PackingSpec& packing, const std::optional<ff::PackingResult>& pr) {
+  if (!pr) {
+    for (const char* f : {"packed.obj", "spheres.csv", "packing_report.json"}) files.remove(dir + "/" + f);
+    return;
+  }
+  ff::PackingOptions used = packing.options;  // the report counts the pins as packed
+  const std::vector<int> pins = ff::solvedShellPins(r);
+  used.fixed_vertices.insert(used.fixed_vertices.end(), pins.begin(), pins.end());
+  const nlohmann::json report = ff::packingReport(*pr, used);
+  ff::writePackingFiles(files, dir, pr->mesh, pr->radii);
+  files.write(dir + "/packing_report.json", [&](const std::string& path) {
+    ff::writeFileAtomically(path, [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+  });
 }
 
 struct SolveArgs {
@@ -136,47 +168,12 @@ ff::cli::CommandRegistrar registrar(
                       "  by up to %.3g%% (capacity residual): a constrained optimum, still exactly in equilibrium\n",
                       r.ipopt_active_constraints, 100 * r.capacity_residual);
 
-        // [packing, issue 4] DIR/packed.obj, spheres.csv, packing_report.json: packed before anything is
-        // written, so that the solve's and the packing's files go into DIR as one set. A shell that did
-        // not converge is not packed (the packing of an earlier shell is removed with the set's commit).
-        std::optional<ff::PackingResult> pr;
-        nlohmann::json packing_report;
-        if (pack && r.converged) {
-          pr = ff::packSolvedShell(r, packing.options);
-          ff::PackingOptions used = packing.options;  // the pins as packed (as packSolvedShellIntoFolder reports)
-          const std::vector<int> pins = ff::solvedShellPins(r);
-          used.fixed_vertices.insert(used.fixed_vertices.end(), pins.begin(), pins.end());
-          packing_report = ff::packingReport(*pr, used);
-          std::printf("  packing: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %.2f s%s\n",
-                      pr->converged ? "packed" : "NOT packed", pr->tangency_max, pr->hausdorff, pr->min_angle_deg,
-                      pr->folded_faces, pr->seconds,
-                      packing.reequilibrate ? " (re-equilibrium: formfind pack --project PROJECT --reequilibrate)" : "");
-        } else if (pack) {
-          std::printf("  packing: skipped, the shell did not converge\n");
-        }
-
+        // [packing, issue 4] Packed before anything is written, so that the solve's and the packing's
+        // files go into DIR as one set.
+        const std::optional<ff::PackingResult> pr = packShell(r, packing, pack);
         ff::AtomicFileSet files;
         ff::writeResultFolder(files, args->out, r);
-        if (pr) {
-          files.write(args->out + "/packed.obj", [&](const std::string& path) { ff::saveMesh(pr->mesh, path); });
-          files.write(args->out + "/spheres.csv", [&](const std::string& path) {
-            ff::writeFileAtomically(path, [&](std::ostream& s) {
-              s << "id,x,y,z,radius\n";
-              char line[160];
-              for (auto v : pr->mesh.vertices()) {
-                const auto x = pr->mesh.point(v);
-                std::snprintf(line, sizeof line, "%d,%.17g,%.17g,%.17g,%.17g\n", v.idx(), x[0], x[1], x[2],
-                              pr->radii[v.idx()]);
-                s << line;
-              }
-            });
-          });
-          files.write(args->out + "/packing_report.json", [&](const std::string& path) {
-            ff::writeFileAtomically(path, [&](std::ostream& s) { s << packing_report.dump(2) << "\n"; });
-          });
-        }
-        if (!pr)  // a packing left from an earlier result belongs to another shell: removed with the commit
-          for (const char* f : {"packed.obj", "spheres.csv", "packing_report.json"}) files.remove(args->out + "/" + f);
+        stagePacking(files, args->out, r, packing, pr);
         // The export list, written from the staged result into the same set: a failed export
         // (full disk, unwritable file) throws here, before the commit, and nothing changes.
         std::vector<std::string> exported;

@@ -4,24 +4,27 @@
 // number of dual vertices outside their triangles before and after.
 // Exit 0: converged without folds; 2: not converged or folded (files written); 1: bad input.
 #include <cstdio>
-#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
+#include "formfinding/cli/packing_flags.h"
 #include "formfinding/base/error.h"
+#include "formfinding/io/packing_spec.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/packing/well_centering.h"
 
 namespace {
 
 struct WellArgs {
-  std::string mesh, reference, out, weighting = "fixed", boundary = "slide";
-  std::string solver = "gauss-newton";
-  int iterations = 30;
-  double tolerance = 1e-8;
-  std::vector<int> pins;
+  std::string mesh, reference, out;
+  // The packing options given on the command line, by their names in packing_spec.h.
+  std::shared_ptr<nlohmann::json> options = std::make_shared<nlohmann::json>(nlohmann::json::object());
 };
 
 ff::cli::CommandRegistrar registrar(
@@ -30,33 +33,30 @@ ff::cli::CommandRegistrar registrar(
       auto a = std::make_shared<WellArgs>();
       sub.add_option("MESH", a->mesh, "triangle mesh (OBJ, OFF, PLY, STL)")->required();
       sub.add_option("--reference", a->reference, "surface the vertices must stay on (default: MESH itself)");
-      sub.add_option("--weighting", a->weighting, "triangle weights of S_b: fixed (default), uniform, current")
+      ff::cli::addPackingFlag<std::string>(sub, a->options, "--weighting", "weighting",
+                                           "triangle weights of S_b: fixed (default), uniform, current")
           ->check(CLI::IsMember({"fixed", "uniform", "current"}));
-      sub.add_option("--boundary", a->boundary, "boundary vertices: slide (default), fixed, free")
+      ff::cli::addPackingFlag<std::string>(sub, a->options, "--boundary", "boundary",
+                                           "boundary vertices: slide (default), fixed, free")
           ->check(CLI::IsMember({"slide", "fixed", "free"}));
-      sub.add_option("--iterations", a->iterations, "outer iterations")->check(CLI::PositiveNumber);
-      sub.add_option("--tolerance", a->tolerance, "relative energy change between outer iterations that stops")
+      ff::cli::addPackingFlag<int>(sub, a->options, "--iterations", "iterations", "outer iterations")
           ->check(CLI::PositiveNumber);
-      sub.add_option("--pin", a->pins, "vertex ids that must not move (comma separated)")->delimiter(',');
-      sub.add_option("--solver", a->solver,
-                     "position step: gauss-newton (Levenberg-Marquardt on positions and weights, default) or lbfgs")
+      ff::cli::addPackingFlag<double>(sub, a->options, "--tolerance", "tolerance",
+                                      "relative energy change between outer iterations that stops")
+          ->check(CLI::PositiveNumber);
+      ff::cli::addPackingFlag<std::vector<int>>(sub, a->options, "--pin", "pins",
+                                                "vertex ids that must not move (comma separated)")
+          ->delimiter(',');
+      ff::cli::addPackingFlag<std::string>(
+          sub, a->options, "--solver", "solver",
+          "position step: gauss-newton (Levenberg-Marquardt on positions and weights, default) or lbfgs")
           ->check(CLI::IsMember({"gauss-newton", "lbfgs"}));
       sub.add_option("-o,--output", a->out, "output folder")->required();
       return [a]() {
         ff::prepareOutputFolder(a->out);
         const ff::TriMesh mesh = ff::loadMesh(a->mesh);
         const ff::TriMesh reference = a->reference.empty() ? mesh : ff::loadMesh(a->reference);
-        ff::PackingOptions o;
-        o.weighting = a->weighting == "fixed"     ? ff::TriangleWeighting::Fixed
-                      : a->weighting == "uniform" ? ff::TriangleWeighting::Uniform
-                                                  : ff::TriangleWeighting::CurrentArea;
-        o.boundary = a->boundary == "slide" ? ff::BoundaryMode::Slide
-                     : a->boundary == "fixed" ? ff::BoundaryMode::Fixed
-                                              : ff::BoundaryMode::Free;
-        o.max_outer_iterations = a->iterations;
-        o.inner_solver = a->solver == "lbfgs" ? ff::InnerSolver::Lbfgs : ff::InnerSolver::GaussNewton;
-        o.tolerance = a->tolerance;
-        o.fixed_vertices = a->pins;
+        const ff::PackingOptions o = ff::parsePackingOptions(*a->options);
         const ff::WellCenteringResult w = ff::wellCenterMesh(mesh, reference, o);
         const ff::PackingResult& r = w.optimization;
         ff::AtomicFileSet files;  // all three files or none: an earlier result survives a failure
@@ -71,8 +71,8 @@ ff::cli::CommandRegistrar registrar(
         }); });
         const bool ok = r.converged;
         nlohmann::json report = {{"method", "wellcenter"},
-                                 {"weighting", a->weighting},
-                                 {"solver", a->solver},
+                                 {"weighting", ff::toString(o.weighting)},
+                                 {"solver", ff::toString(o.inner_solver)},
                                  {"iterations", r.iterations},
                                  {"evaluations", r.evaluations},
                                  {"energy", r.energy},

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/base/error.h"
 #include "formfinding/io/result_folder.h"
 #include "formfinding/mesh/mesh_io.h"
@@ -15,13 +16,10 @@ nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {
     history.push_back({{"outer", it.outer}, {"evaluations", it.evaluations}, {"energy", it.energy},
                        {"tangency_max", it.tangency_max}, {"seconds", it.seconds}});
   const bool degoes = o.method == PackingMethod::DeGoes;
-  const char* weighting = o.weighting == TriangleWeighting::Fixed     ? "fixed"
-                          : o.weighting == TriangleWeighting::Uniform ? "uniform"
-                                                                      : "current";
-  return {{"method", degoes ? "degoes" : "schiftner"},
-          {"weighting", degoes ? weighting : "none"},
-          {"weight_update", degoes ? (o.weight_update == WeightUpdate::Alternate ? "alternate" : "every") : "none"},
-          {"solver", o.inner_solver == InnerSolver::Lbfgs ? "lbfgs" : "gauss-newton"},
+  return {{"method", toString(o.method)},
+          {"weighting", degoes ? toString(o.weighting) : "none"},
+          {"weight_update", degoes ? toString(o.weight_update) : "none"},
+          {"solver", toString(o.inner_solver)},
           {"pinned", o.fixed_vertices.size()},
           {"iterations", r.iterations},
           {"evaluations", r.evaluations},
@@ -109,12 +107,11 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
   return report;
 }
 
-void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii) {
+void writeSpheresCsv(const std::string& path, const TriMesh& mesh, const Eigen::VectorXd& radii) {
   if (radii.size() != static_cast<Eigen::Index>(mesh.n_vertices()))
-    throw Error("writePackingFiles: " + std::to_string(radii.size()) + " radii for " +
-                std::to_string(mesh.n_vertices()) + " vertices");
-  saveMesh(mesh, dir + "/packed.obj");
-  writeFileAtomically(dir + "/spheres.csv", [&](std::ostream& s) {
+    throw Error("spheres.csv: " + std::to_string(radii.size()) + " radii for " + std::to_string(mesh.n_vertices()) +
+                " vertices");
+  writeFileAtomically(path, [&](std::ostream& s) {
     s << "id,x,y,z,radius\n";
     char line[160];
     for (auto v : mesh.vertices()) {
@@ -123,6 +120,20 @@ void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen:
       s << line;
     }
   });
+}
+
+void writePackingFiles(AtomicFileSet& files, const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii) {
+  if (radii.size() != static_cast<Eigen::Index>(mesh.n_vertices()))
+    throw Error("writePackingFiles: " + std::to_string(radii.size()) + " radii for " +
+                std::to_string(mesh.n_vertices()) + " vertices");
+  files.write(dir + "/packed.obj", [&](const std::string& path) { saveMesh(mesh, path); });
+  files.write(dir + "/spheres.csv", [&](const std::string& path) { writeSpheresCsv(path, mesh, radii); });
+}
+
+void writePackingFiles(const std::string& dir, const TriMesh& mesh, const Eigen::VectorXd& radii) {
+  AtomicFileSet files;
+  writePackingFiles(files, dir, mesh, radii);
+  files.commit();
 }
 
 }  // namespace ff

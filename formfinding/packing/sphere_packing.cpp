@@ -23,7 +23,7 @@ namespace ff {
 
 const char* toString(PackingMethod m) { return m == PackingMethod::DeGoes ? "degoes" : "schiftner"; }
 const char* toString(InnerSolver s) { return s == InnerSolver::Lbfgs ? "lbfgs" : "gauss-newton"; }
-const char* toString(WeightUpdate u) { return u == WeightUpdate::EveryEvaluation ? "every-evaluation" : "alternate"; }
+const char* toString(WeightUpdate u) { return u == WeightUpdate::EveryEvaluation ? "every" : "alternate"; }
 
 const char* toString(PackingStatus s) {
   switch (s) {

@@ -85,7 +85,7 @@ V = np.array([[float(t) for t in l.split()[1:4]] for l in open(os.path.join(out,
 check(np.abs(V - r["positions"]).max() < 1e-12, "exported OBJ vertices equal the positions")
 
 # Packing of the shell on itself: tangency improves, vertices stay on the shell.
-k = formfinding.pack(r, {"method": "degoes", "max_outer_iterations": 5, "max_seconds": 60})
+k = formfinding.pack(r, {"method": "degoes", "iterations": 5, "max_seconds": 60})
 check(k["positions"].shape == r["positions"].shape and k["radii"].shape == (nv,) and (k["radii"] > 0).all(),
       "pack returns positions and positive radii per vertex")
 check(k["report"]["hausdorff"] < 1e-2, f"packed vertices stay near the shell (hausdorff {k['report']['hausdorff']:.2e})")
@@ -107,11 +107,20 @@ t0, t1 = tangency(r["positions"], r["faces"]), tangency(k["positions"], k["faces
 check(t1 < 1e-3 * t0, f"packing makes incircles touch: tangency {t0:.2e} -> {t1:.2e} (from the arrays)")
 check(abs(t1 - k["report"]["tangency_max"]) <= 1e-9 * max(t0, 1), "report tangency_max matches the arrays")
 print("pack report:", {x: k["report"][x] for x in ("converged", "iterations", "tangency_max", "seconds")})
+check(k["report"]["solver"] == "gauss-newton" and k["report"]["iterations"] <= 5 and not k["report"]["cancelled"],
+      "the pack report is formfind pack's, with the options as named")
 try:
     formfinding.pack(r, {"metod": "degoes"})
     check(False, "an unknown pack option raises")
 except RuntimeError as e:
-    check("metod" in str(e), "an unknown pack option raises naming it")
+    check("metod" in str(e) and "iterations" in str(e), "an unknown pack option raises naming it and the known keys")
+for bad in ({"iterations": 1e300}, {"iterations": 2.5}, {"iterations": 10**20}, {"pins": [2**40]}, {"method": 3}):
+    try:
+        formfinding.pack(r, bad)
+        check(False, f"pack option {bad} raises")
+    except RuntimeError as e:
+        key = next(iter(bad))
+        check(f"packing.{key}" in str(e), f"pack option {bad} raises naming packing.{key}: {e}")
 
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)

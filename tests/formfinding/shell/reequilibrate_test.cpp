@@ -290,8 +290,9 @@ TEST(PackAndReequilibrate, MethodNames) {
   EXPECT_EQ(ff::parseReequilibrateMethod("equilibrium-weights"), ff::ReequilibrateMethod::EquilibriumWeights);
   EXPECT_STREQ(ff::toString(ff::ReequilibrateMethod::Capacity), "capacity");
   EXPECT_THROW(ff::parseReequilibrateMethod("newton"), ff::Error);
-  EXPECT_EQ(ff::parsePackingSection(R"({"reequilibrate_method": "capacity"})"_json).reequilibrate_method, "capacity");
-  EXPECT_EQ(ff::parsePackingSection(nlohmann::json::object()).reequilibrate_method, "capacity");
+  EXPECT_EQ(ff::parsePackingSection(R"({"reequilibrate_method": "capacity"})"_json).reequilibrate_method,
+            ff::ReequilibrateMethod::Capacity);
+  EXPECT_EQ(ff::parsePackingSection(nlohmann::json::object()).reequilibrate_method, ff::ReequilibrateMethod::Capacity);
   EXPECT_EQ(ff::ReequilibrateOptions().method, ff::ReequilibrateMethod::Capacity);
   EXPECT_THROW(ff::parsePackingSection(R"({"reequilibrate_method": "flips"})"_json), ff::Error);
 }

@@ -21,6 +21,7 @@
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/cli/packing_flags.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/json_file.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/io/packing_spec.h"
 #include "formfinding/io/project.h"
@@ -50,10 +51,6 @@ int packVerdict(bool converged, const std::string& message) {
   return 2;
 }
 
-void writeReport(const std::string& path, const nlohmann::json& report) {
-  ff::writeFileAtomically(path, [&](std::ostream& s) { s << report.dump(2) << "\n"; });
-}
-
 // formfind pack --project without --reequilibrate: the solved shell packed once.
 int packSolvedProject(const PackArgs& a, const ff::SelfSupportingResult& initial, const ff::PackingOptions& o) {
   const ff::PackingResult r = ff::packSolvedShell(initial, o);
@@ -61,7 +58,7 @@ int packSolvedProject(const PackArgs& a, const ff::SelfSupportingResult& initial
   ff::writePackingFiles(a.out, r.mesh, r.radii);
   nlohmann::json report = ff::packingReport(r, o);
   report["solve"] = ff::solveReport(initial);
-  writeReport(a.out + "/report.json", report);
+  ff::writeJsonFile(a.out + "/report.json", report);
   std::printf("pack: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %d outer, %.2f s -> %s\n",
               r.converged ? "packed" : "NOT packed", r.tangency_max, r.hausdorff, r.min_angle_deg, r.folded_faces,
               r.iterations, r.seconds, a.out.c_str());
@@ -114,7 +111,7 @@ int packProject(const PackArgs& a) {
   // packed.obj and spheres.csv describe the final shell (= shell.obj), whose tangency is reported.
   ff::writeResultFolder(a.out, r.shell);
   ff::writePackingFiles(a.out, r.shell.shell, r.radii);
-  writeReport(a.out + "/report.json", ff::reequilibrateReport(r, ro));
+  ff::writeJsonFile(a.out + "/report.json", ff::reequilibrateReport(r, ro));
   std::printf("pack --reequilibrate: %s, final tangency_max %.3e, equilibrium residual %.2e, min angle %.2f deg, "
               "%d folded, %.2f s -> %s\n",
               r.converged ? "packed and self-supporting" : "NOT both met", r.tangency_max,
@@ -140,7 +137,7 @@ int packMeshFile(const PackArgs& a) {
   ff::writePackingFiles(files, a.out, r.mesh, r.radii);
   nlohmann::json report = ff::packingReport(r, o);  // the same report as a solve's packing
   report["boundary"] = ff::toString(o.boundary);
-  files.write(a.out + "/report.json", [&](const std::string& path) { writeReport(path, report); });
+  files.write(a.out + "/report.json", [&](const std::string& path) { ff::writeJsonFile(path, report); });
   files.commit();
   std::printf("pack: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %d outer, %.2f s -> %s\n",
               r.converged ? "packed" : "NOT packed", r.tangency_max, r.hausdorff, r.min_angle_deg, r.folded_faces,

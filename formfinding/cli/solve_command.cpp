@@ -22,6 +22,7 @@
 #include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/json_file.h"
 #include "formfinding/export/export.h"
 #include "formfinding/io/packing_spec.h"
 #include "formfinding/io/project.h"
@@ -86,9 +87,7 @@ void stagePacking(ff::AtomicFileSet& files, const std::string& dir, const ff::Se
   used.fixed_vertices.insert(used.fixed_vertices.end(), pins.begin(), pins.end());
   const nlohmann::json report = ff::packingReport(*pr, used);
   ff::writePackingFiles(files, dir, pr->mesh, pr->radii);
-  files.write(dir + "/packing_report.json", [&](const std::string& path) {
-    ff::writeFileAtomically(path, [&](std::ostream& s) { s << report.dump(2) << "\n"; });
-  });
+  files.write(dir + "/packing_report.json", [&](const std::string& path) { ff::writeJsonFile(path, report); });
 }
 
 struct SolveArgs {

@@ -14,7 +14,9 @@
 #include "formfinding/base/atomic_file_set.h"
 #include "formfinding/cli/command_registry.h"
 #include "formfinding/cli/packing_flags.h"
+#include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/json_file.h"
 #include "formfinding/io/packing_spec.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/packing/well_centering.h"
@@ -61,13 +63,10 @@ ff::cli::CommandRegistrar registrar(
         const ff::PackingResult& r = w.optimization;
         ff::AtomicFileSet files;  // all three files or none: an earlier result survives a failure
         files.write(a->out + "/wellcentered.obj", [&](const std::string& path) { ff::saveMesh(r.mesh, path); });
-        files.write(a->out + "/weights.csv", [&](const std::string& path) { ff::writeFileAtomically(path, [&](std::ostream& s) {
-          s << "id,weight\n";
-          char line[64];
-          for (Eigen::Index v = 0; v < r.weights.size(); ++v) {
-            std::snprintf(line, sizeof line, "%d,%.17g\n", static_cast<int>(v), r.weights[v]);
-            s << line;
-          }
+        files.write(a->out + "/weights.csv", [&](const std::string& path) { ff::writeFileAtomically(path, [&](std::ostream& out) {
+          ff::CsvWriter csv(out);
+          csv.row("id", "weight");
+          for (Eigen::Index v = 0; v < r.weights.size(); ++v) csv.row(static_cast<int>(v), r.weights[v]);
         }); });
         const bool ok = r.converged;
         nlohmann::json report = {{"method", "wellcenter"},
@@ -86,9 +85,7 @@ ff::cli::CommandRegistrar registrar(
                                  {"seconds", r.seconds},
                                  {"converged", ok},
                                  {"message", r.message}};
-        files.write(a->out + "/report.json", [&](const std::string& path) {
-          ff::writeFileAtomically(path, [&](std::ostream& s) { s << report.dump(2) << "\n"; });
-        });
+        files.write(a->out + "/report.json", [&](const std::string& path) { ff::writeJsonFile(path, report); });
         files.commit();
         std::printf("wellcenter: %s, dual vertices outside their triangles: %d circumcentric, %d weights only, %d after "
                     "(of %zu), min angle %.2f deg, %d folded, %.2f s -> %s\n",

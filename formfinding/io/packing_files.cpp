@@ -1,9 +1,8 @@
 #include "formfinding/io/packing_files.h"
 
-#include <cstdio>
-
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/atomic_file_set.h"
+#include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
 #include "formfinding/io/result_folder.h"
 #include "formfinding/mesh/mesh_io.h"
@@ -111,13 +110,12 @@ void writeSpheresCsv(const std::string& path, const TriMesh& mesh, const Eigen::
   if (radii.size() != static_cast<Eigen::Index>(mesh.n_vertices()))
     throw Error("spheres.csv: " + std::to_string(radii.size()) + " radii for " + std::to_string(mesh.n_vertices()) +
                 " vertices");
-  writeFileAtomically(path, [&](std::ostream& s) {
-    s << "id,x,y,z,radius\n";
-    char line[160];
+  writeFileAtomically(path, [&](std::ostream& out) {
+    CsvWriter csv(out);
+    csv.row("id", "x", "y", "z", "radius");
     for (auto v : mesh.vertices()) {
       const auto p = mesh.point(v);
-      std::snprintf(line, sizeof line, "%d,%.17g,%.17g,%.17g,%.17g\n", v.idx(), p[0], p[1], p[2], radii[v.idx()]);
-      s << line;
+      csv.row(v.idx(), p[0], p[1], p[2], radii[v.idx()]);
     }
   });
 }

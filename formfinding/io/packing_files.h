@@ -2,7 +2,8 @@
 // The files of a packing and of a packing with re-equilibrium (formfind pack, formfind solve with a
 // "packing" section, the GUI, Python): the reports' JSON and packed.obj / spheres.csv.
 //   packed.obj   the packed mesh (saveMesh: vertex order and faces of the input)
-//   spheres.csv  id,x,y,z,radius: one row per vertex of packed.obj, numbers %.17g (round-trip exact)
+//   spheres.csv  id,x,y,z,radius: one row per vertex of packed.obj, numbers %.17g (round-trip exact,
+//                locale-independent: csv.h's CsvWriter)
 // Writers throw ff::Error naming the file that could not be written.
 #include <string>
 

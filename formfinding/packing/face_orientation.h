@@ -1,14 +1,12 @@
 #pragma once
-// Face orientation during a packing (sphere_packing.h): the raw face normals, the sign that
-// relates the mesh's orientation to the reference's, and the fold barrier of a Gauss-Newton round.
-// X: #V x 3, F: #F x 3.
+// Face orientation during a packing (sphere_packing.h): the sign that relates the mesh's
+// orientation to the reference's, and the fold barrier of a Gauss-Newton round. Face normals are
+// mesh_geometry.h's faceNormal ((b - a) x (c - a)). X: #V x 3, F: #F x 3.
 #include <Eigen/Core>
 #include <vector>
 
 namespace ff {
 
-// (x_b - x_a) x (x_c - x_a) of face f = (a, b, c): along the face's normal, length twice its area.
-Eigen::Vector3d faceNormalRaw(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, Eigen::Index f);
 // Unit normals of all faces (#F x 3; zero rows for degenerate faces).
 void unitFaceNormals(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& normals);
 // +1 when the faces are oriented like the reference, -1 when opposite: the sign of

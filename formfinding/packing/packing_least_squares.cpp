@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/packing/tangency.h"
 
 namespace ff {
@@ -37,7 +38,7 @@ bool PackingLeastSquares::evaluate(const Eigen::MatrixX3d& Q, const TangentFrame
   ++evaluations_;
   const double h = h_;
   for (Eigen::Index f = 0; f < F_.rows(); ++f) {
-    const Eigen::Vector3d n = faceNormalRaw(Q, F_, f);
+    const Eigen::Vector3d n = faceNormal(Q, F_, f);
     if (!(n.dot(n_step_.row(f).transpose()) > 1e-12 * h * h)) return false;
     if (!barrier_.holds(f, n)) return false;
   }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/packing/face_orientation.h"
 #include "formfinding/packing/normal_equations_assembly.h"
 #include "formfinding/packing/packing_least_squares.h"
@@ -51,17 +52,7 @@ void PackingOptions::validate() const {
     throw Error("packing: well-centring (barycentres) needs the degoes method");
 }
 
-double minimumAngleDeg(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
-  double best = 180;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector3d u = X.row(F(f, (c + 1) % 3)) - X.row(F(f, c));
-      const Eigen::Vector3d v = X.row(F(f, (c + 2) % 3)) - X.row(F(f, c));
-      const double a = std::atan2(u.cross(v).norm(), u.dot(v));
-      best = std::min(best, a * 180.0 / M_PI);
-    }
-  return best;
-}
+double minimumAngleDeg(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) { return minimumAngleDegrees(X, F); }
 
 namespace {
 
@@ -86,8 +77,7 @@ Eigen::MatrixX3d checkedPositions(const TriMesh& mesh) {
 
 // Face areas (#F) at X; throws ff::Error naming a degenerate face.
 Eigen::VectorXd checkedFaceAreas(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
-  Eigen::VectorXd areas(F.rows());
-  for (Eigen::Index f = 0; f < F.rows(); ++f) areas[f] = 0.5 * faceNormalRaw(X, F, f).norm();
+  const Eigen::VectorXd areas = faceAreas(X, F);
   if (!(areas.minCoeff() > 0)) {
     Eigen::Index worst;
     areas.minCoeff(&worst);
@@ -224,7 +214,7 @@ double Packer::tangentObjective(const Eigen::VectorXd& u, Eigen::VectorXd& grad)
   const double h = h_, scale = scale_;
   retraction_.displace(X_, frames_, u, h, Xu_);
   for (int f = 0; f < nf_; ++f) {
-    const Eigen::Vector3d n = faceNormalRaw(Xu_, F_, f);
+    const Eigen::Vector3d n = faceNormal(Xu_, F_, f);
     if (!(n.dot(face_n0_.row(f).transpose()) > 1e-12 * h * h)) return std::numeric_limits<double>::infinity();
   }
   double e;
@@ -399,7 +389,7 @@ PackingResult Packer::finish() {
   result.hausdorff = hd / projector_.boundingBoxDiagonal();
   result.min_angle_deg = minimumAngleDeg(X_, F_);
   for (int f = 0; f < nf_; ++f)
-    if (!(ref_sign_ * faceNormalRaw(X_, F_, f).dot(referenceNormalAt(X_, f)) > 0)) ++result.folded_faces;
+    if (!(ref_sign_ * faceNormal(X_, F_, f).dot(referenceNormalAt(X_, f)) > 0)) ++result.folded_faces;
   result.mesh = mesh_;
   for (auto v : result.mesh.vertices()) result.mesh.set_point(v, toOpenMesh(X_.row(v.idx()).transpose()));
   const PackingVerdict verdict =

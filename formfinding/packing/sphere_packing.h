@@ -122,7 +122,7 @@ struct PackingResult {
 PackingResult packMesh(const TriMesh& mesh, const TriMesh& reference, const PackingOptions& options = {},
                        const PackingProgress& progress = {});
 
-// Smallest interior angle in degrees over all faces.
+// Smallest interior angle in degrees over all faces (mesh_geometry.h's minimumAngleDegrees).
 double minimumAngleDeg(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F);
 
 }  // namespace ff

@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
         row.tension = s.tension_edges;
         row.converged = s.converged;
         std::snprintf(row.status, sizeof row.status, "%s%s%s", s.converged ? "converged" : "NOT converged",
-                      s.ipopt_status.empty() ? "" : ", ", s.ipopt_status.c_str());
+                      s.ipopt_status ? ", " : "", s.ipopt_status ? ff::toString(*s.ipopt_status) : "");
         return row;
       });
       if (!r.ok) {

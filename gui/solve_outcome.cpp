@@ -2,6 +2,7 @@
 
 #include "formfinding/mesh/mesh.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/tension_rule.h"
 
 namespace ffgui {
 
@@ -16,16 +17,16 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
   const ff::WeightedTriangulation::DualSegments segments = wt.dualSegments(w);
   const Eigen::VectorXd lstar = wt.dualLengths(w);
   const int E = wt.numEdges();
-  const double mean_edge = E > 0 ? wt.edgeLengths().mean() : 1.0;
+  const double allowance = ff::tensionAllowance(E > 0 ? wt.edgeLengths().mean() : 1.0);
   diagram.segments.reserve(E);
   diagram.negative.reserve(E);
   for (int e = 0; e < E; ++e) {
     diagram.segments.emplace_back(QPointF(segments.from(e, 0), segments.from(e, 1)),
                                   QPointF(segments.to(e, 0), segments.to(e, 1)));
-    // As the report counts tension edges: l* < -1e-13 mean edge length, a free endpoint.
+    // As the report counts tension edges (the library's tension rule).
     const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
     const bool free_end = result.support.size() != result.numVertices() || !result.support[i] || !result.support[j];
-    const bool neg = free_end && lstar[e] < -1e-13 * mean_edge;
+    const bool neg = ff::isTensionEdge(lstar[e], free_end, allowance);
     diagram.negative.push_back(neg);
     diagram.negative_count += neg;
   }

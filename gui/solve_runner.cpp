@@ -13,7 +13,7 @@ namespace ffgui {
 SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QString& result_dir,
                          const BackgroundJob::Report& report) {
   ff::SolveCallback callback = [&report](const ff::SolveProgress& p) {
-    return report(QString::fromStdString(p.stage), p.iteration, p.error);
+    return report(QString::fromUtf8(ff::toString(p.stage)), p.iteration, p.error);
   };
   ff::SelfSupportingResult result = ff::solveSelfSupporting(problem, ff::SelfSupportingOptions{}, callback);
   if (!report("done", 0, 0)) throw ff::Error("cancelled");

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -23,31 +24,71 @@ void IpoptOptions::validate() const {
     throw std::invalid_argument("ipopt mu_strategy must be \"adaptive\" or \"monotone\", not \"" + mu_strategy + "\"");
 }
 
-namespace {
-
-const char* statusName(Ipopt::ApplicationReturnStatus s) {
+const char* toString(IpoptStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case IpoptStatus::SolveSucceeded: return "Solve_Succeeded";
+    case IpoptStatus::SolvedToAcceptableLevel: return "Solved_To_Acceptable_Level";
+    case IpoptStatus::InfeasibleProblemDetected: return "Infeasible_Problem_Detected";
+    case IpoptStatus::SearchDirectionBecomesTooSmall: return "Search_Direction_Becomes_Too_Small";
+    case IpoptStatus::DivergingIterates: return "Diverging_Iterates";
+    case IpoptStatus::UserRequestedStop: return "User_Requested_Stop";
+    case IpoptStatus::FeasiblePointFound: return "Feasible_Point_Found";
+    case IpoptStatus::MaximumIterationsExceeded: return "Maximum_Iterations_Exceeded";
+    case IpoptStatus::RestorationFailed: return "Restoration_Failed";
+    case IpoptStatus::ErrorInStepComputation: return "Error_In_Step_Computation";
+    case IpoptStatus::MaximumCpuTimeExceeded: return "Maximum_CpuTime_Exceeded";
+    case IpoptStatus::NotEnoughDegreesOfFreedom: return "Not_Enough_Degrees_Of_Freedom";
+    case IpoptStatus::InvalidProblemDefinition: return "Invalid_Problem_Definition";
+    case IpoptStatus::InvalidOption: return "Invalid_Option";
+    case IpoptStatus::InvalidNumberDetected: return "Invalid_Number_Detected";
+    case IpoptStatus::UnrecoverableException: return "Unrecoverable_Exception";
+    case IpoptStatus::NonIpoptExceptionThrown: return "NonIpopt_Exception_Thrown";
+    case IpoptStatus::InsufficientMemory: return "Insufficient_Memory";
+    case IpoptStatus::InternalError: return "Internal_Error";
+    case IpoptStatus::Unknown: break;
   }
   return "Unknown_Ipopt_Status";
+}
+
+IpoptStatus parseIpoptStatus(const std::string& name) {
+  for (int k = 0; k <= static_cast<int>(IpoptStatus::Unknown); ++k) {
+    const auto s = static_cast<IpoptStatus>(k);
+    if (name == toString(s)) return s;
+  }
+  throw std::invalid_argument("\"" + name + "\" is not an Ipopt return status");
+}
+
+namespace {
+
+IpoptStatus statusOf(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return IpoptStatus::SolveSucceeded;
+    case Ipopt::Solved_To_Acceptable_Level: return IpoptStatus::SolvedToAcceptableLevel;
+    case Ipopt::Infeasible_Problem_Detected: return IpoptStatus::InfeasibleProblemDetected;
+    case Ipopt::Search_Direction_Becomes_Too_Small: return IpoptStatus::SearchDirectionBecomesTooSmall;
+    case Ipopt::Diverging_Iterates: return IpoptStatus::DivergingIterates;
+    case Ipopt::User_Requested_Stop: return IpoptStatus::UserRequestedStop;
+    case Ipopt::Feasible_Point_Found: return IpoptStatus::FeasiblePointFound;
+    case Ipopt::Maximum_Iterations_Exceeded: return IpoptStatus::MaximumIterationsExceeded;
+    case Ipopt::Restoration_Failed: return IpoptStatus::RestorationFailed;
+    case Ipopt::Error_In_Step_Computation: return IpoptStatus::ErrorInStepComputation;
+    case Ipopt::Maximum_CpuTime_Exceeded: return IpoptStatus::MaximumCpuTimeExceeded;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return IpoptStatus::NotEnoughDegreesOfFreedom;
+    case Ipopt::Invalid_Problem_Definition: return IpoptStatus::InvalidProblemDefinition;
+    case Ipopt::Invalid_Option: return IpoptStatus::InvalidOption;
+    case Ipopt::Invalid_Number_Detected: return IpoptStatus::InvalidNumberDetected;
+    case Ipopt::Unrecoverable_Exception: return IpoptStatus::UnrecoverableException;
+    case Ipopt::NonIpopt_Exception_Thrown: return IpoptStatus::NonIpoptExceptionThrown;
+    case Ipopt::Insufficient_Memory: return IpoptStatus::InsufficientMemory;
+    case Ipopt::Internal_Error: return IpoptStatus::InternalError;
+  }
+  return IpoptStatus::Unknown;
+}
+
+// MUMPS (Ipopt's linear solver) keeps global state: one solve at a time per process.
+std::mutex& ipoptMutex() {
+  static std::mutex m;
+  return m;
 }
 
 double ipoptBound(double b) {
@@ -207,6 +248,7 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
     throw std::invalid_argument("ipopt: variable bounds need one entry per variable");
   if (!x0.allFinite()) throw std::invalid_argument("ipopt: the starting point is not finite");
 
+  const std::lock_guard<std::mutex> lock(ipoptMutex());  // from before the application exists until it is gone
   const auto start = std::chrono::steady_clock::now();
   IpoptResult result;
   result.x = x0;
@@ -227,7 +269,9 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
   o.SetStringValue("sb", "yes");  // no banner
   Ipopt::ApplicationReturnStatus status = app->Initialize("");  // "": no ipopt.opt from the working directory changes a run
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
-  result.status = statusName(status);
+  app = nullptr;  // MUMPS' instance is released here, still under the lock
+  nlp = nullptr;
+  result.status = statusOf(status);
   result.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

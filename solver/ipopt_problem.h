@@ -9,6 +9,10 @@
 // Infinite bounds are +-infinity (std::numeric_limits<double>::infinity()).
 // Failure is reported (success = false, status says Ipopt's return code), never thrown; bad
 // arguments (sizes, NaN) throw std::invalid_argument.
+// Threads: MUMPS is not re-entrant, so solveWithIpopt holds one process-wide lock for the whole
+// solve: any thread may call it, concurrent calls run one after the other (each as it would
+// alone). The objective and the progress callback run under that lock and must not call
+// solveWithIpopt themselves.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <functional>
@@ -40,11 +44,8 @@ struct IpoptOptions {
   int print_level = 0;                   // 0 silent .. 12
   double max_seconds = 1e6;              // "max_cpu_time"
   std::string linear_solver = "mumps";
-  // "mu_strategy": "adaptive" (default here) or Ipopt's own default "monotone". Measured on a
-  // packed (non-Delaunay) 412-vertex dome plan: monotone ran off to |w| ~ 1e12 in 1000 iterations
-  // at H = 1.01, 1.05, 1.5 and 3 (only 1.2 solved); adaptive solved all four. On the disk plans of
-  // bench/ (1e3 .. 1e6 vertices) adaptive took 9 / 12 / 15 / 34 iterations, monotone 12 / 15 / 18 /
-  // 18; time per reference solve 23 / 25 / 47 / 37x against 11 / 46 / 52 / 40x (bench/README.md).
+  // "mu_strategy": "adaptive" (default here) or Ipopt's own default "monotone", which runs off on
+  // packed, non-Delaunay plans (bench/README.md, "Solve").
   std::string mu_strategy = "adaptive";
   void validate() const;                 // throws std::invalid_argument naming the bad option
 };
@@ -57,11 +58,39 @@ struct IpoptIterate {
 };
 using IpoptProgress = std::function<bool(const IpoptIterate&)>;  // false: stop
 
+// Ipopt's ApplicationReturnStatus, without Ipopt's headers (Unknown: a code this build does not know).
+enum class IpoptStatus {
+  SolveSucceeded,
+  SolvedToAcceptableLevel,
+  InfeasibleProblemDetected,
+  SearchDirectionBecomesTooSmall,
+  DivergingIterates,
+  UserRequestedStop,  // the progress callback returned false
+  FeasiblePointFound,
+  MaximumIterationsExceeded,
+  RestorationFailed,
+  ErrorInStepComputation,
+  MaximumCpuTimeExceeded,
+  NotEnoughDegreesOfFreedom,
+  InvalidProblemDefinition,
+  InvalidOption,
+  InvalidNumberDetected,
+  UnrecoverableException,
+  NonIpoptExceptionThrown,
+  InsufficientMemory,
+  InternalError,
+  Unknown
+};
+// Ipopt's own name of the code, e.g. "Solve_Succeeded" ("Unknown_Ipopt_Status" for Unknown).
+const char* toString(IpoptStatus s);
+// The inverse of toString; throws std::invalid_argument naming the text otherwise.
+IpoptStatus parseIpoptStatus(const std::string& name);
+
 struct IpoptResult {
   Eigen::VectorXd x;                 // n
   Eigen::VectorXd multipliers;       // m constraint multipliers
-  bool success = false;              // Solve_Succeeded or Solved_To_Acceptable_Level
-  std::string status;                // Ipopt's return code, e.g. "Solve_Succeeded"
+  bool success = false;              // SolveSucceeded or SolvedToAcceptableLevel
+  IpoptStatus status = IpoptStatus::Unknown;
   int iterations = 0;
   double value = 0;
   double seconds = 0;

@@ -144,7 +144,7 @@ ff::cli::CommandRegistrar registrar(
         auto progress = [&](const ff::SolveProgress& p) {
           const auto now = Clock::now();
           if (!args->quiet && now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
-            std::printf("  %-11s %4d  error %.3e  (%.1f s)\n", p.stage.c_str(), p.iteration, p.error,
+            std::printf("  %-11s %4d  error %.3e  (%.1f s)\n", ff::toString(p.stage), p.iteration, p.error,
                         std::chrono::duration<double>(now - start).count());
             std::fflush(stdout);
             last = now;
@@ -156,7 +156,7 @@ ff::cli::CommandRegistrar registrar(
         std::printf("  H %.6g, stress scale %.6g, max height %.6g, %d iteration(s)", r.H, r.stress_scale, r.max_height,
                     r.iterations);
         if (problem.method == ff::CompressionMethod::Flips) std::printf(", %d flip(s)", r.flips);
-        if (problem.method == ff::CompressionMethod::Ipopt) std::printf(", Ipopt %s", r.ipopt_status.c_str());
+        if (problem.method == ff::CompressionMethod::Ipopt) std::printf(", Ipopt %s", r.ipopt_status ? ff::toString(*r.ipopt_status) : "");
         if (r.self_weight_iterations) std::printf(", %d self-weight iteration(s)", r.self_weight_iterations);
         std::printf("\n  equilibrium residual %.3e, min dual length %.3e, tension edges %d, capacity residual %.3e\n",
                     r.equilibrium_residual, r.min_dual_length, r.tension_edges, r.capacity_residual);
@@ -198,7 +198,7 @@ ff::cli::CommandRegistrar registrar(
 
         if (!r.converged) {
           std::printf("solve: NOT converged: %s\n", r.message.c_str());
-          std::fprintf(stderr, "formfind solve: not converged (%s): %s\n", r.failure.c_str(), r.message.c_str());
+          std::fprintf(stderr, "formfind solve: not converged (%s): %s\n", ff::toString(r.failure), r.message.c_str());
           std::fprintf(stderr, "formfind solve: the best iterate is written to %s with \"converged\": false\n",
                        args->out.c_str());
           return 2;

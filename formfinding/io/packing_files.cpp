@@ -70,7 +70,7 @@ nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const Reequilib
                           {"exact_min_dual_length", k.weights_exact_min_dual_length},
                           {"compression_only_residual", k.compression_residual < 0 ? nlohmann::json(nullptr)
                                                                                    : nlohmann::json(k.compression_residual)},
-                          {"compression_only_status", k.compression_status}};
+                          {"compression_only_status", k.compression_status ? toString(*k.compression_status) : ""}};
     if (!k.solved) round["solve"] = nullptr;  // the round ended before or in the re-solve
     rounds.push_back(round);
   }

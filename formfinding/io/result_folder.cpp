@@ -50,11 +50,11 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
   j["stress_scale"] = r.stress_scale;
   j["converged"] = r.converged;
   j["message"] = r.message;
-  j["failure"] = r.failure;  // "" when converged; self_supporting.h lists the kinds
+  j["failure"] = toString(r.failure);  // "" when converged (solve_failure.h)
   j["iterations"] = r.iterations;
   j["flips"] = r.flips;
   j["flip_rounds"] = r.flip_rounds;
-  j["ipopt_status"] = r.ipopt_status;
+  j["ipopt_status"] = r.ipopt_status ? toString(*r.ipopt_status) : "";  // "" unless method ipopt
   if (r.method == CompressionMethod::Ipopt)
     j["ipopt"] = {{"rounds", r.ipopt_rounds}, {"working_set_edges", r.ipopt_working_set},
                   {"active_constraints", r.ipopt_active_constraints}, {"start_newton_iterations", r.newton_iterations}};

@@ -10,6 +10,7 @@
 #include "formfinding/base/error.h"
 #include "formfinding/shell/height_lift.h"
 #include "formfinding/shell/load_map.h"
+#include "formfinding/shell/self_weight.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/shell/supports.h"
 #include "formfinding/packing/tangency.h"
@@ -21,6 +22,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// An optional Ipopt status as text ("" when Ipopt did not run).
+const char* statusText(const std::optional<IpoptStatus>& status) { return status ? toString(*status) : ""; }
 
 // Plan faces that are not counter-clockwise seen from +z (folded in plan).
 int foldedPlanFaces(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
@@ -346,7 +350,7 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
       std::snprintf(line, sizeof line,
                     "; the closest compression-only weights of that shell leave an equilibrium residual of %.3e "
                     "(of the largest load; Ipopt %s)",
-                    out.rounds.back().compression_residual, out.rounds.back().compression_status.c_str());
+                    out.rounds.back().compression_residual, statusText(out.rounds.back().compression_status));
       out.message += line;
     }
   } else {

@@ -19,42 +19,18 @@
 //   only if that removes every tension edge). When those weights need tension, the closest
 //   compression-only weights (QP, Ipopt: min |residual|^2 s.t. l* >= 0) are solved as a figure
 //   (round.compression_residual). Another round re-packs the same shell, so rounds continue only
-//   while the packing stopped at its iteration limit and then improves (by 2x).
+//   while the packing stopped at its iteration limit and then improves (by 2x). Capacity is the
+//   default; equilibrium-weights answers in one round what THIS packed shell needs, tension edges
+//   included (measurements of both: bench/README.md, "Packing + re-equilibration").
 // Verdict (both methods): converged = final equilibrium AND tangency_max <= options.packing.tolerance
 // AND no folded plan face AND (require_compression) no tension edge unless the initial shell had
 // some; otherwise converged = false and `message` says which could not be met, with the figures.
 //
-// Measured (2 shared cores, Release; tests/formfinding/reequilibrate_test.cpp, bench/README.md):
-//   407-vertex disk dome (radius 5, CGAL mesh, max edge 0.6), capacity, tolerance 1e-8:
-//     rise 3 (rise / span 0.3): newton, ipopt and flips all meet both in 6 rounds (tangency 0.93 ->
-//       6e-10, about 10x per round; 0 tension edges, min dual length 0.036; 0.1 s each).
-//     rise 4: newton needs 33 tension edges (min l* -0.055) after 6 rounds; ipopt meets both in 7
-//       (min l* 4e-11: its constraints are active). rise 4.5: ipopt 8 rounds, both met.
-//     rise 5 (H auto, rise / span 0.5): newton 9 rounds, packed but 199 tension edges; ipopt
-//       re-solves the packed plan compression-only, but that shell's tangency is 0.88 and the next
-//       packing folds a face -> loop ends, exit 2. (With Ipopt's default monotone barrier update
-//       the re-solve itself ran off to |w| ~ 1e12; IpoptOptions::mu_strategy is now adaptive.)
-//   469-vertex equilateral (hexagonal-lattice) dome: newton meets both up to rise 2.5 with either
-//     method; ipopt meets both even at rise 5.06 (H auto, 10 rounds, tangency contracting ~6x).
-//   projects/dome (4196 vertices): see bench/README.md, "Packing + re-equilibration".
-//   projects/pillars and projects/courtyard: the packing of the solved shell itself stalls
-//     (tangency 0.65 / 0.93 with the pillars and corners pinned), so no round can meet the tolerance.
-//   Equilibrium-weights on the same 407-vertex H-auto dome: 1 round, tangency 3.3e-12, residual
-//   5.7e-15, 176 tension edges, compression-only residual 0.134. On the rise-2 projects/dome it
-//   leaves 30 tension edges where the capacity alternation meets both in 4 rounds: capacity is the
-//   default, equilibrium-weights the one-round answer "what does THIS packed shell need".
-// Why steep packed shells need tension: the packing moves vertices along the shell into a plan
-// that is far from regular for near-circumcentric weights (projects/dome at H auto: 2363 of 12201
-// interior plan edges non-Delaunay after packing, 37 before) and creases the surface upwards; the
-// flatter the shell, the closer the packed plan stays to the solved one (a planar incircle packing
-// is itself regular: weights r_i^2 put every dual vertex at an incenter, inside its triangle).
-// Tried and dropped: re-lifting the heights with the compression-only QP weights (stars of active
-// edges ~0: max height 4022 m on the 5 m dome) and a joint (weights, heights) nearest-compression
-// Ipopt problem (1000 iterations in 16-150 s per round on 407 vertices, flattened shell).
 // A solve that throws inside the loop ends it: the last good shell is kept, converged = false,
 // the message names the round. Bad options throw ff::Error before any work.
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -119,7 +95,7 @@ struct ReequilibrateRound {
   double weights_exact_min_dual_length = 0;
   // when they need tension: the best compression-only weights (QP), residual left (-1: not run)
   double compression_residual = -1;
-  std::string compression_status;             // Ipopt status of that QP
+  std::optional<IpoptStatus> compression_status;  // Ipopt status of that QP (when it ran)
 };
 
 struct ReequilibrateResult {

@@ -18,6 +18,9 @@
 // forces the supports exert on the shell, R_b = rho_b e_z - sum_j q_bj (X_b - X_j) (3D), so
 // sum_b R_b,z = total load (R_z > 0 upwards; the thrust on the support is -R_b).
 // Units: plan lengths, loads in force, H in 1/length, q in force/length, axial force in force.
+// The steps, each its own function: the weight step (weight_step.h: solveWeights), the heights
+// with the stress scale for a rise (rise.h), the self-weight loop (self_weight.h) and the verdict
+// (solve_verdict.h).
 // Failures:
 // - bad input (NaN / negative loads, non-planar plan, no free vertex, free boundary vertex,
 //   infeasible H, unreachable rise, bad options) throws ff::Error: nothing to write;
@@ -26,21 +29,23 @@
 //   does NOT throw: the best iterate (Newton: smallest capacity error; Ipopt: its last iterate) is
 //   lifted exactly (Eq. 25 for those weights, so the equilibrium residual stays at round-off) and
 //   the whole result comes back with converged = false, `failure` set and `message` = one line
-//   naming the solver, status, iterations, capacity error and H, with a fix (an iteration cap:
-//   raise problem.max_iterations, the project's "max_iterations"; a stall: the H that worked);
+//   naming the solver, status, iterations, capacity error and H, with a fix (weight_failure.h);
 // - a shell that is produced but is not compression-only (ipopt/flips) or whose self weight did
 //   not settle also comes back with converged = false and a message.
 // Only if such a best iterate is not finite or cannot be lifted (singular) is ff::Error thrown.
 // Cancellation (progress returned false) throws ff::Error("solve cancelled by the user").
 #include <Eigen/Core>
 #include <array>
-#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "formfinding/weights/capacity_weights.h"
 #include "formfinding/mesh/mesh.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/shell_problem.h"
+#include "formfinding/shell/solve_failure.h"
+#include "formfinding/shell/solve_progress.h"
+#include "formfinding/weights/capacity_weights.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
@@ -49,20 +54,11 @@ struct SelfSupportingOptions {
   CapacityOptions capacity;                // Newton on C (tolerance, iterations, Eq. 8 line search)
   IpoptOptions ipopt;                      // method ipopt
   int max_flip_rounds = 100;               // method flips
-  double negative_tolerance = 1e-13;       // l* < -tol * mean edge length counts as negative
   double equilibrium_tolerance = 1e-9;     // converged needs equilibrium_residual <= this
   double self_weight_tolerance = 1e-10;    // heights settled: max |dz| <= tol * max |z - z_min|
   int max_self_weight_iterations = 100;
   void validate() const;                   // throws ff::Error naming the bad option
 };
-
-// Progress of a long solve: stage is "weights", "flips", "ipopt", "heights" or "self weight".
-struct SolveProgress {
-  std::string stage;
-  int iteration;
-  double error;  // capacity error, Ipopt dual infeasibility, or height change (stage-dependent)
-};
-using SolveCallback = std::function<bool(const SolveProgress&)>;  // false: cancel (throws ff::Error)
 
 struct SelfSupportingResult {
   CompressionMethod method = CompressionMethod::Newton;
@@ -84,22 +80,18 @@ struct SelfSupportingResult {
   double stress_scale = 1;
   bool converged = false;          // equilibrium (+ compression-only for ipopt/flips, + self weight settled)
   std::string message;             // why not converged (one line, with a fix), or a summary
-  // Why not converged, for scripts: "" (converged), "iteration_limit" (Newton on C or Ipopt hit
-  // its limit: raise "max_iterations"), "line_search" (Newton on C stalled), "ipopt" (another
-  // Ipopt failure, or a negative dual length after its "success"), "tension" (ipopt/flips left
-  // negative dual lengths), "equilibrium" (residual above tolerance), "self_weight" (not settled).
-  std::string failure;
+  SolveFailure failure = SolveFailure::None;  // why not converged (solve_failure.h)
   int iterations = 0;              // Newton steps (summed; flips: over all rounds) or Ipopt iterations
   int flips = 0;
   int flip_rounds = 0;
   int self_weight_iterations = 0;  // 0 without self weight
-  std::string ipopt_status;        // empty unless method ipopt
+  std::optional<IpoptStatus> ipopt_status;  // method ipopt only
   int newton_iterations = 0;       // ipopt: the plain Newton steps that gave its start point
   int ipopt_rounds = 0;            // ipopt: working-set rounds (Ipopt solves)
   int ipopt_working_set = 0;       // ipopt: edges whose l* >= 0 constraints Ipopt saw
   int ipopt_active_constraints = 0; // ipopt: of those, at their bound (l* ~ 0): the targets are then met
                                    // only approximately (capacity_residual), a constrained optimum
-  int tension_edges = 0;           // edges with a free endpoint and l* < -tolerance
+  int tension_edges = 0;           // tension edges (tension_rule.h)
   std::vector<std::array<int, 2>> negative_edges;  // their vertex pairs
   double equilibrium_residual = 0; // max_free |sum_j q_ij (z_i - z_j) - rho_i| / max rho
   double min_dual_length = 0;      // over edges with a free endpoint
@@ -115,17 +107,13 @@ struct SelfSupportingResult {
 // triangles can push it past the plan area, which no H allows). Throws if no free load.
 double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support);
 
-// Self-weight vertex loads (force, #V) of the 3D surface X (#V x 3) with faces F (#F x 3):
-// self_weight.density * thickness * 1/3 of the area of every incident triangle (zero when disabled).
-Eigen::VectorXd selfWeightLoads(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const SelfWeight& self_weight);
-
 // Fills the figures of a shell that follow from R.weights, R.heights, R.loads, R.support, R.targets
 // and R.stress_scale on the plan `wt` (#V vertices): edges, faces, dual lengths and areas, stars,
-// force densities, axial forces, reactions, tension edges (l* < -negative_tolerance * mean edge
-// length), min dual length, total load and reaction, equilibrium residual, capacity residual
-// (over free vertices with a non-zero target) and max height (above the lowest support). Used by
-// the solve and by re-equilibration. Throws ff::Error when a vector has the wrong size.
-void computeShellFigures(const WeightedTriangulation& wt, double negative_tolerance, SelfSupportingResult& R);
+// force densities, axial forces, reactions, tension edges (tension_rule.h), min dual length, total
+// load and reaction, equilibrium residual, capacity residual (over free vertices with a non-zero
+// target) and max height (above the lowest support). Used by the solve and by re-equilibration.
+// Throws ff::Error when a vector has the wrong size.
+void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& R);
 
 SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const SelfSupportingOptions& options = {},
                                          const SolveCallback& progress = {});

@@ -9,7 +9,9 @@
 #include <limits>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/tension_rule.h"
 
 namespace ff {
 
@@ -17,12 +19,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string fmt(const char* f, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, x);
-  return b;
-}
 
 // The plan of a 3D shell: x, y kept, z = 0, same faces (so the same OpenMesh edge order).
 TriMesh planOf(const TriMesh& shell) {
@@ -48,15 +44,9 @@ class ResidualObjective : public IpoptObjective {
   Eigen::SparseMatrix<double> H_;
 };
 
-struct Tension {
-  double min = 0;
-  int count = 0;
-};
-
 }  // namespace
 
 void ShellEquilibriumOptions::validate() const {
-  if (!(negative_tolerance >= 0)) throw Error("shell equilibrium: negative_tolerance must be >= 0");
   if (!(equilibrium_tolerance > 0)) throw Error("shell equilibrium: equilibrium_tolerance must be positive");
   try {
     ipopt.validate();
@@ -137,6 +127,129 @@ double ShellEquilibriumSystem::residual(const Eigen::VectorXd& w, const Eigen::V
   return worst / (rho_max > 0 ? rho_max : 1.0);
 }
 
+namespace {
+
+// The exact weights of the square system for every t = 1/s: w_F = w0 + t w1, l*(t) = a + t c.
+struct ExactWeights {
+  Eigen::VectorXd w0, w1, a, c;
+};
+
+ExactWeights exactWeights(const ShellEquilibriumSystem& sys, const Eigen::SparseMatrix<double>& A,
+                          const Eigen::VectorXd& rho_f) {
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success)
+    throw Error("shell equilibrium: the weight system is singular (" + lu.lastErrorMessage() +
+                "); the shell's heights have no crease pattern that determines the weights");
+  // A w = t rho_F - g0: w = w0 + t w1.
+  ExactWeights x;
+  x.w0 = lu.solve(Eigen::VectorXd(-sys.zeroWeightTerm()));
+  x.w1 = lu.solve(rho_f);
+  if (!x.w0.allFinite() || !x.w1.allFinite())
+    throw Error("shell equilibrium: the weight system is singular (non-finite solution)");
+  x.a = sys.dualLengthsAtZero() + sys.dualLengthJacobianFree() * x.w0;
+  x.c = sys.dualLengthJacobianFree() * x.w1;
+  return x;
+}
+
+// min_e (a_e + t c_e) over the edges with a free endpoint, and the slope c_e of the minimising edge.
+double minDualLengthAt(const ExactWeights& x, const std::vector<int>& ce, double t, double* slope) {
+  double m = std::numeric_limits<double>::infinity(), sl = 0;
+  for (int e : ce) {
+    const double v = x.a[e] + t * x.c[e];
+    if (v < m) {
+      m = v;
+      sl = x.c[e];
+    }
+  }
+  if (slope) *slope = sl;
+  return m;
+}
+
+// The t > 0 that maximises the concave piecewise-linear f(t) = min_e (a_e + t c_e): bisection on
+// the sign of the active slope, on a log scale around the given t. Only a t that removes every
+// tension edge is taken; otherwise the given one is kept (a rescaled shell that still needs
+// tension would only change the forces).
+double compressionStressScaleInverse(const ExactWeights& x, const std::vector<int>& ce, double t_given, double allowance) {
+  double t = t_given;
+  double lo = t_given * 1e-8, hi = t_given * 1e8, slope = 0;
+  minDualLengthAt(x, ce, lo, &slope);
+  if (slope <= 0) {
+    t = lo;
+  } else {
+    minDualLengthAt(x, ce, hi, &slope);
+    if (slope >= 0) {
+      t = hi;
+    } else {
+      for (int k = 0; k < 200; ++k) {
+        const double mid = std::sqrt(lo * hi);
+        minDualLengthAt(x, ce, mid, &slope);
+        (slope > 0 ? lo : hi) = mid;
+        if (hi / lo - 1 < 1e-15) break;
+      }
+      t = minDualLengthAt(x, ce, lo, nullptr) > minDualLengthAt(x, ce, hi, nullptr) ? lo : hi;
+    }
+  }
+  if (!(minDualLengthAt(x, ce, t, nullptr) >= -allowance)) t = t_given;
+  return t;
+}
+
+// The QP: the closest equilibrium (least squares) among compression-only weights, from (wf, t).
+// Updates wf and (with a free stress scale) t when Ipopt returns a finite point.
+IpoptResult compressionQP(const ShellEquilibriumSystem& sys, const Eigen::SparseMatrix<double>& A,
+                          const Eigen::VectorXd& rho_f, double t_given, double allowance,
+                          const ShellEquilibriumOptions& options, Eigen::VectorXd& wf, double& t) {
+  const int nf = sys.numFree();
+  const std::vector<int>& ce = sys.constrainedEdges();
+  const double rho_max = std::max(rho_f.cwiseAbs().maxCoeff(), 1e-300);
+  const bool free_t = options.free_stress_scale;
+  const int n = nf + (free_t ? 1 : 0);
+  Eigen::SparseMatrix<double> M(nf, n);
+  {
+    std::vector<Eigen::Triplet<double>> tr;
+    tr.reserve(A.nonZeros() + nf);
+    for (int k = 0; k < A.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it) tr.emplace_back(it.row(), it.col(), it.value());
+    if (free_t)
+      for (int r = 0; r < nf; ++r) tr.emplace_back(r, nf, -rho_f[r]);
+    M.setFromTriplets(tr.begin(), tr.end());
+  }
+  const Eigen::VectorXd rhs = free_t ? Eigen::VectorXd(-sys.zeroWeightTerm()) : Eigen::VectorXd(t * rho_f - sys.zeroWeightTerm());
+  ResidualObjective objective(M, rhs, rho_max);
+  LinearConstraints lc;
+  {
+    const Eigen::SparseMatrix<double>& Jf = sys.dualLengthJacobianFree();
+    Eigen::SparseMatrix<double, Eigen::RowMajor> Jr = Jf;
+    std::vector<Eigen::Triplet<double>> tr;
+    for (size_t k = 0; k < ce.size(); ++k)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Jr, ce[k]); it; ++it)
+        tr.emplace_back(static_cast<int>(k), it.col(), it.value());
+    lc.A.resize(static_cast<int>(ce.size()), n);
+    lc.A.setFromTriplets(tr.begin(), tr.end());
+    lc.lower.resize(static_cast<Eigen::Index>(ce.size()));
+    lc.upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(ce.size()), std::numeric_limits<double>::infinity());
+    // A small positive margin so that Ipopt's constraint tolerance cannot leave an edge just below 0.
+    const double margin = 10 * allowance + 1e-12 * sys.planEdgeLengths().mean();
+    for (size_t k = 0; k < ce.size(); ++k) lc.lower[static_cast<Eigen::Index>(k)] = margin - sys.dualLengthsAtZero()[ce[k]];
+  }
+  Eigen::VectorXd x0(n), xl, xu;
+  x0.head(nf) = wf;
+  if (free_t) {
+    x0[nf] = t;
+    xl = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+    xu = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+    xl[nf] = 1e-8 * t_given;
+  }
+  const IpoptResult ir = solveWithIpopt(objective, lc, x0, xl, xu, options.ipopt);
+  if (ir.x.size() == n && ir.x.allFinite()) {
+    wf = ir.x.head(nf);
+    if (free_t) t = ir.x[nf];
+  }
+  return ir;
+}
+
+}  // namespace
+
 ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const std::vector<bool>& support,
                                                      const Eigen::VectorXd& loads, double stress_scale,
                                                      const ShellEquilibriumOptions& options) {
@@ -146,145 +259,47 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
     throw Error("shell equilibrium: " + std::to_string(loads.size()) + " loads for " +
                 std::to_string(shell.n_vertices()) + " vertices");
   if (!(stress_scale > 0) || !std::isfinite(stress_scale))
-    throw Error("shell equilibrium: the stress scale must be a positive number, not " + fmt("%g", stress_scale));
+    throw Error("shell equilibrium: the stress scale must be a positive number, not " + formatNumber(stress_scale));
   for (Eigen::Index v = 0; v < loads.size(); ++v)
     if (!std::isfinite(loads[v])) throw Error("shell equilibrium: the load of vertex " + std::to_string(v) + " is not a number");
   const ShellEquilibriumSystem sys(shell, support);
   const int nf = sys.numFree();
   Eigen::VectorXd rho_f(nf);
   for (int r = 0; r < nf; ++r) rho_f[r] = loads[sys.freeVertices()[r]];
-  const double rho_max = std::max(rho_f.cwiseAbs().maxCoeff(), 1e-300);
-  const double tol_len = options.negative_tolerance * sys.planEdgeLengths().mean();
+  const double mean_edge = sys.planEdgeLengths().mean();
+  const double allowance = tensionAllowance(mean_edge);
   const std::vector<int>& ce = sys.constrainedEdges();
-  auto tension = [&](const Eigen::VectorXd& l) {
-    Tension t;
-    t.min = std::numeric_limits<double>::infinity();
-    for (int e : ce) {
-      t.min = std::min(t.min, l[e]);
-      if (l[e] < -tol_len) ++t.count;
-    }
-    if (!std::isfinite(t.min)) t.min = 0;
-    return t;
-  };
 
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   Eigen::SparseMatrix<double> A = sys.matrix();
   A.makeCompressed();
-  lu.compute(A);
-  if (lu.info() != Eigen::Success)
-    throw Error("shell equilibrium: the weight system is singular (" + lu.lastErrorMessage() +
-                "); the shell's heights have no crease pattern that determines the weights");
-  // A w = t rho_F - g0: w = w0 + t w1.
-  const Eigen::VectorXd w0 = lu.solve(Eigen::VectorXd(-sys.zeroWeightTerm()));
-  const Eigen::VectorXd w1 = lu.solve(rho_f);
-  if (!w0.allFinite() || !w1.allFinite()) throw Error("shell equilibrium: the weight system is singular (non-finite solution)");
-  const Eigen::VectorXd a = sys.dualLengthsAtZero() + sys.dualLengthJacobianFree() * w0;  // l*(t) = a + t c
-  const Eigen::VectorXd c = sys.dualLengthJacobianFree() * w1;
-
+  const ExactWeights x = exactWeights(sys, A, rho_f);
   ShellEquilibriumWeights out;
   const double t_given = 1.0 / stress_scale;
   double t = t_given;
   out.solver = "lu";
-  auto minAt = [&](double tt, double* slope) {
-    double m = std::numeric_limits<double>::infinity(), sl = 0;
-    for (int e : ce) {
-      const double v = a[e] + tt * c[e];
-      if (v < m) {
-        m = v;
-        sl = c[e];
-      }
-    }
-    if (slope) *slope = sl;
-    return m;
-  };
-  if (options.free_stress_scale && minAt(t_given, nullptr) < -tol_len) {
-    // Maximise the concave piecewise-linear f(t) = min_e (a_e + t c_e) over t > 0: bisection on
-    // the sign of the active slope, on a log scale around the given t.
-    double lo = t_given * 1e-8, hi = t_given * 1e8, slope = 0;
-    minAt(lo, &slope);
-    if (slope <= 0) {
-      t = lo;
-    } else {
-      minAt(hi, &slope);
-      if (slope >= 0) {
-        t = hi;
-      } else {
-        for (int k = 0; k < 200; ++k) {
-          const double mid = std::sqrt(lo * hi);
-          minAt(mid, &slope);
-          (slope > 0 ? lo : hi) = mid;
-          if (hi / lo - 1 < 1e-15) break;
-        }
-        t = minAt(lo, nullptr) > minAt(hi, nullptr) ? lo : hi;
-      }
-    }
-    // Only a scale that removes every tension edge is taken; otherwise the given one is kept (a
-    // rescaled shell that still needs tension would only change the forces).
-    if (!(minAt(t, nullptr) >= -tol_len)) t = t_given;
+  if (options.free_stress_scale && minDualLengthAt(x, ce, t_given, nullptr) < -allowance) {
+    t = compressionStressScaleInverse(x, ce, t_given, allowance);
     if (t != t_given) out.solver = "lu+scale";
   }
-  Eigen::VectorXd wf = w0 + t * w1;
+  Eigen::VectorXd wf = x.w0 + t * x.w1;
   {
-    const Tension te = tension(a + t * c);
-    out.exact_min_dual_length = te.min;
-    out.exact_tension_edges = te.count;
+    const TensionEdges te = findTensionEdges(sys.edges(), x.a + t * x.c, support, mean_edge);
+    out.exact_min_dual_length = te.min_dual_length;
+    out.exact_tension_edges = static_cast<int>(te.edges.size());
   }
   if (out.exact_tension_edges > 0 && options.enforce_compression) {
-    // QP: the closest equilibrium (least squares) among compression-only weights.
-    const bool free_t = options.free_stress_scale;
-    const int n = nf + (free_t ? 1 : 0);
-    Eigen::SparseMatrix<double> M(nf, n);
-    {
-      std::vector<Eigen::Triplet<double>> tr;
-      tr.reserve(A.nonZeros() + nf);
-      for (int k = 0; k < A.outerSize(); ++k)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it) tr.emplace_back(it.row(), it.col(), it.value());
-      if (free_t)
-        for (int r = 0; r < nf; ++r) tr.emplace_back(r, nf, -rho_f[r]);
-      M.setFromTriplets(tr.begin(), tr.end());
-    }
-    const Eigen::VectorXd rhs = free_t ? Eigen::VectorXd(-sys.zeroWeightTerm()) : Eigen::VectorXd(t * rho_f - sys.zeroWeightTerm());
-    ResidualObjective objective(M, rhs, rho_max);
-    LinearConstraints lc;
-    {
-      const Eigen::SparseMatrix<double>& Jf = sys.dualLengthJacobianFree();
-      Eigen::SparseMatrix<double, Eigen::RowMajor> Jr = Jf;
-      std::vector<Eigen::Triplet<double>> tr;
-      for (size_t k = 0; k < ce.size(); ++k)
-        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Jr, ce[k]); it; ++it)
-          tr.emplace_back(static_cast<int>(k), it.col(), it.value());
-      lc.A.resize(static_cast<int>(ce.size()), n);
-      lc.A.setFromTriplets(tr.begin(), tr.end());
-      lc.lower.resize(static_cast<Eigen::Index>(ce.size()));
-      lc.upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(ce.size()), std::numeric_limits<double>::infinity());
-      // A small positive margin so that Ipopt's constraint tolerance cannot leave an edge just below 0.
-      const double margin = 10 * tol_len + 1e-12 * sys.planEdgeLengths().mean();
-      for (size_t k = 0; k < ce.size(); ++k) lc.lower[static_cast<Eigen::Index>(k)] = margin - sys.dualLengthsAtZero()[ce[k]];
-    }
-    Eigen::VectorXd x0(n), xl, xu;
-    x0.head(nf) = wf;
-    if (free_t) {
-      x0[nf] = t;
-      xl = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
-      xu = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-      xl[nf] = 1e-8 * t_given;
-    }
-    const IpoptResult ir = solveWithIpopt(objective, lc, x0, xl, xu, options.ipopt);
+    const IpoptResult ir = compressionQP(sys, A, rho_f, t_given, allowance, options, wf, t);
     out.ipopt_status = ir.status;
     out.ipopt_iterations = ir.iterations;
     out.solver = "ipopt";
-    if (ir.x.size() == n && ir.x.allFinite()) {
-      wf = ir.x.head(nf);
-      if (free_t) t = ir.x[nf];
-    }
-    if (!ir.success) out.message = "Ipopt (compression-only weights) ended with " + ir.status + "; ";
+    if (!ir.success) out.message = "Ipopt (compression-only weights) ended with " + std::string(toString(ir.status)) + "; ";
   }
   out.weights = sys.scatter(wf);
   out.stress_scale = 1.0 / t;
   out.dual_lengths = sys.dualLengths(out.weights);
-  const Tension te = tension(out.dual_lengths);
-  out.min_dual_length = te.min;
-  out.tension_edges = te.count;
+  const TensionEdges te = findTensionEdges(sys.edges(), out.dual_lengths, support, mean_edge);
+  out.min_dual_length = te.min_dual_length;
+  out.tension_edges = static_cast<int>(te.edges.size());
   out.equilibrium_residual = sys.residual(out.weights, loads, out.stress_scale);
   out.exact = out.equilibrium_residual <= options.equilibrium_tolerance;
   out.compression_only = out.tension_edges == 0;
@@ -321,21 +336,21 @@ SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vec
   R.targets = Eigen::VectorXd::Zero(nv);
   for (int v = 0; v < nv; ++v)
     if (!support[v] && H > 0) R.targets[v] = loads[v] / H;
-  computeShellFigures(wt, options.negative_tolerance, R);
+  computeShellFigures(wt, R);
   const bool tension_fails = require_compression && R.tension_edges > 0;
   const bool balanced = R.equilibrium_residual <= options.equilibrium_tolerance;
   R.converged = balanced && !tension_fails;
-  char line[300];
   if (R.converged) {
-    std::snprintf(line, sizeof line, "in equilibrium (residual %.3g), %s", R.equilibrium_residual,
-                  R.tension_edges ? (std::to_string(R.tension_edges) + " tension edge(s)").c_str() : "compression-only");
+    R.message = "in equilibrium (residual " + formatNumber(R.equilibrium_residual, 3) + "), " +
+                (R.tension_edges ? std::to_string(R.tension_edges) + " tension edge(s)" : "compression-only");
   } else {
     std::string m;
-    if (!balanced) m = "equilibrium residual " + fmt("%.3g", R.equilibrium_residual) + " exceeds " + fmt("%.3g", options.equilibrium_tolerance);
+    if (!balanced)
+      m = "equilibrium residual " + formatNumber(R.equilibrium_residual, 3) + " exceeds " +
+          formatNumber(options.equilibrium_tolerance, 3);
     if (tension_fails) m += (m.empty() ? "" : "; ") + std::to_string(R.tension_edges) + " edge(s) have negative dual lengths (tension)";
-    std::snprintf(line, sizeof line, "%s", m.c_str());
+    R.message = m;
   }
-  R.message = line;
   return R;
 }
 

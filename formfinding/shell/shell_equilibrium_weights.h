@@ -13,8 +13,7 @@
 //   A w_F = t rho_F - G_F l*(0),   A = G_F J_F   (n_F x n_F, the 1-ring pattern),
 // G = the #V x #E matrix with G(i,e) = (z_i - z_j) / l_e for e = (i,j). A is the weighted
 // Laplacian of the shell's own height creases (symmetric, checked in the tests; definite when
-// every crease bends downwards, indefinite otherwise: a packed dome has ~19% upward creases and
-// near-singular, tension-heavy weights), solved by one sparse LU. Horizontal equilibrium holds
+// every crease bends downwards, indefinite otherwise), solved by one sparse LU. Horizontal equilibrium holds
 // for any w (closed orthogonal plan dual).
 //
 // Unknowns beyond the square system (ShellEquilibriumOptions):
@@ -26,8 +25,8 @@
 //     min 1/2 |(A w - t rho + G l*(0)) / max rho|^2  s.t.  l*_e(w) >= 0 on edges with a free
 //     endpoint, (t > 0 when free), by Ipopt (solver/ipopt_problem.h). The result is compression-
 //     only but not in equilibrium (residual > 0): its residual measures how far the shell is from
-//     compression-only equilibrium. (Re-lifting the heights with these weights was measured to be
-//     useless: the active edges' stars are ~0, max height 4022 m on the 5 m packed dome.)
+//     compression-only equilibrium. These weights are a figure, not a shell to lift (their active
+//     edges' stars are ~0).
 //
 // Sizes: shell #V vertices (3D; the plan is its x, y), support #V flags, loads #V (force, >= 0).
 // Units: weights length^2, dual lengths length, loads force, s in force/length (q = s * l*/l).
@@ -39,6 +38,7 @@
 // message), never thrown.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +51,6 @@ namespace ff {
 struct ShellEquilibriumOptions {
   bool free_stress_scale = true;     // t = 1/s is an unknown (maximises min l*); false: t = 1/stress_scale
   bool enforce_compression = true;   // QP with l* >= 0 when the exact weights give tension
-  double negative_tolerance = 1e-13; // l* < -tol * mean plan edge length counts as tension (as the solve)
   double equilibrium_tolerance = 1e-10;
   IpoptOptions ipopt;                // the QP
   void validate() const;             // throws ff::Error naming the bad option
@@ -63,12 +62,12 @@ struct ShellEquilibriumWeights {
   Eigen::VectorXd dual_lengths;     // #E plan dual lengths l*(w)
   double equilibrium_residual = 0;  // see the header
   double min_dual_length = 0;       // over edges with a free endpoint
-  int tension_edges = 0;            // edges with a free endpoint and l* < -tol
+  int tension_edges = 0;            // tension edges (tension_rule.h)
   bool exact = false;               // equilibrium_residual <= equilibrium_tolerance
   bool compression_only = false;    // tension_edges == 0
   bool converged = false;           // exact && compression_only
   std::string solver;               // "lu", "lu+scale" or "ipopt"
-  std::string ipopt_status;         // empty unless the QP ran
+  std::optional<IpoptStatus> ipopt_status;  // only when the QP ran
   int ipopt_iterations = 0;
   double exact_min_dual_length = 0; // min l* of the exact (LU) solution, before any QP
   int exact_tension_edges = 0;

@@ -45,4 +45,11 @@ struct ShellProblem {
                                     // 0 = the solver defaults (100 Newton / 1000 Ipopt)
 };
 
+// The preconditions of a solve; throws ff::Error (one line, with the fix) for the first one that
+// fails: a plan without triangles or not planar, sizes that are not #V, a NaN or negative load, a
+// NaN support height, no support or no free vertex, a free vertex on the plan's boundary (its dual
+// cell is open: no horizontal equilibrium), H or rise not positive, a negative or NaN self weight,
+// max_iterations < 0.
+void checkShellProblem(const ShellProblem& problem);
+
 }  // namespace ff

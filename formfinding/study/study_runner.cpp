@@ -80,12 +80,6 @@ std::string inputHash(const json& merged, const Project& p) {
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// Ipopt (MUMPS) is not re-entrant: one Ipopt case at a time per process.
-std::mutex& ipoptMutex() {
-  static std::mutex m;
-  return m;
-}
-
 // With several cases in parallel, OpenBLAS's own threads (CHOLMOD's supernodal BLAS) only spin
 // against each other: measured 2x the CPU time at --jobs 2 for the same work. One BLAS thread per
 // case while the study runs; looked up at run time, so any other BLAS is left alone.
@@ -182,13 +176,7 @@ void solveCase(CaseRun& run, const Project& project) {
   saveProject(project, (run.dir / "project.json").string());
   run.project_written = true;
   ShellProblem problem = buildShellProblem(project);
-  SelfSupportingResult r;
-  if (problem.method == CompressionMethod::Ipopt) {
-    std::lock_guard<std::mutex> lock(ipoptMutex());
-    r = solveSelfSupporting(problem);
-  } else {
-    r = solveSelfSupporting(problem);
-  }
+  const SelfSupportingResult r = solveSelfSupporting(problem);  // Ipopt serialises itself (solver/ipopt_problem.h)
   writeResultFolder(run.dir.string(), r);
 
   json& row = run.out.row;

@@ -1,12 +1,13 @@
 #include "formfinding/weights/capacity_weights.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
-#include "formfinding/weights/capacity_energy.h"
 #include "formfinding/base/error.h"
-#include "formfinding/mesh/laplacian.h"
+#include "formfinding/base/free_vertex_index.h"
+#include "formfinding/weights/reduced_capacity.h"
 
 namespace ff {
 
@@ -14,60 +15,6 @@ void CapacityOptions::validate() const {
   if (!(relative_tolerance > 0)) throw Error("capacity tolerance must be positive");
   if (max_iterations < 1) throw Error("capacity iterations must be at least 1");
 }
-
-namespace {
-
-// C restricted to the unknown weights; fixed weights are constants.
-class ReducedCapacity : public NewtonProblem {
- public:
-  ReducedCapacity(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, const std::vector<int>& unknown,
-                  const std::vector<int>& vertex_of, Eigen::VectorXd base, bool enforce)
-      : wt_(wt),
-        targets_(targets),
-        vertex_of_(vertex_of),
-        base_(std::move(base)),
-        enforce_(enforce),
-        assembler_(wt.edges(), unknown) {}
-
-  const Eigen::VectorXd& expand(const Eigen::VectorXd& x) {
-    for (size_t r = 0; r < vertex_of_.size(); ++r) base_[vertex_of_[r]] = x[r];
-    return base_;
-  }
-  // Fixed vertices enter C with target 0 (a constant shift of C), which keeps the gradient
-  // a* - target on the unknowns.
-  double value(const Eigen::VectorXd& x) override { return capacityEnergy(wt_, expand(x), masked_targets_); }
-  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
-    wt_.dualLengthsAndAreas(expand(x), ls_, areas_);
-    g.resize(vertex_of_.size());
-    for (size_t r = 0; r < vertex_of_.size(); ++r) g[r] = areas_[vertex_of_[r]] - targets_[vertex_of_[r]];
-  }
-  void hessian(const Eigen::VectorXd& x, Eigen::SparseMatrix<double>& H) override {
-    wt_.dualLengthsAndAreas(expand(x), ls_, areas_);
-    assembler_.assemble(ls_.cwiseQuotient(wt_.edgeLengths()), H, 0.5);
-  }
-  bool inDomain(const Eigen::VectorXd& x) override {
-    const Eigen::VectorXd& w = expand(x);
-    if (!w.allFinite()) return false;
-    return !enforce_ || wt_.satisfiesDualMetric(w);
-  }
-  void setUnknownFlags(const std::vector<bool>& flags) {
-    masked_targets_ = targets_;
-    for (int v = 0; v < wt_.numVertices(); ++v)
-      if (!flags[v]) masked_targets_[v] = 0;
-  }
-
- private:
-  const WeightedTriangulation& wt_;
-  const Eigen::VectorXd& targets_;
-  const std::vector<int>& vertex_of_;
-  Eigen::VectorXd base_;
-  bool enforce_;
-  LaplacianAssembler assembler_;
-  Eigen::VectorXd masked_targets_;
-  Eigen::VectorXd ls_, areas_;
-};
-
-}  // namespace
 
 CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
                                     const std::vector<bool>& fixed, const Eigen::VectorXd& initial,
@@ -80,11 +27,11 @@ CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen
   if (initial.size() != 0 && initial.size() != nv) throw Error("capacity: initial weights must have one entry per vertex");
 
   const bool all_free = fixed.empty() || std::none_of(fixed.begin(), fixed.end(), [](bool b) { return b; });
-  std::vector<bool> unknown_flag(nv, true);
+  std::vector<bool> held(nv, false);  // the vertices whose weights the solve keeps
   if (!all_free)
-    for (int v = 0; v < nv; ++v) unknown_flag[v] = !fixed[v];
+    held = fixed;
   else if (nv > 0)
-    unknown_flag[0] = false;  // gauge: w up to a constant, hold vertex 0 during the solve
+    held[0] = true;  // gauge: w up to a constant, hold vertex 0 during the solve
 
   double target_sum = 0;
   int n_targets = 0;
@@ -105,17 +52,11 @@ CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen
     }
   }
 
-  std::vector<int> unknown_index(nv, -1), vertex_of;
-  for (int v = 0; v < nv; ++v)
-    if (unknown_flag[v]) {
-      unknown_index[v] = static_cast<int>(vertex_of.size());
-      vertex_of.push_back(v);
-    }
+  const FreeVertexIndex index(held);
   Eigen::VectorXd w0 = initial.size() ? initial : Eigen::VectorXd::Zero(nv);
-  ReducedCapacity problem(wt, targets, unknown_index, vertex_of, w0, options.enforce_dual_metric);
-  problem.setUnknownFlags(unknown_flag);
-  Eigen::VectorXd x0(vertex_of.size());
-  for (size_t r = 0; r < vertex_of.size(); ++r) x0[r] = w0[vertex_of[r]];
+  ReducedCapacity problem(wt, targets, index, w0, 1.0, options.enforce_dual_metric);
+  Eigen::VectorXd x0(index.size());
+  for (int r = 0; r < index.size(); ++r) x0[r] = w0[index.vertex_of[r]];
 
   NewtonOptions newton;
   newton.max_iterations = options.max_iterations;

@@ -19,13 +19,14 @@
 #include <vector>
 
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "solver/ipopt_problem.h"
 
 namespace ff {
 
 struct CompressionFeasibility {
   double t_max = 0;       // the largest achievable min_e l*_e / l_e (dimensionless, <= 1)
   bool solved = false;    // false: the LP itself failed (status says why); t_max is then a lower bound
-  std::string status;     // Ipopt's return code
+  IpoptStatus status = IpoptStatus::Unknown;  // of the LP
   Eigen::VectorXd weights;  // #V, weights achieving t_max
 };
 

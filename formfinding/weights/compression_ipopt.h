@@ -5,7 +5,7 @@
 //   s.t.  l*_e(w) >= 0           on every edge e with a free endpoint (l* is affine in w),
 //         |w_i - w_j| <= l_ij^2  (Eq. 8) on those edges, only when options.dual_metric is set.
 //
-// Exact gradient a* - target and exact Hessian 1/2 Delta^w_FF (free-free block). On the feasible
+// The objective is reduced_capacity.h's (exact gradient a* - target, exact Hessian 1/2 Delta^w_FF). On the feasible
 // set every edge at a free vertex has l* >= 0, so Delta^w_FF is a Laplacian with non-negative
 // edge weights (PSD) and C is convex there: a KKT point is the global constrained minimum. At
 // infeasible iterates C may be non-convex; Ipopt's inertia correction handles that. When the
@@ -21,8 +21,9 @@
 // make every dual length positive on this connectivity; when none do (a non-regular
 // triangulation, e.g. concentric rings zipped by angle, where Ipopt can only reach the degenerate
 // w_i = |x_i|^2 - R^2 with every dual cell empty), the message says so and points to
-// method flips or re-meshing. The result: success = false, `message` says why in one line
-// (with Ipopt's status), and `weights` is the last iterate (the best Ipopt had),
+// method flips or re-meshing. The result: success = false, `failure` says why (a value for
+// programs), `message` says it in one line (with Ipopt's status), and `weights` is the last
+// iterate (the best Ipopt had),
 // so that the caller can write it marked not converged. Never a silently wrong shell: callers
 // must check `success`. Bad arguments throw ff::Error.
 #include <Eigen/Core>
@@ -54,11 +55,22 @@ struct CompressionIpoptOptions {
   void validate() const;
 };
 
+// Why a compression solve did not succeed (None: it did).
+enum class CompressionIpoptFailure {
+  None,
+  Cancelled,    // the progress callback stopped Ipopt (status UserRequestedStop)
+  NotRegular,   // no weights make every dual length positive on this connectivity (the LP says so)
+  IpoptFailed,  // Ipopt ended with a failing status (e.g. its iteration or time limit)
+  EmptyCells,   // Ipopt's optimum leaves loaded free vertices with an empty dual cell
+  Tension       // Ipopt succeeded but a dual length is below -tolerance
+};
+
 struct CompressionIpoptResult {
   bool success = false;           // Ipopt succeeded and every l* >= -tolerance
+  CompressionIpoptFailure failure = CompressionIpoptFailure::None;
   std::string message;            // why not, one line (empty on success)
   Eigen::VectorXd weights;        // #V (fixed entries as given); the last iterate on failure
-  std::string status;             // Ipopt's return code
+  IpoptStatus status = IpoptStatus::Unknown;  // Ipopt's return code (of the last round)
   int iterations = 0;
   double seconds = 0;
   double min_dual_length = 0;     // over edges with a free endpoint (length units)

@@ -10,13 +10,13 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/tension_rule.h"
 
 namespace ff {
 
 void EdgeFlipOptions::validate() const {
   capacity.validate();
   if (max_rounds < 1) throw Error("edge flips: max_rounds must be at least 1");
-  if (!(negative_tolerance >= 0)) throw Error("edge flips: negative_tolerance must be >= 0");
 }
 
 namespace {
@@ -74,12 +74,12 @@ double edgeDualLength(const TriMesh& mesh, OpenMesh::EdgeHandle e, const Eigen::
   return ls;
 }
 
-int flipNegativeEdges(TriMesh& mesh, const Eigen::VectorXd& w, double tolerance) {
-  const double tol = tolerance * meanEdgeLength(mesh);
+int flipNegativeEdges(TriMesh& mesh, const Eigen::VectorXd& w) {
+  const double tol = tensionAllowance(meanEdgeLength(mesh));
   std::deque<OpenMesh::EdgeHandle> queue;
   std::vector<char> queued(mesh.n_edges(), 0);
   for (auto e : mesh.edges())
-    if (!mesh.is_boundary(e) && edgeDualLength(mesh, e, w) < -tol) {
+    if (!mesh.is_boundary(e) && isNegativeDualLength(edgeDualLength(mesh, e, w), tol)) {
       queue.push_back(e);
       queued[e.idx()] = 1;
     }
@@ -97,7 +97,7 @@ int flipNegativeEdges(TriMesh& mesh, const Eigen::VectorXd& w, double tolerance)
       const auto h = mesh.halfedge_handle(e, s);
       for (auto hh : {mesh.next_halfedge_handle(h), mesh.prev_halfedge_handle(h)}) {
         const auto ee = mesh.edge_handle(hh);
-        if (!queued[ee.idx()] && !mesh.is_boundary(ee) && edgeDualLength(mesh, ee, w) < -tol) {
+        if (!queued[ee.idx()] && !mesh.is_boundary(ee) && isNegativeDualLength(edgeDualLength(mesh, ee, w), tol)) {
           queue.push_back(ee);
           queued[ee.idx()] = 1;
         }
@@ -118,7 +118,7 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
   EdgeFlipResult result;
   result.mesh = plan;
   result.weights = initial.size() ? initial : Eigen::VectorXd::Zero(nv);
-  const double tol = options.negative_tolerance * meanEdgeLength(plan);
+  const double tol = tensionAllowance(meanEdgeLength(plan));
 
   for (int round = 1; round <= options.max_rounds; ++round) {
     result.rounds = round;
@@ -146,10 +146,10 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
     result.negative_edges.clear();
     int negative_interior = 0;
     for (int e = 0; e < wt.numEdges(); ++e) {
-      if (!(ls[e] < -tol)) continue;
+      if (!isNegativeDualLength(ls[e], tol)) continue;
       const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
       if (!wt.isBoundaryEdge()[e]) ++negative_interior;
-      if (!fixed[i] || !fixed[j]) result.negative_edges.push_back({i, j});
+      if (isTensionEdge(ls[e], !fixed[i] || !fixed[j], tol)) result.negative_edges.push_back({i, j});
     }
     if (progress && !progress({round, result.flips, static_cast<int>(result.negative_edges.size()),
                                result.capacity.max_rel_area_error})) {
@@ -161,7 +161,7 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
       result.compression_only = true;
       break;
     }
-    const int flipped = negative_interior ? flipNegativeEdges(result.mesh, result.weights, options.negative_tolerance) : 0;
+    const int flipped = negative_interior ? flipNegativeEdges(result.mesh, result.weights) : 0;
     result.flips += flipped;
     if (flipped == 0) {
       result.compression_only = result.negative_edges.empty();

@@ -25,7 +25,6 @@ namespace ff {
 struct EdgeFlipOptions {
   CapacityOptions capacity;          // Newton on C for each round
   int max_rounds = 100;              // Newton + flip rounds
-  double negative_tolerance = 1e-13; // an edge is negative when l* < -tolerance * mean edge length
   void validate() const;
 };
 
@@ -47,7 +46,7 @@ struct EdgeFlipResult {
   bool newton_converged = false; // the last Newton met the targets
   bool compression_only = false; // no negative edge with a free endpoint is left
   bool cancelled = false;
-  std::vector<std::array<int, 2>> negative_edges;  // vertex pairs left with l* < -tolerance
+  std::vector<std::array<int, 2>> negative_edges;  // vertex pairs of the tension edges left
   std::string message;
   double seconds = 0;
 };
@@ -58,10 +57,10 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
                                   const Eigen::VectorXd& initial = {}, const EdgeFlipOptions& options = {},
                                   const EdgeFlipCallback& progress = {});
 
-// Lawson flips of interior edges with l* < -tolerance * mean edge length for fixed weights w
-// (#V): repeatedly flips until none is negative or the negative ones cannot be flipped.
-// Returns the number of flips; mesh connectivity is changed in place (garbage-free).
-int flipNegativeEdges(TriMesh& mesh, const Eigen::VectorXd& w, double tolerance = 1e-13);
+// Lawson flips of interior edges with a negative dual length (tension_rule.h's allowance) for
+// fixed weights w (#V): repeatedly flips until none is negative or the negative ones cannot be
+// flipped. Returns the number of flips; mesh connectivity is changed in place (garbage-free).
+int flipNegativeEdges(TriMesh& mesh, const Eigen::VectorXd& w);
 
 // Dual length of edge e of `mesh` for weights w (Eq. 4): the sum of the h of its one or two faces.
 double edgeDualLength(const TriMesh& mesh, OpenMesh::EdgeHandle e, const Eigen::VectorXd& w);

@@ -82,7 +82,7 @@ TEST(SelfSupporting, AllMethodsAreInEquilibriumAndReactionsBalanceLoads) {
       EXPECT_GT(r.max_height, 0) << what;
       if (method == ff::CompressionMethod::Newton)
         EXPECT_TRUE(r.converged) << what << ": " << r.message;
-      if (method == ff::CompressionMethod::Ipopt) EXPECT_FALSE(r.ipopt_status.empty()) << what;
+      if (method == ff::CompressionMethod::Ipopt) EXPECT_TRUE(r.ipopt_status.has_value()) << what;
     }
 }
 
@@ -104,7 +104,7 @@ TEST(SelfSupporting, IpoptAndFlipsAreCompressionOnlyOnANonDelaunayPlan) {
     for (int e = 0; e < r.axial_forces.size(); ++e)
       if (!r.support[r.edges(e, 0)] || !r.support[r.edges(e, 1)]) EXPECT_GE(r.axial_forces[e], -1e-12);
     if (method == ff::CompressionMethod::Flips) EXPECT_GT(r.flips, 0);
-    if (method == ff::CompressionMethod::Ipopt) EXPECT_EQ(r.ipopt_status, "Solve_Succeeded");
+    if (method == ff::CompressionMethod::Ipopt) EXPECT_EQ(r.ipopt_status, ff::IpoptStatus::SolveSucceeded);
   }
 }
 
@@ -274,11 +274,12 @@ TEST(SelfSupporting, UnreachableTargetsComeBackNotConvergedPointingAtH) {
   EXPECT_NE(r.message.find("Newton on C did not converge"), std::string::npos) << r.message;
   // Within the default 100 iterations Newton crawls (inside Eq. 8, then outside); with more it
   // stalls (measured: after 286). Either way the message points at H.
-  if (r.failure == "line_search")
+  if (r.failure == ff::SolveFailure::LineSearch)
     EXPECT_NE(r.message.find("worked is"), std::string::npos) << r.message;
   else
     EXPECT_NE(r.message.find("move H towards \"auto\""), std::string::npos) << r.message;
-  EXPECT_TRUE(r.failure == "line_search" || r.failure == "iteration_limit") << r.failure;
+  EXPECT_TRUE(r.failure == ff::SolveFailure::LineSearch || r.failure == ff::SolveFailure::IterationLimit)
+      << ff::toString(r.failure);
   EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
   EXPECT_GT(r.capacity_residual, 1e-6);
   ASSERT_TRUE(r.heights.allFinite());

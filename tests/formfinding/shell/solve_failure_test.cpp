@@ -108,7 +108,7 @@ TEST(SolveFailure, NewtonIterationCapReturnsTheBestIterateLiftedExactly) {
     p.max_iterations = cap;  // the project's "max_iterations"
     const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
     expectWholeFailedResult(r, p);
-    EXPECT_EQ(r.failure, "iteration_limit");
+    EXPECT_EQ(r.failure, ff::SolveFailure::IterationLimit) << ff::toString(r.failure);
     // One stage held inside Eq. 8, and a second outside it if the first did not converge.
     EXPECT_GE(r.iterations, cap);
     EXPECT_LE(r.iterations, 2 * cap);
@@ -132,7 +132,7 @@ TEST(SolveFailure, NewtonIterationCapReturnsTheBestIterateLiftedExactly) {
   ff::SelfSupportingOptions o;
   o.capacity.max_iterations = 1;
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(base, o);
-  EXPECT_EQ(r.failure, "iteration_limit");
+  EXPECT_EQ(r.failure, ff::SolveFailure::IterationLimit) << ff::toString(r.failure);
   EXPECT_NE(r.message.find("(now 1)"), std::string::npos) << r.message;
 }
 
@@ -144,8 +144,8 @@ TEST(SolveFailure, IpoptIterationCapReturnsItsLastIterateLiftedExactly) {
   p.max_iterations = 1;
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
   expectWholeFailedResult(r, p);
-  EXPECT_EQ(r.failure, "iteration_limit");
-  EXPECT_EQ(r.ipopt_status, "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(r.failure, ff::SolveFailure::IterationLimit) << ff::toString(r.failure);
+  EXPECT_EQ(r.ipopt_status, ff::IpoptStatus::MaximumIterationsExceeded);
   EXPECT_NE(r.message.find("Ipopt failed with status Maximum_Iterations_Exceeded"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("\"max_iterations\""), std::string::npos) << r.message;
 }
@@ -155,7 +155,7 @@ TEST(SolveFailure, FlipsNewtonCapNamesTheRoundAndTheLimit) {
   p.max_iterations = 1;
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
   expectWholeFailedResult(r, p);
-  EXPECT_EQ(r.failure, "iteration_limit");
+  EXPECT_EQ(r.failure, ff::SolveFailure::IterationLimit) << ff::toString(r.failure);
   EXPECT_NE(r.message.find("flip round 1"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("\"max_iterations\""), std::string::npos) << r.message;
 }
@@ -167,7 +167,7 @@ TEST(SolveFailure, SelfWeightLoopStopsAtTheFailedIteration) {
   p.max_iterations = 1;
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
   expectWholeFailedResult(r, p);
-  EXPECT_EQ(r.failure, "iteration_limit");
+  EXPECT_EQ(r.failure, ff::SolveFailure::IterationLimit) << ff::toString(r.failure);
   EXPECT_EQ(r.self_weight_iterations, 1);
   EXPECT_NEAR(r.max_height, 0.5, 1e-12);  // the rise is still met exactly by the lifted iterate
 }

@@ -34,7 +34,7 @@ ff::TriMesh twistedTriangles() {
 TEST(CompressionFeasibility, DelaunayPlanHasPositiveMargin) {
   const ff::WeightedTriangulation wt(fftest::delaunayDisk(6));
   const auto f = ff::compressionFeasibility(wt, wt.isBoundaryVertex());
-  EXPECT_TRUE(f.solved) << f.status;
+  EXPECT_TRUE(f.solved) << ff::toString(f.status);
   // w = 0 is already feasible with every interior l* >= 0, so the optimum is positive, and the
   // reported margin is measured at the returned weights.
   EXPECT_GT(f.t_max, 1e-3);
@@ -69,7 +69,7 @@ TEST(CompressionFeasibility, NonRegularPlanMayStillCarryLoadsWithZeroForceEdges)
   fixed[0] = fixed[1] = fixed[2] = true;
   ASSERT_LT(wt.dualLengths(Eigen::VectorXd::Zero(6)).minCoeff(), 0);
   const auto f = ff::compressionFeasibility(wt, fixed);
-  EXPECT_LE(f.t_max, 1e-8) << f.status;
+  EXPECT_LE(f.t_max, 1e-8) << ff::toString(f.status);
   EXPECT_GE(f.t_max, -1e-8);  // l* = 0 is reachable: zero-force diagonals
   // Ipopt meets the targets with some dual lengths exactly 0: a valid compression-only shell.
   const Eigen::VectorXd targets = wt.dualAreas(Eigen::VectorXd::Zero(6)).cwiseAbs();
@@ -118,11 +118,12 @@ TEST(CompressionFeasibility, RingZipHasOnlyDegenerateCompressionOnlyWeights) {
   const ff::WeightedTriangulation wt(ringZip(4));
   const std::vector<bool> fixed = wt.isBoundaryVertex();
   const auto f = ff::compressionFeasibility(wt, fixed);
-  EXPECT_LE(f.t_max, 1e-8) << f.status;
+  EXPECT_LE(f.t_max, 1e-8) << ff::toString(f.status);
   // Uniform load: Ipopt cannot carry it, and says why and what to do.
   const Eigen::VectorXd targets = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs();
   const auto r = ff::solveCompressionIpopt(wt, targets, fixed);
-  EXPECT_FALSE(r.success) << r.status << ", capacity error " << r.max_rel_area_error;
+  EXPECT_FALSE(r.success) << ff::toString(r.status) << ", capacity error " << r.max_rel_area_error;
+  EXPECT_EQ(r.failure, ff::CompressionIpoptFailure::NotRegular) << r.message;
   EXPECT_NE(r.message.find("not a regular triangulation"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("flips"), std::string::npos);
   EXPECT_LE(r.feasibility, 1e-8);

@@ -44,8 +44,8 @@ TEST(IpoptProblem, SolvesASmallQpWithLinearConstraintAndBound) {
   lo << 0, -std::numeric_limits<double>::infinity();
   hi << std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity();
   const ff::IpoptResult r = ff::solveWithIpopt(f, c, Eigen::Vector2d(0.3, 0.3), lo, hi);
-  ASSERT_TRUE(r.success) << r.status;
-  EXPECT_EQ(r.status, "Solve_Succeeded");
+  ASSERT_TRUE(r.success) << ff::toString(r.status);
+  EXPECT_EQ(r.status, ff::IpoptStatus::SolveSucceeded);
   EXPECT_NEAR(r.x[0], 0, 1e-8);
   EXPECT_NEAR(r.x[1], 1, 1e-8);
   EXPECT_NEAR(r.value, 2, 1e-8);
@@ -60,7 +60,7 @@ TEST(IpoptProblem, IterationLimitIsAReportedFailure) {
   o.max_iterations = 0;
   const ff::IpoptResult r = ff::solveWithIpopt(f, c, Eigen::Vector2d(5, 5), {}, {}, o);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.status, "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(r.status, ff::IpoptStatus::MaximumIterationsExceeded);
 }
 
 TEST(CompressionIpopt, DualLengthsNonNegativeOnNonDelaunayPlan) {
@@ -72,7 +72,7 @@ TEST(CompressionIpopt, DualLengthsNonNegativeOnNonDelaunayPlan) {
     ff::CompressionIpoptOptions o;
     o.dual_metric = eq8;
     const auto r = ff::solveCompressionIpopt(wt, a0.cwiseAbs(), fixed, {}, {}, o);
-    EXPECT_EQ(r.status, "Solve_Succeeded");
+    EXPECT_EQ(r.status, ff::IpoptStatus::SolveSucceeded);
     const Eigen::VectorXd ls = wt.dualLengths(r.weights);
     for (int e = 0; e < wt.numEdges(); ++e) {
       const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
@@ -98,6 +98,7 @@ TEST(CompressionIpopt, AgreesWithNewtonWhenConstraintsAreInactive) {
   EXPECT_LT((r.weights - n.weights).cwiseAbs().maxCoeff(), 1e-9 * n.weights.cwiseAbs().maxCoeff());
   EXPECT_LT(r.max_rel_area_error, 1e-8);
   EXPECT_EQ(r.active_constraints, 0);
+  EXPECT_EQ(r.failure, ff::CompressionIpoptFailure::None);
 }
 
 TEST(CompressionIpopt, FailureIsReportedNotAWrongShell) {
@@ -108,6 +109,8 @@ TEST(CompressionIpopt, FailureIsReportedNotAWrongShell) {
   const auto r = ff::solveCompressionIpopt(wt, wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs(),
                                            fixed, {}, {}, o);
   EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failure, ff::CompressionIpoptFailure::IpoptFailed) << r.message;
+  EXPECT_EQ(r.status, ff::IpoptStatus::MaximumIterationsExceeded);
   EXPECT_NE(r.message.find("Maximum_Iterations_Exceeded"), std::string::npos) << r.message;
   ASSERT_EQ(r.weights.size(), wt.numVertices());  // the last iterate, for a result marked not converged
   EXPECT_TRUE(r.weights.allFinite());

@@ -1,0 +1,162 @@
+#include "formfinding/shell/weight_step.h"
+
+#include <utility>
+
+#include "formfinding/base/error.h"
+#include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/edge_flips.h"
+
+namespace ff {
+
+namespace {
+
+[[noreturn]] void cancelled() { throw Error("solve cancelled by the user"); }
+
+// Newton on C, held inside Eq. 8 and continued outside it when that does not converge.
+// outside_dual_metric: set when both stages ran and neither converged.
+CapacityResult newtonOnC(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                         const std::vector<bool>& support, const Eigen::VectorXd& w0, const CapacityOptions& options,
+                         const SolveCallback& progress, bool& outside_dual_metric) {
+  outside_dual_metric = false;
+  NewtonProgress np;
+  if (progress)
+    np = [&](const NewtonIterate& it) { return progress({SolveStage::Weights, it.iteration, it.gradient_norm}); };
+  CapacityOptions copt = options;
+  if (copt.enforce_dual_metric && !wt.satisfiesDualMetric(w0)) copt.enforce_dual_metric = false;
+  CapacityResult r = solveCapacityWeights(wt, targets, support, w0, copt, np);
+  if (r.status == NewtonStatus::Cancelled) cancelled();
+  if (!r.converged && copt.enforce_dual_metric) {
+    // The search held inside Eq. 8 stalled or crawled along it up to the limit (DESIGN.md): C is
+    // smooth beyond it, continue there (with the same limit).
+    copt.enforce_dual_metric = false;
+    CapacityResult first = r;
+    r = solveCapacityWeights(wt, targets, support, first.weights, copt, np);
+    if (r.status == NewtonStatus::Cancelled) cancelled();
+    r.iterations += first.iterations;
+    if (!r.converged) {
+      outside_dual_metric = true;
+      r.message = first.message + "; outside Eq. 8: " + r.message;
+      if (first.max_rel_area_error < r.max_rel_area_error) {  // keep the best iterate
+        r.weights = std::move(first.weights);
+        r.dual_areas = std::move(first.dual_areas);
+        r.max_abs_area_error = first.max_abs_area_error;
+        r.max_rel_area_error = first.max_rel_area_error;
+      }
+    }
+  }
+  return r;
+}
+
+// The failure of a Newton on C that did not converge (plain, or inside flip round `flip_round`).
+WeightFailure newtonFailure(const CapacityResult& cr, const WeightedTriangulation& wt, bool outside_dual_metric,
+                            int flip_round) {
+  WeightFailure f;
+  f.kind = cr.status == NewtonStatus::MaxIterations ? SolveFailure::IterationLimit : SolveFailure::LineSearch;
+  f.flip_round = flip_round;
+  f.newton_status = cr.status;
+  f.newton_iterations = cr.iterations;
+  f.outside_dual_metric = outside_dual_metric;
+  f.dual_metric_lost = !wt.satisfiesDualMetric(cr.weights);
+  f.capacity_error = cr.max_rel_area_error;
+  return f;
+}
+
+}  // namespace
+
+Eigen::VectorXd capacityTargets(const Eigen::VectorXd& loads, const std::vector<bool>& support, double H) {
+  Eigen::VectorXd targets = Eigen::VectorXd::Zero(loads.size());
+  for (Eigen::Index v = 0; v < loads.size(); ++v)
+    if (!support[v]) targets[v] = loads[v] / H;
+  return targets;
+}
+
+WeightStep solveWeightsNewton(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
+                              const Eigen::VectorXd& start_weights, const WeightOptions& options,
+                              const SolveCallback& progress) {
+  const WeightedTriangulation wt(plan);
+  bool outside = false;
+  CapacityResult cr = newtonOnC(wt, targets, support, start_weights, options.capacity, progress, outside);
+  WeightStep step;
+  step.mesh = plan;
+  if (!cr.converged) step.failure = newtonFailure(cr, wt, outside, 0);
+  step.weights = std::move(cr.weights);
+  step.iterations = cr.iterations;
+  return step;
+}
+
+WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
+                             const Eigen::VectorXd& start_weights, const WeightOptions& options,
+                             const SolveCallback& progress) {
+  const WeightedTriangulation wt(plan);
+  CompressionIpoptOptions io;
+  io.dual_metric = options.ipopt_dual_metric;
+  io.ipopt = options.ipopt;
+  IpoptProgress ip;
+  if (progress)
+    ip = [&](const IpoptIterate& it) { return progress({SolveStage::Ipopt, it.iteration, it.dual_infeasibility}); };
+  // Plain Newton first (cheap): its weights start Ipopt and predict the active constraints.
+  Eigen::VectorXd start = start_weights;
+  int newton_iterations = 0;
+  {
+    bool outside = false;
+    CapacityResult cr = newtonOnC(wt, targets, support, start_weights, options.capacity, progress, outside);
+    newton_iterations = cr.iterations;
+    if (cr.converged) start = std::move(cr.weights);
+  }
+  CompressionIpoptResult ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
+  if (ir.failure == CompressionIpoptFailure::Cancelled) cancelled();
+  WeightStep step;
+  step.mesh = plan;
+  if (!ir.success) {
+    // A limit is the cause only when Ipopt itself failed (compression_ipopt.h names other causes).
+    const bool limit = ir.failure == CompressionIpoptFailure::IpoptFailed &&
+                       (ir.status == IpoptStatus::MaximumIterationsExceeded ||
+                        ir.status == IpoptStatus::MaximumCpuTimeExceeded);
+    step.failure.kind = limit ? SolveFailure::IterationLimit : SolveFailure::Ipopt;
+    step.failure.ipopt_failure = ir.failure;
+    step.failure.ipopt_message = std::move(ir.message);
+  }
+  step.weights = std::move(ir.weights);  // the last iterate on failure
+  step.iterations = ir.iterations;
+  step.newton_iterations = newton_iterations;
+  step.ipopt_status = ir.status;
+  step.ipopt_rounds = ir.rounds;
+  step.ipopt_working_set = ir.working_set;
+  step.ipopt_active_constraints = ir.active_constraints;
+  return step;
+}
+
+WeightStep solveWeightsFlips(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
+                             const Eigen::VectorXd& start_weights, const WeightOptions& options,
+                             const SolveCallback& progress) {
+  EdgeFlipOptions fo;
+  fo.capacity = options.capacity;
+  fo.max_rounds = options.max_flip_rounds;
+  EdgeFlipCallback cb;
+  if (progress)
+    cb = [&](const EdgeFlipProgress& p) { return progress({SolveStage::Flips, p.round, p.capacity_error}); };
+  EdgeFlipResult fr = solveWithEdgeFlips(plan, targets, support, start_weights, fo, cb);
+  if (fr.cancelled) cancelled();
+  WeightStep step;
+  if (!fr.newton_converged) step.failure = newtonFailure(fr.capacity, WeightedTriangulation(fr.mesh), false, fr.rounds);
+  step.mesh = std::move(fr.mesh);
+  step.weights = std::move(fr.weights);
+  step.iterations = fr.newton_iterations;
+  step.flips = fr.flips;
+  step.flip_rounds = fr.rounds;
+  if (!fr.compression_only) step.tension_message = std::move(fr.message);
+  return step;
+}
+
+WeightStep solveWeights(CompressionMethod method, const TriMesh& plan, const Eigen::VectorXd& targets,
+                        const std::vector<bool>& support, const Eigen::VectorXd& start_weights,
+                        const WeightOptions& options, const SolveCallback& progress) {
+  switch (method) {
+    case CompressionMethod::Newton: return solveWeightsNewton(plan, targets, support, start_weights, options, progress);
+    case CompressionMethod::Ipopt: return solveWeightsIpopt(plan, targets, support, start_weights, options, progress);
+    case CompressionMethod::Flips: return solveWeightsFlips(plan, targets, support, start_weights, options, progress);
+  }
+  throw Error("unknown compression method");
+}
+
+}  // namespace ff

@@ -292,6 +292,8 @@ TEST(PackAndReequilibrate, MethodNames) {
   EXPECT_THROW(ff::parseReequilibrateMethod("newton"), ff::Error);
   EXPECT_EQ(ff::parsePackingSection(R"({"reequilibrate_method": "capacity"})"_json).reequilibrate_method,
             ff::ReequilibrateMethod::Capacity);
+  EXPECT_EQ(ff::parsePackingSection(R"({"reequilibrate_method": "equilibrium-weights"})"_json).reequilibrate_method,
+            ff::ReequilibrateMethod::EquilibriumWeights);
   EXPECT_EQ(ff::parsePackingSection(nlohmann::json::object()).reequilibrate_method, ff::ReequilibrateMethod::Capacity);
   EXPECT_EQ(ff::ReequilibrateOptions().method, ff::ReequilibrateMethod::Capacity);
   EXPECT_THROW(ff::parsePackingSection(R"({"reequilibrate_method": "flips"})"_json), ff::Error);

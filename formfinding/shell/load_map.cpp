@@ -15,16 +15,11 @@
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
 
 namespace ff {
 
 namespace {
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // libpng reports errors by longjmp; the message is kept here. State lives on the heap so that
 // nothing the longjmp skips over needs a destructor.
@@ -249,7 +244,7 @@ Eigen::VectorXd vertexAreaShares(const TriMesh& plan) {
 
 Eigen::VectorXd uniformVertexLoads(const TriMesh& plan, double q) {
   if (!std::isfinite(q) || q < 0)
-    throw Error("loads.uniform = " + fmt(q) + " is not a load: give a finite intensity >= 0 (force per plan area)");
+    throw Error("loads.uniform = " + formatNumber(q) + " is not a load: give a finite intensity >= 0 (force per plan area)");
   Eigen::VectorXd shares = Eigen::VectorXd::Zero(plan.n_vertices());
   for (const auto& f : plan.faces()) {
     int ids[3];
@@ -300,9 +295,9 @@ double ImageLoadMap::intensity(double x, double y) const {
 
 Eigen::VectorXd imageVertexLoads(const TriMesh& plan, const GreyImage& image, double min, double max) {
   if (!std::isfinite(min) || min < 0)
-    throw Error("loads.min = " + fmt(min) + ": the load map's intensities must be finite and >= 0");
+    throw Error("loads.min = " + formatNumber(min) + ": the load map's intensities must be finite and >= 0");
   if (!std::isfinite(max) || max < 0)
-    throw Error("loads.max = " + fmt(max) + ": the load map's intensities must be finite and >= 0");
+    throw Error("loads.max = " + formatNumber(max) + ": the load map's intensities must be finite and >= 0");
   double xmin, ymin, xmax, ymax;
   bbox(plan, xmin, ymin, xmax, ymax);
   const ImageLoadMap map(image, xmin, ymin, xmax, ymax, min, max);
@@ -345,10 +340,10 @@ void checkLoads(const Eigen::VectorXd& loads, const std::string& what) {
     if (std::isnan(v))
       throw Error("vertex " + std::to_string(i) + " has load nan (from " + what + "); every load must be a number >= 0");
     if (!std::isfinite(v))
-      throw Error("vertex " + std::to_string(i) + " has load " + fmt(v) + " (from " + what +
+      throw Error("vertex " + std::to_string(i) + " has load " + formatNumber(v) + " (from " + what +
                   "): the load is too large to represent; use smaller load values or units");
     if (v < 0)
-      throw Error("vertex " + std::to_string(i) + " has negative load " + fmt(v) + " (from " + what +
+      throw Error("vertex " + std::to_string(i) + " has negative load " + formatNumber(v) + " (from " + what +
                   "); loads act downwards and must be >= 0");
   }
   // Each load finite but their total not: every sum over the plan (H, reactions) would overflow.
@@ -377,7 +372,7 @@ Eigen::VectorXd computeVertexLoads(const TriMesh& plan, const LoadSpec& spec) {
       throw Error(where + ".vertex = " + std::to_string(p.vertex) + " is not a vertex of the plan (0-based, the plan has " +
                   std::to_string(n) + " vertices)");
     if (!std::isfinite(p.load) || p.load < 0)
-      throw Error(where + ".load = " + fmt(p.load) + " must be a finite force >= 0 (downwards)");
+      throw Error(where + ".load = " + formatNumber(p.load) + " must be a finite force >= 0 (downwards)");
     loads[p.vertex] += p.load;
   }
   checkLoads(loads, "the loads section");

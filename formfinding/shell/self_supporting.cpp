@@ -38,8 +38,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::string num(double x) { return formatNumber(x, 6); }
-
 double freeLoadSum(const Eigen::VectorXd& loads, const std::vector<bool>& support) {
   double s = 0;
   for (Eigen::Index v = 0; v < loads.size(); ++v)
@@ -127,9 +125,9 @@ double passH(const ShellProblem& problem, const Eigen::VectorXd& loads, double p
   const double H_min = rho_free / plan_area;
   const double H = problem.H ? *problem.H : automaticH(problem.plan, loads, problem.support);
   if (!(rho_free / H < plan_area)) {
-    throw Error("H = " + num(H) + " is infeasible: the free cells would need area " + num(rho_free / H) +
-                ", more than the plan area " + num(plan_area) + "; use H > " + num(H_min) +
-                " (H \"auto\" = " + num(automaticH(problem.plan, loads, problem.support)) + ")");
+    throw Error("H = " + formatNumber(H) + " is infeasible: the free cells would need area " + formatNumber(rho_free / H) +
+                ", more than the plan area " + formatNumber(plan_area) + "; use H > " + formatNumber(H_min) +
+                " (H \"auto\" = " + formatNumber(automaticH(problem.plan, loads, problem.support)) + ")");
   }
   return H;
 }

@@ -8,8 +8,6 @@ namespace ff {
 
 namespace {
 
-std::string num(double x) { return formatNumber(x, 6); }
-
 // "raise the limit" fix naming the project key and the CLI option.
 std::string raiseLimitHint(int limit) {
   return "raise the limit: project key \"max_iterations\" (now " + std::to_string(limit) +
@@ -23,13 +21,13 @@ std::string workingHHint(const WeightFailureContext& c) {
   auto works = [&](double H) {
     return !solveWeightsNewton(c.plan, capacityTargets(c.loads, c.support, H), c.support, zero, c.options).failed();
   };
-  if (!works(c.H_auto)) return "Newton fails even at H \"auto\" = " + num(c.H_auto) + "; refine the plan or move supports";
+  if (!works(c.H_auto)) return "Newton fails even at H \"auto\" = " + formatNumber(c.H_auto) + "; refine the plan or move supports";
   double good = c.H_auto, bad = c.H;
   for (int k = 0; k < 6; ++k) {
     const double mid = 0.5 * (good + bad);
     (works(mid) ? good : bad) = mid;
   }
-  return "the H nearest to " + num(c.H) + " that worked is " + num(good) + " (H \"auto\" = " + num(c.H_auto) +
+  return "the H nearest to " + formatNumber(c.H) + " that worked is " + formatNumber(good) + " (H \"auto\" = " + formatNumber(c.H_auto) +
          "); H is a fine adjustment around auto";
 }
 
@@ -45,14 +43,14 @@ std::string newtonFailureMessage(const WeightFailure& f, const WeightFailureCont
   else
     m += std::string(toString(f.newton_status)) + " after " + std::to_string(f.newton_iterations) + " iteration(s)" +
          (f.outside_dual_metric ? " (held inside Eq. 8, then outside it)" : "");
-  m += " (capacity error " + num(f.capacity_error) + ", H = " + num(c.H);
+  m += " (capacity error " + formatNumber(f.capacity_error) + ", H = " + formatNumber(c.H);
   if (f.dual_metric_lost) m += ", Eq. 8 lost: the weights left the dual metric polytope";
   m += "); the best iterate is written; ";
   if (f.newton_status == NewtonStatus::MaxIterations) {
     m += raiseLimitHint(limit);
     // H far from auto is the other likely cause; say so cheaply (no extra solves).
     if (!(c.H <= 2 * c.H_auto && c.H >= 0.5 * c.H_auto))
-      m += "; if that does not help, move H towards \"auto\" (" + num(c.H_auto) + "; H is " + num(c.H / c.H_auto) +
+      m += "; if that does not help, move H towards \"auto\" (" + formatNumber(c.H_auto) + "; H is " + formatNumber(c.H / c.H_auto) +
            " x auto)";
   } else {
     m += workingHHint(c);
@@ -69,11 +67,11 @@ std::string ipoptFailureMessage(const WeightStep& step, const WeightFailureConte
   std::string m = "ipopt: " + f.ipopt_message + " (" +
                   (plain ? "" : "Ipopt " + std::string(toString(status)) + " after " + std::to_string(step.iterations) +
                                     " iterations, ") +
-                  "H = " + num(c.H) + "; the last iterate is written)";
+                  "H = " + formatNumber(c.H) + "; the last iterate is written)";
   if (plain && status == IpoptStatus::MaximumIterationsExceeded)
     m += "; " + raiseLimitHint(c.options.ipopt.max_iterations);
   else if (plain && status == IpoptStatus::MaximumCpuTimeExceeded)
-    m += "; give Ipopt more time (IpoptOptions::max_seconds, now " + num(c.options.ipopt.max_seconds) + " s)";
+    m += "; give Ipopt more time (IpoptOptions::max_seconds, now " + formatNumber(c.options.ipopt.max_seconds) + " s)";
   else
     m += "; try method \"flips\", or " + workingHHint(c);
   return m;

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <sstream>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
 #include "formfinding/base/free_vertex_index.h"
 #include "formfinding/weights/reduced_capacity.h"
 
@@ -44,11 +44,8 @@ CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen
   if (all_free) {
     const double area = wt.area();
     if (std::abs(target_sum - area) > 1e-9 * area) {
-      std::ostringstream msg;
-      msg.precision(12);
-      msg << "capacity targets sum to " << target_sum << " but the mesh area is " << area
-          << ": with every vertex free they must be equal (Theorem 13)";
-      throw Error(msg.str());
+      throw Error("capacity targets sum to " + formatNumber(target_sum, 12) + " but the mesh area is " +
+                  formatNumber(area, 12) + ": with every vertex free they must be equal (Theorem 13)");
     }
   }
 

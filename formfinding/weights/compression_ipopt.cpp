@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <string>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
 #include "formfinding/base/free_vertex_index.h"
 #include "formfinding/weights/reduced_capacity.h"
 
@@ -200,36 +201,38 @@ void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, co
 // explains nothing.
 void explainFailure(const WeightedTriangulation& wt, const std::vector<bool>& fixed, const Eigen::VectorXd& base,
                     const IpoptResult& ir, double seconds, CompressionIpoptResult& result) {
-  std::ostringstream msg;
   const CompressionFeasibility feasible = compressionFeasibility(wt, fixed, base, std::max(10.0, seconds));
   if (feasible.solved) result.feasibility = feasible.t_max;
-  const char* status = toString(ir.status);
+  const std::string status = toString(ir.status);
+  const std::string capacity_error = formatNumber(result.max_rel_area_error);
+  const std::string min_dual_length = formatNumber(result.min_dual_length);
   if (feasible.solved && feasible.t_max <= kEmptyCell) {
     result.failure = CompressionIpoptFailure::NotRegular;
-    msg << "the plan is not a regular triangulation for these supports (no weights make every dual length "
-           "positive: the best min dual length / edge length is "
-        << feasible.t_max << ") and Ipopt found no compression-only weights that carry every load (" << status
-        << ", " << result.empty_cells << " empty dual cells, min dual length " << result.min_dual_length
-        << "); use method \"flips\" (it flips edges until every dual length is positive) or re-mesh the plan "
-           "(formfind mesh-plan)";
+    result.message = "the plan is not a regular triangulation for these supports (no weights make every dual length "
+                     "positive: the best min dual length / edge length is " +
+                     formatNumber(feasible.t_max) + ") and Ipopt found no compression-only weights that carry every load (" +
+                     status + ", " + std::to_string(result.empty_cells) + " empty dual cells, min dual length " +
+                     min_dual_length +
+                     "); use method \"flips\" (it flips edges until every dual length is positive) or re-mesh the plan "
+                     "(formfind mesh-plan)";
   } else if (!ir.success) {
     result.failure = CompressionIpoptFailure::IpoptFailed;
-    msg << "Ipopt failed with status " << status << " after " << ir.iterations << " iterations (capacity error "
-        << result.max_rel_area_error << ", min dual length " << result.min_dual_length;
+    result.message = "Ipopt failed with status " + status + " after " + std::to_string(ir.iterations) +
+                     " iterations (capacity error " + capacity_error + ", min dual length " + min_dual_length;
     if (feasible.solved)
-      msg << ", although weights with every dual length >= " << feasible.t_max << " x its edge length exist";
-    msg << ")";
+      result.message += ", although weights with every dual length >= " + formatNumber(feasible.t_max) +
+                        " x its edge length exist";
+    result.message += ")";
   } else if (result.empty_cells > 0) {
     result.failure = CompressionIpoptFailure::EmptyCells;
-    msg << "Ipopt's optimum (" << status << ") leaves " << result.empty_cells
-        << " loaded vertices with an empty dual cell, which cannot carry their load (capacity error "
-        << result.max_rel_area_error << ")";
+    result.message = "Ipopt's optimum (" + status + ") leaves " + std::to_string(result.empty_cells) +
+                     " loaded vertices with an empty dual cell, which cannot carry their load (capacity error " +
+                     capacity_error + ")";
   } else {
     result.failure = CompressionIpoptFailure::Tension;
-    msg << "Ipopt reported " << status << " but a dual length is " << result.min_dual_length
-        << " < 0: the shell would have a tension member";
+    result.message = "Ipopt reported " + status + " but a dual length is " + min_dual_length +
+                     " < 0: the shell would have a tension member";
   }
-  result.message = msg.str();
 }
 
 }  // namespace

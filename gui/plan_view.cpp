@@ -60,7 +60,7 @@ void PlanView::setResult(SolveOutcomePtr outcome) {
   outcome_ = std::move(outcome);
   // After flips the solved triangulation differs from the plan's: draw the solved one.
   result_edges_.clear();
-  if (outcome_ && outcome_->result.numFaces() > 0) result_edges_ = uniqueEdges(outcome_->result.F);
+  if (outcome_ && outcome_->result.numFaces() > 0) result_edges_ = uniqueEdges(outcome_->result.faces);
   invalidate();
 }
 
@@ -212,7 +212,7 @@ void PlanView::drawEdges(QPainter& p, const std::vector<QPointF>& S, double edge
 void PlanView::drawWeights(QPainter& p, const std::vector<QPointF>& S) const {
   // Outlines only: where |w| exceeds the squared edge length the circles overlap, and fills
   // would pile up into a blot.
-  const Eigen::VectorXd& w = outcome_->result.weight;
+  const Eigen::VectorXd& w = outcome_->result.weights;
   const QPen pos_pen(QColor(20, 70, 200, 150), 0.8), neg_pen(QColor(210, 30, 30, 150), 0.8);
   p.setBrush(Qt::NoBrush);
   for (Eigen::Index i = 0; i < w.size(); ++i) {
@@ -396,7 +396,7 @@ void PlanView::mouseMoveEvent(QMouseEvent* e) {
       text += tr("   vertex %1: %2, load %3 kN").arg(v).arg(doc_->supports()[v] ? tr("support") : tr("free"))
                   .arg(formatNumber(loads[v]));
       if (outcome_ && outcome_->result.has_solve_data && v < outcome_->result.numVertices())
-        text += tr(", z = %1, w = %2").arg(formatNumber(outcome_->result.V(v, 2)), formatNumber(outcome_->result.weight[v]));
+        text += tr(", z = %1, w = %2").arg(formatNumber(outcome_->result.positions(v, 2)), formatNumber(outcome_->result.weights[v]));
     }
     emit statusMessage(text);
   }

@@ -108,25 +108,25 @@ EdgeTable edgeTable(const ff::ResultFolder& r) {
   EdgeTable t;
   const int nv = r.numVertices();
   t.nv = nv;
-  t.present = r.has_solve_data && r.edge_vertices.rows() > 0;
+  t.present = r.has_solve_data && r.edges.rows() > 0;
   if (!t.present) return t;
-  t.index.reserve(r.edge_vertices.rows() * 2);
-  for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
-    const long long a = std::min(r.edge_vertices(e, 0), r.edge_vertices(e, 1));
-    const long long b = std::max(r.edge_vertices(e, 0), r.edge_vertices(e, 1));
+  t.index.reserve(r.edges.rows() * 2);
+  for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
+    const long long a = std::min(r.edges(e, 0), r.edges(e, 1));
+    const long long b = std::max(r.edges(e, 0), r.edges(e, 1));
     t.index[a * nv + b] = static_cast<int>(e);
   }
-  t.active.assign(r.edge_vertices.rows(), 1);
-  if (r.support.size() == nv)
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e)
-      t.active[e] = !(r.support[r.edge_vertices(e, 0)] && r.support[r.edge_vertices(e, 1)]);
+  t.active.assign(r.edges.rows(), 1);
+  if (r.support.size() == static_cast<size_t>(nv))
+    for (Eigen::Index e = 0; e < r.edges.rows(); ++e)
+      t.active[e] = !(r.support[r.edges(e, 0)] && r.support[r.edges(e, 1)]);
   return t;
 }
 
 // Corner colours (3 per face) by height.
 std::vector<Vec3> heightColours(const ff::ResultFolder& r, const QString& unit, ColourScale& scale) {
-  const Eigen::MatrixX3d& V = r.V;
-  const Eigen::MatrixX3i& F = r.F;
+  const Eigen::MatrixX3d& V = r.positions;
+  const Eigen::MatrixX3i& F = r.faces;
   scale = ColourScale::fromRange(Ramp::Sequential, V.col(2).minCoeff(), V.col(2).maxCoeff(),
                                  tr("height z [%1]").arg(unit));
   std::vector<Vec3> colours(static_cast<size_t>(F.rows()) * 3);
@@ -140,7 +140,7 @@ std::vector<Vec3> heightColours(const ff::ResultFolder& r, const QString& unit, 
 // outliers do not flatten the colours.
 std::vector<Vec3> edgeColours(const ff::ResultFolder& r, const EdgeTable& edges, ColourBy mode, const QString& unit,
                               ColourScale& scale) {
-  const Eigen::VectorXd& q = mode == ColourBy::ForceDensity ? r.force_density : r.dual_length;
+  const Eigen::VectorXd& q = mode == ColourBy::ForceDensity ? r.force_densities : r.dual_lengths;
   std::vector<double> values;
   values.reserve(q.size());
   for (Eigen::Index e = 0; e < q.size(); ++e)
@@ -159,7 +159,7 @@ std::vector<Vec3> edgeColours(const ff::ResultFolder& r, const EdgeTable& edges,
   // Signed (tension present): diverging about 0; otherwise sequential over the actual range.
   const bool signed_values = mn < -1e-9 * std::max(std::abs(mn), std::abs(mx));
   scale = ColourScale::fromRange(signed_values ? Ramp::Diverging : Ramp::Sequential, mn, mx, title);
-  const Eigen::MatrixX3i& F = r.F;
+  const Eigen::MatrixX3i& F = r.faces;
   std::vector<Vec3> colours(static_cast<size_t>(F.rows()) * 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     double sum = 0;
@@ -179,10 +179,10 @@ std::vector<Vec3> edgeColours(const ff::ResultFolder& r, const EdgeTable& edges,
 
 void addShell(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometry& g, const std::vector<Vec3>& colour,
               const EdgeTable& edges) {
-  const Eigen::MatrixX3d& V = r.V;
-  const Eigen::MatrixX3i& F = r.F;
+  const Eigen::MatrixX3d& V = r.positions;
+  const Eigen::MatrixX3i& F = r.faces;
   const Eigen::MatrixX3d& N = g.N;
-  out.reserveTriangles(static_cast<size_t>(F.rows()) * 3 + (edges.present ? r.edge_vertices.rows() * 6 : 0));
+  out.reserveTriangles(static_cast<size_t>(F.rows()) * 3 + (edges.present ? r.edges.rows() * 6 : 0));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     out.triangle(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), N.row(F(f, 0)), N.row(F(f, 1)), N.row(F(f, 2)),
                  colour[3 * f], colour[3 * f + 1], colour[3 * f + 2]);
@@ -191,20 +191,20 @@ void addShell(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometry& 
 // Members: ribbons along the active edges, width proportional to |axial force|.
 void addMembers(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometry& g, const EdgeTable& edges) {
   double amax = 0;
-  for (Eigen::Index e = 0; e < r.axial_force.size(); ++e)
-    if (edges.active[e]) amax = std::max(amax, std::abs(r.axial_force[e]));
+  for (Eigen::Index e = 0; e < r.axial_forces.size(); ++e)
+    if (edges.active[e]) amax = std::max(amax, std::abs(r.axial_forces[e]));
   const double wmax = 0.3 * g.mean_edge, lift = 0.004 * g.diag;
-  for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
+  for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
     if (!edges.active[e]) continue;
-    const int i = r.edge_vertices(e, 0), j = r.edge_vertices(e, 1);
-    const double t = amax > 0 ? std::abs(r.axial_force[e]) / amax : 0.0;
+    const int i = r.edges(e, 0), j = r.edges(e, 1);
+    const double t = amax > 0 ? std::abs(r.axial_forces[e]) / amax : 0.0;
     if (t < 1e-3) continue;
-    const Vec3 xi = r.V.row(i), xj = r.V.row(j);
+    const Vec3 xi = r.positions.row(i), xj = r.positions.row(j);
     const Vec3 n = (Vec3(g.N.row(i)) + Vec3(g.N.row(j))).normalized();
     const Vec3 d = (xj - xi).normalized();
     const Vec3 side = d.cross(n).normalized() * (0.5 * wmax * t);
     const Vec3 up = n * lift;
-    const bool tension = r.axial_force[e] < 0;
+    const bool tension = r.axial_forces[e] < 0;
     const Vec3 col = tension ? Vec3(0.85, 0.1, 0.1) : Vec3(0.2, 0.22, 0.3);
     const Vec3 a = xi - side + up, b = xi + side + up, c = xj + side + up, dd = xj - side + up;
     out.triangle(a, b, c, n, n, n, col, col, col);
@@ -218,7 +218,7 @@ void addSupports(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometr
   const Vec3 red(0.65, 0.08, 0.08);
   for (int i = 0; i < r.numVertices(); ++i) {
     if (!r.support[i]) continue;
-    const Vec3 x = r.V.row(i);
+    const Vec3 x = r.positions.row(i);
     const Vec3 b0 = x + Vec3(-s, -s, -1.4 * s), b1 = x + Vec3(s, -s, -1.4 * s), b2 = x + Vec3(s, s, -1.4 * s),
                b3 = x + Vec3(-s, s, -1.4 * s);
     out.flat(x, b0, b1, red);
@@ -255,7 +255,7 @@ int addReactions(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometr
   const int nv = r.numVertices();
   double rmax = 0;
   for (int i = 0; i < nv; ++i)
-    if (r.support[i]) rmax = std::max(rmax, r.reaction.row(i).norm());
+    if (r.support[i]) rmax = std::max(rmax, r.reactions.row(i).norm());
   const Vec3 orange(0.95, 0.55, 0.05);
   int count = 0;
   for (int i = 0; i < nv; ++i) count += r.support[i] ? 1 : 0;
@@ -265,10 +265,10 @@ int addReactions(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometr
     if (!r.support[i]) continue;
     const bool pillar = !r.shell.is_boundary(r.shell.vertex_handle(i));
     if (seen++ % stride != 0 && !pillar) continue;
-    const Vec3 R = r.reaction.row(i);
+    const Vec3 R = r.reactions.row(i);
     const double m = R.norm() / rmax;
     if (m < 1e-3) continue;
-    addArrow(out, r.V.row(i), R.normalized(), 0.07 * g.diag * m, 0.0035 * g.diag * std::sqrt(m), orange);
+    addArrow(out, r.positions.row(i), R.normalized(), 0.07 * g.diag * m, 0.0035 * g.diag * std::sqrt(m), orange);
   }
   return stride;
 }
@@ -330,7 +330,7 @@ ShellScene buildShellScene(const ff::ResultFolder& r, const PackingDisplay* pack
                            const ShellSceneSettings& settings) {
   ShellScene scene;
   if (r.numFaces() == 0) return scene;
-  const ShellGeometry geometry = shellGeometry(r.V, r.F);
+  const ShellGeometry geometry = shellGeometry(r.positions, r.faces);
   const EdgeTable edges = edgeTable(r);
   const ColourBy mode = edges.present ? settings.colour_by : ColourBy::Height;
   const std::vector<Vec3> colour = mode == ColourBy::Height
@@ -342,7 +342,7 @@ ShellScene buildShellScene(const ff::ResultFolder& r, const PackingDisplay* pack
   const bool packed = packing && packing->V.rows() > 0;
   if (!packed) addShell(out, r, geometry, colour, edges);
   if (settings.members && edges.present && !packed) addMembers(out, r, geometry, edges);
-  if (r.support.size() == r.numVertices()) {
+  if (r.support.size() == static_cast<size_t>(r.numVertices())) {
     if (settings.supports) addSupports(out, r, geometry);
     if (settings.reactions && r.has_solve_data) scene.reaction_stride = addReactions(out, r, geometry);
   }

@@ -182,7 +182,7 @@ QMatrix4x4 ShellView::projectionMatrix() const {
 
 void ShellView::fit() {
   if (outcome_ && outcome_->result.numVertices() > 0) {
-    const Eigen::MatrixX3d& V = outcome_->result.V;
+    const Eigen::MatrixX3d& V = outcome_->result.positions;
     const Eigen::Vector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
     const Eigen::Vector3d c = 0.5 * (lo + hi);
     target_ = QVector3D(c[0], c[1], c[2]);

@@ -9,11 +9,11 @@ namespace ffgui {
 ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
   ForceDiagram diagram;
   if (!result.has_solve_data || result.numFaces() == 0) return diagram;
-  Eigen::MatrixX3d plan = result.V;
+  Eigen::MatrixX3d plan = result.positions;
   plan.col(2).setZero();
-  const ff::TriMesh mesh = ff::buildMesh(plan, result.F);
+  const ff::TriMesh mesh = ff::buildMesh(plan, result.faces);
   const ff::WeightedTriangulation wt(mesh);
-  const Eigen::VectorXd& w = result.weight;
+  const Eigen::VectorXd& w = result.weights;
   const ff::WeightedTriangulation::DualSegments segments = wt.dualSegments(w);
   const Eigen::VectorXd lstar = wt.dualLengths(w);
   const int E = wt.numEdges();
@@ -25,7 +25,7 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
                                   QPointF(segments.to(e, 0), segments.to(e, 1)));
     // As the report counts tension edges (the library's tension rule).
     const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
-    const bool free_end = result.support.size() != result.numVertices() || !result.support[i] || !result.support[j];
+    const bool free_end = result.support.size() != static_cast<size_t>(result.numVertices()) || !result.support[i] || !result.support[j];
     const bool neg = ff::isTensionEdge(lstar[e], free_end, allowance);
     diagram.negative.push_back(neg);
     diagram.negative_count += neg;

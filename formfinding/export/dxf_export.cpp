@@ -96,11 +96,11 @@ void writeTables(DL_Dxf& dxf, DL_WriterA& dw, const std::string& unit, bool memb
 }
 
 void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const DxfExportOptions& o) {
-  const Eigen::MatrixX3d& V = r.V;
+  const Eigen::MatrixX3d& V = r.positions;
   dw.sectionEntities();
   const DL_Attributes shell = onLayer("SHELL");
   for (int f = 0; f < r.numFaces(); ++f) {
-    const int a = r.F(f, 0), b = r.F(f, 1), c = r.F(f, 2);
+    const int a = r.faces(f, 0), b = r.faces(f, 1), c = r.faces(f, 2);
     dxf.write3dFace(dw,
                     DL_3dFaceData(V(a, 0), V(a, 1), V(a, 2), V(b, 0), V(b, 1), V(b, 2), V(c, 0), V(c, 1), V(c, 2),
                                   V(c, 0), V(c, 1), V(c, 2)),
@@ -112,7 +112,7 @@ void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const Dxf
       dxf.writeLine(dw, DL_LineData(V(i, 0), V(i, 1), V(i, 2), V(j, 0), V(j, 1), V(j, 2)), layer);
     };
     if (r.has_solve_data) {
-      for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) line(r.edge_vertices(e, 0), r.edge_vertices(e, 1));
+      for (Eigen::Index e = 0; e < r.edges.rows(); ++e) line(r.edges(e, 0), r.edges(e, 1));
     } else {
       for (auto e : r.shell.edges()) {
         const auto h = r.shell.halfedge_handle(e, 0);
@@ -121,7 +121,7 @@ void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const Dxf
     }
   }
   if (o.spheres) {
-    const Eigen::MatrixX3d N = vertexNormals(V, r.F);
+    const Eigen::MatrixX3d N = vertexNormals(V, r.faces);
     const DL_Attributes layer = onLayer("SPHERES");
     for (Eigen::Index i = 0; i < r.sphere_radius.size(); ++i) {
       const Eigen::Vector3d n = N.row(i).transpose();

@@ -35,9 +35,9 @@ void writeMembersTable(const ResultFolder& r, std::ostream& out) {
   requireForces(r);
   CsvWriter csv(out);
   csv.row("i", "j", "length", "force_density", "axial_force");
-  for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
-    const int i = r.edge_vertices(e, 0), j = r.edge_vertices(e, 1);
-    csv.row(i, j, (r.V.row(j) - r.V.row(i)).norm(), r.force_density[e], r.axial_force[e]);
+  for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
+    const int i = r.edges(e, 0), j = r.edges(e, 1);
+    csv.row(i, j, (r.positions.row(j) - r.positions.row(i)).norm(), r.force_densities[e], r.axial_forces[e]);
   }
 }
 
@@ -47,7 +47,8 @@ void writeSupportsTable(const ResultFolder& r, std::ostream& out) {
   csv.row("id", "x", "y", "z", "reaction_x", "reaction_y", "reaction_z");
   for (int i = 0; i < r.numVertices(); ++i)
     if (r.support[i])
-      csv.row(i, r.V(i, 0), r.V(i, 1), r.V(i, 2), r.reaction(i, 0), r.reaction(i, 1), r.reaction(i, 2));
+      csv.row(i, r.positions(i, 0), r.positions(i, 1), r.positions(i, 2), r.reactions(i, 0), r.reactions(i, 1),
+              r.reactions(i, 2));
 }
 
 void writeMembersCsv(const ResultFolder& r, const std::string& output_file) {

@@ -20,12 +20,14 @@ void writeMeshExport(const ResultFolder& result, const std::string& path) {
   } else if (ext == ".ply") {
     std::vector<std::pair<std::string, Eigen::VectorXd>> properties;
     if (result.has_solve_data) {
-      properties.emplace_back("weight", result.weight);
-      properties.emplace_back("load", result.load);
-      properties.emplace_back("support", result.support.cast<double>());
-      properties.emplace_back("reaction_x", result.reaction.col(0));
-      properties.emplace_back("reaction_y", result.reaction.col(1));
-      properties.emplace_back("reaction_z", result.reaction.col(2));
+      properties.emplace_back("weight", result.weights);
+      properties.emplace_back("load", result.loads);
+      Eigen::VectorXd support(result.numVertices());
+      for (int v = 0; v < result.numVertices(); ++v) support[v] = result.support[v] ? 1.0 : 0.0;
+      properties.emplace_back("support", support);
+      properties.emplace_back("reaction_x", result.reactions.col(0));
+      properties.emplace_back("reaction_y", result.reactions.col(1));
+      properties.emplace_back("reaction_z", result.reactions.col(2));
     }
     if (result.has_spheres) properties.emplace_back("radius", result.sphere_radius);
     savePly(result.shell, path, properties);

@@ -176,7 +176,7 @@ struct CadShapes {
 CadShapes buildShapes(const ResultFolder& result, const CadExportOptions& options) {
   CadShapes shapes;
   if (options.thickness > 0) {
-    const ThickenedShell thick = thickenShell(result.V, result.F, options.thickness);
+    const ThickenedShell thick = thickenShell(result.positions, result.faces, options.thickness);
     TopoDS_Shell shell = buildTriangleShell(thick.V, thick.F, true);
     TopoDS_Solid solid;
     BRep_Builder builder;
@@ -193,7 +193,7 @@ CadShapes buildShapes(const ResultFolder& result, const CadExportOptions& option
     shapes.shell = solid;
     shapes.shell_name = "shell_solid";
   } else {
-    TopoDS_Shell shell = buildTriangleShell(result.V, result.F, false);
+    TopoDS_Shell shell = buildTriangleShell(result.positions, result.faces, false);
     requireValid(shell, "shell");
     shapes.shell = shell;
     shapes.shell_name = "shell";

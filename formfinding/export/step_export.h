@@ -42,7 +42,7 @@ struct CadExportOptions {
   std::string unit = "m";
 };
 
-// Write result.V/F (and spheres) to `path` atomically. Throw ff::Error on invalid input, an
+// Write result.positions / faces (and spheres) to `path` atomically. Throw ff::Error on invalid input, an
 // invalid B-rep or a write failure (no file is left at `path` then).
 void writeStep(const ResultFolder& result, const CadExportOptions& options, const std::string& path);
 void writeIges(const ResultFolder& result, const CadExportOptions& options, const std::string& path);

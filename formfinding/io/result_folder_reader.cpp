@@ -37,13 +37,13 @@ void readVertices(const std::string& path, ResultFolder& r) {
   const int c_w = t.column("weight"), c_load = t.column("load"), c_a = t.column("dual_area");
   const int c_ta = t.column("target_dual_area"), c_s = t.column("support");
   const int c_rx = t.column("reaction_x"), c_ry = t.column("reaction_y"), c_rz = t.column("reaction_z");
-  r.weight.resize(n);
-  r.load.resize(n);
-  r.dual_area.resize(n);
-  r.target_dual_area.resize(n);
-  r.support.resize(n);
-  r.reaction.resize(n, 3);
-  const double diag = n > 0 ? (r.V.colwise().maxCoeff() - r.V.colwise().minCoeff()).norm() : 0.0;
+  r.weights.resize(n);
+  r.loads.resize(n);
+  r.dual_areas.resize(n);
+  r.targets.resize(n);
+  r.support.assign(static_cast<size_t>(n), false);
+  r.reactions.resize(n, 3);
+  const double diag = n > 0 ? (r.positions.colwise().maxCoeff() - r.positions.colwise().minCoeff()).norm() : 0.0;
   const double tol = 1e-9 * std::max(diag, 1e-300);
   for (int i = 0; i < n; ++i) {
     const size_t row = static_cast<size_t>(i);
@@ -51,18 +51,18 @@ void readVertices(const std::string& path, ResultFolder& r) {
       throw Error(rowWhere(t, row) + ": id " + t.rows[row][c_id] + " where " + std::to_string(i) +
                   " was expected (rows must be in vertex order 0.." + std::to_string(n - 1) + "); " + kRerun);
     const Eigen::Vector3d p(t.number(row, c_x), t.number(row, c_y), t.number(row, c_z));
-    if ((p - r.V.row(i).transpose()).norm() > tol)
+    if ((p - r.positions.row(i).transpose()).norm() > tol)
       throw Error(rowWhere(t, row) + ": vertex " + std::to_string(i) + " is not where " + r.shell_file +
                   " puts it (the CSV and the OBJ come from different solves); " + kRerun);
-    r.weight[i] = t.number(row, c_w);
-    r.load[i] = t.number(row, c_load);
-    r.dual_area[i] = t.number(row, c_a);
-    r.target_dual_area[i] = t.number(row, c_ta);
+    r.weights[i] = t.number(row, c_w);
+    r.loads[i] = t.number(row, c_load);
+    r.dual_areas[i] = t.number(row, c_a);
+    r.targets[i] = t.number(row, c_ta);
     const long s = t.integer(row, c_s);
     if (s != 0 && s != 1)
       throw Error(rowWhere(t, row) + ": support must be 0 or 1, not " + t.rows[row][c_s] + "; " + kRerun);
-    r.support[i] = static_cast<int>(s);
-    r.reaction.row(i) << t.number(row, c_rx), t.number(row, c_ry), t.number(row, c_rz);
+    r.support[i] = s == 1;
+    r.reactions.row(i) << t.number(row, c_rx), t.number(row, c_ry), t.number(row, c_rz);
   }
 }
 
@@ -74,11 +74,11 @@ void readEdges(const std::string& path, ResultFolder& r) {
                 std::to_string(ne) + " edges; " + kRerun);
   const int c_i = t.column("i"), c_j = t.column("j"), c_dl = t.column("dual_length"), c_st = t.column("star");
   const int c_q = t.column("force_density"), c_f = t.column("axial_force");
-  r.edge_vertices.resize(ne, 2);
-  r.dual_length.resize(ne);
-  r.star.resize(ne);
-  r.force_density.resize(ne);
-  r.axial_force.resize(ne);
+  r.edges.resize(ne, 2);
+  r.dual_lengths.resize(ne);
+  r.stars.resize(ne);
+  r.force_densities.resize(ne);
+  r.axial_forces.resize(ne);
   std::vector<char> seen(static_cast<size_t>(ne), 0);
   const long nv = r.numVertices();
   for (int e = 0; e < ne; ++e) {
@@ -96,11 +96,11 @@ void readEdges(const std::string& path, ResultFolder& r) {
       throw Error(rowWhere(t, row) + ": edge " + std::to_string(i) + "-" + std::to_string(j) + " is listed twice; " +
                   kRerun);
     seen[static_cast<size_t>(idx)] = 1;
-    r.edge_vertices.row(e) << static_cast<int>(i), static_cast<int>(j);
-    r.dual_length[e] = t.number(row, c_dl);
-    r.star[e] = t.number(row, c_st);
-    r.force_density[e] = t.number(row, c_q);
-    r.axial_force[e] = t.number(row, c_f);
+    r.edges.row(e) << static_cast<int>(i), static_cast<int>(j);
+    r.dual_lengths[e] = t.number(row, c_dl);
+    r.stars[e] = t.number(row, c_st);
+    r.force_densities[e] = t.number(row, c_q);
+    r.axial_forces[e] = t.number(row, c_f);
   }
 }
 
@@ -147,8 +147,9 @@ void readShell(const std::string& path, ResultFolder& r) {
   TriangleSoup soup = readTriangleSoup(path);
   if (soup.F.rows() == 0) throw Error(path + " has no faces; " + std::string(kRerun));
   r.shell = meshFromSoup(soup);
-  r.V = std::move(soup.V);
-  r.F = std::move(soup.F);
+  r.positions = std::move(soup.V);
+  r.faces = std::move(soup.F);
+  r.heights = r.positions.col(2);
   r.shell_file = path;
 }
 

@@ -18,6 +18,7 @@
 // throws ff::Error naming the folder or file and what to do ("run formfind solve again").
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -26,21 +27,29 @@
 
 namespace ff {
 
+// The fields a solve folder shares with SelfSupportingResult (self_supporting.h) have its names
+// and meanings, so that a folder read back looks like the result it was written from: shell,
+// faces, heights, support, weights, loads, targets, dual_areas, reactions, edges, dual_lengths,
+// stars, force_densities, axial_forces and converged (the other figures are in `report`).
 struct ResultFolder {
   std::string dir;
   std::string shell_file;   // the OBJ the shell came from (shell.obj, or packed.obj in a packing folder)
   TriMesh shell;            // vertex i / face f = line order of the OBJ
-  Eigen::MatrixX3d V;       // #V x 3, same as shell's points
-  Eigen::MatrixX3i F;       // #F x 3, ccw, same as shell's faces
+  Eigen::MatrixX3d positions;  // #V x 3, the shell's points
+  Eigen::MatrixX3i faces;      // #F x 3, ccw, the shell's faces
+  Eigen::VectorXd heights;     // #V, z (positions' third column)
 
   bool has_solve_data = false;  // vertices.csv and edges.csv were read
   // Per vertex (#V), from vertices.csv.
-  Eigen::VectorXd weight, load, dual_area, target_dual_area;
-  Eigen::VectorXi support;       // 0/1
-  Eigen::MatrixX3d reaction;     // #V x 3, zero at free vertices
-  // Per edges.csv row (#E rows, in file order).
-  Eigen::MatrixX2i edge_vertices;  // i, j
-  Eigen::VectorXd dual_length, star, force_density, axial_force;
+  std::vector<bool> support;       // #V
+  Eigen::VectorXd weights;         // #V (0 at supports)
+  Eigen::VectorXd loads;           // #V, rho
+  Eigen::VectorXd targets;         // #V, target dual areas (rho / H at free vertices, 0 at supports)
+  Eigen::VectorXd dual_areas;      // #V, a*(w)
+  Eigen::MatrixX3d reactions;      // #V x 3, zero at free vertices
+  // Per edges.csv row (#E rows, in file order = the result's edge order).
+  Eigen::MatrixX2i edges;          // #E x 2 vertex ids i, j
+  Eigen::VectorXd dual_lengths, stars, force_densities, axial_forces;  // #E each
 
   nlohmann::json report;        // report.json as read
   bool converged = true;        // report["converged"] when present
@@ -49,8 +58,8 @@ struct ResultFolder {
   Eigen::MatrixX3d sphere_center;  // #V x 3
   Eigen::VectorXd sphere_radius;   // #V, > 0
 
-  int numVertices() const { return static_cast<int>(V.rows()); }
-  int numFaces() const { return static_cast<int>(F.rows()); }
+  int numVertices() const { return static_cast<int>(positions.rows()); }
+  int numFaces() const { return static_cast<int>(faces.rows()); }
 };
 
 // Reads DIR as described above. Throws ff::Error when DIR is missing, is neither a solve nor a

@@ -568,7 +568,7 @@ class GuiTest : public QObject {
       QCOMPARE(label->text(), ResultsPanel::formatReportValue(report[key]) + unit);
     }
     // The square's corners stayed where the solve put them.
-    const Eigen::MatrixX3d& solved = w.outcome()->result.V;
+    const Eigen::MatrixX3d& solved = w.outcome()->result.positions;
     std::ifstream spheres(out.filePath("spheres.csv").toStdString());
     std::string line;
     std::getline(spheres, line);  // header

@@ -3,6 +3,7 @@
 #include <QtTest/QtTest>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "formfinding/mesh/mesh.h"
@@ -41,34 +42,34 @@ ff::ResultFolder dome(int n, bool pillar) {
   }
   ff::ResultFolder r;
   r.shell = ff::buildMesh(V, F);
-  r.V = V;
-  r.F = F;
+  r.positions = V;
+  r.faces = F;
   r.has_solve_data = true;
   const int nv = static_cast<int>(V.rows());
-  r.weight = r.load = r.dual_area = r.target_dual_area = Eigen::VectorXd::Zero(nv);
-  r.support = Eigen::VectorXi::Zero(nv);
-  r.reaction = Eigen::MatrixX3d::Zero(nv, 3);
+  r.weights = r.loads = r.dual_areas = r.targets = Eigen::VectorXd::Zero(nv);
+  r.support.assign(nv, false);
+  r.reactions = Eigen::MatrixX3d::Zero(nv, 3);
   for (int k = 0; k < n; ++k) {
-    r.support[1 + n + k] = 1;
-    r.reaction.row(1 + n + k) = Vec3(V(1 + n + k, 0), V(1 + n + k, 1), -2.0 - (k % 3));
+    r.support[1 + n + k] = true;
+    r.reactions.row(1 + n + k) = Vec3(V(1 + n + k, 0), V(1 + n + k, 1), -2.0 - (k % 3));
   }
   if (pillar) {
-    r.support[1] = 1;
-    r.reaction.row(1) = Vec3(0, 0, -5);
+    r.support[1] = true;
+    r.reactions.row(1) = Vec3(0, 0, -5);
   }
   const int ne = static_cast<int>(r.shell.n_edges());
-  r.edge_vertices.resize(ne, 2);
-  r.dual_length.resize(ne);
-  r.force_density.resize(ne);
-  r.axial_force.resize(ne);
+  r.edges.resize(ne, 2);
+  r.dual_lengths.resize(ne);
+  r.force_densities.resize(ne);
+  r.axial_forces.resize(ne);
   bool first_active = true;
   for (auto e : r.shell.edges()) {
     const auto h = r.shell.halfedge_handle(e, 0);
     const int i = r.shell.from_vertex_handle(h).idx(), j = r.shell.to_vertex_handle(h).idx();
-    r.edge_vertices.row(e.idx()) = Eigen::RowVector2i(std::min(i, j), std::max(i, j));
-    r.dual_length[e.idx()] = r.force_density[e.idx()] = 1 + e.idx() / 10.0;
+    r.edges.row(e.idx()) = Eigen::RowVector2i(std::min(i, j), std::max(i, j));
+    r.dual_lengths[e.idx()] = r.force_densities[e.idx()] = 1 + e.idx() / 10.0;
     const bool active = !(r.support[i] && r.support[j]);
-    r.axial_force[e.idx()] = active && first_active ? -0.5 : 1.0 + e.idx();
+    r.axial_forces[e.idx()] = active && first_active ? -0.5 : 1.0 + e.idx();
     first_active = first_active && !active;
   }
   return r;
@@ -81,16 +82,16 @@ ShellSceneSettings nothingButTheShell() {
 }
 
 bool active(const ff::ResultFolder& r, Eigen::Index e) {
-  return !(r.support[r.edge_vertices(e, 0)] && r.support[r.edge_vertices(e, 1)]);
+  return !(r.support[r.edges(e, 0)] && r.support[r.edges(e, 1)]);
 }
 
 double meanFirstEdge(const ff::ResultFolder& r) {
   double sum = 0;
-  for (int f = 0; f < r.numFaces(); ++f) sum += (r.V.row(r.F(f, 0)) - r.V.row(r.F(f, 1))).norm();
+  for (int f = 0; f < r.numFaces(); ++f) sum += (r.positions.row(r.faces(f, 0)) - r.positions.row(r.faces(f, 1))).norm();
   return sum / r.numFaces();
 }
 
-double diagonal(const ff::ResultFolder& r) { return (r.V.colwise().maxCoeff() - r.V.colwise().minCoeff()).norm(); }
+double diagonal(const ff::ResultFolder& r) { return (r.positions.colwise().maxCoeff() - r.positions.colwise().minCoeff()).norm(); }
 
 }  // namespace
 
@@ -118,7 +119,7 @@ class ShellSceneTest : public QObject {
     for (int f = 0; f < r.numFaces(); ++f)
       for (int k = 0; k < 3; ++k) {
         const SceneVertex& v = scene.triangles[3 * f + k];
-        const Vec3 x = r.V.row(r.F(f, k));
+        const Vec3 x = r.positions.row(r.faces(f, k));
         QVERIFY((point(v) - x).norm() < 1e-7);
         QVERIFY(std::abs(normal(v).norm() - 1) < 1e-6);
         QVERIFY((colour(v) - rgb(scene.scale.colour(x.z()))).norm() < 1e-6);
@@ -137,10 +138,10 @@ class ShellSceneTest : public QObject {
     const ShellScene scene = buildShellScene(r, nullptr, settings);
     QCOMPARE(scene.scale.title, QString("force density q [kN/ft]"));  // < 100 values: the whole range
     double mn = 1e300, mx = -1e300;
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e)
+    for (Eigen::Index e = 0; e < r.edges.rows(); ++e)
       if (active(r, e)) {
-        mn = std::min(mn, r.force_density[e]);
-        mx = std::max(mx, r.force_density[e]);
+        mn = std::min(mn, r.force_densities[e]);
+        mx = std::max(mx, r.force_densities[e]);
       }
     QCOMPARE(scene.scale.min, mn);
     QCOMPARE(scene.scale.max, mx);
@@ -149,10 +150,10 @@ class ShellSceneTest : public QObject {
       double sum = 0;
       int count = 0;
       for (int k = 0; k < 3; ++k)
-        for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
-          const int a = r.F(f, k), b = r.F(f, (k + 1) % 3);
-          if (r.edge_vertices(e, 0) == std::min(a, b) && r.edge_vertices(e, 1) == std::max(a, b) && active(r, e)) {
-            sum += r.force_density[e];
+        for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
+          const int a = r.faces(f, k), b = r.faces(f, (k + 1) % 3);
+          if (r.edges(e, 0) == std::min(a, b) && r.edges(e, 1) == std::max(a, b) && active(r, e)) {
+            sum += r.force_densities[e];
             ++count;
           }
         }
@@ -162,7 +163,7 @@ class ShellSceneTest : public QObject {
     }
     // Negative values (tension): a diverging scale about zero.
     ff::ResultFolder t = r;
-    t.force_density[0] = -3;
+    t.force_densities[0] = -3;
     QVERIFY(active(t, 0));
     QCOMPARE(buildShellScene(t, nullptr, settings).scale.ramp, Ramp::Diverging);
     // Without edges.csv the scene falls back to heights.
@@ -180,24 +181,24 @@ class ShellSceneTest : public QObject {
     const ShellScene scene = buildShellScene(r, nullptr, settings);
     double amax = 0;
     int members = 0;
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e)
+    for (Eigen::Index e = 0; e < r.edges.rows(); ++e)
       if (active(r, e)) {
-        amax = std::max(amax, std::abs(r.axial_force[e]));
+        amax = std::max(amax, std::abs(r.axial_forces[e]));
         ++members;
       }
     QCOMPARE(scene.triangles.size(), size_t(3 * r.numFaces() + 6 * members));
     size_t next = 3 * r.numFaces();
     const double wmax = 0.3 * meanFirstEdge(r), lift = 0.004 * diagonal(r);
-    for (Eigen::Index e = 0; e < r.edge_vertices.rows(); ++e) {
+    for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
       if (!active(r, e)) continue;
-      const Vec3 xi = r.V.row(r.edge_vertices(e, 0)), xj = r.V.row(r.edge_vertices(e, 1));
+      const Vec3 xi = r.positions.row(r.edges(e, 0)), xj = r.positions.row(r.edges(e, 1));
       const Vec3 a = point(scene.triangles[next]), b = point(scene.triangles[next + 1]);
       const Vec3 c = point(scene.triangles[next + 2]);
-      QVERIFY(std::abs((b - a).norm() - wmax * std::abs(r.axial_force[e]) / amax) < 1e-6);
+      QVERIFY(std::abs((b - a).norm() - wmax * std::abs(r.axial_forces[e]) / amax) < 1e-6);
       QVERIFY(std::abs((0.5 * (a + b) - xi).norm() - lift) < 1e-6);  // lifted off the end point
       QVERIFY(std::abs((b - a).dot(xj - xi)) < 1e-6);                 // across the edge
       QVERIFY((0.5 * (a + c) - 0.5 * (xi + xj)).norm() < lift + 1e-6);
-      const Vec3 expected = r.axial_force[e] < 0 ? Vec3(0.85, 0.1, 0.1) : Vec3(0.2, 0.22, 0.3);
+      const Vec3 expected = r.axial_forces[e] < 0 ? Vec3(0.85, 0.1, 0.1) : Vec3(0.2, 0.22, 0.3);
       QVERIFY((colour(scene.triangles[next]) - expected).norm() < 1e-6);
       next += 6;
     }
@@ -209,14 +210,14 @@ class ShellSceneTest : public QObject {
     ShellSceneSettings settings = nothingButTheShell();
     settings.supports = true;
     const ShellScene scene = buildShellScene(r, nullptr, settings);
-    const int supports = r.support.sum();
+    const int supports = static_cast<int>(std::count(r.support.begin(), r.support.end(), true));
     QCOMPARE(supports, 9);
     QCOMPARE(scene.triangles.size(), size_t(3 * r.numFaces() + 18 * supports));
     size_t next = 3 * r.numFaces();
     const double s = 0.45 * meanFirstEdge(r);
     for (int i = 0; i < r.numVertices(); ++i) {
       if (!r.support[i]) continue;
-      const Vec3 x = r.V.row(i);
+      const Vec3 x = r.positions.row(i);
       QVERIFY((point(scene.triangles[next]) - x).norm() < 1e-6);
       for (size_t k = next; k < next + 18; ++k) {
         const Vec3 p = point(scene.triangles[k]);
@@ -234,7 +235,7 @@ class ShellSceneTest : public QObject {
       ShellSceneSettings settings = nothingButTheShell();
       settings.reactions = true;
       const ShellScene scene = buildShellScene(r, nullptr, settings);
-      const int supports = r.support.sum();
+      const int supports = static_cast<int>(std::count(r.support.begin(), r.support.end(), true));
       const int stride = std::max(1, supports / 60);
       QCOMPARE(scene.reaction_stride, stride);
       std::vector<int> arrows;
@@ -244,17 +245,17 @@ class ShellSceneTest : public QObject {
       QCOMPARE(scene.triangles.size(), size_t(3 * r.numFaces() + 96 * arrows.size()));
       double rmax = 0;
       for (int i = 0; i < r.numVertices(); ++i)
-        if (r.support[i]) rmax = std::max(rmax, r.reaction.row(i).norm());
+        if (r.support[i]) rmax = std::max(rmax, r.reactions.row(i).norm());
       size_t next = 3 * r.numFaces();
       for (int i : arrows) {
-        const Vec3 tip = r.V.row(i), dir = r.reaction.row(i).normalized();
+        const Vec3 tip = r.positions.row(i), dir = r.reactions.row(i).normalized();
         double back = 0;  // how far the arrow reaches back from its tip, along -dir
         for (size_t k = next; k < next + 96; ++k) {
           const Vec3 p = point(scene.triangles[k]);
           QVERIFY((p - tip).dot(dir) <= 1e-6);
           back = std::max(back, (tip - p).dot(dir));
         }
-        const double len = 0.07 * diagonal(r) * r.reaction.row(i).norm() / rmax;
+        const double len = 0.07 * diagonal(r) * r.reactions.row(i).norm() / rmax;
         QVERIFY(std::abs(back - len) < 1e-6);
         QVERIFY((point(scene.triangles[next + 7]) - tip).norm() < 1e-6);  // the first cone triangle's apex
         next += 96;
@@ -266,9 +267,9 @@ class ShellSceneTest : public QObject {
   void packingShowsPackedMeshSpheresAndIncircles() {
     const ff::ResultFolder r = dome(8, false);
     PackingDisplay pk;
-    pk.V = r.V;
+    pk.V = r.positions;
     pk.V.col(0) *= 1.01;
-    pk.F = r.F;
+    pk.F = r.faces;
     pk.radii = Eigen::VectorXd::Constant(pk.V.rows(), 0.1);
     ShellSceneSettings settings = nothingButTheShell();
     settings.incircles = true;

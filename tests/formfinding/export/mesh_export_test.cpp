@@ -90,11 +90,11 @@ TEST(MeshExport, PlyCarriesVertexPropertiesAndRoundTrips) {
     std::istringstream ls(line);
     std::vector<double> values(props.size());
     for (auto& v : values) ls >> v;
-    EXPECT_EQ(values[col("weight")], r.weight[i]);
-    EXPECT_EQ(values[col("load")], r.load[i]);
-    EXPECT_EQ(values[col("reaction_x")], r.reaction(i, 0));
-    EXPECT_EQ(values[col("reaction_y")], r.reaction(i, 1));
-    EXPECT_EQ(values[col("reaction_z")], r.reaction(i, 2));
+    EXPECT_EQ(values[col("weight")], r.weights[i]);
+    EXPECT_EQ(values[col("load")], r.loads[i]);
+    EXPECT_EQ(values[col("reaction_x")], r.reactions(i, 0));
+    EXPECT_EQ(values[col("reaction_y")], r.reactions(i, 1));
+    EXPECT_EQ(values[col("reaction_z")], r.reactions(i, 2));
     EXPECT_EQ(values[col("radius")], r.sphere_radius[i]);
   }
 }
@@ -106,15 +106,15 @@ TEST(MembersCsv, MembersAndSupportsAgreeWithTheFolder) {
   const ResultFolder r = readResultFolder(f.dir);
   const CsvTable m = readCsv(f.dir + "/net_members.csv");
   EXPECT_EQ(m.header, (std::vector<std::string>{"i", "j", "length", "force_density", "axial_force"}));
-  ASSERT_EQ(static_cast<Eigen::Index>(m.rows.size()), r.edge_vertices.rows());
+  ASSERT_EQ(static_cast<Eigen::Index>(m.rows.size()), r.edges.rows());
   for (size_t e = 0; e < m.rows.size(); ++e) {
     const long i = m.integer(e, 0), j = m.integer(e, 1);
-    EXPECT_EQ(i, r.edge_vertices(e, 0));
-    EXPECT_EQ(j, r.edge_vertices(e, 1));
+    EXPECT_EQ(i, r.edges(e, 0));
+    EXPECT_EQ(j, r.edges(e, 1));
     const double length = (f.mesh.V.row(j) - f.mesh.V.row(i)).norm();
     EXPECT_NEAR(m.number(e, 2), length, 1e-15 * length);
-    EXPECT_EQ(m.number(e, 3), r.force_density[e]);
-    EXPECT_EQ(m.number(e, 4), r.axial_force[e]);
+    EXPECT_EQ(m.number(e, 3), r.force_densities[e]);
+    EXPECT_EQ(m.number(e, 4), r.axial_forces[e]);
     EXPECT_NEAR(m.number(e, 4), m.number(e, 3) * m.number(e, 2), 1e-12 * m.number(e, 4));  // q * length
   }
   const CsvTable s = readCsv(f.dir + "/net_supports.csv");
@@ -123,7 +123,7 @@ TEST(MembersCsv, MembersAndSupportsAgreeWithTheFolder) {
     const long id = s.integer(k, 0);
     EXPECT_EQ(id, f.mesh.boundary[k]);
     for (int c = 0; c < 3; ++c) EXPECT_EQ(s.number(k, 1 + c), f.mesh.V(id, c));
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(s.number(k, 4 + c), r.reaction(id, c));
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(s.number(k, 4 + c), r.reactions(id, c));
   }
 }
 
@@ -141,8 +141,8 @@ TEST(MeshExport, BadInputs) {
     std::ofstream o(g.dir + "/vertices.csv");
     o << "id,x,y,z,weight,load,dual_area,target_dual_area,support,reaction_x,reaction_y,reaction_z\n";
     for (int i = 0; i < r.numVertices(); ++i)
-      o << i << ',' << test::fmt(r.V(i, 0) + (i == 3 ? 1e-3 : 0)) << ',' << test::fmt(r.V(i, 1)) << ','
-        << test::fmt(r.V(i, 2)) << ",0,1,1,1,0,0,0,0\n";
+      o << i << ',' << test::fmt(r.positions(i, 0) + (i == 3 ? 1e-3 : 0)) << ',' << test::fmt(r.positions(i, 1)) << ','
+        << test::fmt(r.positions(i, 2)) << ",0,1,1,1,0,0,0,0\n";
   }
   try {
     exportResult(g.dir, fmt(ExportFormat::Obj), g.dir + "/out.obj");

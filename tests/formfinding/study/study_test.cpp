@@ -242,16 +242,16 @@ TEST(Study, BundledStudyRowsEqualDirectSolvesAndTheInfeasibleCaseFailsAlone) {
     // The case folder is a complete, consistent result folder in equilibrium.
     const ff::ResultFolder f = ff::readResultFolder((dir / "cases" / c.name).string());
     Eigen::VectorXd s_z = Eigen::VectorXd::Zero(f.numVertices());
-    for (int e = 0; e < f.edge_vertices.rows(); ++e) {
-      const int i = f.edge_vertices(e, 0), j = f.edge_vertices(e, 1);
-      const double t = f.force_density[e] * (f.V(i, 2) - f.V(j, 2));
+    for (int e = 0; e < f.edges.rows(); ++e) {
+      const int i = f.edges(e, 0), j = f.edges(e, 1);
+      const double t = f.force_densities[e] * (f.positions(i, 2) - f.positions(j, 2));
       s_z[i] += t;
       s_z[j] -= t;
     }
     double worst = 0;
     for (int i = 0; i < f.numVertices(); ++i)
-      if (!f.support[i]) worst = std::max(worst, std::abs(s_z[i] - f.load[i]));
-    EXPECT_LT(worst / f.load.maxCoeff(), 1e-9) << c.name;
+      if (!f.support[i]) worst = std::max(worst, std::abs(s_z[i] - f.loads[i]));
+    EXPECT_LT(worst / f.loads.maxCoeff(), 1e-9) << c.name;
     // project.json of the case parses back to the same project.
     const ff::Project back = ff::loadProject((dir / "cases" / c.name / "project.json").string());
     EXPECT_EQ(ff::toString(back.method), out.row["method"].get<std::string>());

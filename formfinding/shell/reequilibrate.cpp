@@ -111,6 +111,37 @@ PackingResult packRound(const SelfSupportingResult& shell, const PackingOptions&
   return packed;
 }
 
+// Why round k ends at its packing: folded or sliver faces.
+std::string unusablePacking(int k, const PackingResult& packed) {
+  return "round " + std::to_string(k) + ": the packing left " + std::to_string(packed.folded_faces) +
+         " folded face(s), minimum angle " + std::to_string(packed.min_angle_deg) + " deg (" + packed.message +
+         "); kept the shell of the previous round";
+}
+
+// Why round k ends at the packed plan: faces folded over in plan.
+std::string foldedPlan(int k, int plan_folds) {
+  return "round " + std::to_string(k) + ": the packed shell folds over itself in plan (" + std::to_string(plan_folds) +
+         " face(s)); kept the shell of the previous round";
+}
+
+// The figures of round k's new shell S_{k+1} (F: its faces), recorded in r.
+void recordShell(const SelfSupportingResult& shell, const Eigen::MatrixX3i& F, ReequilibrateRound& r) {
+  r.solved = true;
+  const TangencyMeasure t = measureTangency(shell.shell);
+  r.tangency_max = t.max;
+  r.tangency_rms = t.rms;
+  const Eigen::MatrixX3d X = vertexMatrix(shell.shell);
+  r.min_angle_deg = minimumAngleDeg(X, F);
+  r.folded_faces = foldedPlanFaces(X, F);
+  r.equilibrium_residual = shell.equilibrium_residual;
+  r.min_dual_length = shell.min_dual_length;
+  r.capacity_residual = shell.capacity_residual;
+  r.max_height = shell.max_height;
+  r.tension_edges = shell.tension_edges;
+  r.solve_converged = shell.converged;
+  r.stress_scale = shell.stress_scale;
+}
+
 // Method capacity: round k packs S_k and re-solves capacity weights + heights on the packed plan.
 void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
                   const RoundProgress& progress, double plan_z, ReequilibrateResult& out, std::string& failure) {
@@ -118,9 +149,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
     ReequilibrateRound r;
     PackingResult packed = packRound(out.shell, options.packing, k, r);
     if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
-      failure = "round " + std::to_string(k) + ": the packing left " + std::to_string(packed.folded_faces) +
-                " folded face(s), minimum angle " + std::to_string(packed.min_angle_deg) + " deg (" + packed.message +
-                "); kept the shell of the previous round";
+      failure = unusablePacking(k, packed);
       out.packing = std::move(packed);
       pushRound(out, r, progress);
       break;
@@ -131,8 +160,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
     const Eigen::MatrixX3i F = faceMatrix(packed.mesh);
     const int plan_folds = foldedPlanFaces(X, F);
     if (plan_folds > 0) {
-      failure = "round " + std::to_string(k) + ": the packed shell folds over itself in plan (" +
-                std::to_string(plan_folds) + " face(s)); kept the shell of the previous round";
+      failure = foldedPlan(k, plan_folds);
       out.packing = std::move(packed);
       r.folded_faces = plan_folds;
       pushRound(out, r, progress);
@@ -164,21 +192,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
       pushRound(out, r, progress);
       break;
     }
-    r.solved = true;
-    const TangencyMeasure t = measureTangency(solved.shell);
-    r.tangency_max = t.max;
-    r.tangency_rms = t.rms;
-    const Eigen::MatrixX3d SX = vertexMatrix(solved.shell);
-    const Eigen::MatrixX3i SF = faceMatrix(solved.shell);
-    r.min_angle_deg = minimumAngleDeg(SX, SF);
-    r.folded_faces = foldedPlanFaces(SX, SF);
-    r.equilibrium_residual = solved.equilibrium_residual;
-    r.min_dual_length = solved.min_dual_length;
-    r.capacity_residual = solved.capacity_residual;
-    r.max_height = solved.max_height;
-    r.tension_edges = solved.tension_edges;
-    r.solve_converged = solved.converged;
-    r.stress_scale = solved.stress_scale;
+    recordShell(solved, faceMatrix(solved.shell), r);
     pushRound(out, r, progress);
     out.shell = std::move(solved);
     out.packing = std::move(packed);
@@ -203,8 +217,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
       return;
     }
     if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
-      failure = round_name + ": the packing left " + std::to_string(packed.folded_faces) + " folded face(s), minimum angle " +
-                std::to_string(packed.min_angle_deg) + " deg (" + packed.message + "); kept the shell of the previous round";
+      failure = unusablePacking(k, packed);
       out.packing = std::move(packed);
       pushRound(out, r, progress);
       return;
@@ -215,8 +228,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     XP.col(2).setConstant(plan_z);
     const int plan_folds = foldedPlanFaces(XP, F);
     if (plan_folds > 0) {
-      failure = round_name + ": the packed shell folds over itself in plan (" + std::to_string(plan_folds) +
-                " face(s)); kept the shell of the previous round";
+      failure = foldedPlan(k, plan_folds);
       out.packing = std::move(packed);
       r.folded_faces = plan_folds;
       pushRound(out, r, progress);
@@ -258,20 +270,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     SelfSupportingResult next = shellResultFromWeights(shell, support, eq.weights, loads, eq.stress_scale, out.shell.H,
                                                        out.shell.method, options.solve, false);
     r.solve_seconds = since(t_solve);
-    r.solved = true;
-    const TangencyMeasure t = measureTangency(next.shell);
-    r.tangency_max = t.max;
-    r.tangency_rms = t.rms;
-    const Eigen::MatrixX3d SX = vertexMatrix(next.shell);
-    r.min_angle_deg = minimumAngleDeg(SX, F);
-    r.folded_faces = foldedPlanFaces(SX, F);
-    r.equilibrium_residual = next.equilibrium_residual;
-    r.min_dual_length = next.min_dual_length;
-    r.capacity_residual = next.capacity_residual;
-    r.max_height = next.max_height;
-    r.tension_edges = next.tension_edges;
-    r.solve_converged = next.converged;
-    r.stress_scale = next.stress_scale;
+    recordShell(next, F, r);
     pushRound(out, r, progress);
     out.shell = std::move(next);
     out.packing = std::move(packed);

@@ -53,7 +53,9 @@ void writeSupportsTable(const ResultFolder& r, std::ostream& out) {
 
 void writeMembersCsv(const ResultFolder& r, const std::string& output_file) {
   requireForces(r);
-  const auto [members_path, supports_path] = membersCsvPaths(output_file);
+  // Named, not a structured binding: the lambda below captures supports_path (C++17).
+  const std::pair<std::string, std::string> paths = membersCsvPaths(output_file);
+  const std::string &members_path = paths.first, &supports_path = paths.second;
   auto writeMembers = [&](std::ostream& out) { writeMembersTable(r, out); };
   auto writeSupports = [&](std::ostream& out) { writeSupportsTable(r, out); };
   // The members file is complete and checked in its temporary before the supports file is

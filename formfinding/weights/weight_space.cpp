@@ -1,0 +1,42 @@
+#include "formfinding/weights/weight_space.h"
+
+#include <Eigen/SparseCholesky>
+#include <string>
+
+#include "formfinding/base/error.h"
+
+namespace ff {
+
+Eigen::VectorXd WeightSpace::coordinates(const Eigen::VectorXd& w) const {
+  if (w.size() != offset.size())
+    throw Error("weight space: " + std::to_string(w.size()) + " weights for " + std::to_string(offset.size()) +
+                " vertices");
+  if (basis.cols() == 0) return Eigen::VectorXd();
+  const Eigen::SparseMatrix<double> normal = basis.transpose() * basis;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(normal);
+  if (ldlt.info() != Eigen::Success) throw Error("weight space: its basis is rank deficient");
+  return ldlt.solve(basis.transpose() * (w - offset));
+}
+
+WeightSpace WeightSpace::allBut(const std::vector<bool>& fixed, const Eigen::VectorXd& fixed_values) {
+  const int nv = static_cast<int>(fixed.size());
+  if (fixed_values.size() != 0 && fixed_values.size() != nv)
+    throw Error("weight space: " + std::to_string(fixed_values.size()) + " fixed values for " + std::to_string(nv) +
+                " vertices");
+  WeightSpace s;
+  s.offset = Eigen::VectorXd::Zero(nv);
+  std::vector<Eigen::Triplet<double>> entries;
+  int k = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (fixed[v]) {
+      if (fixed_values.size()) s.offset[v] = fixed_values[v];
+    } else {
+      entries.emplace_back(v, k++, 1.0);
+    }
+  }
+  s.basis.resize(nv, k);
+  s.basis.setFromTriplets(entries.begin(), entries.end());
+  return s;
+}
+
+}  // namespace ff

@@ -1,25 +1,16 @@
 #include "formfinding/weights/free_chains.h"
 
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_face_base_with_info_2.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <list>
 
 namespace ff {
 
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
-using Fbi = CGAL::Triangulation_face_base_with_info_2<int, K>;  // nesting level, -1 = not yet seen
-using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbi>;
-using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 
 Eigen::Vector2d xy(const TriMesh& plan, int v) {
   const auto& p = plan.point(TriMesh::VertexHandle(v));
@@ -84,53 +75,14 @@ double signedArea(const std::vector<Eigen::Vector2d>& pts) {
   return 0.5 * a;
 }
 
-// Ghost faces filling the polygon (counter-clockwise vertex ids): a constrained Delaunay
-// triangulation of its sides, the faces inside it. The polygon is simple and positive.
-std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<int>& poly, const std::vector<Eigen::Vector2d>& pts) {
-  CDT cdt;
-  std::vector<CDT::Vertex_handle> handles;
-  handles.reserve(poly.size());
-  for (size_t k = 0; k < poly.size(); ++k) {
-    handles.push_back(cdt.insert(K::Point_2(pts[k].x(), pts[k].y())));
-    handles.back()->info() = poly[k];
-  }
-  for (size_t k = 0; k < handles.size(); ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
-  // Nesting levels by flood fill from the infinite face: the polygon's inside has level 1.
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
-  std::list<std::pair<CDT::Face_handle, int>> queue{{cdt.infinite_face(), 0}};
-  while (!queue.empty()) {
-    auto [start, level] = queue.front();
-    queue.pop_front();
-    if (start->info() != -1) continue;
-    std::list<CDT::Face_handle> same{start};
-    start->info() = level;
-    while (!same.empty()) {
-      const CDT::Face_handle f = same.front();
-      same.pop_front();
-      for (int i = 0; i < 3; ++i) {
-        const CDT::Face_handle n = f->neighbor(i);
-        if (n->info() != -1) continue;
-        if (cdt.is_constrained(CDT::Edge(f, i))) {
-          queue.emplace_back(n, level + 1);
-        } else {
-          n->info() = level;
-          same.push_back(n);
-        }
-      }
-    }
-  }
-  std::vector<std::array<int, 3>> faces;
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
-    if (f->info() % 2 == 1) faces.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
-  return faces;
-}
-
 // The chain's columns: w_i = |x~_i|^2 + a_i . theta with a_i = (-2 x~_i, -2 y~_i, 1) in coordinates
 // centred on the chain, theta = (p~_c, q~_c) restricted to the supports' w = 0 (theta0 + N tau).
 // theta0 makes the chain's weights smallest (least squares: exactly 0 where the chain lies on a
 // circle through its supports); each column is scaled to entries of at most 1.
+// p_c = centre + theta.head(2) follows with the same scaling: point_offset, point_basis (2 x columns).
 void chainColumns(const TriMesh& plan, const std::vector<bool>& support, const FreeChain& chain,
-                  Eigen::VectorXd& offset, std::vector<Eigen::Triplet<double>>& entries) {
+                  Eigen::VectorXd& offset, std::vector<Eigen::Triplet<double>>& entries, Eigen::Vector2d& point_offset,
+                  Eigen::Matrix2Xd& point_basis) {
   Eigen::Vector2d centre;
   const std::vector<int> poly = polygonOf(chain);
   const std::vector<Eigen::Vector2d> pts = centredPoints(plan, poly, centre);
@@ -159,8 +111,11 @@ void chainColumns(const TriMesh& plan, const std::vector<bool>& support, const F
   const Eigen::MatrixXd MN = M * N;
   const Eigen::VectorXd tau = MN.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(-r);
   const Eigen::Vector3d theta0 = theta_p + N * tau;
+  point_offset = centre + theta0.head<2>();
+  point_basis.resize(2, MN.cols());
   for (int c = 0; c < MN.cols(); ++c) {
     const double scale = MN.col(c).cwiseAbs().maxCoeff();
+    point_basis.col(c) = N.col(c).head<2>() / scale;
     for (size_t k = 0; k < frees.size(); ++k) {
       const int v = poly[frees[k]];
       if (c == 0) offset[v] = pts[frees[k]].squaredNorm() + M.row(k).dot(theta0);
@@ -253,28 +208,15 @@ std::string describeChainProblem(const TriMesh& plan, const FreeChain& chain, Ch
   return which + " can be closed";
 }
 
-Eigen::Vector2d ChainClosure::dualPoint(int c, const Eigen::VectorXd& w) const {
+Eigen::Vector2d ChainClosure::dualPoint(int c, const Eigen::VectorXd& u) const {
   const FreeChain& chain = chains.at(static_cast<size_t>(c));
-  Eigen::Vector2d centre;
-  const std::vector<int> poly = polygonOf(chain);
-  const std::vector<Eigen::Vector2d> pts = centredPoints(mesh, poly, centre);
-  Eigen::MatrixXd A(poly.size(), 3);
-  Eigen::VectorXd b(poly.size());
-  for (size_t k = 0; k < poly.size(); ++k) {
-    A.row(k) << -2 * pts[k].x(), -2 * pts[k].y(), 1.0;
-    b[k] = w[poly[k]] - pts[k].squaredNorm();
-  }
-  const Eigen::Vector3d theta = A.colPivHouseholderQr().solve(b);
-  return centre + theta.head<2>();
+  return point_offset[c] + point_basis[c] * u.segment(chain.first_column, chain.columns);
 }
 
 ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support) {
   ChainClosure out;
   out.chains = findFreeChains(plan, support);
-  out.mesh = plan;
-  out.plan_edges = static_cast<int>(plan.n_edges());
-  out.plan_faces = static_cast<int>(plan.n_faces());
-  const int nv = static_cast<int>(plan.n_vertices());
+  const int nv = static_cast<int>(plan.n_vertices()), ne = static_cast<int>(plan.n_edges());
   for (size_t c = 0; c < out.chains.size(); ++c) {
     const ChainShape shape = chainShape(plan, out.chains[c]);
     if (shape != ChainShape::Inward)
@@ -289,29 +231,39 @@ ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& suppo
   int column = 0;
   for (int v = 0; v < nv; ++v)
     if (!support[v] && !in_chain[v]) entries.emplace_back(v, column++, 1.0);
-  for (auto& c : out.chains) {
-    const int supports = c.closed ? 0 : (c.vertices.front() == c.vertices.back() ? 1 : 2);
-    c.first_column = column;
-    c.columns = 3 - supports;
-    column += c.columns;
-    chainColumns(plan, support, c, out.space.offset, entries);
+  out.point_offset.resize(out.chains.size());
+  out.point_basis.resize(out.chains.size());
+  for (size_t c = 0; c < out.chains.size(); ++c) {
+    FreeChain& chain = out.chains[c];
+    const int supports = chain.closed ? 0 : (chain.vertices.front() == chain.vertices.back() ? 1 : 2);
+    chain.first_column = column;
+    chain.columns = 3 - supports;
+    column += chain.columns;
+    chainColumns(plan, support, chain, out.space.offset, entries, out.point_offset[c], out.point_basis[c]);
   }
   out.space.basis.resize(nv, column);
   out.space.basis.setFromTriplets(entries.begin(), entries.end());
-  // Ghost faces after the plan's (so the plan's edge and face ids stay as they are).
+  // The ghost term of each chain edge a -> b (boundary order, the plan on its right): the signed
+  // distance from p_c to its line, positive on the left (outside the plan).
+  out.ghost_offset = Eigen::VectorXd::Zero(ne);
+  out.chain_edge.assign(ne, false);
+  std::vector<Eigen::Triplet<double>> ghost;
   for (size_t c = 0; c < out.chains.size(); ++c) {
-    Eigen::Vector2d centre;
-    const std::vector<int> poly = polygonOf(out.chains[c]);
-    for (const auto& f : triangulatePolygon(poly, centredPoints(plan, poly, centre))) {
-      const auto fh = out.mesh.add_face(TriMesh::VertexHandle(f[0]), TriMesh::VertexHandle(f[1]),
-                                        TriMesh::VertexHandle(f[2]));
-      if (!fh.is_valid())
-        throw ChainError(describeChainProblem(plan, out.chains[c], ChainShape::Crossing), ChainShape::Crossing,
-                         static_cast<int>(c));
+    const FreeChain& chain = out.chains[c];
+    const size_t n = chain.vertices.size(), sides = chain.closed ? n : n - 1;
+    for (size_t k = 0; k < sides; ++k) {
+      const int a = chain.vertices[k], b = chain.vertices[(k + 1) % n];
+      const auto h = plan.find_halfedge(TriMesh::VertexHandle(a), TriMesh::VertexHandle(b));
+      const int e = plan.edge_handle(h).idx();
+      const Eigen::Vector2d d = (xy(plan, b) - xy(plan, a)).normalized(), outside(-d.y(), d.x());
+      out.chain_edge[e] = true;
+      out.ghost_offset[e] = (out.point_offset[c] - xy(plan, a)).dot(outside);
+      for (int j = 0; j < chain.columns; ++j)
+        ghost.emplace_back(e, chain.first_column + j, out.point_basis[c].col(j).dot(outside));
     }
   }
-  out.chord.assign(out.mesh.n_edges(), false);
-  for (size_t e = static_cast<size_t>(out.plan_edges); e < out.mesh.n_edges(); ++e) out.chord[e] = true;
+  out.ghost_jacobian.resize(ne, column);
+  out.ghost_jacobian.setFromTriplets(ghost.begin(), ghost.end());
   return out;
 }
 

@@ -12,13 +12,16 @@
 // affine in (p_c, q_c). Supports keep w = 0, which leaves 1 free parameter for a chain between two
 // supports, 2 for a loop with one support and 3 for a closed chain.
 //
-// The construction reuses the whole weighted-triangulation code: each chain's polygon (its vertices
-// in boundary order, closed by the chord between its end supports) is triangulated outside the
-// plan by ghost faces. For every w in the weight space all ghost faces share the power centre p_c,
-// so every chord inside a ghost polygon has dual length 0 (no force) and the chain's edges become
-// interior edges whose duals run from the inner power centre to p_c: the chain vertices' dual
-// cells close. Delta^w, C (Eq. 16), dual lengths and areas are those of the closed mesh.
-//
+// Closure without ghost geometry: the dual segment of a chain edge ij runs from the inner power
+// centre (the plan triangle's) to p_c, so its dual length is the plan's one-sided l*_ij plus the
+// signed distance from p_c to the edge's line (positive outside the plan). That is all the ghost
+// triangles of the chain's polygon would contribute: every chord inside the polygon would have
+// dual length 0. ChainClosure gives that term, affine in the unknowns, so that dual lengths, the
+// lift and the constraints l*_e >= 0 of the closed plan are
+//     l*_closed(u) = l*_plan(w(u)) + ghost(u),   ghost(u) = ghost_offset + ghost_jacobian * u,
+// exact to round-off (p_c comes straight from the chain's parameters, no sliver triangle between).
+// The capacity energy C stays the plan's own (its cells clipped by the plan): the chain's region
+// outside the plan carries no load and is nobody's target.
 // Shapes: a chain's polygon must have positive area in boundary order (the chain arches inward, its
 // polygon lies outside the plan). A straight chain (zero area) has no closure at all: the duals of
 // its edges are parallel and meet only at infinity. A chain that bulges outward (negative area) can
@@ -64,22 +67,26 @@ class ChainError : public Error {
 std::string describeChainProblem(const TriMesh& plan, const FreeChain& chain, ChainShape shape);
 
 struct ChainClosure {
-  TriMesh mesh;                 // the plan plus ghost faces: the plan's vertex, edge and face ids are
-                                // unchanged; ghost edges and faces come after them
-  int plan_edges = 0, plan_faces = 0;
   std::vector<FreeChain> chains;
   WeightSpace space;            // supports w = 0; each free interior vertex one column (in vertex
                                 // order), then each chain's columns (FreeChain::first_column)
-  std::vector<bool> chord;      // #E(mesh): a ghost edge (its dual length is 0 for every w in space,
-                                // up to round-off)
+  // p_c of chain c = point_offset[c] + point_basis[c] * (its columns of u): plan coordinates.
+  std::vector<Eigen::Vector2d> point_offset;
+  std::vector<Eigen::Matrix2Xd> point_basis;
+  // The term the closure adds to the plan's dual lengths (#E of the plan, edge ids as the plan's):
+  // non-zero on chain edges only. Sparse #E x #U.
+  Eigen::VectorXd ghost_offset;
+  Eigen::SparseMatrix<double> ghost_jacobian;
+  // #E: true for the edges of a chain (their vertices' cells close at p_c).
+  std::vector<bool> chain_edge;
+
   bool hasChains() const { return !chains.empty(); }
-  // The dual point p_c of chain c for weights w (#V) in the space (least squares over the chain's
-  // vertices: exact for w in the space). Plan coordinates.
-  Eigen::Vector2d dualPoint(int c, const Eigen::VectorXd& w) const;
+  Eigen::Vector2d dualPoint(int c, const Eigen::VectorXd& u) const;
+  Eigen::VectorXd ghost(const Eigen::VectorXd& u) const { return ghost_offset + ghost_jacobian * u; }
 };
 
-// Closes every free chain of the plan. A plan without free boundary vertices gives the plan itself,
-// no ghost faces and WeightSpace::allBut(support). Throws ChainError for a straight, outward or
+// Closes every free chain of the plan. A plan without free boundary vertices gives no chain,
+// a zero ghost term and WeightSpace::allBut(support). Throws ChainError for a straight, outward or
 // crossing chain (the first one found), ff::Error for bad arguments.
 ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support);
 

@@ -34,40 +34,47 @@ std::vector<bool> outerBoundarySupports(const ff::TriMesh& plan, double r) {
   return s;
 }
 
-// The largest |l*| over chords (ghost edges whose two faces fill the same chain polygon) relative
-// to the mean plan edge length, and the largest horizontal residual at a free vertex relative to
-// the largest star * length, for weights w.
+// For weights w = w(u) of the space: the spread of the power distance |x_i - p_c|^2 - w_i over each
+// chain's vertices (relative to the chain's squared size), and the largest horizontal residual at a
+// free vertex with the closed dual lengths l*_plan + ghost, relative to the largest star * length.
 struct ClosureFigures {
-  double chord = 0, horizontal = 0;
-  int chords = 0;
+  double power_spread = 0, horizontal = 0;
 };
-ClosureFigures figures(const ff::ChainClosure& c, const std::vector<bool>& support, const Eigen::VectorXd& w) {
-  const ff::WeightedTriangulation wt(c.mesh);
-  const Eigen::VectorXd ls = wt.dualLengths(w);
-  const Eigen::VectorXd star = ls.cwiseQuotient(wt.edgeLengths());
+ClosureFigures figures(const ff::TriMesh& plan, const ff::ChainClosure& c, const std::vector<bool>& support,
+                       const Eigen::VectorXd& u) {
+  const ff::WeightedTriangulation wt(plan);
+  const Eigen::VectorXd w = c.space.weights(u);
+  const Eigen::VectorXd ls = wt.dualLengths(w) + c.ghost(u);
   ClosureFigures f;
-  const double mean = wt.edgeLengths().head(c.plan_edges).mean();
-  for (int e = c.plan_edges; e < wt.numEdges(); ++e) {
-    const auto h = c.mesh.halfedge_handle(ff::TriMesh::EdgeHandle(e), 0);
-    if (c.mesh.is_boundary(c.mesh.edge_handle(h))) continue;  // the closing chord of an open chain
-    ++f.chords;
-    f.chord = std::max(f.chord, std::abs(ls[e]) / mean);
+  for (size_t k = 0; k < c.chains.size(); ++k) {
+    const Eigen::Vector2d p = c.dualPoint(static_cast<int>(k), u);
+    double lo = 1e300, hi = -1e300, size = 0;
+    for (int v : c.chains[k].vertices) {
+      const Eigen::Vector2d x = wt.positions().row(v).head<2>().transpose();
+      const double power = (x - p).squaredNorm() - w[v];
+      lo = std::min(lo, power);
+      hi = std::max(hi, power);
+      size = std::max(size, (x - p).squaredNorm());
+    }
+    f.power_spread = std::max(f.power_spread, (hi - lo) / size);
   }
   Eigen::MatrixX2d force = Eigen::MatrixX2d::Zero(wt.numVertices(), 2);
   double scale = 0;
-  for (int e = 0; e < c.plan_edges; ++e) {
+  for (int e = 0; e < wt.numEdges(); ++e) {
     const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
     const Eigen::RowVector2d d = wt.positions().row(i).head<2>() - wt.positions().row(j).head<2>();
-    force.row(i) += star[e] * d;
-    force.row(j) -= star[e] * d;
-    scale = std::max(scale, std::abs(star[e]) * d.norm());
+    const double star = ls[e] / wt.edgeLengths()[e];
+    force.row(i) += star * d;
+    force.row(j) -= star * d;
+    scale = std::max(scale, std::abs(star) * d.norm());
   }
   for (int v = 0; v < wt.numVertices(); ++v)
     if (!support[v]) f.horizontal = std::max(f.horizontal, force.row(v).norm() / scale);
   return f;
 }
 
-void expectClosedForRandomWeights(const ff::ChainClosure& c, const std::vector<bool>& support, double magnitude) {
+void expectClosedForRandomWeights(const ff::TriMesh& plan, const ff::ChainClosure& c, const std::vector<bool>& support,
+                                  double magnitude) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-magnitude, magnitude);
   for (int trial = 0; trial < 3; ++trial) {
@@ -76,10 +83,9 @@ void expectClosedForRandomWeights(const ff::ChainClosure& c, const std::vector<b
     const Eigen::VectorXd w = c.space.weights(u);
     for (int v = 0; v < w.size(); ++v)
       if (support[v]) ASSERT_EQ(w[v], 0.0) << "support " << v;
-    const ClosureFigures f = figures(c, support, w);
-    EXPECT_GT(f.chords, 0);
-    EXPECT_LE(f.chord, 1e-11) << "trial " << trial;
-    EXPECT_LE(f.horizontal, 1e-11) << "trial " << trial;
+    const ClosureFigures f = figures(plan, c, support, u);
+    EXPECT_LE(f.power_spread, 1e-13) << "trial " << trial;
+    EXPECT_LE(f.horizontal, 1e-13) << "trial " << trial;
   }
 }
 
@@ -107,17 +113,18 @@ TEST(FreeChains, ArchedSquareOnItsCornersHasFourChainsThatClose) {
   EXPECT_EQ(free_boundary, boundary - 4);
 
   const ff::ChainClosure closure = ff::closeFreeChains(plan, support);
-  EXPECT_EQ(closure.plan_edges, static_cast<int>(plan.n_edges()));
-  EXPECT_EQ(closure.plan_faces, static_cast<int>(plan.n_faces()));
   int interior_free = 0;
   for (auto v : plan.vertices()) interior_free += !plan.is_boundary(v);
   EXPECT_EQ(closure.space.numUnknowns(), interior_free + 4);  // one parameter per chain
   for (const auto& c : closure.chains) EXPECT_EQ(c.columns, 1);
-  // Every chain vertex is now interior to the closed mesh; only the 4 chords between corners remain.
-  int closed_boundary_edges = 0;
-  for (auto e : closure.mesh.edges()) closed_boundary_edges += closure.mesh.is_boundary(e);
-  EXPECT_EQ(closed_boundary_edges, 4);
-  expectClosedForRandomWeights(closure, support, 0.5);
+  int chain_edges = 0;
+  for (auto e : plan.edges()) {
+    EXPECT_EQ(closure.chain_edge[e.idx()], plan.is_boundary(e)) << "edge " << e.idx();
+    chain_edges += closure.chain_edge[e.idx()];
+    if (!closure.chain_edge[e.idx()]) EXPECT_EQ(closure.ghost_offset[e.idx()], 0.0);
+  }
+  EXPECT_EQ(closure.ghost_jacobian.nonZeros(), chain_edges);  // one chain column per chain edge
+  expectClosedForRandomWeights(plan, closure, support, 0.5);
 }
 
 TEST(FreeChains, CircularChainsStartAtZeroWeightsWithTheirCentreAsDualPoint) {
@@ -131,9 +138,9 @@ TEST(FreeChains, CircularChainsStartAtZeroWeightsWithTheirCentreAsDualPoint) {
   EXPECT_TRUE(hole.closed);
   EXPECT_EQ(hole.columns, 3);
   EXPECT_LE(closure.space.offset.cwiseAbs().maxCoeff(), 1e-12);
-  const Eigen::Vector2d p = closure.dualPoint(0, Eigen::VectorXd::Zero(plan.n_vertices()));
+  const Eigen::Vector2d p = closure.dualPoint(0, Eigen::VectorXd::Zero(closure.space.numUnknowns()));
   EXPECT_LE(p.norm(), 1e-12);
-  expectClosedForRandomWeights(closure, support, 0.2);
+  expectClosedForRandomWeights(plan, closure, support, 0.2);
 }
 
 TEST(FreeChains, AHoleWithOneSupportIsOneChainWithTwoParameters) {
@@ -149,7 +156,7 @@ TEST(FreeChains, AHoleWithOneSupportIsOneChainWithTwoParameters) {
   EXPECT_EQ(closure.chains[0].vertices.front(), on_hole);
   EXPECT_EQ(closure.chains[0].vertices.back(), on_hole);
   EXPECT_EQ(closure.chains[0].columns, 2);
-  expectClosedForRandomWeights(closure, support, 0.2);
+  expectClosedForRandomWeights(plan, closure, support, 0.2);
 }
 
 TEST(FreeChains, StraightAndOutwardChainsAreRefusedNamingTheirSupports) {
@@ -182,10 +189,113 @@ TEST(FreeChains, APlanSupportedOnItsWholeBoundaryHasNoChains) {
   for (auto v : plan.vertices()) support[v.idx()] = plan.is_boundary(v);
   const ff::ChainClosure closure = ff::closeFreeChains(plan, support);
   EXPECT_FALSE(closure.hasChains());
-  EXPECT_EQ(closure.mesh.n_faces(), plan.n_faces());
+  EXPECT_EQ(closure.ghost_jacobian.nonZeros(), 0);
+  EXPECT_EQ(closure.ghost_offset.cwiseAbs().maxCoeff(), 0.0);
   const ff::WeightSpace all = ff::WeightSpace::allBut(support);
   EXPECT_EQ(closure.space.numUnknowns(), all.numUnknowns());
   EXPECT_TRUE(closure.space.basis.isApprox(all.basis));
+}
+
+}  // namespace
+
+// --- Prototype of the solve on a closed plan (the library's weight step comes later) ----------
+#include "formfinding/shell/height_lift.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/weights/capacity_energy.h"
+#include "solver/newton.h"
+
+namespace {
+
+class SpaceCapacity : public ff::NewtonProblem {
+ public:
+  SpaceCapacity(const ff::WeightedTriangulation& wt, const ff::WeightSpace& s, Eigen::VectorXd targets)
+      : wt_(wt), s_(s), t_(std::move(targets)) {}
+  double value(const Eigen::VectorXd& u) override { return ff::capacityEnergy(wt_, s_.weights(u), t_); }
+  void gradient(const Eigen::VectorXd& u, Eigen::VectorXd& g) override {
+    g = s_.basis.transpose() * (wt_.dualAreas(s_.weights(u)) - t_);
+  }
+  void hessian(const Eigen::VectorXd& u, Eigen::SparseMatrix<double>& H) override {
+    H = (0.5 * (s_.basis.transpose() * wt_.laplacian(s_.weights(u)) * s_.basis)).eval();
+  }
+  bool inDomain(const Eigen::VectorXd& u) override {
+    const Eigen::VectorXd w = s_.weights(u);
+    return w.allFinite() && wt_.satisfiesDualMetric(w);
+  }
+
+ private:
+  const ff::WeightedTriangulation& wt_;
+  const ff::WeightSpace& s_;
+  Eigen::VectorXd t_;
+};
+
+TEST(FreeChains, PrototypeSolveOfAnArchedSquareOnItsCornersIsInExactEquilibrium) {
+  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.4);
+  const std::vector<bool> support = cornerSupports(plan);
+  const ff::ChainClosure closure = ff::closeFreeChains(plan, support);
+  const ff::WeightedTriangulation wt(plan), &plan_wt = wt;
+  const int nv = wt.numVertices();
+  const Eigen::VectorXd loads = ff::uniformVertexLoads(plan, 1.0);
+  // H auto on the closed mesh at the start weights.
+  const Eigen::VectorXd a0 = ff::WeightedTriangulation(plan).dualAreas(Eigen::VectorXd::Zero(nv));
+  double rho = 0, area = 0;
+  for (int v = 0; v < nv; ++v)
+    if (!support[v]) rho += loads[v], area += a0[v];
+  const double H = rho / area;
+  Eigen::VectorXd targets = Eigen::VectorXd::Zero(nv);
+  for (int v = 0; v < nv; ++v)
+    if (!support[v]) targets[v] = loads[v] / H;
+  SpaceCapacity problem(plan_wt, closure.space, targets);  // C of the plan, in the closing space
+  ff::NewtonOptions options;
+  options.gradient_tolerance = 1e-13 * area / nv;
+  options.max_iterations = 100;
+  std::vector<double> errors;
+  const ff::NewtonResult r = ff::minimizeNewton(problem, Eigen::VectorXd::Zero(closure.space.numUnknowns()), options,
+                                                [&](const ff::NewtonIterate& it) {
+                                                  errors.push_back(it.gradient_norm);
+                                                  return true;
+                                                });
+  std::string trace;
+  for (double e : errors) trace += " " + std::to_string(e);
+  EXPECT_TRUE(r.converged()) << r.message << trace;
+  const Eigen::VectorXd w = closure.space.weights(r.x);
+  const Eigen::VectorXd stars = (wt.dualLengths(w) + closure.ghost(r.x)).cwiseQuotient(wt.edgeLengths());
+  int tension = 0;
+  for (int e = 0; e < wt.numEdges(); ++e)
+    if (stars[e] < 0 && (!support[wt.edges()(e, 0)] || !support[wt.edges()(e, 1)])) ++tension;
+  const Eigen::VectorXd z = ff::liftHeights(wt.edges(), stars, loads, support, Eigen::VectorXd::Zero(nv));
+  // Equilibrium at every free vertex with the plan's edges only: horizontal and vertical.
+  Eigen::MatrixX3d f = Eigen::MatrixX3d::Zero(nv, 3);
+  for (int e = 0; e < wt.numEdges(); ++e) {
+    const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
+    const Eigen::RowVector3d d(wt.positions()(i, 0) - wt.positions()(j, 0), wt.positions()(i, 1) - wt.positions()(j, 1),
+                               z[i] - z[j]);
+    f.row(i) += stars[e] * d;
+    f.row(j) -= stars[e] * d;
+  }
+  double horizontal = 0, vertical = 0, total_reaction = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (support[v]) {
+      total_reaction += loads[v] - f(v, 2);
+      continue;
+    }
+    horizontal = std::max(horizontal, f.row(v).head<2>().norm());
+    vertical = std::max(vertical, std::abs(f(v, 2) - loads[v]));
+  }
+  const double max_load = loads.maxCoeff();
+  {
+    const ClosureFigures cf = figures(plan, closure, support, r.x);
+    double max_force = 0;
+    for (int e = 0; e < wt.numEdges(); ++e) max_force = std::max(max_force, std::abs(stars[e]) * wt.edgeLengths()[e]);
+    std::printf("power spread %.2e, horizontal/max star*l %.2e, max star*l / max load %.3g, |w|max %.3g\n",
+                cf.power_spread, cf.horizontal, max_force / max_load, w.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(horizontal / max_load, 1e-12);
+  EXPECT_LE(vertical / max_load, 1e-12);
+  EXPECT_NEAR(total_reaction, loads.sum(), 1e-10 * loads.sum());
+  std::printf("prototype: %d vertices, %d unknowns, %d Newton steps, H %.4g, tension edges %d, horizontal %.2e, "
+              "vertical %.2e, max z %.4g\n",
+              nv, closure.space.numUnknowns(), r.iterations, H, tension, horizontal / max_load, vertical / max_load,
+              z.maxCoeff());
 }
 
 }  // namespace

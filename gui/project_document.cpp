@@ -143,7 +143,7 @@ void ProjectDocument::rewriteSupportSpec() {
   bool all_boundary = true;
   for (int i = 0; i < numVertices(); ++i)
     if (boundary_[i] && !support_[i]) all_boundary = false;
-  spec.boundary = all_boundary;
+  spec.boundary = all_boundary ? ff::BoundarySupports::All : ff::BoundarySupports::None;
   for (int i = 0; i < numVertices(); ++i) {
     if (!support_[i]) continue;
     if (!(all_boundary && boundary_[i])) spec.vertices.push_back(i);

@@ -114,8 +114,18 @@ SupportSpec parseSupports(const json& j) {
   }
   if (!j.is_object())
     throw Error("supports must be \"boundary\" or an object {\"boundary\": bool, \"vertices\": [ids], \"heights\": {\"id\": z}}");
-  checkKeys(j, "supports", {"boundary", "vertices", "points", "heights"});
-  s.boundary = j.contains("boundary") ? boolean(j["boundary"], "supports.boundary") : false;
+  checkKeys(j, "supports", {"boundary", "corners", "vertices", "points", "heights"});
+  s.boundary = BoundarySupports::None;
+  if (j.contains("boundary")) {
+    const json& b = j["boundary"];
+    if (b.is_string() && b.get<std::string>() == "outer")
+      s.boundary = BoundarySupports::Outer;
+    else if (b.is_boolean())
+      s.boundary = b.get<bool>() ? BoundarySupports::All : BoundarySupports::None;
+    else
+      throw Error("supports.boundary must be true (every boundary loop), false or \"outer\" (the outer loop; holes free)");
+  }
+  if (j.contains("corners")) s.corners = boolean(j["corners"], "supports.corners");
   if (j.contains("vertices")) {
     const json& v = j["vertices"];
     if (!v.is_array()) throw Error("supports.vertices must be an array of vertex ids");
@@ -308,10 +318,14 @@ json toJson(const Project& p, const std::string& base_dir_in) {
     j["plan"] = {{"outline", relativeTo(p.plan.outline_path, base)}, {"max_edge", p.plan.max_edge}};
   else
     j["plan"] = relativeTo(p.plan.mesh_path, base);
-  if (p.supports.boundary && p.supports.vertices.empty() && p.supports.heights.empty() && p.supports.points.empty()) {
+  if (p.supports.boundary == BoundarySupports::All && !p.supports.corners && p.supports.vertices.empty() &&
+      p.supports.heights.empty() && p.supports.points.empty()) {
     j["supports"] = "boundary";
   } else {
-    json s = {{"boundary", p.supports.boundary}, {"vertices", p.supports.vertices}};
+    json s = {{"boundary", p.supports.boundary == BoundarySupports::Outer ? json("outer")
+                                                                         : json(p.supports.boundary == BoundarySupports::All)},
+              {"vertices", p.supports.vertices}};
+    if (p.supports.corners) s["corners"] = true;
     if (!p.supports.points.empty()) {
       json pts = json::array();
       for (const auto& q : p.supports.points) {

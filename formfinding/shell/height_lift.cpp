@@ -95,13 +95,20 @@ Eigen::VectorXd HeightLifter::solve(const Eigen::VectorXd& loads, const Eigen::V
   Eigen::VectorXd rhs(n);
   for (int r = 0; r < n; ++r) rhs[r] = loads[free_vertices_[r]];
   factor_->assembler.addFixedCoupling(stars_, support_height, rhs);
-  Eigen::VectorXd zf;
-  switch (factor_->kind) {
-    case Factor::Kind::Cholesky: zf = factor_->cholesky.solve(rhs); break;
-    case Factor::Kind::LDLT: zf = factor_->ldlt->solve(rhs); break;
-    case Factor::Kind::LU: zf = factor_->lu->solve(rhs); break;
-  }
+  auto solveFactored = [&](const Eigen::VectorXd& b) -> Eigen::VectorXd {
+    switch (factor_->kind) {
+      case Factor::Kind::Cholesky: return factor_->cholesky.solve(b);
+      case Factor::Kind::LDLT: return factor_->ldlt->solve(b);
+      case Factor::Kind::LU: return factor_->lu->solve(b);
+    }
+    return {};
+  };
+  Eigen::VectorXd zf = solveFactored(rhs);
   if (!zf.allFinite()) throw Error("height lift: the solve produced non-finite heights (singular system)");
+  // One step of iterative refinement with the same factor: the residual of Eq. 25 drops from a
+  // multiple of eps * |forces| to round-off of the loads (shells whose members carry 100x the load).
+  const Eigen::VectorXd correction = solveFactored(rhs - L_ * zf);
+  if (correction.allFinite()) zf += correction;
   for (int r = 0; r < n; ++r) z[free_vertices_[r]] = zf[r];
   return z;
 }

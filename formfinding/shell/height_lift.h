@@ -34,7 +34,8 @@ class HeightLifter {
   // Numeric factorisation of L_FF for per-edge stars (#E). Throws ff::Error when singular.
   void factorize(const Eigen::VectorXd& stars);
   // #V heights: z_i solves Eq. 25 at free vertices, z_b = support_height_b at supports
-  // (support_height has size #V; entries at free vertices are ignored). Needs factorize().
+  // (support_height has size #V; entries at free vertices are ignored), with one step of
+  // iterative refinement (same factor). Needs factorize().
   Eigen::VectorXd solve(const Eigen::VectorXd& loads, const Eigen::VectorXd& support_height) const;
   // True when the last factorisation was a Cholesky one (L_FF positive definite).
   bool positiveDefinite() const { return positive_definite_; }

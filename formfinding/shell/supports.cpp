@@ -1,10 +1,12 @@
 #include "formfinding/shell/supports.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/boundary_loops.h"
 
 namespace ff {
 
@@ -12,6 +14,47 @@ std::vector<bool> boundaryVertices(const TriMesh& plan) {
   std::vector<bool> boundary(plan.n_vertices(), false);
   for (const auto& v : plan.vertices()) boundary[v.idx()] = plan.is_boundary(v);
   return boundary;
+}
+
+namespace {
+
+Eigen::Vector2d xy(const TriMesh& plan, int v) {
+  const auto& p = plan.point(TriMesh::VertexHandle(v));
+  return {p[0], p[1]};
+}
+
+}  // namespace
+
+std::vector<bool> outerBoundaryVertices(const TriMesh& plan) {
+  std::vector<bool> outer(plan.n_vertices(), false);
+  const std::vector<std::vector<int>> loops = boundaryLoops(plan);
+  double largest = -1;
+  const std::vector<int>* best = nullptr;
+  for (const auto& loop : loops) {
+    const double a = loopDoubleArea(plan, loop);
+    if (std::abs(a) > largest) {
+      largest = std::abs(a);
+      best = &loop;
+    }
+  }
+  if (best)
+    for (int v : *best) outer[v] = true;
+  return outer;
+}
+
+std::vector<int> planCorners(const TriMesh& plan, double angle_deg) {
+  std::vector<int> corners;
+  const double cos_limit = std::cos(angle_deg * M_PI / 180);
+  for (const auto& loop : boundaryLoops(plan)) {
+    const size_t n = loop.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d in = xy(plan, loop[k]) - xy(plan, loop[(k + n - 1) % n]);
+      const Eigen::Vector2d out = xy(plan, loop[(k + 1) % n]) - xy(plan, loop[k]);
+      if (in.dot(out) < cos_limit * in.norm() * out.norm()) corners.push_back(loop[k]);
+    }
+  }
+  std::sort(corners.begin(), corners.end());
+  return corners;
 }
 
 int nearestVertex(const TriMesh& plan, double x, double y) {
@@ -34,7 +77,10 @@ ResolvedSupports resolveSupports(const TriMesh& plan, const SupportSpec& spec) {
   ResolvedSupports out;
   out.support.assign(n, false);
   out.heights = Eigen::VectorXd::Zero(n);
-  if (spec.boundary) out.support = boundaryVertices(plan);
+  if (spec.boundary == BoundarySupports::All) out.support = boundaryVertices(plan);
+  if (spec.boundary == BoundarySupports::Outer) out.support = outerBoundaryVertices(plan);
+  if (spec.corners)
+    for (int v : planCorners(plan)) out.support[v] = true;
 
   std::vector<bool> listed(n, false);
   for (size_t k = 0; k < spec.vertices.size(); ++k) {

@@ -6,6 +6,12 @@
 //   "boundary"                                   every boundary vertex, holes included (default)
 //   {"vertices": [3, 17], "heights": {"3": 0.5}} exactly these vertices (0-based plan ids)
 //   {"boundary": true, "vertices": [...]}        boundary plus extra pillars (interior supports)
+//   {"boundary": "outer"}                        the outer boundary loop only: holes are openings
+//   {"corners": true}                            the plan's corners (the boundary turns there by
+//                                                more than 30 degrees): a vault on its corners
+// A boundary vertex that no form names is free: it belongs to a free chain (free_chains.h), which
+// must arch inward to carry itself. Outline plans can also support outline segments and holes
+// ("segments", "holes": project.h resolves them to vertices).
 //   {"boundary": true, "points": [[x, y], [x, y, z]]}   pillars by position: each snaps to the
 //                                                nearest plan vertex (z, if given, is its height).
 //                                                A plan meshed from an outline gets a vertex
@@ -28,8 +34,15 @@
 
 namespace ff {
 
+enum class BoundarySupports {
+  None,   // no boundary vertex unless named
+  All,    // every boundary vertex of every loop (holes included)
+  Outer   // every vertex of the outer loop (the loop enclosing the largest area); holes are free
+};
+
 struct SupportSpec {
-  bool boundary = true;          // all boundary vertices (every boundary loop) are supports
+  BoundarySupports boundary = BoundarySupports::All;
+  bool corners = false;          // boundary vertices where the boundary turns by > corner_angle_deg
   std::vector<int> vertices;     // extra supports (pillars), 0-based vertex ids, as written
   std::map<int, double> heights; // support id -> z; unlisted supports have z = 0
   struct Point {
@@ -52,5 +65,10 @@ int nearestVertex(const TriMesh& plan, double x, double y);
 
 // #V: true for every vertex on a boundary loop (outer boundary and holes).
 std::vector<bool> boundaryVertices(const TriMesh& plan);
+// #V: true for every vertex of the outer boundary loop (the one enclosing the largest area).
+std::vector<bool> outerBoundaryVertices(const TriMesh& plan);
+// The boundary vertices where the plan's boundary turns by more than angle_deg (in plan).
+constexpr double kCornerAngleDeg = 30;
+std::vector<int> planCorners(const TriMesh& plan, double angle_deg = kCornerAngleDeg);
 
 }  // namespace ff

@@ -1,5 +1,7 @@
 #include "formfinding/weights/free_chains.h"
 
+#include "formfinding/mesh/boundary_loops.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <Eigen/Dense>
@@ -141,14 +143,7 @@ std::vector<FreeChain> findFreeChains(const TriMesh& plan, const std::vector<boo
     throw Error("free chains: " + std::to_string(support.size()) + " support flags for " +
                 std::to_string(plan.n_vertices()) + " vertices");
   std::vector<FreeChain> chains;
-  std::vector<char> seen(plan.n_halfedges(), 0);
-  for (auto h0 : plan.halfedges()) {
-    if (!plan.is_boundary(h0) || seen[h0.idx()]) continue;
-    std::vector<int> loop;
-    for (auto h = h0; !seen[h.idx()]; h = plan.next_halfedge_handle(h)) {
-      seen[h.idx()] = 1;
-      loop.push_back(plan.from_vertex_handle(h).idx());
-    }
+  for (std::vector<int> loop : boundaryLoops(plan)) {
     const auto first_support = std::find_if(loop.begin(), loop.end(), [&](int v) { return support[v]; });
     if (first_support == loop.end()) {
       FreeChain c;

@@ -184,7 +184,7 @@ class GuiTest : public QObject {
     QVERIFY(showAndOpen(w));
     ProjectDocument* doc = w.document();
     const int before = doc->supportCount();
-    QVERIFY(doc->project().supports.boundary);
+    QVERIFY(doc->project().supports.boundary == ff::BoundarySupports::All);
     QVERIFY(doc->project().supports.vertices.empty());
     const int v = centralFreeVertex(*doc);
     QVERIFY(v >= 0);
@@ -193,7 +193,7 @@ class GuiTest : public QObject {
     QVERIFY(doc->supports()[v]);
     QCOMPARE(doc->supportCount(), before + 1);
     QCOMPARE(doc->project().supports.vertices, std::vector<int>{v});
-    QVERIFY(doc->project().supports.boundary);
+    QVERIFY(doc->project().supports.boundary == ff::BoundarySupports::All);
     QVERIFY(doc->isModified());
     // The solve's input follows the project.
     QVERIFY(doc->problem().support[v]);
@@ -216,11 +216,11 @@ class GuiTest : public QObject {
       if (doc->boundary()[i]) b = i;
     QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, b));
     QVERIFY(!doc->supports()[b]);
-    QVERIFY(!doc->project().supports.boundary);
+    QVERIFY(doc->project().supports.boundary == ff::BoundarySupports::None);
     QCOMPARE(static_cast<int>(doc->project().supports.vertices.size()), before);  // before - b + v
     undo->trigger();
     QVERIFY(doc->supports()[b]);
-    QVERIFY(doc->project().supports.boundary);
+    QVERIFY(doc->project().supports.boundary == ff::BoundarySupports::All);
   }
 
   // A brush stroke adds load where it passes; Undo restores every vertex load exactly.

@@ -58,7 +58,7 @@ TEST(Project, ParsesEveryKey) {
   EXPECT_TRUE(p.plan.isOutline());
   EXPECT_EQ(p.plan.outline_path, "/base/dir/o/outline.json");
   EXPECT_EQ(p.plan.max_edge, 0.5);
-  EXPECT_TRUE(p.supports.boundary);
+  EXPECT_EQ(p.supports.boundary, ff::BoundarySupports::All);
   EXPECT_EQ(p.supports.vertices, (std::vector<int>{4, 7}));
   EXPECT_EQ(p.supports.heights.at(4), 1.5);
   EXPECT_EQ(p.supports.heights.at(7), -2.0);
@@ -95,7 +95,7 @@ TEST(Project, ParsesEveryKey) {
   EXPECT_EQ(csv.loads.csv_path, "/b/l.csv");
   const ff::Project pillars_only =
       ff::parseProject(json::parse(R"({"plan": "p.obj", "supports": {"vertices": [1]}, "H": "auto"})"), "/b");
-  EXPECT_FALSE(pillars_only.supports.boundary);
+  EXPECT_EQ(pillars_only.supports.boundary, ff::BoundarySupports::None);
   EXPECT_FALSE(pillars_only.H.has_value());
 }
 
@@ -103,7 +103,7 @@ TEST(Project, Defaults) {
   const ff::Project p = ff::parseProject(json::parse(R"({"plan": "plan.obj"})"), "/x");
   EXPECT_EQ(p.plan.mesh_path, "/x/plan.obj");
   EXPECT_FALSE(p.plan.isOutline());
-  EXPECT_TRUE(p.supports.boundary);
+  EXPECT_EQ(p.supports.boundary, ff::BoundarySupports::All);
   EXPECT_TRUE(p.supports.vertices.empty());
   EXPECT_EQ(p.loads.kind, ff::LoadSpec::Kind::Uniform);
   EXPECT_EQ(p.loads.uniform, 1.0);
@@ -149,7 +149,7 @@ TEST(Project, UnknownKeysAndWrongTypesAreNamed) {
   expectError(R"({"plan": "p.obj", "supports": {"vertices": [1, "2"]}})", "supports.vertices[1] must be an integer");
   expectError(R"({"plan": "p.obj", "supports": {"vertices": [1], "heights": {"a": 1}}})",
               "supports.heights[\"a\"]: the key must be a vertex id");
-  expectError(R"({"plan": "p.obj", "supports": {"boundary": 1}})", "supports.boundary must be true or false");
+  expectError(R"({"plan": "p.obj", "supports": {"boundary": 1}})", "supports.boundary must be true (every boundary loop), false or \"outer\"");
   expectError(R"({"plan": 3})", "plan must be a mesh path");
   expectError(R"({"plan": {"outline": "o.json"}})", "plan.max_edge is missing");
   expectError(R"({"plan": {"outline": "o.json", "max_edge": 0}})", "plan.max_edge = 0 must be > 0");

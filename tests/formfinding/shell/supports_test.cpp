@@ -44,7 +44,7 @@ TEST(Supports, BoundaryIncludesHoles) {
 TEST(Supports, PillarsAndHeights) {
   const ff::TriMesh mesh = fftest::delaunayDisk(4);
   ff::SupportSpec spec;
-  spec.boundary = true;
+  spec.boundary = ff::BoundarySupports::All;
   spec.vertices = {0, 3};
   spec.heights = {{0, 1.5}, {3, -0.25}};
   const ff::ResolvedSupports s = ff::resolveSupports(mesh, spec);
@@ -56,7 +56,7 @@ TEST(Supports, PillarsAndHeights) {
   for (const auto& v : mesh.vertices()) boundary += mesh.is_boundary(v);
   EXPECT_EQ(s.count, boundary + 2);
 
-  spec.boundary = false;
+  spec.boundary = ff::BoundarySupports::None;
   const ff::ResolvedSupports only = ff::resolveSupports(mesh, spec);
   EXPECT_EQ(only.count, 2);
   for (const auto& v : mesh.vertices())
@@ -84,7 +84,7 @@ TEST(Supports, ErrorsAreClear) {
   const ff::TriMesh mesh = fftest::delaunayDisk(2);
   const int n = static_cast<int>(mesh.n_vertices());
   ff::SupportSpec spec;
-  spec.boundary = false;
+  spec.boundary = ff::BoundarySupports::None;
   EXPECT_NE(errorOf(mesh, spec).find("no supports: a shell needs at least one support"), std::string::npos);
   spec.vertices = {1, n};
   EXPECT_NE(errorOf(mesh, spec).find("supports.vertices[1] = " + std::to_string(n) + " is not a vertex"),
@@ -98,9 +98,38 @@ TEST(Supports, ErrorsAreClear) {
   spec.heights = {{2, std::nan("")}};
   EXPECT_NE(errorOf(mesh, spec).find("not a finite"), std::string::npos);
   spec = {};
-  spec.boundary = false;
+  spec.boundary = ff::BoundarySupports::None;
   for (int i = 0; i < n; ++i) spec.vertices.push_back(i);
   EXPECT_NE(errorOf(mesh, spec).find("every vertex of the plan is a support"), std::string::npos);
 }
 
 }  // namespace
+
+// Boundary forms for free edges (issue 14): the outer loop only (holes become openings), and the
+// plan's corners (a vault on its corners); every other boundary vertex stays free.
+TEST(Supports, OuterLoopAndCornersLeaveTheRestOfTheBoundaryFree) {
+  const ff::TriMesh plan = fftest::obtuseWithHole();  // [-1,1]^2 with a hole (-0.25,0.25)^2
+  ff::SupportSpec outer;
+  outer.boundary = ff::BoundarySupports::Outer;
+  const ff::ResolvedSupports o = ff::resolveSupports(plan, outer);
+  ff::SupportSpec corners;
+  corners.boundary = ff::BoundarySupports::None;
+  corners.corners = true;
+  const ff::ResolvedSupports c = ff::resolveSupports(plan, corners);
+  int outer_count = 0, corner_count = 0;
+  for (auto v : plan.vertices()) {
+    const auto& p = plan.point(v);
+    const bool on_outer = std::max(std::abs(p[0]), std::abs(p[1])) > 0.99;
+    const bool on_hole = plan.is_boundary(v) && !on_outer;
+    const bool corner = std::abs(std::abs(p[0]) - (on_outer ? 1 : 0.25)) < 1e-12 &&
+                        std::abs(std::abs(p[1]) - (on_outer ? 1 : 0.25)) < 1e-12 && plan.is_boundary(v);
+    EXPECT_EQ(o.support[v.idx()], plan.is_boundary(v) && on_outer) << v.idx();
+    EXPECT_FALSE(on_hole && o.support[v.idx()]);
+    EXPECT_EQ(c.support[v.idx()], corner) << v.idx() << " at " << p[0] << ", " << p[1];
+    outer_count += o.support[v.idx()];
+    corner_count += c.support[v.idx()];
+  }
+  EXPECT_EQ(corner_count, 8);  // the outer square's 4 corners and the hole's 4
+  EXPECT_EQ(o.count, outer_count);
+  EXPECT_EQ(ff::planCorners(plan).size(), 8u);
+}

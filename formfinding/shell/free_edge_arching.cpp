@@ -5,22 +5,12 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/base/format_number.h"
+#include "formfinding/mesh/circular_arc.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/height_lift.h"
 #include "formfinding/weights/free_chains.h"
 
 namespace ff {
-
-Eigen::Vector2d pointOnArc(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double sag, double t) {
-  const double chord = (b - a).norm(), h = sag * chord;
-  const Eigen::Vector2d mid = 0.5 * (a + b), dir = (b - a) / chord, right(dir.y(), -dir.x());
-  const double radius = (chord * chord / 4 + h * h) / (2 * h);
-  const Eigen::Vector2d centre = mid - (radius - h) * right;  // the apex mid + h * right is on the circle
-  const double half = std::atan2(chord / 2, radius - h);      // half the arc's angle
-  const Eigen::Vector2d from = a - centre;
-  const double angle = std::atan2(from.y(), from.x()) + 2 * half * t;  // counter-clockwise about the centre
-  return centre + radius * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-}
 
 ArchedPlan archFreeEdges(const TriMesh& plan, const std::vector<bool>& support, double sag) {
   if (!(sag > 0 && sag < 0.5))

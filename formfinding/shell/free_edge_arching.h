@@ -28,8 +28,4 @@ struct ArchedPlan {
 
 ArchedPlan archFreeEdges(const TriMesh& plan, const std::vector<bool>& support, double sag);
 
-// The arc through a and b bulging by sag * |b - a| to the right of a -> b, at fraction t in [0, 1]
-// of its length (t = 0: a, t = 1: b).
-Eigen::Vector2d pointOnArc(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double sag, double t);
-
 }  // namespace ff

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/circular_arc.h"
 #include "formfinding/shell/free_edge_arching.h"
 #include "formfinding/shell/supports.h"
 #include "formfinding/weights/free_chains.h"
@@ -33,6 +34,10 @@ TEST(FreeEdgeArching, PointOnArcHasTheAskedSagAndEnds) {
     // Equal arc length steps: equal chords between consecutive points.
     const double c1 = (ff::pointOnArc(a, b, sag, 0.25) - a).norm(), c2 = (ff::pointOnArc(a, b, sag, 0.5) - ff::pointOnArc(a, b, sag, 0.25)).norm();
     EXPECT_NEAR(c1, c2, 1e-12);
+    // The length: many small chords add up to it.
+    double sum = 0;
+    for (int k = 0; k < 20000; ++k) sum += (ff::pointOnArc(a, b, sag, (k + 1) / 20000.0) - ff::pointOnArc(a, b, sag, k / 20000.0)).norm();
+    EXPECT_NEAR(sum, ff::arcLength(a, b, sag), 1e-7 * sum);
   }
 }
 

@@ -13,7 +13,10 @@
 #include "formfinding/base/format_number.h"
 #include "formfinding/base/json_file.h"
 #include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/outline_supports.h"
+#include "formfinding/plan/outline_arching.h"
 #include "formfinding/plan/plan_mesher.h"
+#include "formfinding/shell/free_edge_arching.h"
 
 namespace ff {
 
@@ -114,7 +117,22 @@ SupportSpec parseSupports(const json& j) {
   }
   if (!j.is_object())
     throw Error("supports must be \"boundary\" or an object {\"boundary\": bool, \"vertices\": [ids], \"heights\": {\"id\": z}}");
-  checkKeys(j, "supports", {"boundary", "corners", "vertices", "points", "heights"});
+  checkKeys(j, "supports", {"boundary", "corners", "vertices", "points", "heights", "segments", "holes"});
+  for (const char* key : {"segments", "holes"}) {
+    if (!j.contains(key)) continue;
+    const json& v = j[key];
+    const std::string path = std::string("supports.") + key;
+    if (!v.is_array()) throw Error(path + " must be an array of indices (0-based)");
+    std::vector<int>& out = std::string(key) == "segments" ? s.segments : s.holes;
+    for (size_t k = 0; k < v.size(); ++k) {
+      const std::string where = path + "[" + std::to_string(k) + "]";
+      if (!v[k].is_number_integer() || v[k].get<long long>() < 0 || v[k].get<long long>() > 1000000000)
+        throw Error(where + " must be a non-negative integer index");
+      const int index = static_cast<int>(v[k].get<long long>());
+      if (std::find(out.begin(), out.end(), index) != out.end()) throw Error(where + " = " + std::to_string(index) + " is listed twice");
+      out.push_back(index);
+    }
+  }
   s.boundary = BoundarySupports::None;
   if (j.contains("boundary")) {
     const json& b = j["boundary"];
@@ -243,7 +261,7 @@ double metresPerUnit(const std::string& units) {
 Project parseProject(const json& j, const std::string& base_dir) {
   if (!j.is_object()) throw Error("a project must be a JSON object with at least a \"plan\"");
   checkKeys(j, "", {"name", "description", "plan", "supports", "loads", "H", "rise", "method", "ipopt_dual_metric",
-                    "max_iterations", "units", "packing", "export"});
+                    "max_iterations", "free_edges", "units", "packing", "export"});
   Project p;
   p.base_dir = base_dir;
   p.raw = j;
@@ -283,6 +301,17 @@ Project parseProject(const json& j, const std::string& base_dir) {
       throw Error("max_iterations must be a positive integer (the limit of each weight solve)");
     p.max_iterations = static_cast<int>(m.get<long long>());
   }
+  if (j.contains("free_edges")) {
+    const json& f = j["free_edges"];
+    if (!f.is_object()) throw Error("free_edges must be an object {\"sag\": s} (s: a fraction of each free edge's chord)");
+    checkKeys(f, "free_edges", {"sag"});
+    if (!f.contains("sag")) throw Error("free_edges needs \"sag\": the rise of each free edge's arc as a fraction of its chord");
+    const double sag = number(f["sag"], "free_edges.sag");
+    if (!(sag > 0 && sag < 0.5))
+      throw Error("free_edges.sag = " + formatNumber(sag) + " must be in (0, 0.5): the rise of each free edge's arc as a "
+                  "fraction of its chord (0.1 is usual)");
+    p.free_edge_sag = sag;
+  }
   if (j.contains("units")) {
     p.units = string(j["units"], "units");
     metresPerUnit(p.units);
@@ -319,13 +348,15 @@ json toJson(const Project& p, const std::string& base_dir_in) {
   else
     j["plan"] = relativeTo(p.plan.mesh_path, base);
   if (p.supports.boundary == BoundarySupports::All && !p.supports.corners && p.supports.vertices.empty() &&
-      p.supports.heights.empty() && p.supports.points.empty()) {
+      p.supports.heights.empty() && p.supports.points.empty() && p.supports.segments.empty() && p.supports.holes.empty()) {
     j["supports"] = "boundary";
   } else {
     json s = {{"boundary", p.supports.boundary == BoundarySupports::Outer ? json("outer")
                                                                          : json(p.supports.boundary == BoundarySupports::All)},
               {"vertices", p.supports.vertices}};
     if (p.supports.corners) s["corners"] = true;
+    if (!p.supports.segments.empty()) s["segments"] = p.supports.segments;
+    if (!p.supports.holes.empty()) s["holes"] = p.supports.holes;
     if (!p.supports.points.empty()) {
       json pts = json::array();
       for (const auto& q : p.supports.points) {
@@ -367,6 +398,7 @@ json toJson(const Project& p, const std::string& base_dir_in) {
   j["method"] = toString(p.method);
   j["ipopt_dual_metric"] = p.ipopt_dual_metric;
   if (p.max_iterations) j["max_iterations"] = *p.max_iterations;
+  if (p.free_edge_sag) j["free_edges"] = {{"sag", *p.free_edge_sag}};
   j["units"] = p.units;
   if (!p.packing.empty()) j["packing"] = p.packing;
   if (!p.exports.empty()) j["export"] = p.exports;
@@ -379,21 +411,20 @@ void saveProject(const Project& project, const std::string& path) {
   writeFileAtomically(path, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
 
-TriMesh loadPlan(const PlanSpec& spec, const std::vector<Eigen::Vector2d>& extra_points) {
-  TriMesh mesh;
-  if (spec.isOutline()) {
-    PlanMeshOptions options;
-    options.max_edge = spec.max_edge;
-    Outline outline = readOutline(spec.outline_path);
-    for (const auto& p : extra_points)
-      if (std::find(outline.points.begin(), outline.points.end(), p) == outline.points.end()) outline.points.push_back(p);
-    validateOutline(outline, spec.outline_path + " with the support points");
-    mesh = meshPlan(outline, options).mesh;
-  } else {
-    if (spec.mesh_path.empty()) throw Error("the project has no plan mesh");
-    mesh = loadMesh(spec.mesh_path);
-  }
-  const std::string what = spec.isOutline() ? spec.outline_path : spec.mesh_path;
+namespace {
+
+// An outline meshed with the extra points as vertices (pillars given by position).
+TriMesh meshOutlinePlan(Outline outline, const PlanSpec& spec, const std::vector<Eigen::Vector2d>& extra_points) {
+  PlanMeshOptions options;
+  options.max_edge = spec.max_edge;
+  for (const auto& p : extra_points)
+    if (std::find(outline.points.begin(), outline.points.end(), p) == outline.points.end()) outline.points.push_back(p);
+  validateOutline(outline, spec.outline_path + " with the support points");
+  return meshPlan(outline, options).mesh;
+}
+
+// The plan checked as loadPlan says (planar, counter-clockwise; `what` names it in messages).
+TriMesh checkedPlan(TriMesh mesh, const std::string& what) {
   Eigen::MatrixX3d V = vertexMatrix(mesh);
   Eigen::MatrixX3i F = faceMatrix(mesh);
   const double zmin = V.col(2).minCoeff(), zmax = V.col(2).maxCoeff();
@@ -428,15 +459,56 @@ TriMesh loadPlan(const PlanSpec& spec, const std::vector<Eigen::Vector2d>& extra
   return buildMesh(V, F);
 }
 
-ShellProblem buildShellProblem(const Project& project) {
-  ShellProblem problem;
+}  // namespace
+
+TriMesh loadPlan(const PlanSpec& spec, const std::vector<Eigen::Vector2d>& extra_points) {
+  if (spec.isOutline()) return checkedPlan(meshOutlinePlan(readOutline(spec.outline_path), spec, extra_points), spec.outline_path);
+  if (spec.mesh_path.empty()) throw Error("the project has no plan mesh");
+  return checkedPlan(loadMesh(spec.mesh_path), spec.mesh_path);
+}
+
+namespace {
+
+// An outline plan: the supports are resolved on the outline (outline_supports.h), its free runs
+// arched when "free_edges" asks, the (arched) outline meshed with the pillars as vertices.
+void outlinePlanWithParts(const Project& project, ShellProblem& problem) {
+  const OutlineSupports on = outlineSupports(readOutline(project.plan.outline_path), project.supports);
+  ArchedOutline arched{on.outline, on.parts, 0};
+  if (project.free_edge_sag)
+    arched = archOutline(on.outline, on.parts, *project.free_edge_sag, 0.5 * project.plan.max_edge);
   std::vector<Eigen::Vector2d> pillars;
-  for (const auto& p : project.supports.points) pillars.emplace_back(p.x, p.y);
-  problem.plan = loadPlan(project.plan, pillars);
-  problem.loads = computeVertexLoads(problem.plan, project.loads);
-  ResolvedSupports supports = resolveSupports(problem.plan, project.supports);
+  for (const auto& p : on.pillars) pillars.emplace_back(p.x, p.y);
+  problem.plan = checkedPlan(meshOutlinePlan(arched.outline, project.plan, pillars), project.plan.outline_path);
+  SupportSpec rest = project.supports;  // what the outline did not resolve: ids, heights, pillars
+  rest.boundary = BoundarySupports::None;
+  rest.corners = false;
+  rest.segments.clear();
+  rest.holes.clear();
+  rest.points = on.pillars;
+  ResolvedSupports supports = resolveSupports(problem.plan, rest, supportsOnOutline(problem.plan, arched.outline, arched.supported));
+  for (const auto& p : on.on_outline)
+    if (p.z) supports.heights[nearestVertex(problem.plan, p.x, p.y)] = *p.z;
   problem.support = std::move(supports.support);
   problem.support_height = std::move(supports.heights);
+}
+
+}  // namespace
+
+ShellProblem buildShellProblem(const Project& project) {
+  ShellProblem problem;
+  const SupportSpec& spec = project.supports;
+  if (project.plan.isOutline()) {
+    outlinePlanWithParts(project, problem);
+  } else {
+    std::vector<Eigen::Vector2d> pillars;
+    for (const auto& p : spec.points) pillars.emplace_back(p.x, p.y);
+    problem.plan = loadPlan(project.plan, pillars);
+    ResolvedSupports supports = resolveSupports(problem.plan, spec);
+    problem.support = std::move(supports.support);
+    problem.support_height = std::move(supports.heights);
+    if (project.free_edge_sag) problem.plan = archFreeEdges(problem.plan, problem.support, *project.free_edge_sag).plan;
+  }
+  problem.loads = computeVertexLoads(problem.plan, project.loads);
   double free_load = 0;
   for (Eigen::Index i = 0; i < problem.loads.size(); ++i)
     if (!problem.support[i]) free_load += problem.loads[i];

@@ -9,6 +9,10 @@
 //                 {"vertices": [ids], "heights": {"id": z}}    pinned vertices (heights default 0)
 //                 {"boundary": true, "vertices": [...], ...}   boundary plus pillars
 //                 {"boundary": true, "points": [[x, y, z]]}    pillars by position (snapped)
+//                 {"boundary": "outer"}, {"corners": true}     outer loop only / the corners; every
+//                                                              boundary vertex not named is free
+//                 {"segments": [0, 2], "holes": [0]}           outline plans: outer segments k (point k
+//                                                              to k + 1) and holes supported whole
 //     "loads": {                                               default {"uniform": 1}
 //        "uniform": q,                                         force per plan area, or
 //        "image": "map.png", "min": a, "max": b,               PNG load map (load_map.h), or
@@ -23,6 +27,11 @@
 //     "ipopt_dual_metric": false,                              Eq. 8 as Ipopt constraints
 //     "max_iterations": 300,                                   optional limit of each weight solve
 //                                                              (Newton on C, Ipopt; default 100 / 1000)
+//     "free_edges": {"sag": 0.1},                              optional: every free edge between two
+//                                                              supports arches inward by sag x chord
+//                                                              (0 < sag < 0.5); outline plans are meshed
+//                                                              on the arched outline, mesh plans are
+//                                                              deformed harmonically (shell/free_edge_arching.h)
 //     "units": "m" | "mm" | "cm" | "ft" | "in",                default "m": the plan's length unit
 //     "packing": {...},  "export": [...]                       passed through untouched
 //   }
@@ -65,6 +74,7 @@ struct Project {
   CompressionMethod method = CompressionMethod::Newton;
   bool ipopt_dual_metric = false;
   std::optional<int> max_iterations;  // nullopt = the solver defaults
+  std::optional<double> free_edge_sag;  // "free_edges": {"sag": s}: arch the free edges (issue 14)
   std::string units = "m";
   nlohmann::json packing = nlohmann::json::object();  // pass-through for sphere packing
   nlohmann::json exports = nlohmann::json::array();   // the "export" section, pass-through

@@ -60,12 +60,22 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
                   {"active_constraints", r.ipopt_active_constraints}, {"start_newton_iterations", r.newton_iterations}};
   j["tension_edges"] = r.tension_edges;
   j["equilibrium_residual"] = r.equilibrium_residual;
+  j["horizontal_residual"] = r.horizontal_residual;
   j["min_dual_length"] = r.min_dual_length;
   j["capacity_residual"] = r.capacity_residual;
   j["total_load"] = r.total_load;
   j["total_reaction"] = r.total_reaction;
   j["max_height"] = r.max_height;
   j["self_weight_iterations"] = r.self_weight_iterations;
+  nlohmann::json free_edges = nlohmann::json::array();
+  for (const FreeEdgeFigures& f : r.free_edges) {
+    nlohmann::json c = {{"vertices", f.vertices.size()}, {"closed", f.closed},
+                        {"dual_point", {f.dual_point.x(), f.dual_point.y()}},
+                        {"min_axial_force", f.min_axial_force}, {"max_axial_force", f.max_axial_force}};
+    if (!f.closed) c["supports"] = {f.vertices.front(), f.vertices.back()};
+    free_edges.push_back(std::move(c));
+  }
+  j["free_edges"] = std::move(free_edges);
   j["vertices"] = r.heights.size();
   j["faces"] = r.faces.rows();
   j["edges"] = r.edges.rows();

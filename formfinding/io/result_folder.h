@@ -8,7 +8,11 @@
 //                     tension_edges, equilibrium_residual, min_dual_length, capacity_residual,
 //                     total_load, total_reaction, max_height, seconds {weights, heights, total},
 //                     plus message, failure (why not converged: self_supporting.h),
-//                     self_weight_iterations, flip_rounds, vertices, faces, edges.
+//                     self_weight_iterations, flip_rounds, vertices, faces, edges,
+//                     horizontal_residual, free_edges: one object per free chain (self_supporting.h's
+//                     FreeEdgeFigures: vertices (count), closed, supports [first, last] when open,
+//                     dual_point [x, y], min_axial_force, max_axial_force); [] when every boundary
+//                     vertex is a support.
 // A result with converged = false (a weight solver's best iterate) is written the same way.
 // Numbers are written with %.17g (round-trip exact). The four files are written all or nothing
 // (AtomicFileSet): a failed write leaves an earlier result in DIR whole. Callers write nothing

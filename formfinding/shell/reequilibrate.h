@@ -116,6 +116,7 @@ struct ReequilibrateResult {
 using RoundProgress = std::function<void(const ReequilibrateRound&)>;
 
 // `initial`: the solved shell of `problem` (solveSelfSupporting(problem, options.solve)).
+// Throws ff::Error for a shell with free edges (initial.free_edges not empty): not supported yet.
 ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
                                          const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
                                          const RoundProgress& progress = {});

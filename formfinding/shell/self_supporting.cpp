@@ -62,32 +62,63 @@ double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::
   return rho / std::min(area, 0.99 * meshArea(plan));
 }
 
-void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& R) {
+namespace {
+
+// The free edges' figures: each chain's dual point and the range of its edges' axial forces.
+std::vector<FreeEdgeFigures> freeEdgeFigures(const TriMesh& plan, const ChainClosure& closure,
+                                             const Eigen::VectorXd& weights, const Eigen::VectorXd& axial_forces) {
+  const Eigen::VectorXd u = closure.space.coordinates(weights);
+  std::vector<FreeEdgeFigures> out;
+  for (size_t c = 0; c < closure.chains.size(); ++c) {
+    const FreeChain& chain = closure.chains[c];
+    FreeEdgeFigures f;
+    f.vertices = chain.vertices;
+    f.closed = chain.closed;
+    f.dual_point = closure.dualPoint(static_cast<int>(c), u);
+    f.min_axial_force = std::numeric_limits<double>::infinity();
+    f.max_axial_force = -f.min_axial_force;
+    const size_t n = chain.vertices.size(), sides = chain.closed ? n : n - 1;
+    for (size_t k = 0; k < sides; ++k) {
+      const auto h = plan.find_halfedge(TriMesh::VertexHandle(chain.vertices[k]),
+                                        TriMesh::VertexHandle(chain.vertices[(k + 1) % n]));
+      const double force = axial_forces[plan.edge_handle(h).idx()];
+      f.min_axial_force = std::min(f.min_axial_force, force);
+      f.max_axial_force = std::max(f.max_axial_force, force);
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace
+
+void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& R, const ChainClosure* closure) {
   const int nv = wt.numVertices(), ne = wt.numEdges();
   const Eigen::VectorXd& z = R.heights;
   const Eigen::VectorXd& loads = R.loads;
   const std::vector<bool>& support = R.support;
   if (z.size() != nv || loads.size() != nv || R.weights.size() != nv || R.targets.size() != nv ||
-      static_cast<int>(support.size()) != nv)
+      static_cast<int>(support.size()) != nv || (R.closure_lengths.size() != 0 && R.closure_lengths.size() != ne))
     throw Error("shell figures: heights, loads, weights, targets and supports need one entry per vertex (" +
-                std::to_string(nv) + ")");
+                std::to_string(nv) + "), closure lengths one per edge");
   R.edges = wt.edges();
   R.faces = wt.faces();
   wt.dualLengthsAndAreas(R.weights, R.dual_lengths, R.dual_areas);
+  if (R.closure_lengths.size()) R.dual_lengths += R.closure_lengths;
   R.stars = R.dual_lengths.cwiseQuotient(wt.edgeLengths());
   R.force_densities = R.stress_scale * R.stars;
   R.axial_forces.resize(ne);
   const auto& P = wt.positions();
   auto X = [&](int v) { return Eigen::Vector3d(P(v, 0), P(v, 1), z[v]); };
-  Eigen::VectorXd vertical = Eigen::VectorXd::Zero(nv);  // sum_j q_ij (z_i - z_j)
+  Eigen::MatrixX3d net = Eigen::MatrixX3d::Zero(nv, 3);  // sum_j q_ij (X_i - X_j)
   R.reactions = Eigen::MatrixX3d::Zero(nv, 3);
   for (int e = 0; e < ne; ++e) {
     const int i = R.edges(e, 0), j = R.edges(e, 1);
     const double q = R.force_densities[e];
     const Eigen::Vector3d d = X(i) - X(j);
     R.axial_forces[e] = q * d.norm();
-    vertical[i] += q * d[2];
-    vertical[j] -= q * d[2];
+    net.row(i) += q * d.transpose();
+    net.row(j) -= q * d.transpose();
     if (support[i]) R.reactions.row(i) -= q * d.transpose();
     if (support[j]) R.reactions.row(j) += q * d.transpose();
   }
@@ -96,7 +127,11 @@ void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& 
   R.negative_edges.clear();
   for (int e : tension.edges) R.negative_edges.push_back({R.edges(e, 0), R.edges(e, 1)});
   R.tension_edges = static_cast<int>(R.negative_edges.size());
-  double max_rho = 0, residual = 0, z_support_min = std::numeric_limits<double>::infinity();
+  std::vector<bool> in_chain(nv, false);
+  if (closure)
+    for (const FreeChain& c : closure->chains)
+      for (int v : c.vertices) in_chain[v] = true;
+  double max_rho = 0, residual = 0, horizontal = 0, z_support_min = std::numeric_limits<double>::infinity();
   R.capacity_residual = R.total_load = R.total_reaction = 0;
   for (int v = 0; v < nv; ++v) {
     R.total_load += loads[v];
@@ -107,12 +142,17 @@ void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& 
       continue;
     }
     max_rho = std::max(max_rho, std::abs(loads[v]));
-    residual = std::max(residual, std::abs(vertical[v] - loads[v]));
-    if (R.targets[v] != 0)
+    const double h = net.row(v).head<2>().norm();
+    horizontal = std::max(horizontal, h);
+    residual = std::max(residual, std::hypot(h, net(v, 2) - loads[v]));
+    if (R.targets[v] != 0 && !in_chain[v])
       R.capacity_residual = std::max(R.capacity_residual, std::abs(R.dual_areas[v] - R.targets[v]) / std::abs(R.targets[v]));
   }
   R.equilibrium_residual = residual / (max_rho > 0 ? max_rho : 1.0);
+  R.horizontal_residual = horizontal / (max_rho > 0 ? max_rho : 1.0);
   R.max_height = nv ? z.maxCoeff() - (std::isfinite(z_support_min) ? z_support_min : 0.0) : 0.0;
+  R.free_edges.clear();
+  if (closure && closure->hasChains()) R.free_edges = freeEdgeFigures(R.shell, *closure, R.weights, R.axial_forces);
 }
 
 namespace {
@@ -139,9 +179,11 @@ std::string failureHead(const std::string& failure) { return failure.substr(0, f
 // kept across self-weight iterations while the edges stay the same.
 class PassLifter {
  public:
+  // closure_lengths: #E or empty (WeightStep::closure_lengths).
   RiseLift lift(const ShellProblem& problem, const WeightedTriangulation& wt, const Eigen::VectorXd& weights,
-                const Eigen::VectorXd& loads, double lowest_support) {
-    const Eigen::VectorXd ls = wt.dualLengths(weights);
+                const Eigen::VectorXd& closure_lengths, const Eigen::VectorXd& loads, double lowest_support) {
+    Eigen::VectorXd ls = wt.dualLengths(weights);
+    if (closure_lengths.size()) ls += closure_lengths;
     const Eigen::VectorXd stars = ls.cwiseQuotient(wt.edgeLengths());
     if (!lifter_ || edges_.rows() != wt.edges().rows() || edges_ != wt.edges()) {
       lifter_ = std::make_unique<HeightLifter>(wt.edges(), problem.support);
@@ -173,7 +215,7 @@ struct LoopOutcome {
 // shell added to the loads of the next, until the heights settle (one pass without self weight).
 // A failed weight step ends the loop with its best iterate lifted. Fills R's heights, targets,
 // H, stress scale, solver counts and timings.
-LoopOutcome selfWeightLoop(const ShellProblem& problem, const SelfSupportingOptions& options,
+LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& closure, const SelfSupportingOptions& options,
                            const WeightOptions& weight_options, const SolveCallback& progress, SelfSupportingResult& R) {
   const int nv = static_cast<int>(problem.plan.n_vertices());
   const std::vector<bool>& support = problem.support;
@@ -197,11 +239,11 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const SelfSupportingOpti
     const Eigen::VectorXd targets = capacityTargets(out.loads, support, H);
 
     const auto t_w = Clock::now();
-    WeightStep step = solveWeights(problem.method, problem.plan, targets, support, out.weights, weight_options, progress);
+    WeightStep step = solveWeights(problem.method, problem.plan, targets, support, closure, out.weights, weight_options, progress);
     std::string failure;
     if (step.failed()) {
       const double H_auto = automaticH(problem.plan, out.loads, support);
-      failure = describeWeightFailure(step, {problem.plan, out.loads, support, H, H_auto, weight_options});
+      failure = describeWeightFailure(step, {problem.plan, out.loads, support, closure, H, H_auto, weight_options});
       if (outer > 1) failure = "self-weight iteration " + std::to_string(outer) + ": " + failure;
     }
     R.seconds_weights += since(t_w);
@@ -214,7 +256,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const SelfSupportingOpti
     const WeightedTriangulation wt(out.mesh);
     RiseLift lifted;
     try {
-      lifted = lifter.lift(problem, wt, out.weights, out.loads, lowest_support);
+      lifted = lifter.lift(problem, wt, out.weights, step.closure_lengths, out.loads, lowest_support);
     } catch (const Error& e) {
       if (!step.failed()) throw;
       throw Error(failureHead(failure) + "; its best iterate cannot be lifted (" + e.what() +
@@ -233,6 +275,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const SelfSupportingOpti
     out.tension_message = step.tension_message;
     R.heights = lifted.heights;
     R.targets = targets;
+    R.closure_lengths = step.closure_lengths;
     if (step.failed()) {  // the best iterate, lifted exactly; no further self-weight iteration
       out.weight_failure = step.failure.kind;
       out.weight_failure_message = failure;
@@ -269,6 +312,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   const auto t_start = Clock::now();
   options.validate();
   checkShellProblem(problem);
+  const ChainClosure closure = closeFreeChains(problem.plan, problem.support);  // ChainError: cannot close
   // The project's "max_iterations" (0: not given) overrides both weight solvers' limits.
   WeightOptions weight_options;
   weight_options.capacity = options.capacity;
@@ -281,7 +325,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   SelfSupportingResult R;
   R.method = problem.method;
   R.support = problem.support;
-  LoopOutcome loop = selfWeightLoop(problem, options, weight_options, progress, R);
+  LoopOutcome loop = selfWeightLoop(problem, closure, options, weight_options, progress, R);
 
   // --- the result and its figures ---
   const WeightedTriangulation wt(loop.mesh);
@@ -293,7 +337,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
     q[2] = R.heights[v.idx()];
     R.shell.set_point(v, q);
   }
-  computeShellFigures(wt, R);
+  computeShellFigures(wt, R, &closure);
 
   SolveVerdictInput verdict;
   verdict.weight_failure = loop.weight_failure;

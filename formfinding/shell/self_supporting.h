@@ -10,9 +10,14 @@
 //      triangle at the vertex), re-solved until the heights settle.
 //
 // H "auto" (problem.H empty) = sum_free rho / sum_free a*(w = 0) (DESIGN.md). A given H must satisfy
-// sum_free rho / H < plan area: otherwise ff::Error is thrown with the admissible range. A free
-// boundary vertex (non-support on the boundary) has an open dual cell and cannot be in horizontal
-// equilibrium: refused with ff::Error naming it.
+// sum_free rho / H < plan area: otherwise ff::Error is thrown with the admissible range.
+//
+// Free edges (issue 14): boundary vertices that are not supports form free chains (free_chains.h).
+// Each chain's dual cells are closed at one dual point p_c, so its vertices are in horizontal and
+// vertical equilibrium with no reaction: the weights stay in the chains' closure space, the stars
+// of the chain edges get the closure's dual length (closure_lengths), and C is minimised there
+// (weight_step.h; method newton only for now). A chain that is straight, bulges outward or
+// crosses itself cannot be closed: ff::ChainError (an ff::Error) names it and the fix.
 //
 // Results: exact equilibrium at free vertices, sum_j q_ij (z_i - z_j) = rho_i. Reactions are the
 // forces the supports exert on the shell, R_b = rho_b e_z - sum_j q_bj (X_b - X_j) (3D), so
@@ -22,8 +27,8 @@
 // with the stress scale for a rise (rise.h), the self-weight loop (self_weight.h) and the verdict
 // (solve_verdict.h).
 // Failures:
-// - bad input (NaN / negative loads, non-planar plan, no free vertex, free boundary vertex,
-//   infeasible H, unreachable rise, bad options) throws ff::Error: nothing to write;
+// - bad input (NaN / negative loads, non-planar plan, no free vertex, a free chain that cannot be
+//   closed, infeasible H, unreachable rise, bad options) throws ff::Error: nothing to write;
 // - a weight solver that fails (Newton on C: iteration cap, line-search stall, Eq. 8 lost; Ipopt:
 //   any status but success, or a negative dual length after it; flips: Newton failing in a round)
 //   does NOT throw: the best iterate (Newton: smallest capacity error; Ipopt: its last iterate) is
@@ -46,6 +51,7 @@
 #include "formfinding/shell/solve_failure.h"
 #include "formfinding/shell/solve_progress.h"
 #include "formfinding/weights/capacity_weights.h"
+#include "formfinding/weights/free_chains.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
@@ -60,6 +66,14 @@ struct SelfSupportingOptions {
   void validate() const;                   // throws ff::Error naming the bad option
 };
 
+// One free chain of a solved shell (free_chains.h), for the report.
+struct FreeEdgeFigures {
+  std::vector<int> vertices;       // the chain in boundary order (end supports included when open)
+  bool closed = false;             // an opening without support
+  Eigen::Vector2d dual_point = Eigen::Vector2d::Zero();  // p_c in the force diagram (plan coordinates)
+  double min_axial_force = 0, max_axial_force = 0;        // over the chain's edges (> 0: compression)
+};
+
 struct SelfSupportingResult {
   CompressionMethod method = CompressionMethod::Newton;
   TriMesh shell;                   // 3D shell: plan positions with z = heights, faces after flips
@@ -71,7 +85,9 @@ struct SelfSupportingResult {
   Eigen::VectorXd loads;           // #V, rho (with self weight when enabled)
   Eigen::VectorXd targets;         // #V, rho / H at free vertices, 0 at supports
   Eigen::VectorXd dual_areas;      // #V, a*(w)
-  Eigen::VectorXd dual_lengths;    // #E, l*
+  Eigen::VectorXd dual_lengths;    // #E, l* (with the free chains' closure on their edges)
+  Eigen::VectorXd closure_lengths; // #E, or empty without free chains: what the closure adds to l*
+  std::vector<FreeEdgeFigures> free_edges;  // one per free chain (empty: every boundary vertex supported)
   Eigen::VectorXd stars;           // #E, l* / l
   Eigen::VectorXd force_densities; // #E, q = stress_scale * star
   Eigen::VectorXd axial_forces;    // #E, q * 3D length (> 0: compression)
@@ -93,9 +109,11 @@ struct SelfSupportingResult {
                                    // only approximately (capacity_residual), a constrained optimum
   int tension_edges = 0;           // tension edges (tension_rule.h)
   std::vector<std::array<int, 2>> negative_edges;  // their vertex pairs
-  double equilibrium_residual = 0; // max_free |sum_j q_ij (z_i - z_j) - rho_i| / max rho
+  double equilibrium_residual = 0; // max_free |sum_j q_ij (X_i - X_j) - rho_i e_z| / max rho (3D)
+  double horizontal_residual = 0;  // its horizontal part alone (round-off unless a cell is open)
   double min_dual_length = 0;      // over edges with a free endpoint
-  double capacity_residual = 0;    // max_free |a* - target| / target
+  double capacity_residual = 0;    // max |a* - target| / target over free interior vertices (free
+                                   // chain vertices share their weights and are not judged by it)
   double total_load = 0;           // sum of rho over all vertices
   double total_reaction = 0;       // sum of reaction z
   double max_height = 0;           // max z - min support z
@@ -108,12 +126,14 @@ struct SelfSupportingResult {
 double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::vector<bool>& support);
 
 // Fills the figures of a shell that follow from R.weights, R.heights, R.loads, R.support, R.targets
-// and R.stress_scale on the plan `wt` (#V vertices): edges, faces, dual lengths and areas, stars,
-// force densities, axial forces, reactions, tension edges (tension_rule.h), min dual length, total
-// load and reaction, equilibrium residual, capacity residual (over free vertices with a non-zero
-// target) and max height (above the lowest support). Used by the solve and by re-equilibration.
-// Throws ff::Error when a vector has the wrong size.
-void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& R);
+// and R.stress_scale on the plan `wt` (#V vertices): edges, faces, dual lengths (plus
+// R.closure_lengths when not empty) and areas, stars, force densities, axial forces, reactions,
+// tension edges (tension_rule.h), min dual length, total load and reaction, equilibrium residual
+// (3D, and its horizontal part), capacity residual (over free interior vertices with a non-zero
+// target) and max height (above the lowest support); with `closure`, the free edges' figures.
+// Used by the solve and by re-equilibration. Throws ff::Error when a vector has the wrong size.
+void computeShellFigures(const WeightedTriangulation& wt, SelfSupportingResult& R,
+                         const ChainClosure* closure = nullptr);
 
 SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const SelfSupportingOptions& options = {},
                                          const SolveCallback& progress = {});

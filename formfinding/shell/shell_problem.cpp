@@ -26,6 +26,34 @@ CompressionMethod parseCompressionMethod(const std::string& name) {
   throw Error("unknown method \"" + name + "\": use \"newton\", \"ipopt\" or \"flips\"");
 }
 
+namespace {
+
+// The first vertex of a connected part of the plan without any support, or -1.
+int unsupportedPart(const TriMesh& plan, const std::vector<bool>& support) {
+  std::vector<int> part(plan.n_vertices(), -1);
+  std::vector<int> stack;
+  for (auto seed : plan.vertices()) {
+    if (part[seed.idx()] >= 0) continue;
+    bool supported = false;
+    part[seed.idx()] = seed.idx();
+    stack.assign(1, seed.idx());
+    while (!stack.empty()) {
+      const auto v = TriMesh::VertexHandle(stack.back());
+      stack.pop_back();
+      supported = supported || support[v.idx()];
+      for (auto w : plan.vv_range(v))
+        if (part[w.idx()] < 0) {
+          part[w.idx()] = seed.idx();
+          stack.push_back(w.idx());
+        }
+    }
+    if (!supported) return seed.idx();
+  }
+  return -1;
+}
+
+}  // namespace
+
 void checkShellProblem(const ShellProblem& p) {
   const int nv = static_cast<int>(p.plan.n_vertices());
   if (nv == 0 || p.plan.n_faces() == 0) throw Error("the plan has no triangles");
@@ -58,13 +86,9 @@ void checkShellProblem(const ShellProblem& p) {
   }
   if (zmax - zmin > 1e-9 * std::max(extent, 1e-300))
     throw Error("the plan is not planar (z ranges over " + formatNumber(zmax - zmin) + "): give a flat plan mesh (all z equal)");
-  for (auto v : p.plan.vertices())
-    if (p.plan.is_boundary(v) && !p.support[v.idx()]) {
-      const auto& q = p.plan.point(v);
-      throw Error("vertex " + std::to_string(v.idx()) + " at (" + formatNumber(q[0]) + ", " + formatNumber(q[1]) +
-                  ") is on the plan's boundary but not a support: its dual cell is open, so it cannot be in "
-                  "horizontal equilibrium; make it a support (e.g. \"supports\": \"boundary\")");
-    }
+  if (const int v = unsupportedPart(p.plan, p.support); v >= 0)
+    throw Error("the part of the plan with vertex " + std::to_string(v) + " has no support: its heights are "
+                "undetermined; support at least one vertex of every separate part of the plan");
   if (p.max_iterations < 0) throw Error("max_iterations must be a positive integer (0 = the solver defaults)");
 }
 

@@ -47,9 +47,9 @@ struct ShellProblem {
 
 // The preconditions of a solve; throws ff::Error (one line, with the fix) for the first one that
 // fails: a plan without triangles or not planar, sizes that are not #V, a NaN or negative load, a
-// NaN support height, no support or no free vertex, a free vertex on the plan's boundary (its dual
-// cell is open: no horizontal equilibrium), H or rise not positive, a negative or NaN self weight,
-// max_iterations < 0.
+// NaN support height, no support or no free vertex, a connected part of the plan without a support
+// (its heights would be undetermined), H or rise not positive, a negative or NaN self weight,
+// max_iterations < 0. Free boundary vertices are allowed: self_supporting.h closes their chains.
 void checkShellProblem(const ShellProblem& problem);
 
 }  // namespace ff

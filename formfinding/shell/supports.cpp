@@ -72,8 +72,14 @@ int nearestVertex(const TriMesh& plan, double x, double y) {
   return best;
 }
 
-ResolvedSupports resolveSupports(const TriMesh& plan, const SupportSpec& spec) {
+ResolvedSupports resolveSupports(const TriMesh& plan, const SupportSpec& spec, const std::vector<bool>& also) {
   const int n = static_cast<int>(plan.n_vertices());
+  if (!spec.segments.empty() || !spec.holes.empty())
+    throw Error(std::string("supports.") + (spec.segments.empty() ? "holes" : "segments") +
+                " names parts of an outline, but the plan is a mesh: give the plan as {\"outline\": ..., \"max_edge\": ...} "
+                "or list the support vertices");
+  if (!also.empty() && static_cast<int>(also.size()) != n)
+    throw Error("supports: " + std::to_string(also.size()) + " extra support flags for " + std::to_string(n) + " vertices");
   ResolvedSupports out;
   out.support.assign(n, false);
   out.heights = Eigen::VectorXd::Zero(n);
@@ -81,6 +87,8 @@ ResolvedSupports resolveSupports(const TriMesh& plan, const SupportSpec& spec) {
   if (spec.boundary == BoundarySupports::Outer) out.support = outerBoundaryVertices(plan);
   if (spec.corners)
     for (int v : planCorners(plan)) out.support[v] = true;
+  for (size_t v = 0; v < also.size(); ++v)
+    if (also[v]) out.support[v] = true;
 
   std::vector<bool> listed(n, false);
   for (size_t k = 0; k < spec.vertices.size(); ++k) {

@@ -50,6 +50,9 @@ struct SupportSpec {
     std::optional<double> z;     // support height; nullopt = heights[id] or 0
   };
   std::vector<Point> points;     // pillars by plan position, snapped to the nearest vertex
+  // Outline plans only (project.h resolves them against the outline): outer outline segments k
+  // (from point k to point k + 1) and holes k supported along their whole length.
+  std::vector<int> segments, holes;
 };
 
 struct ResolvedSupports {
@@ -58,7 +61,10 @@ struct ResolvedSupports {
   int count = 0;                 // number of supports
 };
 
-ResolvedSupports resolveSupports(const TriMesh& plan, const SupportSpec& spec);
+// `also` (#V or empty): further supports found elsewhere (an outline's supported parts); they
+// count for "no supports" and may carry heights. spec.segments / spec.holes must be empty here
+// (ff::Error: they need a plan given as an outline).
+ResolvedSupports resolveSupports(const TriMesh& plan, const SupportSpec& spec, const std::vector<bool>& also = {});
 
 // Index of the plan vertex nearest to (x, y) (ties: lowest id); O(#V).
 int nearestVertex(const TriMesh& plan, double x, double y);

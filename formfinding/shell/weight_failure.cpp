@@ -19,7 +19,7 @@ std::string raiseLimitHint(int limit) {
 std::string workingHHint(const WeightFailureContext& c) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(c.loads.size());
   auto works = [&](double H) {
-    return !solveWeightsNewton(c.plan, capacityTargets(c.loads, c.support, H), c.support, zero, c.options).failed();
+    return !solveWeightsNewton(c.plan, capacityTargets(c.loads, c.support, H), c.support, c.closure, zero, c.options).failed();
   };
   if (!works(c.H_auto)) return "Newton fails even at H \"auto\" = " + formatNumber(c.H_auto) + "; refine the plan or move supports";
   double good = c.H_auto, bad = c.H;

@@ -23,6 +23,7 @@ struct WeightFailureContext {
   const TriMesh& plan;
   const Eigen::VectorXd& loads;
   const std::vector<bool>& support;
+  const ChainClosure& closure;  // the plan's free chains (the H hint solves in their space)
   double H = 0;
   double H_auto = 0;
   const WeightOptions& options;

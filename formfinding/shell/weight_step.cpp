@@ -5,6 +5,7 @@
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/edge_flips.h"
+#include "formfinding/weights/space_capacity.h"
 
 namespace ff {
 
@@ -12,25 +13,35 @@ namespace {
 
 [[noreturn]] void cancelled() { throw Error("solve cancelled by the user"); }
 
+// Newton on C from w0: over the free weights, or over the closure's space when the plan has free
+// chains.
+CapacityResult capacityNewton(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                              const std::vector<bool>& support, const ChainClosure* closure, const Eigen::VectorXd& w0,
+                              const CapacityOptions& options, const NewtonProgress& progress) {
+  if (closure && closure->hasChains())
+    return solveCapacityInSpace(wt, targets, closure->space, closure->space.coordinates(w0), options, progress);
+  return solveCapacityWeights(wt, targets, support, w0, options, progress);
+}
+
 // Newton on C, held inside Eq. 8 and continued outside it when that does not converge.
 // outside_dual_metric: set when both stages ran and neither converged.
 CapacityResult newtonOnC(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
-                         const std::vector<bool>& support, const Eigen::VectorXd& w0, const CapacityOptions& options,
-                         const SolveCallback& progress, bool& outside_dual_metric) {
+                         const std::vector<bool>& support, const ChainClosure* closure, const Eigen::VectorXd& w0,
+                         const CapacityOptions& options, const SolveCallback& progress, bool& outside_dual_metric) {
   outside_dual_metric = false;
   NewtonProgress np;
   if (progress)
     np = [&](const NewtonIterate& it) { return progress({SolveStage::Weights, it.iteration, it.gradient_norm}); };
   CapacityOptions copt = options;
   if (copt.enforce_dual_metric && !wt.satisfiesDualMetric(w0)) copt.enforce_dual_metric = false;
-  CapacityResult r = solveCapacityWeights(wt, targets, support, w0, copt, np);
+  CapacityResult r = capacityNewton(wt, targets, support, closure, w0, copt, np);
   if (r.status == NewtonStatus::Cancelled) cancelled();
   if (!r.converged && copt.enforce_dual_metric) {
     // The search held inside Eq. 8 stalled or crawled along it up to the limit (DESIGN.md): C is
     // smooth beyond it, continue there (with the same limit).
     copt.enforce_dual_metric = false;
     CapacityResult first = r;
-    r = solveCapacityWeights(wt, targets, support, first.weights, copt, np);
+    r = capacityNewton(wt, targets, support, closure, first.weights, copt, np);
     if (r.status == NewtonStatus::Cancelled) cancelled();
     r.iterations += first.iterations;
     if (!r.converged) {
@@ -71,14 +82,15 @@ Eigen::VectorXd capacityTargets(const Eigen::VectorXd& loads, const std::vector<
 }
 
 WeightStep solveWeightsNewton(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
-                              const Eigen::VectorXd& start_weights, const WeightOptions& options,
-                              const SolveCallback& progress) {
+                              const ChainClosure& closure, const Eigen::VectorXd& start_weights,
+                              const WeightOptions& options, const SolveCallback& progress) {
   const WeightedTriangulation wt(plan);
   bool outside = false;
-  CapacityResult cr = newtonOnC(wt, targets, support, start_weights, options.capacity, progress, outside);
+  CapacityResult cr = newtonOnC(wt, targets, support, &closure, start_weights, options.capacity, progress, outside);
   WeightStep step;
   step.mesh = plan;
   if (!cr.converged) step.failure = newtonFailure(cr, wt, outside, 0);
+  if (closure.hasChains()) step.closure_lengths = closure.ghost(closure.space.coordinates(cr.weights));
   step.weights = std::move(cr.weights);
   step.iterations = cr.iterations;
   return step;
@@ -99,7 +111,7 @@ WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets
   int newton_iterations = 0;
   {
     bool outside = false;
-    CapacityResult cr = newtonOnC(wt, targets, support, start_weights, options.capacity, progress, outside);
+    CapacityResult cr = newtonOnC(wt, targets, support, nullptr, start_weights, options.capacity, progress, outside);
     newton_iterations = cr.iterations;
     if (cr.converged) start = std::move(cr.weights);
   }
@@ -149,10 +161,16 @@ WeightStep solveWeightsFlips(const TriMesh& plan, const Eigen::VectorXd& targets
 }
 
 WeightStep solveWeights(CompressionMethod method, const TriMesh& plan, const Eigen::VectorXd& targets,
-                        const std::vector<bool>& support, const Eigen::VectorXd& start_weights,
-                        const WeightOptions& options, const SolveCallback& progress) {
+                        const std::vector<bool>& support, const ChainClosure& closure,
+                        const Eigen::VectorXd& start_weights, const WeightOptions& options,
+                        const SolveCallback& progress) {
+  if (closure.hasChains() && method != CompressionMethod::Newton)
+    throw Error(std::string("method ") + toString(method) + " does not handle free edges yet (the plan has " +
+                std::to_string(closure.chains.size()) + " free chain(s)): use \"method\": \"newton\", or support every "
+                "boundary vertex");
   switch (method) {
-    case CompressionMethod::Newton: return solveWeightsNewton(plan, targets, support, start_weights, options, progress);
+    case CompressionMethod::Newton:
+      return solveWeightsNewton(plan, targets, support, closure, start_weights, options, progress);
     case CompressionMethod::Ipopt: return solveWeightsIpopt(plan, targets, support, start_weights, options, progress);
     case CompressionMethod::Flips: return solveWeightsFlips(plan, targets, support, start_weights, options, progress);
   }

@@ -9,7 +9,10 @@
 //   flips:  Newton alternating with flips of edges whose l* < 0 (edge_flips.h).
 //
 // Input: the plan (planar, #V vertices), the targets (#V, used at free vertices: capacityTargets),
-// the support flags (#V) and start weights (#V, 0 at supports). Output: the weights and the
+// the support flags (#V), the closure of its free chains (free_chains.h: closeFreeChains; no chain
+// when every boundary vertex is a support) and start weights (#V, 0 at supports). With free chains
+// the weights stay in the closure's space, and only method newton takes them (ipopt and flips:
+// ff::Error naming the fix). Output: the weights and the
 // solver's figures. A solver that fails does not throw: the step holds its best iterate (Newton:
 // smallest capacity error; Ipopt: its last iterate) and a WeightFailure of values, which
 // weight_failure.h words with its fix. Throws ff::Error("solve cancelled by the user") when the
@@ -25,6 +28,7 @@
 #include "formfinding/shell/solve_progress.h"
 #include "formfinding/weights/capacity_weights.h"
 #include "formfinding/weights/compression_ipopt.h"
+#include "formfinding/weights/free_chains.h"
 #include "solver/ipopt_problem.h"
 #include "solver/newton.h"
 
@@ -64,6 +68,9 @@ struct WeightStep {
   int ipopt_active_constraints = 0;  // ipopt: of those, at their bound
   std::optional<IpoptStatus> ipopt_status;  // method ipopt
   std::string tension_message;     // flips: why tension edges are left ("" when compression-only)
+  // #E of mesh, or empty without free chains: the dual length the chains' closure adds to the
+  // plan's (ChainClosure::ghost at the weights' coordinates). Stars are (l* + this) / l.
+  Eigen::VectorXd closure_lengths;
   WeightFailure failure;
   bool failed() const { return failure.kind != SolveFailure::None; }
 };
@@ -73,11 +80,12 @@ Eigen::VectorXd capacityTargets(const Eigen::VectorXd& loads, const std::vector<
 
 // One weight step by `method` (dispatches to the three below).
 WeightStep solveWeights(CompressionMethod method, const TriMesh& plan, const Eigen::VectorXd& targets,
-                        const std::vector<bool>& support, const Eigen::VectorXd& start_weights,
-                        const WeightOptions& options, const SolveCallback& progress = {});
+                        const std::vector<bool>& support, const ChainClosure& closure,
+                        const Eigen::VectorXd& start_weights, const WeightOptions& options,
+                        const SolveCallback& progress = {});
 WeightStep solveWeightsNewton(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
-                              const Eigen::VectorXd& start_weights, const WeightOptions& options,
-                              const SolveCallback& progress = {});
+                              const ChainClosure& closure, const Eigen::VectorXd& start_weights,
+                              const WeightOptions& options, const SolveCallback& progress = {});
 WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
                              const Eigen::VectorXd& start_weights, const WeightOptions& options,
                              const SolveCallback& progress = {});

@@ -1,6 +1,6 @@
 // Self-supporting shells (§6.1): closed form, equilibrium of all three methods, compression-only
 // results of ipopt and flips on a non-Delaunay plan, reactions balancing loads, exact rise,
-// self weight, and the refusals (infeasible H, free boundary vertices, bad loads).
+// self weight, and the refusals (infeasible H, free chains that cannot close, bad loads).
 #include "formfinding/shell/self_supporting.h"
 
 #include <gtest/gtest.h>
@@ -208,22 +208,21 @@ TEST(SelfSupporting, SelfWeightSettlesAndAddsTheLiftedArea) {
   EXPECT_NEAR(r.max_height, 0.5, 1e-12);
 }
 
-TEST(SelfSupporting, FreeBoundaryVertexIsRefusedByName) {
+TEST(SelfSupporting, AFreeVertexOnAConvexRimIsRefusedAsAnOutwardChain) {
   ff::ShellProblem p = uniformProblem(fftest::delaunayDisk(4), 1.0, ff::CompressionMethod::Newton);
-  int freed = -1;
   for (int v = 0; v < p.loads.size(); ++v)
     if (p.support[v]) {
       p.support[v] = false;
-      freed = v;
       break;
     }
   try {
     ff::solveSelfSupporting(p);
-    FAIL() << "a free boundary vertex was accepted";
-  } catch (const ff::Error& e) {
+    FAIL() << "a free vertex on a convex rim was accepted";
+  } catch (const ff::ChainError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("vertex " + std::to_string(freed)), std::string::npos) << m;
-    EXPECT_NE(m.find("support"), std::string::npos) << m;
+    EXPECT_EQ(e.shape, ff::ChainShape::Outward);
+    EXPECT_NE(m.find("bulges outward"), std::string::npos) << m;
+    EXPECT_NE(m.find("(1 free vertices)"), std::string::npos) << m;
   }
 }
 

@@ -41,7 +41,7 @@ TEST(WeightStep, CapacityTargetsAreLoadOverHAtFreeVertices) {
 TEST(WeightStep, EachMethodGivesTheWeightsTheSolveLifts) {
   const Case c = uniformCase(fftest::obtuseWithHole());
   for (auto method : {ff::CompressionMethod::Newton, ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
-    const ff::WeightStep step = ff::solveWeights(method, c.plan, c.targets, c.support,
+    const ff::WeightStep step = ff::solveWeights(method, c.plan, c.targets, c.support, ff::closeFreeChains(c.plan, c.support),
                                                  Eigen::VectorXd::Zero(c.loads.size()), ff::WeightOptions{});
     const char* name = ff::toString(method);
     EXPECT_FALSE(step.failed()) << name;
@@ -67,7 +67,7 @@ TEST(WeightStep, NewtonCapIsAFailureValueWordedWithItsFix) {
   ff::WeightOptions o;
   o.capacity.max_iterations = 1;
   const ff::WeightStep step =
-      ff::solveWeightsNewton(c.plan, c.targets, c.support, Eigen::VectorXd::Zero(c.loads.size()), o);
+      ff::solveWeightsNewton(c.plan, c.targets, c.support, ff::closeFreeChains(c.plan, c.support), Eigen::VectorXd::Zero(c.loads.size()), o);
   ASSERT_TRUE(step.failed());
   EXPECT_EQ(step.failure.kind, ff::SolveFailure::IterationLimit);
   EXPECT_EQ(step.failure.newton_status, ff::NewtonStatus::MaxIterations);
@@ -75,7 +75,7 @@ TEST(WeightStep, NewtonCapIsAFailureValueWordedWithItsFix) {
   EXPECT_EQ(step.failure.ipopt_failure, ff::CompressionIpoptFailure::None);
   EXPECT_GT(step.failure.capacity_error, 0);
   EXPECT_TRUE(step.weights.allFinite());
-  const std::string m = ff::describeWeightFailure(step, {c.plan, c.loads, c.support, c.H, c.H, o});
+  const std::string m = ff::describeWeightFailure(step, {c.plan, c.loads, c.support, ff::closeFreeChains(c.plan, c.support), c.H, c.H, o});
   EXPECT_EQ(m.rfind("Newton on C did not converge", 0), 0u) << m;
   EXPECT_NE(m.find("\"max_iterations\" (now 1)"), std::string::npos) << m;
   EXPECT_NE(m.find("; the best iterate is written"), std::string::npos) << m;
@@ -91,14 +91,14 @@ TEST(WeightStep, FlipsAndIpoptCapsNameTheirSolver) {
   ASSERT_TRUE(flips.failed());
   EXPECT_EQ(flips.failure.kind, ff::SolveFailure::IterationLimit);
   EXPECT_EQ(flips.failure.flip_round, 1);
-  EXPECT_NE(ff::describeWeightFailure(flips, {c.plan, c.loads, c.support, c.H, c.H, o}).find("flip round 1"),
+  EXPECT_NE(ff::describeWeightFailure(flips, {c.plan, c.loads, c.support, ff::closeFreeChains(c.plan, c.support), c.H, c.H, o}).find("flip round 1"),
             std::string::npos);
   const ff::WeightStep ipopt = ff::solveWeightsIpopt(c.plan, c.targets, c.support, zero, o);
   ASSERT_TRUE(ipopt.failed());
   EXPECT_EQ(ipopt.failure.kind, ff::SolveFailure::IterationLimit);
   EXPECT_EQ(ipopt.failure.ipopt_failure, ff::CompressionIpoptFailure::IpoptFailed);
   EXPECT_EQ(ipopt.ipopt_status, ff::IpoptStatus::MaximumIterationsExceeded);
-  const std::string m = ff::describeWeightFailure(ipopt, {c.plan, c.loads, c.support, c.H, c.H, o});
+  const std::string m = ff::describeWeightFailure(ipopt, {c.plan, c.loads, c.support, ff::closeFreeChains(c.plan, c.support), c.H, c.H, o});
   EXPECT_EQ(m.rfind("ipopt: Ipopt failed with status Maximum_Iterations_Exceeded", 0), 0u) << m;
   EXPECT_NE(m.find("; the last iterate is written)"), std::string::npos) << m;
 }
@@ -110,7 +110,7 @@ TEST(WeightStep, CancelThrows) {
   const ff::SolveCallback stop = [&](const ff::SolveProgress&) { return ++calls < 1; };
   for (auto method : {ff::CompressionMethod::Newton, ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
     calls = 0;
-    EXPECT_THROW(ff::solveWeights(method, c.plan, c.targets, c.support, zero, ff::WeightOptions{}, stop), ff::Error)
+    EXPECT_THROW(ff::solveWeights(method, c.plan, c.targets, c.support, ff::closeFreeChains(c.plan, c.support), zero, ff::WeightOptions{}, stop), ff::Error)
         << ff::toString(method);
     EXPECT_EQ(calls, 1);
   }

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# formfind solve with free edges (issue 14), end to end on the bundled projects:
+#   1. projects/cross_vault (a square on its four corners, free edges arched by 0.1): converged,
+#      4 free chains in report.json, every free vertex in equilibrium (recomputed here from
+#      edges.csv and vertices.csv, 3D, relative to the largest load), no reaction at a free vertex,
+#      every free edge in compression, the rise met;
+#   2. projects/oculus: one closed chain around the opening, in compression;
+#   3. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
+#      "free_edges"), a sag outside (0, 0.5), method ipopt on free edges, "segments" on a mesh plan.
+# Usage: bash free_edges_cli.sh /path/to/formfind /path/to/source
+set -uo pipefail
+FF=$(realpath "$1")
+SRC=$(realpath "$2")
+PY=/usr/bin/python3
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+ok() { echo "ok: $*"; }
+
+# Recomputes equilibrium from the written files; prints the worst residual and checks the report.
+check() {  # dir chains closed rise
+  "$PY" - "$@" <<'PY' || exit 1
+import csv, json, math, sys
+d, chains, closed, rise = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "closed", sys.argv[4]
+r = json.load(open(d + "/report.json"))
+assert r["converged"], r["message"]
+assert len(r["free_edges"]) == chains, r["free_edges"]
+V = list(csv.DictReader(open(d + "/vertices.csv")))
+E = list(csv.DictReader(open(d + "/edges.csv")))
+X = [(float(v["x"]), float(v["y"]), float(v["z"])) for v in V]
+net = [[[], [], []] for _ in V]
+for e in E:
+    i, j, q = int(e["i"]), int(e["j"]), float(e["force_density"])
+    for a, b in ((i, j), (j, i)):
+        for k in range(3):
+            net[a][k].append(q * (X[a][k] - X[b][k]))
+loads = [float(v["load"]) for v in V]
+worst = 0
+for v, row in enumerate(V):
+    if row["support"] == "1":
+        continue
+    f = [math.fsum(net[v][k]) for k in range(3)]
+    worst = max(worst, math.hypot(f[0], f[1], f[2] - loads[v]))
+    assert float(row["reaction_x"]) == float(row["reaction_y"]) == float(row["reaction_z"]) == 0, row
+worst /= max(loads)
+# Members carry about 300 times a vertex load here: round-off in them is ~1e-14 of a member force.
+assert worst < 1e-11, worst
+assert abs(worst - r["equilibrium_residual"]) < 1e-11, (worst, r["equilibrium_residual"])
+for c in r["free_edges"]:
+    assert c["closed"] == closed and c["min_axial_force"] > 0, c
+    assert closed or len(c["supports"]) == 2, c
+if rise != "-":
+    assert abs(r["max_height"] - float(rise)) < 1e-9, r["max_height"]
+print("recomputed residual %.2e, %d chains" % (worst, chains))
+PY
+}
+
+"$FF" solve "$SRC/projects/cross_vault/project.json" -o "$WORK/vault" > "$WORK/vault.log" 2>&1 || fail "cross_vault: $(tail -2 "$WORK/vault.log")"
+check "$WORK/vault" 4 open 3 && ok "cross vault on its corners: 4 closed free edges in compression, rise 3"
+"$FF" solve "$SRC/projects/oculus/project.json" -o "$WORK/oculus" > "$WORK/oculus.log" 2>&1 || fail "oculus: $(tail -2 "$WORK/oculus.log")"
+check "$WORK/oculus" 1 closed - && ok "oculus: one closed chain in compression"
+
+# Refusals: exit 1, one line naming the problem, the earlier result untouched.
+before=$(md5sum "$WORK/vault/report.json")
+refuse() {  # name project-json words...
+  local name=$1 json=$2; shift 2
+  mkdir -p "$WORK/$name" && cp "$SRC/projects/cross_vault/outline.json" "$WORK/$name/"
+  echo "$json" > "$WORK/$name/project.json"
+  "$FF" solve "$WORK/$name/project.json" -o "$WORK/vault" > "$WORK/$name.out" 2> "$WORK/$name.err"
+  local rc=$?
+  [ "$rc" = 1 ] || fail "$name: exit $rc, expected 1"
+  [ "$(grep -c . "$WORK/$name.err")" = 1 ] || fail "$name: not one line: $(cat "$WORK/$name.err")"
+  for w in "$@"; do grep -qF -- "$w" "$WORK/$name.err" || fail "$name: '$w' not in: $(cat "$WORK/$name.err")"; done
+  [ "$(md5sum "$WORK/vault/report.json")" = "$before" ] || fail "$name: the earlier result changed"
+  ok "$name refused: $(cat "$WORK/$name.err")"
+}
+plan='"plan": {"outline": "outline.json", "max_edge": 0.8}, "supports": {"corners": true}'
+refuse straight "{$plan}" "is straight in plan" '"free_edges": {"sag": 0.1}'
+refuse sag "{$plan, \"free_edges\": {\"sag\": 0.7}}" "free_edges.sag = 0.7" "(0, 0.5)"
+refuse ipopt "{$plan, \"free_edges\": {\"sag\": 0.1}, \"method\": \"ipopt\"}" "does not handle free edges yet" '"method": "newton"'
+"$FF" mesh-plan "$SRC/projects/cross_vault/outline.json" -o "$WORK/plan.obj" --max-edge 1 > /dev/null 2>&1 || fail "mesh-plan"
+mkdir -p "$WORK/segments" && cp "$WORK/plan.obj" "$WORK/segments/"
+refuse segments '{"plan": "plan.obj", "supports": {"segments": [0]}}' "supports.segments names parts of an outline"
+exit 0

@@ -1,0 +1,129 @@
+// Projects with free edges (issue 14): supports that leave boundary vertices free, on outline and
+// mesh plans, and "free_edges": {"sag": s}. buildShellProblem must give the plan the solve expects:
+// supports where the project says, every free chain arched inward (free_chains.h can close it).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "formfinding/io/project.h"
+#include "formfinding/mesh/mesh_io.h"
+#include "formfinding/plan/outline.h"
+#include "formfinding/weights/free_chains.h"
+#include "support/test_files.h"
+
+namespace {
+
+using json = nlohmann::json;
+
+std::string squareOutline(const std::string& dir, double side, bool hole = false) {
+  json o = {{"outer", {{0, 0}, {side, 0}, {side, side}, {0, side}}}};
+  if (hole) o["holes"] = {{{0.4 * side, 0.4 * side}, {0.6 * side, 0.4 * side}, {0.6 * side, 0.6 * side}, {0.4 * side, 0.6 * side}}};
+  return fftest::writeTestFile(dir, "outline.json", o.dump());
+}
+
+int count(const std::vector<bool>& flags) {
+  int n = 0;
+  for (bool f : flags) n += f;
+  return n;
+}
+
+double planDistanceToSegment(const ff::TriMesh& plan, int v, Eigen::Vector2d a, Eigen::Vector2d b) {
+  const Eigen::Vector2d p(plan.point(ff::TriMesh::VertexHandle(v))[0], plan.point(ff::TriMesh::VertexHandle(v))[1]);
+  const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return (a + t * (b - a) - p).norm();
+}
+
+TEST(FreeEdgesProject, CornersOfAnArchedOutlineAreTheOnlySupports) {
+  const std::string dir = fftest::freshTestDir("free_edges_corners");
+  squareOutline(dir, 10);
+  const json j = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.8}}},
+                  {"supports", {{"corners", true}}},
+                  {"free_edges", {{"sag", 0.1}}}};
+  const ff::Project p = ff::parseProject(j, dir);
+  EXPECT_EQ(ff::toJson(p, dir)["free_edges"]["sag"], 0.1);
+  EXPECT_EQ(ff::parseProject(ff::toJson(p, dir), dir).free_edge_sag, 0.1);
+  const ff::ShellProblem problem = ff::buildShellProblem(p);
+  EXPECT_EQ(count(problem.support), 4);
+  const std::vector<ff::FreeChain> chains = ff::findFreeChains(problem.plan, problem.support);
+  ASSERT_EQ(chains.size(), 4u);
+  for (const auto& c : chains) EXPECT_EQ(ff::chainShape(problem.plan, c), ff::ChainShape::Inward);
+  EXPECT_NO_THROW(ff::closeFreeChains(problem.plan, problem.support));
+  // The arcs bite sag * chord = 1 m into the square: the plan's area is the square's less 4 segments.
+  const double h = 1, c = 10, r = (c * c / 4 + h * h) / (2 * h), half = std::asin(c / 2 / r);
+  const double cap = r * r * (2 * half - std::sin(2 * half)) / 2;
+  EXPECT_NEAR(ff::meshArea(problem.plan), 100 - 4 * cap, 0.02 * cap);
+}
+
+TEST(FreeEdgesProject, SupportedSegmentsMakeABarrelVaultWithArchedFreeEnds) {
+  const std::string dir = fftest::freshTestDir("free_edges_segments");
+  fftest::writeTestFile(dir, "outline.json", json({{"outer", {{0, 0}, {12, 0}, {12, 6}, {0, 6}}}}).dump());
+  const json j = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.6}}},
+                  {"supports", {{"segments", {0, 2}}}},
+                  {"free_edges", {{"sag", 0.15}}}};
+  const ff::ShellProblem problem = ff::buildShellProblem(ff::parseProject(j, dir));
+  for (auto v : problem.plan.vertices()) {
+    const bool on_long_side = planDistanceToSegment(problem.plan, v.idx(), {0, 0}, {12, 0}) < 1e-9 ||
+                              planDistanceToSegment(problem.plan, v.idx(), {0, 6}, {12, 6}) < 1e-9;
+    EXPECT_EQ(problem.support[v.idx()], on_long_side && problem.plan.is_boundary(v)) << v.idx();
+  }
+  const std::vector<ff::FreeChain> chains = ff::findFreeChains(problem.plan, problem.support);
+  ASSERT_EQ(chains.size(), 2u);  // the two short ends, arched
+  for (const auto& c : chains) EXPECT_EQ(ff::chainShape(problem.plan, c), ff::ChainShape::Inward);
+}
+
+TEST(FreeEdgesProject, AnOpeningIsAFreeHoleAndPointsOnTheOutlineBecomeSupports) {
+  const std::string dir = fftest::freshTestDir("free_edges_hole");
+  squareOutline(dir, 10, true);
+  // Corner points given by position, on the outline (before: refused as not inside the domain).
+  const json j = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.7}}},
+                  {"supports", {{"boundary", "outer"}, {"points", {{5, 0, 0.5}}}}}};
+  const ff::ShellProblem problem = ff::buildShellProblem(ff::parseProject(j, dir));
+  const std::vector<ff::FreeChain> chains = ff::findFreeChains(problem.plan, problem.support);
+  ASSERT_EQ(chains.size(), 1u);
+  EXPECT_TRUE(chains[0].closed);
+  int at_point = -1;
+  for (auto v : problem.plan.vertices())
+    if (std::hypot(problem.plan.point(v)[0] - 5, problem.plan.point(v)[1]) < 1e-12) at_point = v.idx();
+  ASSERT_GE(at_point, 0) << "the support point on the outline is a vertex";
+  EXPECT_TRUE(problem.support[at_point]);
+  EXPECT_EQ(problem.support_height[at_point], 0.5);
+}
+
+TEST(FreeEdgesProject, MeshPlansArchHarmonicallyAndRefuseOutlineParts) {
+  const std::string dir = fftest::freshTestDir("free_edges_mesh");
+  squareOutline(dir, 10);
+  const ff::ShellProblem meshed = ff::buildShellProblem(
+      ff::parseProject(json{{"plan", {{"outline", "outline.json"}, {"max_edge", 0.8}}}}, dir));
+  ff::saveMesh(meshed.plan, dir + "/plan.obj");
+  const json j = {{"plan", "plan.obj"}, {"supports", {{"corners", true}}}, {"free_edges", {{"sag", 0.1}}}};
+  const ff::ShellProblem problem = ff::buildShellProblem(ff::parseProject(j, dir));
+  EXPECT_EQ(problem.plan.n_vertices(), meshed.plan.n_vertices());
+  EXPECT_EQ(count(problem.support), 4);
+  for (const auto& c : ff::findFreeChains(problem.plan, problem.support))
+    EXPECT_EQ(ff::chainShape(problem.plan, c), ff::ChainShape::Inward);
+  fftest::expectError([&] { ff::buildShellProblem(ff::parseProject(json{{"plan", "plan.obj"}, {"supports", {{"segments", {0}}}}}, dir)); },
+                      {"supports.segments names parts of an outline", "the plan is a mesh"});
+}
+
+TEST(FreeEdgesProject, BadKeysAreOneLine) {
+  const std::string dir = fftest::freshTestDir("free_edges_bad");
+  squareOutline(dir, 10);
+  const json plan = {{"outline", "outline.json"}, {"max_edge", 0.8}};
+  auto build = [&](const json& extra) {
+    json j = {{"plan", plan}};
+    j.update(extra);
+    return ff::buildShellProblem(ff::parseProject(j, dir));
+  };
+  for (const double sag : {0.0, 0.5, -0.1})
+    fftest::expectError([&] { build({{"supports", {{"corners", true}}}, {"free_edges", {{"sag", sag}}}}); },
+                        {"free_edges.sag", "must be in (0, 0.5)"});
+  fftest::expectError([&] { build({{"free_edges", json::object()}}); }, {"free_edges needs \"sag\""});
+  fftest::expectError([&] { build({{"free_edges", {{"sagg", 0.1}}}}); }, {"unknown key", "free_edges.sagg"});
+  fftest::expectError([&] { build({{"supports", {{"holes", {0}}}}}); }, {"supports.holes[0] = 0", "the outline has 0 hole(s)"});
+  fftest::expectError([&] { build({{"supports", {{"segments", {4}}}}}); }, {"supports.segments[0] = 4", "has 4 segments"});
+  fftest::expectError([&] { build({{"supports", {{"boundary", "inner"}}}}); }, {"supports.boundary must be true"});
+}
+
+}  // namespace

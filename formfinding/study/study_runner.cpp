@@ -21,6 +21,7 @@
 #include "formfinding/io/result_folder.h"
 #include "formfinding/io/result_folder_reader.h"
 #include "formfinding/shell/self_supporting.h"
+#include "formfinding/study/case_process.h"
 #include "formfinding/study/study_summary.h"
 
 namespace ff {
@@ -194,9 +195,9 @@ void solveCase(CaseRun& run, const Project& project) {
   run.out.error = r.converged ? "" : r.message;
 }
 
-// Merges the case's project, skips it when an earlier identical run can be kept, else solves it.
-// Returns true when skipped.
-bool prepareAndSolve(CaseRun& run, const Study& study, bool resume) {
+// Merges the case's project into its row (swept values, method, H, rise as given), parses it and
+// hashes its inputs. Throws ff::Error when the project does not parse.
+Project prepareCase(CaseRun& run, const Study& study) {
   json merged = caseProjectJson(study, run.c);
   json& row = run.out.row;
   fillParameterColumns(row, merged, study);
@@ -212,6 +213,13 @@ bool prepareAndSolve(CaseRun& run, const Study& study, bool resume) {
   }
   row["method"] = toString(project.method);
   run.hash = inputHash(merged, project);
+  return project;
+}
+
+// Skips the case when an earlier identical run can be kept, else solves it. Returns true when
+// skipped.
+bool prepareAndSolve(CaseRun& run, const Study& study, bool resume) {
+  const Project project = prepareCase(run, study);
   if (resume && reuseEarlierRun(run)) return true;
   solveCase(run, project);
   return false;
@@ -244,15 +252,20 @@ void writeCaseRecord(CaseRun& run) {
   }
 }
 
-// Runs (or skips) one case; never throws.
-CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& out_dir,
-                    const std::vector<std::string>& columns, bool resume) {
-  const auto start = Clock::now();
+CaseRun startCaseRun(const StudyCase& c, const std::string& out_dir, const std::vector<std::string>& columns) {
   CaseRun run{c, fs::path(out_dir) / "cases" / c.name, "", "", false, {}};
   run.case_json = (run.dir / "case.json").string();
   run.out.name = c.name;
   run.out.index = c.index;
   run.out.row = emptyRow(c, columns);
+  return run;
+}
+
+// Runs (or skips) one case; never throws.
+CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& out_dir,
+                    const std::vector<std::string>& columns, bool resume) {
+  const auto start = Clock::now();
+  CaseRun run = startCaseRun(c, out_dir, columns);
   try {
     if (prepareAndSolve(run, study, resume)) {
       run.out.seconds = secondsSince(start);
@@ -357,6 +370,7 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
   options.validate();
   prepareOutputFolder(out_dir);
   prepareOutputFolder((fs::path(out_dir) / "cases").string());
+  if (!options.summary_dir.empty()) prepareOutputFolder(options.summary_dir);
   const auto start = Clock::now();
   const std::vector<std::string> columns = summaryColumns(study.sweep_keys);
 
@@ -365,16 +379,15 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
     if (c.index % options.shard_count == options.shard_index) mine.push_back(&c);
   const int jobs = jobCount(study, options, mine.size());
 
-  StudyRunResult result;
-  result.total_cases = static_cast<int>(study.cases.size());
-  result.outcomes.resize(mine.size());
+  std::vector<CaseOutcome> outcomes(mine.size());
   std::mutex report_mutex;
   int done = 0;
   BlasThreadLimit blas_limit(jobs > 1);
   runInParallel(jobs, mine.size(), [&](size_t k) {
-    CaseOutcome o = runCase(study, *mine[k], out_dir, columns, options.resume);
+    CaseOutcome o = options.isolate ? runStudyCaseInChild(study, *mine[k], out_dir, options.resume)
+                                    : runCase(study, *mine[k], out_dir, columns, options.resume);
     std::lock_guard<std::mutex> lock(report_mutex);
-    result.outcomes[k] = o;
+    outcomes[k] = o;
     ++done;
     if (progress) {
       try {
@@ -383,9 +396,56 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
       }
     }
   });
-  for (const auto& o : result.outcomes) countOutcome(o, result);
-  writeStudySummary(out_dir, studyInfo(study, options), columns, summaryRows(study, result.outcomes, out_dir));
+  StudyRunResult result = finishStudy(study, out_dir, std::move(outcomes), options);
   result.seconds = secondsSince(start);
+  return result;
+}
+
+CaseOutcome runStudyCase(const Study& study, const StudyCase& c, const std::string& out_dir, bool resume) {
+  return runCase(study, c, out_dir, summaryColumns(study.sweep_keys), resume);
+}
+
+std::optional<CaseOutcome> completedStudyCase(const Study& study, const StudyCase& c, const std::string& out_dir) {
+  CaseRun run = startCaseRun(c, out_dir, summaryColumns(study.sweep_keys));
+  try {
+    prepareCase(run, study);
+    if (reuseEarlierRun(run)) return run.out;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+CaseOutcome recordFailedStudyCase(const Study& study, const StudyCase& c, const std::string& out_dir,
+                                  const std::string& error, double seconds) {
+  CaseRun run = startCaseRun(c, out_dir, summaryColumns(study.sweep_keys));
+  try {
+    const Project project = prepareCase(run, study);
+    fs::create_directories(run.dir);
+    saveProject(project, (run.dir / "project.json").string());
+    run.project_written = true;
+  } catch (const std::exception&) {
+    run.hash.clear();  // the project does not parse or cannot be written: recorded without it
+  }
+  run.out.status = CaseStatus::Failed;
+  run.out.error = error;
+  recordFailure(run);
+  run.out.seconds = seconds;
+  run.out.row["seconds"] = seconds;
+  writeCaseRecord(run);
+  return run.out;
+}
+
+StudyRunResult finishStudy(const Study& study, const std::string& out_dir, std::vector<CaseOutcome> outcomes,
+                           const StudyOptions& options) {
+  StudyRunResult result;
+  result.total_cases = static_cast<int>(study.cases.size());
+  result.outcomes = std::move(outcomes);
+  std::sort(result.outcomes.begin(), result.outcomes.end(),
+            [](const CaseOutcome& a, const CaseOutcome& b) { return a.index < b.index; });
+  for (const auto& o : result.outcomes) countOutcome(o, result);
+  const std::string summary_dir = options.summary_dir.empty() ? out_dir : options.summary_dir;
+  writeStudySummary(summary_dir, studyInfo(study, options), summaryColumns(study.sweep_keys),
+                    summaryRows(study, result.outcomes, out_dir));
   return result;
 }
 

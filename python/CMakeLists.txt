@@ -14,7 +14,7 @@ if(NOT pybind11_FOUND OR NOT Python_FOUND)
   return()
 endif()
 
-pybind11_add_module(ffpython MODULE NO_EXTRAS formfinding_module.cpp)  # NO_EXTRAS: no LTO (a minute of linking)
+pybind11_add_module(ffpython MODULE NO_EXTRAS formfinding_module.cpp study_bindings.cpp)  # NO_EXTRAS: no LTO (a minute of linking)
 set_target_properties(ffpython PROPERTIES OUTPUT_NAME formfinding
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(ffpython PRIVATE formfinding)

@@ -6,6 +6,7 @@
 //        output_dir writes the result folder there, for export / pack on disk)
 //   k = formfinding.pack(r, {"method": "degoes", "iterations": 30})   sphere packing (packing_spec.h keys)
 //   formfinding.export("out/dome", "step", "out/dome/shell.step", thickness=0.1)
+//   t = formfinding.study("projects/study/study.json", "out/study", client=None)   study_bindings.cpp
 //
 // Arrays (copies, float64 unless stated): positions #V x 3, weights/heights/loads #V,
 // support #V bool, reactions #V x 3, edges #E x 2 int32 (i < j, edges.csv order), faces #F x 3
@@ -30,21 +31,16 @@
 #include "formfinding/io/result_folder.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/packing/sphere_packing.h"
+#include "py_json.h"
+#include "study_bindings.h"
 
 namespace py = pybind11;
 using json = nlohmann::json;
 
 namespace {
 
-json toJson(const py::handle& obj) {
-  py::module_ pyjson = py::module_::import("json");
-  return json::parse(pyjson.attr("dumps")(obj).cast<std::string>());
-}
-
-py::object toPython(const json& j) {
-  py::module_ pyjson = py::module_::import("json");
-  return pyjson.attr("loads")(j.dump());
-}
+using ffpy::toJson;
+using ffpy::toPython;
 
 py::array_t<bool> boolArray(const std::vector<bool>& v) {
   py::array_t<bool> a(static_cast<py::ssize_t>(v.size()));
@@ -234,4 +230,6 @@ PYBIND11_MODULE(formfinding, m) {
       py::arg("spheres") = false, py::arg("members") = false, py::arg("unit") = "m",
       "Exports a result folder (written by solve(..., output_dir=...) or formfind solve) to step, iges, dxf, obj, "
       "ply, stl or csv.");
+
+  ffpy::defineStudy(m);  // formfinding.study (study_bindings.cpp)
 }

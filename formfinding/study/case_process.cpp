@@ -7,6 +7,8 @@
 #include <csignal>
 #include <cstring>
 #include <exception>
+#include <functional>
+#include <thread>
 
 #include "formfinding/base/error.h"
 #include "formfinding/base/isolated_call.h"
@@ -29,6 +31,24 @@ void markCaseProcess(const StudyCase& c, pid_t parent) {
   ::prctl(PR_SET_NAME, name.substr(0, 15).c_str(), 0, 0, 0);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL, 0, 0, 0);
   if (::getppid() != parent) ::_exit(1);  // the parent died before the line above
+}
+
+// Forks from a new thread and waits there. A fork holds only the forking thread: when that thread
+// had run OpenMP regions (CHOLMOD's supernodal factorisation does), libgomp's pool of that thread
+// is gone in the child and its next parallel region waits for it forever. A new thread has no pool.
+IsolatedResult runInFreshThread(const std::function<std::string()>& work, std::size_t extra_address_space) {
+  IsolatedResult r;
+  std::exception_ptr failure;
+  std::thread forker([&] {
+    try {
+      r = runIsolated(work, extra_address_space);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  forker.join();
+  if (failure) std::rethrow_exception(failure);
+  return r;
 }
 
 std::string deathMessage(const IsolatedResult& r) {
@@ -72,7 +92,7 @@ CaseOutcome runStudyCaseInChild(const Study& study, const StudyCase& c, const st
   const std::size_t memory = static_cast<std::size_t>(::sysconf(_SC_PHYS_PAGES)) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
   IsolatedResult r;
   try {
-    r = runIsolated(
+    r = runInFreshThread(
         [&] {
           markCaseProcess(c, parent);
           return caseOutcomeToJson(runStudyCase(study, c, out_dir, resume)).dump();

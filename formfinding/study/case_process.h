@@ -6,8 +6,10 @@
 // in-process and writes the same files into out_dir/cases/NAME; its outcome crosses back as JSON.
 // The child writes nothing to stdout and its stderr goes to /dev/null.
 //
-// The child is named "ff-case-INDEX" (ps, top, /proc/PID/comm), and is killed (SIGKILL) when the
-// thread that started it dies, so a lost worker leaves no orphan writing into the folder.
+// The child is forked from a thread started for it (so that no OpenMP pool of the caller's thread
+// is missing in the child), is named "ff-case-INDEX" (ps, top, /proc/PID/comm), and is killed
+// (SIGKILL) when the calling process dies, so a lost worker leaves no orphan writing into the
+// folder.
 // A child that dies (a signal, e.g. SIGSEGV or the OOM killer's SIGKILL) or returns no outcome is
 // recorded as failed (recordFailedStudyCase) with what happened:
 //   "the case's process died: signal 9 (Killed)".

@@ -20,12 +20,13 @@ foreach(layer solver formfinding)
   endif()
 endforeach()
 
-# End-to-end tests of the command line (shell scripts, one per file).
+# End-to-end tests of the command line (shell scripts, one per file); exit 77 = skipped (a script
+# that needs what this machine lacks, e.g. Slurm daemons, says why).
 file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(t ${_cli_tests})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${t} $<TARGET_FILE:formfind> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt AND FF_BUILD_GUI)

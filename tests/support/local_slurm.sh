@@ -7,10 +7,12 @@
 #   sbatch ...; local_slurm_wait_idle 60
 #   local_slurm_stop                                                        # in an EXIT trap
 #
+# DIR and every folder above it must be searchable by all users (munged refuses a socket below a
+# folder that is not: `chmod 755` a mktemp -d folder).
 # local_slurm_start returns 1 with LOCAL_SLURM_WHY set (one line) where the cluster cannot run:
 # not root (slurmd runs jobs as their user), a program missing (the Debian packages munge,
-# slurmctld, slurmd, slurm-client), no munge key can be made, or a daemon does not come up within
-# 20 s (the line then quotes its log); whatever it started is stopped again. The ports are picked
+# slurmctld, slurmd, slurm-client), no munge key can be made, or a daemon ends or does not come up
+# within 20 s (the line then quotes its log's last error); whatever it started is stopped again. The ports are picked
 # at random among free ones in 20000-59999. local_slurm_stop ends only the daemons this shell
 # started (by their pids) and waits for them; it leaves DIR for the caller to remove.
 
@@ -61,12 +63,14 @@ PartitionName=ff Nodes=ffnode Default=YES MaxTime=INFINITE State=UP
 EOF
 }
 
-# Waits up to $1 seconds for `$2...` to succeed; returns 1 on time-out.
+# Waits up to $1 seconds for `$2...` to succeed; returns 1 on time-out or as soon as one of the
+# daemons started so far has ended.
 _local_slurm_until() {
-  local limit=$1 k
+  local limit=$1 k pid
   shift
   for k in $(seq 1 $((limit * 5))); do
     "$@" > /dev/null 2>&1 && return 0
+    for pid in "${LOCAL_SLURM_PIDS[@]}"; do kill -0 "$pid" 2> /dev/null || return 1; done
     sleep 0.2
   done
   return 1

@@ -32,4 +32,11 @@ if(FF_BUILD_TESTS)
                    ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/bindings_test.py ${CMAKE_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/python_bindings_out)
   set_tests_properties(python.bindings PROPERTIES TIMEOUT 600)
+  # formfinding.study here and on a dask.distributed LocalCluster of 2 worker processes; exit 77 =
+  # skipped (no dask.distributed).
+  add_test(NAME python.study_dask
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+                   ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/study_dask_test.py ${CMAKE_SOURCE_DIR}
+                   $<TARGET_FILE:formfind> ${CMAKE_BINARY_DIR}/python_study_dask_out)
+  set_tests_properties(python.study_dask PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()

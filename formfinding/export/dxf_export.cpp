@@ -42,6 +42,12 @@ void arbitraryAxes(const Eigen::Vector3d& n, Eigen::Vector3d& ax, Eigen::Vector3
   ay = n.cross(ax).normalized();
 }
 
+// dxflib leaves DL_Dxf's handle of the standard text style uninitialised (it sets it only for a
+// style named "Standard", and ours is "standard"), and writeDimStyle writes it (group 340): the file
+// would hold whatever the stack held. Value-initialising this wrapper, ZeroedDxf(), zero-fills the
+// object before DL_Dxf's constructor runs, so that handle is always written as 0.
+struct ZeroedDxf : DL_Dxf {};
+
 void writeTables(DL_Dxf& dxf, DL_WriterA& dw, const std::string& unit, bool members, bool spheres,
                  long entities) {
   // dxflib's writeHeader() states $HANDSEED = FFFF, which a shell of more than ~30k triangles
@@ -151,7 +157,7 @@ void writeDxf(const ResultFolder& result, const DxfExportOptions& options, const
   writePathAtomically(
       path,
       [&](const std::string& tmp) {
-        DL_Dxf dxf;
+        ZeroedDxf dxf = ZeroedDxf();
         std::unique_ptr<DL_WriterA> dw(dxf.out(tmp.c_str(), DL_Codes::AC1015));
         if (!dw) return false;
         const long entities = static_cast<long>(result.numFaces()) +

@@ -14,4 +14,4 @@ apt-get install -y --no-install-recommends \
   xvfb xauth libgl1-mesa-dri \
   pybind11-dev python3-dev python3-numpy \
   munge slurmctld slurmd slurm-client python3-distributed python3-pandas \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev universal-ctags

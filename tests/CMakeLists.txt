@@ -38,3 +38,13 @@ find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR})
 endif()
+
+# No function over 120 lines in formfinding/, solver/, gui/, python/ (read with universal-ctags).
+find_program(FF_CTAGS NAMES ctags-universal universal-ctags ctags)
+if(Python3_Interpreter_FOUND AND FF_CTAGS)
+  add_test(NAME function_length
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-function-length.py ${CMAKE_SOURCE_DIR})
+  add_test(NAME function_length.checker
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_function_length_test.sh
+                   ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR})
+endif()

@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <tuple>
 
 #include "formfinding/base/error.h"
+#include "support/fixtures.h"
 #include "tests/formfinding/packing/packing_meshes.h"
 
 namespace {
@@ -17,8 +20,8 @@ using ff::MeshTopology;
 using ff::TriangleCenter;
 using ff::TriangleWeighting;
 
-std::vector<std::pair<std::string, ff::TriMesh>> testMeshes() {
-  std::vector<std::pair<std::string, ff::TriMesh>> m;
+std::vector<fftest::FixtureMesh> testMeshes() {
+  std::vector<fftest::FixtureMesh> m;
   m.emplace_back("jittered_icosphere", fftest::radialNoise(fftest::slideOnUnitSphere(fftest::icosphere(1), 0.2, 1), 0.1, 2));
   m.emplace_back("jittered_cap", fftest::slideOnUnitSphere(fftest::sphericalCap(3, 0.9), 0.25, 3));
   m.emplace_back("planar_strip", [] {  // a packing with one vertex moved off it
@@ -80,19 +83,18 @@ auto centralDifference(const F& f, const Eigen::VectorXd& w, Eigen::Index v, dou
 
 // One (mesh, triangle centre, triangle weighting) combination: the mesh, its positions X, mean
 // edge length h and the energy.
-class IncircleEnergyGradient : public ::testing::TestWithParam<std::tuple<int, int, int>> {
+using EnergyCase = std::tuple<fftest::FixtureMesh, TriangleCenter, TriangleWeighting>;
+
+class IncircleEnergyGradient : public ::testing::TestWithParam<EnergyCase> {
  protected:
   IncircleEnergyGradient()
-      : meshes_(testMeshes()),
-        name(meshes_[std::get<0>(GetParam())].first),
-        cfg{std::get<1>(GetParam()) ? TriangleCenter::Barycenter : TriangleCenter::Incenter,
-            static_cast<TriangleWeighting>(std::get<2>(GetParam()))},
-        topo(MeshTopology::fromMesh(meshes_[std::get<0>(GetParam())].second)),
-        X(ff::vertexMatrix(meshes_[std::get<0>(GetParam())].second)),
-        h(fftest::meanEdgeLength(meshes_[std::get<0>(GetParam())].second)),
+      : name(std::get<0>(GetParam()).first),
+        cfg{std::get<1>(GetParam()), std::get<2>(GetParam())},
+        topo(MeshTopology::fromMesh(std::get<0>(GetParam()).second)),
+        X(ff::vertexMatrix(std::get<0>(GetParam()).second)),
+        h(fftest::meanEdgeLength(std::get<0>(GetParam()).second)),
         energy(topo, cfg.center, cfg.weighting, betaFor(cfg.weighting, topo, X)) {}
 
-  const std::vector<std::pair<std::string, ff::TriMesh>> meshes_;
   const std::string name;
   const Config cfg;
   const MeshTopology topo;
@@ -181,8 +183,18 @@ TEST_P(IncircleEnergyGradient, ResidualFormAndItsJacobiansMatch) {
   EXPECT_LT(err, 1e-6 * ref) << name;
 }
 
+// Named after the case, e.g. MeshesCentersWeightings/IncircleEnergyGradient.X/jittered_cap_incenter_fixed.
+std::string energyCaseName(const ::testing::TestParamInfo<EnergyCase>& info) {
+  return std::get<0>(info.param).first + "_" + toString(std::get<1>(info.param)) + "_" +
+         toString(std::get<2>(info.param));
+}
+
 INSTANTIATE_TEST_SUITE_P(MeshesCentersWeightings, IncircleEnergyGradient,
-                         ::testing::Combine(::testing::Range(0, 4), ::testing::Range(0, 2), ::testing::Range(0, 3)));
+                         ::testing::Combine(::testing::ValuesIn(testMeshes()),
+                                            ::testing::Values(TriangleCenter::Incenter, TriangleCenter::Barycenter),
+                                            ::testing::Values(TriangleWeighting::Fixed, TriangleWeighting::Uniform,
+                                                              TriangleWeighting::CurrentArea)),
+                         energyCaseName);
 
 TEST(IncircleEnergy, DualVertexIsTheWeightedCircumcenterOfTheDesignNotes) {
   // x_i=(0,0), x_j=(1,0), x_k=(0,1), w=(0,0,w): c = (1/2, (1-w)/2).

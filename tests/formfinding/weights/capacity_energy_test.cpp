@@ -13,12 +13,11 @@
 
 namespace {
 
-class CapacityOnFixtures : public ::testing::TestWithParam<int> {
+class CapacityOnFixtures : public ::testing::TestWithParam<fftest::FixtureMesh> {
  protected:
   void SetUp() override {
-    auto meshes = fftest::fixtureMeshes();
-    name_ = meshes[GetParam()].first;
-    mesh_ = meshes[GetParam()].second;
+    name_ = GetParam().first;
+    mesh_ = GetParam().second;
   }
   std::string name_;
   ff::TriMesh mesh_;
@@ -96,7 +95,7 @@ TEST_P(CapacityOnFixtures, FixedVerticesKeepTheirWeights) {
   EXPECT_LT((r.weights - w0).lpNorm<Eigen::Infinity>(), 1e-9 * w0.lpNorm<Eigen::Infinity>()) << name_;
 }
 
-INSTANTIATE_TEST_SUITE_P(Fixtures, CapacityOnFixtures, ::testing::Range(0, 4));
+INSTANTIATE_TEST_SUITE_P(Fixtures, CapacityOnFixtures, ::testing::ValuesIn(fftest::fixtureMeshes()), fftest::fixtureName);
 
 TEST(CapacityWeights, RefusesTargetsThatDoNotSumToTheArea) {
   auto mesh = fftest::fixtureMeshes()[0].second;

@@ -8,6 +8,8 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/laplacian.h"
+#include "formfinding/mesh/mesh_geometry.h"
+#include "formfinding/packing/weighted_circumcenter.h"
 #include "solver/sparse_cholesky.h"
 
 namespace ff {
@@ -89,9 +91,7 @@ T faceEnergy(const Vec3<T>& xi, const Vec3<T>& xj, const Vec3<T>& xk, double wi,
   const Vec3<T> a = xj - xi, b = xk - xi;
   const Vec3<T> N = a.cross(b);
   const T nn = N.squaredNorm();
-  const T alpha = (a.squaredNorm() + wi - wj) / 2.0;
-  const T gamma = (b.squaredNorm() + wi - wk) / 2.0;
-  const Vec3<T> c = xi + (alpha * b.cross(N) + gamma * N.cross(a)) / nn;
+  const Vec3<T> c = xi + weightedCircumcenterOffset(a, b, N, nn, wi, wj, wk);
   Vec3<T> p;
   if (center == TriangleCenter::Incenter) {
     const T la = (xk - xj).norm(), lb = b.norm(), lc = a.norm();
@@ -111,9 +111,7 @@ Vec3<T> faceResidualT(const Vec3<T>& xi, const Vec3<T>& xj, const Vec3<T>& xk, d
   const Vec3<T> a = xj - xi, b = xk - xi;
   const Vec3<T> N = a.cross(b);
   const T nn = N.squaredNorm();
-  const T alpha = (a.squaredNorm() + wi - wj) / 2.0;
-  const T gamma = (b.squaredNorm() + wi - wk) / 2.0;
-  const Vec3<T> c = (alpha * b.cross(N) + gamma * N.cross(a)) / nn;  // relative to x_i
+  const Vec3<T> c = weightedCircumcenterOffset(a, b, N, nn, wi, wj, wk);  // relative to x_i
   Vec3<T> p;
   if (center == TriangleCenter::Incenter) {
     const T la = (xk - xj).norm(), lb = b.norm(), lc = a.norm();
@@ -152,13 +150,7 @@ IncircleEnergy::IncircleEnergy(const MeshTopology& topology, TriangleCenter cent
 
 Eigen::VectorXd IncircleEnergy::faceWeights(const Eigen::MatrixX3d& X) const {
   if (weighting_ != TriangleWeighting::CurrentArea) return beta_;
-  const auto& F = topo_.faces;
-  Eigen::VectorXd b(F.rows());
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d xi = X.row(F(f, 0)), xj = X.row(F(f, 1)), xk = X.row(F(f, 2));
-    b[f] = 0.5 * (xj - xi).cross(xk - xi).norm();
-  }
-  return b;
+  return faceAreas(X, topo_.faces);
 }
 
 double IncircleEnergy::value(const Eigen::MatrixX3d& X, const Eigen::VectorXd& w) const {
@@ -244,8 +236,7 @@ Eigen::MatrixX3d IncircleEnergy::dualVertices(const Eigen::MatrixX3d& X, const E
     const int i = F(f, 0), j = F(f, 1), k = F(f, 2);
     const Eigen::Vector3d xi = X.row(i), a = X.row(j).transpose() - xi, b = X.row(k).transpose() - xi;
     const Eigen::Vector3d N = a.cross(b);
-    const double alpha = (a.squaredNorm() + w[i] - w[j]) / 2, gamma = (b.squaredNorm() + w[i] - w[k]) / 2;
-    C.row(f) = xi + (alpha * b.cross(N) + gamma * N.cross(a)) / N.squaredNorm();
+    C.row(f) = xi + weightedCircumcenterOffset(a, b, N, N.squaredNorm(), w[i], w[j], w[k]);
   }
   return C;
 }
@@ -328,8 +319,7 @@ Eigen::VectorXd OptimalWeights::solve(const Eigen::MatrixX3d& X) {
     const Eigen::Vector3d N = a.cross(bb);
     const double nn = N.squaredNorm();
     if (!(nn > 0)) throw Error("degenerate triangle " + std::to_string(f) + " in the weight solve of the packing");
-    const double alpha = a.squaredNorm() / 2, gamma = bb.squaredNorm() / 2;
-    const Eigen::Vector3d circ = x[0] + (alpha * bb.cross(N) + gamma * N.cross(a)) / nn;
+    const Eigen::Vector3d circ = x[0] + weightedCircumcenterOffset(a, bb, N, nn, 0.0, 0.0, 0.0);  // w = 0
     const Eigen::Vector3d g = circ - P.row(f).transpose();
     Eigen::Vector3d gp[3];
     basisGradients(x, gp);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
@@ -24,6 +25,20 @@ using SegmentTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_segment_prim
 
 K::Point_3 toPoint(const Eigen::Vector3d& p) { return {p[0], p[1], p[2]}; }
 Eigen::Vector3d toVector(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+
+// The closest point to p on the primitives of `tree` (built over `items`), the index of its
+// primitive in `items`, and its distance from p.
+struct Closest {
+  Eigen::Vector3d point;
+  int index;
+  double distance;
+};
+template <class Tree, class Items>
+Closest closest(const Tree& tree, const Items& items, const Eigen::Vector3d& p) {
+  const auto r = tree.closest_point_and_primitive(toPoint(p));
+  const Eigen::Vector3d point = toVector(r.first);
+  return {point, static_cast<int>(r.second - items.cbegin()), (point - p).norm()};
+}
 }  // namespace
 
 struct SurfaceProjector::Impl {
@@ -54,7 +69,7 @@ SurfaceProjector::SurfaceProjector(const TriMesh& reference) : impl_(std::make_u
     int c = 0;
     for (auto v : reference.fv_range(f)) p[c++] = toEigen(reference.point(v));
     m.triangles.emplace_back(toPoint(p[0]), toPoint(p[1]), toPoint(p[2]));
-    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const Eigen::Vector3d n = triangleNormal(p[0], p[1], p[2]);
     m.normals.push_back(n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero());
   }
   for (auto e : reference.edges()) {
@@ -79,13 +94,8 @@ SurfaceProjector::SurfaceProjector(SurfaceProjector&&) noexcept = default;
 SurfaceProjector& SurfaceProjector::operator=(SurfaceProjector&&) noexcept = default;
 
 SurfaceProjector::SurfaceHit SurfaceProjector::closestPoint(const Eigen::Vector3d& p) const {
-  const auto r = impl_->tree.closest_point_and_primitive(toPoint(p));
-  SurfaceHit hit;
-  hit.point = toVector(r.first);
-  hit.face = static_cast<int>(r.second - impl_->triangles.cbegin());
-  hit.normal = impl_->normals[hit.face];
-  hit.distance = (hit.point - p).norm();
-  return hit;
+  const Closest c = closest(impl_->tree, impl_->triangles, p);
+  return SurfaceHit{c.point, impl_->normals[c.index], c.index, c.distance};
 }
 
 bool SurfaceProjector::hasBoundary() const { return !impl_->segments.empty(); }
@@ -93,13 +103,8 @@ bool SurfaceProjector::hasBoundary() const { return !impl_->segments.empty(); }
 SurfaceProjector::CurveHit SurfaceProjector::closestBoundaryPoint(const Eigen::Vector3d& p) const {
   if (impl_->segments.empty())
     throw Error("the reference surface has no boundary, so boundary vertices cannot slide on it; give a reference with the same boundary");
-  const auto r = impl_->segment_tree.closest_point_and_primitive(toPoint(p));
-  CurveHit hit;
-  hit.point = toVector(r.first);
-  hit.segment = static_cast<int>(r.second - impl_->segments.cbegin());
-  hit.tangent = impl_->tangents[hit.segment];
-  hit.distance = (hit.point - p).norm();
-  return hit;
+  const Closest c = closest(impl_->segment_tree, impl_->segments, p);
+  return CurveHit{c.point, impl_->tangents[c.index], c.index, c.distance};
 }
 
 double SurfaceProjector::boundingBoxDiagonal() const { return impl_->diagonal; }

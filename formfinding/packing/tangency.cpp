@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "formfinding/mesh/mesh_geometry.h"
+
 namespace ff {
 
 TangencyMeasure measureTangency(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
@@ -54,7 +56,7 @@ Incircles faceIncircles(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d A = X.row(F(f, 0)), B = X.row(F(f, 1)), C = X.row(F(f, 2));
     const double a = (B - C).norm(), b = (C - A).norm(), c = (A - B).norm(), s = a + b + c;
-    const Eigen::Vector3d n = (B - A).cross(C - A);
+    const Eigen::Vector3d n = triangleNormal(A, B, C);
     if (!(s > 0) || !(n.norm() > 0) || !std::isfinite(n.norm() / s)) {
       circles.centre.row(f) = ((A + B + C) / 3).transpose();
       circles.radius[f] = 0;

@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 
+#include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/packing/incircle_energy.h"
+#include "formfinding/packing/weighted_circumcenter.h"
 
 namespace ff {
 
@@ -13,8 +15,7 @@ int countOffCenteredFaces(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, 
     const Eigen::Vector3d xi = X.row(i), a = X.row(j).transpose() - xi, b = X.row(k).transpose() - xi;
     const Eigen::Vector3d N = a.cross(b);
     const double nn = N.squaredNorm();
-    const double alpha = (a.squaredNorm() + w[i] - w[j]) / 2, gamma = (b.squaredNorm() + w[i] - w[k]) / 2;
-    const Eigen::Vector3d u = (alpha * b.cross(N) + gamma * N.cross(a)) / nn;  // c - x_i, in the plane
+    const Eigen::Vector3d u = weightedCircumcenterOffset(a, b, N, nn, w[i], w[j], w[k]);  // c - x_i, in the plane
     // u = lj a + lk b: u x b = lj N and a x u = lk N.
     const double lj = u.cross(b).dot(N) / nn;
     const double lk = a.cross(u).dot(N) / nn;
@@ -38,13 +39,7 @@ WellCenteringResult wellCenterMesh(const TriMesh& mesh, const TriMesh& reference
     const MeshTopology topo = MeshTopology::fromMesh(mesh);
     Eigen::VectorXd beta;
     if (options.weighting == TriangleWeighting::Uniform) beta = Eigen::VectorXd::Ones(1);
-    if (options.weighting == TriangleWeighting::Fixed) {
-      beta.resize(F.rows());
-      for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        const Eigen::Vector3d p = X0.row(F(f, 0)), q = X0.row(F(f, 1)), s = X0.row(F(f, 2));
-        beta[f] = 0.5 * (q - p).cross(s - p).norm();
-      }
-    }
+    if (options.weighting == TriangleWeighting::Fixed) beta = faceAreas(X0, F);
     const IncircleEnergy energy(topo, TriangleCenter::Barycenter, options.weighting, beta);
     OptimalWeights solver(energy);
     r.outside_weights_only = countOffCenteredFaces(X0, F, solver.solve(X0));

@@ -2,8 +2,6 @@
 
 #include <png.h>
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <csetjmp>
@@ -16,6 +14,7 @@
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
 #include "formfinding/base/format_number.h"
+#include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
@@ -255,7 +254,7 @@ Eigen::VectorXd uniformVertexLoads(const TriMesh& plan, double q) {
       const auto& x = plan.point(v);
       p[k++] = {x[0], x[1], 0.0};
     }
-    const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    const double area = triangleArea(p[0], p[1], p[2]);
     for (int c = 0; c < 3; ++c) shares[ids[c]] += area / 3.0;
   }
   Eigen::VectorXd loads = q * shares;

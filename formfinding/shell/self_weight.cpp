@@ -1,8 +1,9 @@
 #include "formfinding/shell/self_weight.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+
+#include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
@@ -12,7 +13,7 @@ Eigen::VectorXd selfWeightLoads(const Eigen::MatrixX3d& X, const Eigen::MatrixX3
   const double wpa = sw.density * sw.thickness;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
-    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const double area = triangleArea(a, b, c);
     for (int k = 0; k < 3; ++k) loads[F(f, k)] += wpa * area / 3;
   }
   return loads;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "formfinding/base/error.h"
+#include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/tension_rule.h"
 
@@ -43,7 +44,7 @@ double meanEdgeLength(const TriMesh& mesh) {
 }
 
 double orient(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r, const Eigen::Vector3d& n) {
-  return (q - p).cross(r - p).dot(n);
+  return triangleNormal(p, q, r).dot(n);
 }
 
 // A flip of interior edge e is valid when the quad a c b d is strictly convex (both new triangles
@@ -55,8 +56,7 @@ bool flipIsValid(const TriMesh& mesh, OpenMesh::EdgeHandle e) {
   const Eigen::Vector3d b = toEigen(mesh.point(mesh.to_vertex_handle(h0)));
   const Eigen::Vector3d c = toEigen(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h0))));
   const Eigen::Vector3d d = toEigen(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h1))));
-  Eigen::Vector3d n = (b - a).cross(c - a);  // face a b c is counter-clockwise about n
-  n.normalize();
+  const Eigen::Vector3d n = unitTriangleNormal(a, b, c);  // face a b c is counter-clockwise about n
   // New faces: c d b... orientation of (d, c, a)? Faces after flip: (c, a, d) and (d, b, c).
   const double scale = (c - d).squaredNorm() + (a - b).squaredNorm();
   const double o1 = orient(c, a, d, n), o2 = orient(d, b, c, n);

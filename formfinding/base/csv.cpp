@@ -167,7 +167,7 @@ Eigen::VectorXd readVertexValues(const std::string& path, const std::string& val
 
 void CsvWriter::row(const std::vector<std::string>& fields) {
   for (size_t k = 0; k < fields.size(); ++k) {
-    if (k) buffer_ += ',';
+    if (k) buffer_ += separator_;
     buffer_ += fields[k];
   }
   endRow();

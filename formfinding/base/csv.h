@@ -50,13 +50,14 @@ std::string formatDouble(double value);
 
 // Writes CSV rows to a stream, buffered (the stream gets the text every few MiB, at flush() and at
 // destruction; check the stream's state after flush()). One row is one line ending in '\n', fields
-// joined by ','. A field is an integer (decimal), a floating-point number (as printf's "%.17g",
+// joined by the separator: ',' for CSV, ' ' for whitespace-separated text such as OBJ's "v x y z"
+// lines. A field is an integer (decimal), a floating-point number (as printf's "%.17g",
 // locale-independent: reads back bitwise-equal; non-finite values as printf prints them: "nan",
 // "-nan", "inf", "-inf") or text, written as given: quote text that may hold ',', '"' or a line
 // break with csvQuoted() first.
 class CsvWriter {
  public:
-  explicit CsvWriter(std::ostream& out) : out_(out) {}
+  explicit CsvWriter(std::ostream& out, char separator = ',') : out_(out), separator_(separator) {}
   ~CsvWriter() { flush(); }
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
@@ -72,7 +73,7 @@ class CsvWriter {
 
  private:
   void separate(bool& first) {
-    if (!first) buffer_ += ',';
+    if (!first) buffer_ += separator_;
     first = false;
   }
   template <typename T>
@@ -91,6 +92,7 @@ class CsvWriter {
   void endRow();
 
   std::ostream& out_;
+  char separator_;
   std::string buffer_;
 };
 

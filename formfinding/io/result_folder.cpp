@@ -1,43 +1,17 @@
 #include "formfinding/io/result_folder.h"
 
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <functional>
-#include <utility>
-#include <vector>
+#include <string>
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/atomic_file_set.h"
+#include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
 
 namespace ff {
 
 namespace {
-
-// Appends printf-formatted text to a buffer (fast for millions of rows).
-class Buffer {
- public:
-  template <typename... Args>
-  void add(const char* fmt, Args... args) {
-    char tmp[512];
-    const int n = std::snprintf(tmp, sizeof tmp, fmt, args...);
-    if (n > 0) data_.append(tmp, static_cast<size_t>(std::min<int>(n, sizeof tmp - 1)));
-    if (data_.size() > (1u << 22)) flush();
-  }
-  void attach(std::ostream& os) { os_ = &os; }
-  void flush() {
-    if (os_) os_->write(data_.data(), static_cast<std::streamsize>(data_.size()));
-    data_.clear();
-  }
-
- private:
-  std::string data_;
-  std::ostream* os_ = nullptr;
-};
 
 std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
 
@@ -93,37 +67,31 @@ void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfS
     files.write(join(dir, name), [&](const std::string& staging) { writeFileAtomically(staging, write); });
   };
   stage("shell.obj", [&](std::ostream& os) {
-    Buffer b;
-    b.attach(os);
-    b.add("# self-supporting shell (formfind solve): %d vertices, %d faces\n", nv, static_cast<int>(r.faces.rows()));
+    CsvWriter obj(os, ' ');
+    obj.row("# self-supporting shell (formfind solve): " + std::to_string(nv) + " vertices, " +
+            std::to_string(r.faces.rows()) + " faces");
     for (auto v : r.shell.vertices()) {
       const auto& p = r.shell.point(v);
-      b.add("v %.17g %.17g %.17g\n", p[0], p[1], p[2]);
+      obj.row("v", p[0], p[1], p[2]);
     }
-    for (int f = 0; f < r.faces.rows(); ++f) b.add("f %d %d %d\n", r.faces(f, 0) + 1, r.faces(f, 1) + 1, r.faces(f, 2) + 1);
-    b.flush();
+    for (int f = 0; f < r.faces.rows(); ++f) obj.row("f", r.faces(f, 0) + 1, r.faces(f, 1) + 1, r.faces(f, 2) + 1);
   });
   stage("vertices.csv", [&](std::ostream& os) {
-    Buffer b;
-    b.attach(os);
-    b.add("id,x,y,z,weight,load,dual_area,target_dual_area,support,reaction_x,reaction_y,reaction_z\n");
+    CsvWriter csv(os);
+    csv.row("id", "x", "y", "z", "weight", "load", "dual_area", "target_dual_area", "support", "reaction_x",
+            "reaction_y", "reaction_z");
     for (auto v : r.shell.vertices()) {
       const int i = v.idx();
       const auto& p = r.shell.point(v);
-      b.add("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g\n", i, p[0], p[1], p[2], r.weights[i],
-            r.loads[i], r.dual_areas[i], r.targets[i], r.support[i] ? 1 : 0, r.reactions(i, 0), r.reactions(i, 1),
-            r.reactions(i, 2));
+      csv.row(i, p[0], p[1], p[2], r.weights[i], r.loads[i], r.dual_areas[i], r.targets[i], r.support[i] ? 1 : 0,
+              r.reactions(i, 0), r.reactions(i, 1), r.reactions(i, 2));
     }
-    b.flush();
   });
   stage("edges.csv", [&](std::ostream& os) {
-    Buffer b;
-    b.attach(os);
-    b.add("i,j,dual_length,star,force_density,axial_force\n");
+    CsvWriter csv(os);
+    csv.row("i", "j", "dual_length", "star", "force_density", "axial_force");
     for (int e = 0; e < r.edges.rows(); ++e)
-      b.add("%d,%d,%.17g,%.17g,%.17g,%.17g\n", r.edges(e, 0), r.edges(e, 1), r.dual_lengths[e], r.stars[e],
-            r.force_densities[e], r.axial_forces[e]);
-    b.flush();
+      csv.row(r.edges(e, 0), r.edges(e, 1), r.dual_lengths[e], r.stars[e], r.force_densities[e], r.axial_forces[e]);
   });
   stage("report.json", [&](std::ostream& os) { os << solveReport(r).dump(2) << "\n"; });
 }

@@ -202,6 +202,18 @@ TEST(CsvWriter, FlushesLargeTablesAndAtTheEnd) {
   EXPECT_EQ(text.substr(text.size() - last.size()), last);
 }
 
+TEST(CsvWriter, OtherSeparatorsJoinTheFields) {
+  std::ostringstream out;
+  {
+    ff::CsvWriter obj(out, ' ');
+    obj.row("# 2 vertices");
+    obj.row("v", 0.1, -2.0, 3);
+    obj.row("f", 1, 2, 3);
+    obj.row(std::vector<std::string>{"a", "b"});
+  }
+  EXPECT_EQ(out.str(), "# 2 vertices\nv 0.10000000000000001 -2 3\nf 1 2 3\na b\n");
+}
+
 TEST(CsvWriter, RowsOfTextAndRfc4180Quoting) {
   EXPECT_EQ(ff::csvQuoted("plain"), "plain");
   EXPECT_EQ(ff::csvQuoted("a,b"), "\"a,b\"");

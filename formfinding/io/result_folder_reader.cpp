@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <string>
 #include <vector>
 
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/json_file.h"
 #include "formfinding/mesh/mesh_io.h"
 
 namespace ff {
@@ -129,12 +130,10 @@ void readSpheres(const std::string& path, ResultFolder& r) {
 }
 
 void readReport(const std::string& path, ResultFolder& r) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read " + path + "; " + kRerun);
   try {
-    in >> r.report;
-  } catch (const nlohmann::json::exception&) {
-    throw Error(path + " is not valid JSON (an interrupted write?); " + kRerun);
+    r.report = readJsonFile(path, "report");
+  } catch (const Error& e) {  // unreadable, or not JSON (an interrupted write?)
+    throw Error(std::string(e.what()) + "; " + kRerun);
   }
   if (!r.report.is_object()) throw Error(path + " is not a JSON object; " + kRerun);
   if (r.report.contains("converged")) {

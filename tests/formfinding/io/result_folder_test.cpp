@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "formfinding/io/result_folder.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/self_supporting.h"
 #include "support/fixtures.h"
+#include "support/test_files.h"
 
 namespace {
 
@@ -58,6 +61,49 @@ TEST(ResultFolder, ReadsBackAsTheResultItWasWrittenFrom) {
     EXPECT_EQ(f.report["tension_edges"], r.tension_edges) << name;
   }
   fs::remove_all(dir);
+}
+
+// shell.obj starts with the comment line, then one "v x y z" per vertex (%.17g) and one 1-based
+// "f i j k" per face; the CSVs have their headers.
+TEST(ResultFolder, WritesObjAndCsvLines) {
+  const std::string dir = fftest::freshTestDir("ff_result_folder_lines");
+  const ff::SelfSupportingResult r =
+      ff::solveSelfSupporting(problemOn(fftest::obtuseWithHole(), ff::CompressionMethod::Newton));
+  ff::writeResultFolder(dir, r);
+  std::ifstream obj(dir + "/shell.obj");
+  std::string line;
+  std::getline(obj, line);
+  EXPECT_EQ(line, "# self-supporting shell (formfind solve): " + std::to_string(r.heights.size()) + " vertices, " +
+                      std::to_string(r.faces.rows()) + " faces");
+  std::getline(obj, line);
+  const auto& p = r.shell.point(r.shell.vertex_handle(0));
+  char expected[128];
+  std::snprintf(expected, sizeof expected, "v %.17g %.17g %.17g", p[0], p[1], p[2]);
+  EXPECT_EQ(line, expected);
+  for (size_t v = 1; v < r.shell.n_vertices(); ++v) std::getline(obj, line);
+  std::getline(obj, line);
+  std::snprintf(expected, sizeof expected, "f %d %d %d", r.faces(0, 0) + 1, r.faces(0, 1) + 1, r.faces(0, 2) + 1);
+  EXPECT_EQ(line, expected);
+  std::ifstream vertices(dir + "/vertices.csv"), edges(dir + "/edges.csv");
+  std::getline(vertices, line);
+  EXPECT_EQ(line, "id,x,y,z,weight,load,dual_area,target_dual_area,support,reaction_x,reaction_y,reaction_z");
+  std::getline(edges, line);
+  EXPECT_EQ(line, "i,j,dual_length,star,force_density,axial_force");
+  std::filesystem::remove_all(dir);
+}
+
+// A report.json that is not JSON (an interrupted write) or not an object is named, with what to do.
+TEST(ResultFolder, BrokenReportIsNamed) {
+  const std::string dir = fftest::freshTestDir("ff_result_folder_report");
+  ff::writeResultFolder(dir, ff::solveSelfSupporting(problemOn(fftest::obtuseWithHole(), ff::CompressionMethod::Newton)));
+  fftest::writeTestFile(dir, "report.json", "{\"converged\": tr");
+  fftest::expectError([&] { ff::readResultFolder(dir); },
+                      {dir + "/report.json is not valid JSON", "line 1", "run formfind solve again"});
+  fftest::writeTestFile(dir, "report.json", "[1, 2]");
+  fftest::expectError([&] { ff::readResultFolder(dir); }, {"report.json is not a JSON object", "run formfind solve again"});
+  fftest::writeTestFile(dir, "report.json", "{\"converged\": 1}");
+  fftest::expectError([&] { ff::readResultFolder(dir); }, {"\"converged\" is not true/false"});
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 //   CurrentArea: beta_f = a_f(x), Eq. 29 as printed (its x-gradient includes d a_f / d x);
 //   Fixed:       beta_f given per face, constant in x (e.g. the initial areas);
 //   Uniform:     beta_f = one given constant.
-// A prototype measured that CurrentArea collapses triangles on bad meshes; Fixed and Uniform do not.
+// (How the three pack from bad starts: bench/README.md, "Robustness".)
 //
 // Weights: for fixed x, S is a convex quadratic in w minimised by one Poisson solve (Eq. 28 with
 // the chosen centre): M w = 2 b, M = sum_f beta_f grad(psi)^T grad(psi) (the cotan Laplacian

@@ -8,14 +8,14 @@
 //   re-solved at every evaluation, and the x-gradient of E is dS_i/dx at w* (envelope theorem);
 //   WeightUpdate::Alternate is the paper's alternation (w fixed during each position round).
 //   Triangle weighting (TriangleWeighting): Fixed (initial areas, default), Uniform, or
-//   CurrentArea (Eq. 29 as printed; from bad starts it folds or stalls more often: 9/20 packed
-//   on the jitter-0.3 cap against 20/20 for Fixed/Uniform, bench/README.md).
+//   CurrentArea (Eq. 29 as printed). How often each packs from bad starts: bench/README.md,
+//   "Robustness".
 // Method Schiftner: minimise sum over interior edges ij (faces ijk, jim) of
 //   (l_im + l_jk - l_mj - l_ki)^2, the tangential-quad condition of touching incircles.
 //
 // Position step (InnerSolver): Levenberg-Marquardt on the residual form over tangential coordinates
-// and weights jointly (default; at 1e4 vertices 7 evaluations against 2934 for L-BFGS), or L-BFGS
-// (LBFGSpp) on E(u) as the paper does.
+// and weights jointly (default), or L-BFGS (LBFGSpp) on E(u) as the paper does (their evaluation
+// counts and times: bench/README.md, "Time against size").
 //
 // Shape retention (both methods): vertices move in the tangent plane of their closest reference
 // face (interior), along the tangent of their closest reference boundary segment (boundary), or
@@ -23,13 +23,12 @@
 // AABB trees). L-BFGS: each outer iteration linearises at the current vertices, minimises over
 // those tangential coordinates, then projects. Gauss-Newton: every trial step is projected and
 // its residual evaluated on the reference, and an accepted step re-linearises where the vertices
-// landed, so a round converges to a packing on the reference itself (bench/README.md: the bad
-// 1e5-vertex cap packs in 1 outer iteration, 10 Levenberg-Marquardt steps). Its J^T J is
-// assembled into a fixed pattern, analysed by CHOLMOD once per run, factorised per step (the last
-// factor preconditions CG instead after a step that cut the residual 1e4-fold). Evaluations that
-// fold a triangle (normal turned by more than 90 degrees within the round, L-BFGS, or within the
-// step, Gauss-Newton, which also keeps faces oriented like the reference at their corners) or make
-// one degenerate return +inf / are rejected.
+// landed, so a round converges to a packing on the reference itself. Its J^T J is assembled into a
+// fixed pattern, analysed by CHOLMOD once per run, factorised per step (the last factor
+// preconditions CG instead after a step that cut the residual 1e4-fold: solver/levenberg_marquardt.h).
+// Evaluations that fold a triangle (normal turned by more than 90 degrees within the round, L-BFGS,
+// or within the step, Gauss-Newton, which also keeps faces oriented like the reference at their
+// corners) or make one degenerate return +inf / are rejected.
 // Outer iterations stop when tangency_max <= tolerance (tangency.h), on stall, or at the limit.
 //
 // Success (converged = true) requires tangency_max <= tolerance, no folded face (orientation

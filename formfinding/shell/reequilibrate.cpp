@@ -142,54 +142,80 @@ void recordShell(const SelfSupportingResult& shell, const Eigen::MatrixX3i& F, R
   r.stress_scale = shell.stress_scale;
 }
 
+// Ends a round at its packing: `packed` becomes the result's packing, the round is recorded and
+// `failure` says why the loop stops there.
+void endRound(ReequilibrateResult& out, const ReequilibrateRound& r, const RoundProgress& progress,
+              PackingResult& packed, std::string& failure, std::string why) {
+  failure = std::move(why);
+  out.packing = std::move(packed);
+  pushRound(out, r, progress);
+}
+
+// The plan of round k's packing: the packed x, y at the plan's height plan_z, and the packed
+// (= current shell's) faces.
+struct PackedPlan {
+  Eigen::MatrixX3d X;
+  Eigen::MatrixX3i F;
+};
+
+// Round k's packed plan, or nothing when the packing is unusable (folded or sliver faces) or its
+// plan folds over itself: then the round is ended (endRound) saying so.
+std::optional<PackedPlan> usablePackedPlan(PackingResult& packed, int k, double plan_z, double sliver_angle_deg,
+                                           ReequilibrateResult& out, ReequilibrateRound& r,
+                                           const RoundProgress& progress, std::string& failure) {
+  if (packed.folded_faces > 0 || packed.min_angle_deg < sliver_angle_deg) {
+    endRound(out, r, progress, packed, failure, unusablePacking(k, packed));
+    return std::nullopt;
+  }
+  PackedPlan plan{vertexMatrix(packed.mesh), faceMatrix(packed.mesh)};
+  plan.X.col(2).setConstant(plan_z);
+  const int plan_folds = foldedPlanFaces(plan.X, plan.F);
+  if (plan_folds > 0) {
+    r.folded_faces = plan_folds;
+    endRound(out, r, progress, packed, failure, foldedPlan(k, plan_folds));
+    return std::nullopt;
+  }
+  return plan;
+}
+
+// The loads on `plan` (loads_on_plan), one per vertex; throws ff::Error when the function
+// returns another number.
+Eigen::VectorXd loadsOn(const LoadsOnPlan& loads_on_plan, const TriMesh& plan) {
+  Eigen::VectorXd loads = loads_on_plan(plan);
+  if (loads.size() != static_cast<Eigen::Index>(plan.n_vertices()))
+    throw Error("packAndReequilibrate: the load function returned " + std::to_string(loads.size()) + " loads for " +
+                std::to_string(plan.n_vertices()) + " vertices");
+  return loads;
+}
+
 // Method capacity: round k packs S_k and re-solves capacity weights + heights on the packed plan.
 void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
                   const RoundProgress& progress, double plan_z, ReequilibrateResult& out, std::string& failure) {
   for (int k = 1; k <= options.rounds; ++k) {
     ReequilibrateRound r;
     PackingResult packed = packRound(out.shell, options.packing, k, r);
-    if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
-      failure = unusablePacking(k, packed);
-      out.packing = std::move(packed);
-      pushRound(out, r, progress);
-      break;
-    }
-    // The packed plan: packed x, y; the plan's z; the packed (= current shell's) faces.
-    Eigen::MatrixX3d X = vertexMatrix(packed.mesh);
-    X.col(2).setConstant(plan_z);
-    const Eigen::MatrixX3i F = faceMatrix(packed.mesh);
-    const int plan_folds = foldedPlanFaces(X, F);
-    if (plan_folds > 0) {
-      failure = foldedPlan(k, plan_folds);
-      out.packing = std::move(packed);
-      r.folded_faces = plan_folds;
-      pushRound(out, r, progress);
-      break;
-    }
+    const std::optional<PackedPlan> plan =
+        usablePackedPlan(packed, k, plan_z, options.packing.sliver_angle_deg, out, r, progress, failure);
+    if (!plan) break;
     ShellProblem next = problem;
-    next.plan = buildMesh(X, F);
-    next.loads = loads_on_plan(next.plan);
-    if (next.loads.size() != static_cast<Eigen::Index>(next.plan.n_vertices()))
-      throw Error("packAndReequilibrate: the load function returned " + std::to_string(next.loads.size()) +
-                  " loads for " + std::to_string(next.plan.n_vertices()) + " vertices");
+    next.plan = buildMesh(plan->X, plan->F);
+    next.loads = loadsOn(loads_on_plan, next.plan);
     const auto t_solve = Clock::now();
     SelfSupportingResult solved;
     try {
       solved = solveSelfSupporting(next, options.solve);
     } catch (const Error& e) {
-      failure = "round " + std::to_string(k) + ": the re-solve on the packed plan failed: " + e.what() +
-                "; kept the shell of the previous round";
-      out.packing = std::move(packed);
-      pushRound(out, r, progress);
+      endRound(out, r, progress, packed, failure,
+               "round " + std::to_string(k) + ": the re-solve on the packed plan failed: " + e.what() +
+                   "; kept the shell of the previous round");
       break;
     }
     r.solve_seconds = since(t_solve);
     if (!solved.converged) {  // its best iterate is no shell to pack again
-      failure = "round " + std::to_string(k) + ": the re-solve on the packed plan did not converge (" + solved.message +
-                "); kept the shell of the previous round";
       r.solve_converged = false;
-      out.packing = std::move(packed);
-      pushRound(out, r, progress);
+      endRound(out, r, progress, packed, failure,
+               "round " + std::to_string(k) + ": the re-solve on the packed plan did not converge (" + solved.message +
+                   "); kept the shell of the previous round");
       break;
     }
     recordShell(solved, faceMatrix(solved.shell), r);
@@ -216,30 +242,13 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
       pushRound(out, r, progress);
       return;
     }
-    if (packed.folded_faces > 0 || packed.min_angle_deg < options.packing.sliver_angle_deg) {
-      failure = unusablePacking(k, packed);
-      out.packing = std::move(packed);
-      pushRound(out, r, progress);
-      return;
-    }
-    Eigen::MatrixX3d X = vertexMatrix(packed.mesh);
-    const Eigen::MatrixX3i F = faceMatrix(packed.mesh);
-    Eigen::MatrixX3d XP = X;
-    XP.col(2).setConstant(plan_z);
-    const int plan_folds = foldedPlanFaces(XP, F);
-    if (plan_folds > 0) {
-      failure = foldedPlan(k, plan_folds);
-      out.packing = std::move(packed);
-      r.folded_faces = plan_folds;
-      pushRound(out, r, progress);
-      return;
-    }
-    const TriMesh plan = buildMesh(XP, F);
-    const TriMesh shell = buildMesh(X, F);  // the packed shell with the plan's edge order
-    Eigen::VectorXd loads = loads_on_plan(plan);
-    if (loads.size() != static_cast<Eigen::Index>(plan.n_vertices()))
-      throw Error("packAndReequilibrate: the load function returned " + std::to_string(loads.size()) + " loads for " +
-                  std::to_string(plan.n_vertices()) + " vertices");
+    const std::optional<PackedPlan> packed_plan =
+        usablePackedPlan(packed, k, plan_z, options.packing.sliver_angle_deg, out, r, progress, failure);
+    if (!packed_plan) return;
+    const Eigen::MatrixX3i& F = packed_plan->F;
+    const TriMesh plan = buildMesh(packed_plan->X, F);
+    const TriMesh shell = buildMesh(vertexMatrix(packed.mesh), F);  // the packed shell with the plan's edge order
+    Eigen::VectorXd loads = loadsOn(loads_on_plan, plan);
     loads += selfWeightLoads(vertexMatrix(shell), faceMatrix(shell), problem.self_weight);
     const std::vector<bool> support = out.shell.support;
     const auto t_solve = Clock::now();
@@ -249,9 +258,8 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     try {
       eq = solveShellEquilibriumWeights(shell, support, loads, out.shell.stress_scale, eo);
     } catch (const Error& e) {
-      failure = round_name + ": no weights balance the packed shell: " + e.what() + "; kept the shell of the previous round";
-      out.packing = std::move(packed);
-      pushRound(out, r, progress);
+      endRound(out, r, progress, packed, failure,
+               round_name + ": no weights balance the packed shell: " + e.what() + "; kept the shell of the previous round");
       return;
     }
     r.weights_solver = eq.solver;

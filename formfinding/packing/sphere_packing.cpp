@@ -1,13 +1,13 @@
 #include "formfinding/packing/sphere_packing.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/packing/face_orientation.h"
 #include "formfinding/packing/normal_equations_assembly.h"
@@ -56,8 +56,6 @@ double minimumAngleDeg(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) { r
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // A normalised energy (see PackingResult::energy) this small is zero to rounding.
 constexpr double kZeroEnergy = 1e-24;
 
@@ -102,7 +100,7 @@ class Packer {
   PackingResult run();
 
  private:
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  double elapsed() const { return watch_.seconds(); }
   void setUpGaussNewton();
   void beginRound();
   InnerRound lbfgsRound(int outer);
@@ -116,7 +114,7 @@ class Packer {
   const TriMesh& mesh_;
   const PackingOptions& o_;
   const PackingProgress& progress_;
-  const Clock::time_point t0_;
+  const Stopwatch watch_;
   Eigen::MatrixX3d X_;
   const MeshTopology topo_;
   const Eigen::MatrixX3i& F_;
@@ -152,7 +150,6 @@ Packer::Packer(const TriMesh& mesh, const TriMesh& reference, const PackingOptio
     : mesh_(mesh),
       o_(options),
       progress_(progress),
-      t0_(Clock::now()),
       X_(checkedPositions(mesh)),
       topo_(MeshTopology::fromMesh(mesh)),
       F_(topo_.faces),

@@ -1,6 +1,5 @@
 #include "formfinding/shell/reequilibrate.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,6 +7,7 @@
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/shell/height_lift.h"
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/self_weight.h"
@@ -19,9 +19,6 @@
 namespace ff {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // An optional Ipopt status as text ("" when Ipopt did not run).
 const char* statusText(const std::optional<IpoptStatus>& status) { return status ? toString(*status) : ""; }
@@ -98,9 +95,9 @@ void pushRound(ReequilibrateResult& out, const ReequilibrateRound& r, const Roun
 // Round k's packing of `shell`, its figures recorded in r.
 PackingResult packRound(const SelfSupportingResult& shell, const PackingOptions& options, int k, ReequilibrateRound& r) {
   r.round = k;
-  const auto t_pack = Clock::now();
+  const Stopwatch pack_watch;
   PackingResult packed = packSolvedShell(shell, options);
-  r.pack_seconds = since(t_pack);
+  r.pack_seconds = pack_watch.seconds();
   r.pack_tangency_max = packed.tangency_max;
   r.pack_tangency_rms = packed.tangency_rms;
   r.pack_hausdorff = packed.hausdorff;
@@ -200,7 +197,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
     ShellProblem next = problem;
     next.plan = buildMesh(plan->X, plan->F);
     next.loads = loadsOn(loads_on_plan, next.plan);
-    const auto t_solve = Clock::now();
+    const Stopwatch solve_watch;
     SelfSupportingResult solved;
     try {
       solved = solveSelfSupporting(next, options.solve);
@@ -210,7 +207,7 @@ void capacityLoop(const ShellProblem& problem, const LoadsOnPlan& loads_on_plan,
                    "; kept the shell of the previous round");
       break;
     }
-    r.solve_seconds = since(t_solve);
+    r.solve_seconds = solve_watch.seconds();
     if (!solved.converged) {  // its best iterate is no shell to pack again
       r.solve_converged = false;
       endRound(out, r, progress, packed, failure,
@@ -251,7 +248,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     Eigen::VectorXd loads = loadsOn(loads_on_plan, plan);
     loads += selfWeightLoads(vertexMatrix(shell), faceMatrix(shell), problem.self_weight);
     const std::vector<bool> support = out.shell.support;
-    const auto t_solve = Clock::now();
+    const Stopwatch solve_watch;
     ShellEquilibriumWeights eq;
     ShellEquilibriumOptions eo = options.equilibrium;
     eo.enforce_compression = false;  // the exact weights first (the square system)
@@ -277,7 +274,7 @@ void equilibriumWeightsLoop(const ShellProblem& problem, const LoadsOnPlan& load
     // converged = equilibrium here; tension is judged with require_compression in the verdict.
     SelfSupportingResult next = shellResultFromWeights(shell, support, eq.weights, loads, eq.stress_scale, out.shell.H,
                                                        out.shell.method, options.solve, false);
-    r.solve_seconds = since(t_solve);
+    r.solve_seconds = solve_watch.seconds();
     recordShell(next, F, r);
     pushRound(out, r, progress);
     out.shell = std::move(next);
@@ -302,7 +299,7 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
     throw Error("re-equilibrating a packed shell with free edges is not supported yet (" +
                 std::to_string(initial.free_edges.size()) + " free chain(s)): pack it once without \"reequilibrate\", "
                 "or support every boundary vertex");
-  const auto start = Clock::now();
+  const Stopwatch watch;
   ReequilibrateResult out;
   out.shell = initial;
   const double plan_z = problem.plan.n_vertices() ? problem.plan.point(*problem.plan.vertices_begin())[2] : 0.0;
@@ -373,7 +370,7 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
   if (out.shell.tension_edges > 0 && !tension_appeared)
     out.message += "; the final shell has " + std::to_string(out.shell.tension_edges) +
                    " tension edge(s) (negative dual length; method " + toString(out.shell.method) + ")";
-  out.seconds = since(start);
+  out.seconds = watch.seconds();
   return out;
 }
 

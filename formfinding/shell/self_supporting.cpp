@@ -2,12 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/base/format_number.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/height_lift.h"
@@ -34,9 +34,6 @@ void SelfSupportingOptions::validate() const {
 }
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 double freeLoadSum(const Eigen::VectorXd& loads, const std::vector<bool>& support) {
   double s = 0;
@@ -238,7 +235,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
     R.H = H;
     const Eigen::VectorXd targets = capacityTargets(out.loads, support, H);
 
-    const auto t_w = Clock::now();
+    const Stopwatch weights_watch;
     WeightStep step = solveWeights(problem.method, problem.plan, targets, support, closure, out.weights, weight_options, progress);
     std::string failure;
     if (step.failed()) {
@@ -246,13 +243,13 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
       failure = describeWeightFailure(step, {problem.plan, out.loads, support, closure, H, H_auto, weight_options});
       if (outer > 1) failure = "self-weight iteration " + std::to_string(outer) + ": " + failure;
     }
-    R.seconds_weights += since(t_w);
+    R.seconds_weights += weights_watch.seconds();
     if (step.failed() && !step.weights.allFinite())
       throw Error(failureHead(failure) + "; its iterate is not finite, so no shell can be written; check the plan and loads");
     out.weights = step.weights;
     out.mesh = std::move(step.mesh);
 
-    const auto t_h = Clock::now();
+    const Stopwatch heights_watch;
     const WeightedTriangulation wt(out.mesh);
     RiseLift lifted;
     try {
@@ -262,7 +259,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
       throw Error(failureHead(failure) + "; its best iterate cannot be lifted (" + e.what() +
                   "), so no shell can be written");
     }
-    R.seconds_heights += since(t_h);
+    R.seconds_heights += heights_watch.seconds();
     R.stress_scale = lifted.stress_scale;
     R.iterations += step.iterations;
     R.flips = step.flips;
@@ -309,7 +306,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
 
 SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const SelfSupportingOptions& options,
                                          const SolveCallback& progress) {
-  const auto t_start = Clock::now();
+  const Stopwatch total_watch;
   options.validate();
   checkShellProblem(problem);
   const ChainClosure closure = closeFreeChains(problem.plan, problem.support);  // ChainError: cannot close
@@ -347,7 +344,7 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   verdict.max_self_weight_iterations = options.max_self_weight_iterations;
   verdict.equilibrium_tolerance = options.equilibrium_tolerance;
   judgeSelfSupporting(R, verdict);
-  R.seconds_total = since(t_start);
+  R.seconds_total = total_watch.seconds();
   return R;
 }
 

@@ -3,12 +3,12 @@
 #include <Eigen/Geometry>
 #include <Eigen/SparseLU>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/base/format_number.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/tension_rule.h"
@@ -16,9 +16,6 @@
 namespace ff {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The plan of a 3D shell: x, y kept, z = 0, same faces (so the same OpenMesh edge order).
 TriMesh planOf(const TriMesh& shell) {
@@ -254,7 +251,7 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
                                                      const Eigen::VectorXd& loads, double stress_scale,
                                                      const ShellEquilibriumOptions& options) {
   options.validate();
-  const auto start = Clock::now();
+  const Stopwatch watch;
   if (loads.size() != static_cast<Eigen::Index>(shell.n_vertices()))
     throw Error("shell equilibrium: " + std::to_string(loads.size()) + " loads for " +
                 std::to_string(shell.n_vertices()) + " vertices");
@@ -311,7 +308,7 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
                 out.solver.c_str(), out.equilibrium_residual, out.min_dual_length, out.tension_edges, out.stress_scale,
                 out.exact_min_dual_length, out.exact_tension_edges);
   out.message += line;
-  out.seconds = since(start);
+  out.seconds = watch.seconds();
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "formfinding/mesh/mesh.h"
 
+#include <algorithm>
+
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/mesh_geometry.h"
 
@@ -18,6 +20,17 @@ Eigen::MatrixX3i faceMatrix(const TriMesh& mesh) {
     for (auto v : mesh.fv_range(f)) F(f.idx(), c++) = v.idx();
   }
   return F;
+}
+
+Eigen::MatrixX2i edgeMatrix(const TriMesh& mesh) {
+  Eigen::MatrixX2i E(mesh.n_edges(), 2);
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
+    E(e.idx(), 0) = std::min(a, b);
+    E(e.idx(), 1) = std::max(a, b);
+  }
+  return E;
 }
 
 TriMesh buildMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {

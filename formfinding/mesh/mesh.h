@@ -24,6 +24,8 @@ inline OpenMesh::Vec3d toOpenMesh(const Eigen::Vector3d& p) { return {p[0], p[1]
 // #V x 3 positions and #F x 3 vertex indices (ccw), in the mesh's own order.
 Eigen::MatrixX3d vertexMatrix(const TriMesh& mesh);
 Eigen::MatrixX3i faceMatrix(const TriMesh& mesh);
+// #E x 2 vertex indices of every edge, in the mesh's edge order, the smaller index first.
+Eigen::MatrixX2i edgeMatrix(const TriMesh& mesh);
 
 // Builds a mesh from raw arrays keeping vertex and face order. Throws ff::Error when OpenMesh
 // refuses a face (non-manifold or inconsistently oriented); validateTriangles() first gives the

@@ -16,16 +16,12 @@ WeightedTriangulation::WeightedTriangulation(const TriMesh& mesh) {
   const int ne = static_cast<int>(mesh.n_edges());
   positions_ = vertexMatrix(mesh);
 
-  edges_.resize(ne, 2);
+  edges_ = edgeMatrix(mesh);
   boundary_edge_.assign(ne, false);
   lengths_.resize(ne);
   squared_lengths_.resize(ne);
   for (auto e : mesh.edges()) {
-    auto h = mesh.halfedge_handle(e, 0);
-    int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
-    if (a > b) std::swap(a, b);
-    edges_(e.idx(), 0) = a;
-    edges_(e.idx(), 1) = b;
+    const int a = edges_(e.idx(), 0), b = edges_(e.idx(), 1);
     boundary_edge_[e.idx()] = mesh.is_boundary(e);
     squared_lengths_[e.idx()] = (positions_.row(b) - positions_.row(a)).squaredNorm();
     lengths_[e.idx()] = std::sqrt(squared_lengths_[e.idx()]);

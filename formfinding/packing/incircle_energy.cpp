@@ -41,13 +41,9 @@ MeshTopology MeshTopology::fromMesh(const TriMesh& mesh) {
     t.face_edges(f.idx(), 0) = mesh.edge_handle(h1).idx();
     t.face_edges(f.idx(), 1) = mesh.edge_handle(h2).idx();
   }
-  t.edges.resize(mesh.n_edges(), 2);
+  t.edges = edgeMatrix(mesh);
   for (auto e : mesh.edges()) {
     auto h = mesh.halfedge_handle(e, 0);
-    int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
-    if (a > b) std::swap(a, b);
-    t.edges(e.idx(), 0) = a;
-    t.edges(e.idx(), 1) = b;
     if (!mesh.is_boundary(e)) {
       auto g = mesh.opposite_halfedge_handle(h);
       const int i = mesh.from_vertex_handle(h).idx(), j = mesh.to_vertex_handle(h).idx();

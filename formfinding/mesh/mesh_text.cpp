@@ -25,19 +25,22 @@ std::string printable(std::string_view token) {
   return out;
 }
 
-bool parseDouble(std::string_view s, double& value) {
+namespace {
+
+// The whole of s (an optional leading '+', then what std::from_chars reads as a T) into value.
+template <class T>
+bool parseWhole(std::string_view s, T& value) {
   if (!s.empty() && s[0] == '+') s.remove_prefix(1);
   if (s.empty()) return false;
   const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
   return result.ec == std::errc() && result.ptr == s.data() + s.size();
 }
 
-bool parseInteger(std::string_view s, long long& value) {
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
-  return result.ec == std::errc() && result.ptr == s.data() + s.size();
-}
+}  // namespace
+
+bool parseDouble(std::string_view s, double& value) { return parseWhole(s, value); }
+
+bool parseInteger(std::string_view s, long long& value) { return parseWhole(s, value); }
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 

@@ -163,18 +163,23 @@ void integrateTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, con
   }
 }
 
+// The vertex ids of plan face f and its corners' plan positions (x, y), in the face's order.
+void planCorners(const TriMesh& plan, TriMesh::FaceHandle f, int ids[3], Eigen::Vector2d p[3]) {
+  int k = 0;
+  for (const auto& v : plan.fv_range(f)) {
+    ids[k] = v.idx();
+    const auto& x = plan.point(v);
+    p[k++] = {x[0], x[1]};
+  }
+}
+
 template <class Q, class N>
 Eigen::VectorXd integrate(const TriMesh& plan, const Q& q, const N& subdivisions) {
   Eigen::VectorXd loads = Eigen::VectorXd::Zero(plan.n_vertices());
   for (const auto& f : plan.faces()) {
     int ids[3];
     Eigen::Vector2d p[3];
-    int k = 0;
-    for (const auto& v : plan.fv_range(f)) {
-      ids[k] = v.idx();
-      const auto& x = plan.point(v);
-      p[k++] = {x[0], x[1]};
-    }
+    planCorners(plan, f, ids, p);
     const double area = 0.5 * std::abs((p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x());
     double out[3] = {0, 0, 0};
     integrateTriangle(p[0], p[1], p[2], area, subdivisions(p), q, out);
@@ -247,14 +252,9 @@ Eigen::VectorXd uniformVertexLoads(const TriMesh& plan, double q) {
   Eigen::VectorXd shares = Eigen::VectorXd::Zero(plan.n_vertices());
   for (const auto& f : plan.faces()) {
     int ids[3];
-    Eigen::Vector3d p[3];
-    int k = 0;
-    for (const auto& v : plan.fv_range(f)) {
-      ids[k] = v.idx();
-      const auto& x = plan.point(v);
-      p[k++] = {x[0], x[1], 0.0};
-    }
-    const double area = triangleArea(p[0], p[1], p[2]);
+    Eigen::Vector2d p[3];
+    planCorners(plan, f, ids, p);
+    const double area = triangleArea({p[0].x(), p[0].y(), 0.0}, {p[1].x(), p[1].y(), 0.0}, {p[2].x(), p[2].y(), 0.0});
     for (int c = 0; c < 3; ++c) shares[ids[c]] += area / 3.0;
   }
   Eigen::VectorXd loads = q * shares;

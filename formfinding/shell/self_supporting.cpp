@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/error_translation.h"
 #include "formfinding/base/stopwatch.h"
 #include "formfinding/base/format_number.h"
 #include "formfinding/mesh/weighted_triangulation.h"
@@ -22,11 +23,7 @@ namespace ff {
 
 void SelfSupportingOptions::validate() const {
   capacity.validate();
-  try {
-    ipopt.validate();
-  } catch (const std::invalid_argument& e) {
-    throw Error(e.what());
-  }
+  throwAsError([&] { ipopt.validate(); });
   if (max_flip_rounds < 1) throw Error("max_flip_rounds must be at least 1");
   if (!(equilibrium_tolerance > 0)) throw Error("equilibrium_tolerance must be positive");
   if (!(self_weight_tolerance > 0)) throw Error("self_weight_tolerance must be positive");

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/error_translation.h"
 #include "formfinding/base/stopwatch.h"
 #include "formfinding/base/format_number.h"
 #include "formfinding/mesh/weighted_triangulation.h"
@@ -45,11 +46,7 @@ class ResidualObjective : public IpoptObjective {
 
 void ShellEquilibriumOptions::validate() const {
   if (!(equilibrium_tolerance > 0)) throw Error("shell equilibrium: equilibrium_tolerance must be positive");
-  try {
-    ipopt.validate();
-  } catch (const std::invalid_argument& e) {
-    throw Error(e.what());
-  }
+  throwAsError([&] { ipopt.validate(); });
 }
 
 ShellEquilibriumSystem::ShellEquilibriumSystem(const TriMesh& shell, const std::vector<bool>& support)

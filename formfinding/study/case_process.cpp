@@ -3,7 +3,6 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <exception>
@@ -12,6 +11,7 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/base/isolated_call.h"
+#include "formfinding/base/stopwatch.h"
 
 namespace ff {
 
@@ -87,7 +87,7 @@ CaseOutcome caseOutcomeFromJson(const json& j) {
 }
 
 CaseOutcome runStudyCaseInChild(const Study& study, const StudyCase& c, const std::string& out_dir, bool resume) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   const pid_t parent = ::getpid();
   const std::size_t memory = static_cast<std::size_t>(::sysconf(_SC_PHYS_PAGES)) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
   IsolatedResult r;
@@ -108,7 +108,7 @@ CaseOutcome runStudyCaseInChild(const Study& study, const StudyCase& c, const st
       r.outcome = IsolatedResult::Outcome::kThrew;
     }
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = stopwatch.seconds();
   return recordFailedStudyCase(study, c, out_dir, deathMessage(r), seconds);
 }
 

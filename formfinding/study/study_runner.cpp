@@ -17,6 +17,7 @@
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
 #include "formfinding/base/json_file.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/io/project.h"
 #include "formfinding/io/result_folder.h"
 #include "formfinding/io/result_folder_reader.h"
@@ -30,10 +31,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 std::string readFileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -264,11 +261,11 @@ CaseRun startCaseRun(const StudyCase& c, const std::string& out_dir, const std::
 // Runs (or skips) one case; never throws.
 CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& out_dir,
                     const std::vector<std::string>& columns, bool resume) {
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   CaseRun run = startCaseRun(c, out_dir, columns);
   try {
     if (prepareAndSolve(run, study, resume)) {
-      run.out.seconds = secondsSince(start);
+      run.out.seconds = stopwatch.seconds();
       return run.out;
     }
   } catch (const std::exception& e) {
@@ -279,7 +276,7 @@ CaseOutcome runCase(const Study& study, const StudyCase& c, const std::string& o
     run.out.error = "unknown exception";
   }
   if (run.out.status == CaseStatus::Failed) recordFailure(run);
-  run.out.seconds = secondsSince(start);
+  run.out.seconds = stopwatch.seconds();
   run.out.row["seconds"] = run.out.seconds;
   writeCaseRecord(run);
   return run.out;
@@ -371,7 +368,7 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
   prepareOutputFolder(out_dir);
   prepareOutputFolder((fs::path(out_dir) / "cases").string());
   if (!options.summary_dir.empty()) prepareOutputFolder(options.summary_dir);
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   const std::vector<std::string> columns = summaryColumns(study.sweep_keys);
 
   std::vector<const StudyCase*> mine;
@@ -397,7 +394,7 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
     }
   });
   StudyRunResult result = finishStudy(study, out_dir, std::move(outcomes), options);
-  result.seconds = secondsSince(start);
+  result.seconds = stopwatch.seconds();
   return result;
 }
 

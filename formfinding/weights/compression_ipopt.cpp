@@ -6,9 +6,11 @@
 #include <string>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/error_translation.h"
 #include "formfinding/base/format_number.h"
 #include "formfinding/base/free_vertex_index.h"
-#include "formfinding/weights/reduced_capacity.h"
+#include "formfinding/weights/space_capacity.h"
+#include "formfinding/weights/weight_space.h"
 
 namespace ff {
 
@@ -16,11 +18,7 @@ void CompressionIpoptOptions::validate() const {
   if (!(min_dual_length >= 0) || !std::isfinite(min_dual_length))
     throw Error("ipopt: the minimum dual length must be a finite number >= 0");
   if (!(working_set_star > 0 && working_set_star < 1)) throw Error("ipopt: working_set_star must lie in (0, 1)");
-  try {
-    ipopt.validate();
-  } catch (const std::invalid_argument& e) {
-    throw Error(e.what());
-  }
+  throwAsError([&] { ipopt.validate(); });
 }
 
 namespace {
@@ -134,7 +132,7 @@ struct Rounds {
 };
 
 // Ipopt on the working set, grown until the solution satisfies every left-out constraint.
-Rounds solveInRounds(const WeightedTriangulation& wt, ReducedCapacity& objective, const CompressionConstraints& cons,
+Rounds solveInRounds(const WeightedTriangulation& wt, SpaceCapacity& objective, const CompressionConstraints& cons,
                      WorkingSet& set, Eigen::VectorXd x, const CompressionIpoptOptions& options,
                      const IpoptProgress& progress) {
   const std::vector<int>& constrained = cons.constrained();
@@ -263,7 +261,8 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     if (fixed[v]) w_start[v] = base[v];  // fixed weights always win
   Eigen::VectorXd x(n);
   for (int r = 0; r < n; ++r) x[r] = w_start[index.vertex_of[r]] / L2;
-  ReducedCapacity objective(wt, targets, index, base, L2);
+  const WeightSpace space = WeightSpace::allBut(fixed, base);  // unknowns in the order of index
+  SpaceCapacity objective(wt, targets, space, L2);
   WorkingSet set(wt.numEdges());
   {
     const Eigen::VectorXd ls_start = wt.dualLengths(w_start);

@@ -5,10 +5,11 @@
 //   s.t.  l*_e(w) >= 0           on every edge e with a free endpoint (l* is affine in w),
 //         |w_i - w_j| <= l_ij^2  (Eq. 8) on those edges, only when options.dual_metric is set.
 //
-// The objective is reduced_capacity.h's (exact gradient a* - target, exact Hessian 1/2 Delta^w_FF). On the feasible
-// set every edge at a free vertex has l* >= 0, so Delta^w_FF is a Laplacian with non-negative
-// edge weights (PSD) and C is convex there: a KKT point is the global constrained minimum. At
-// infeasible iterates C may be non-convex; Ipopt's inertia correction handles that. When the
+// The objective is space_capacity.h's on the free weights (exact gradient a* - target, exact
+// Hessian 1/2 Delta^w_FF). On the feasible set every edge at a free vertex has l* >= 0, so
+// Delta^w_FF is a Laplacian with non-negative edge weights (PSD) and C is convex there: a KKT
+// point is the global constrained minimum. At infeasible iterates C may be non-convex; Ipopt's
+// inertia correction handles that. When the
 // targets are reachable with all l* >= 0 the minimiser meets them; otherwise constraints are
 // active and the result's capacity error says by how much the targets are missed.
 // Start from good weights (e.g. plain Newton's) for a small working set (see the options).

@@ -3,12 +3,12 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <sstream>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/tension_rule.h"
@@ -111,7 +111,7 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
                                   const Eigen::VectorXd& initial, const EdgeFlipOptions& options,
                                   const EdgeFlipCallback& progress) {
   options.validate();
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   const int nv = static_cast<int>(plan.n_vertices());
   if (targets.size() != nv || static_cast<int>(fixed.size()) != nv)
     throw Error("edge flips: targets and fixed flags need one entry per vertex (" + std::to_string(nv) + ")");
@@ -192,7 +192,7 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
   if (result.compression_only && result.message.empty())
     result.message = "no negative dual length left after " + std::to_string(result.flips) + " flips in " +
                      std::to_string(result.rounds) + " round(s)";
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = stopwatch.seconds();
   return result;
 }
 

@@ -1,12 +1,12 @@
 #include "formfinding/weights/space_capacity.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "formfinding/base/error.h"
+#include "formfinding/base/stopwatch.h"
 #include "formfinding/weights/capacity_energy.h"
 
 namespace ff {
@@ -36,7 +36,12 @@ void rowsAndOwnColumns(const WeightSpace& space, std::vector<bool>& has_row, std
 
 SpaceCapacity::SpaceCapacity(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, const WeightSpace& space,
                              double scale, bool enforce_dual_metric)
-    : wt_(wt), space_(space), scale_(scale), enforce_(enforce_dual_metric), targets_(targets) {
+    : wt_(wt),
+      space_(space),
+      scale_(scale),
+      enforce_(enforce_dual_metric),
+      targets_(targets),
+      assembler_(wt.edges(), space) {
   if (targets.size() != wt.numVertices() || space.numVertices() != wt.numVertices())
     throw Error("space capacity: targets and weight space need one entry per vertex (" +
                 std::to_string(wt.numVertices()) + ")");
@@ -44,16 +49,6 @@ SpaceCapacity::SpaceCapacity(const WeightedTriangulation& wt, const Eigen::Vecto
   rowsAndOwnColumns(space, has_row, own);
   for (int v = 0; v < wt.numVertices(); ++v)
     if (!has_row[v]) targets_[v] = 0;
-  // Every edge with weight 1 gives the union of all patterns B^T L B can take.
-  std::vector<Eigen::Triplet<double>> ones;
-  for (int e = 0; e < wt.numEdges(); ++e) {
-    const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
-    for (const auto& [a, b] : {std::pair{i, i}, {j, j}, {i, j}, {j, i}}) ones.emplace_back(a, b, 1.0);
-  }
-  Eigen::SparseMatrix<double> L(wt.numVertices(), wt.numVertices());
-  L.setFromTriplets(ones.begin(), ones.end());
-  pattern_ = (space.basis.transpose() * L * space.basis).pruned();
-  pattern_ *= 0.0;
 }
 
 const Eigen::VectorXd& SpaceCapacity::expand(const Eigen::VectorXd& x) {
@@ -69,8 +64,8 @@ void SpaceCapacity::gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
 }
 
 void SpaceCapacity::hessian(const Eigen::VectorXd& x, Eigen::SparseMatrix<double>& H) {
-  const Eigen::SparseMatrix<double> L = wt_.laplacian(expand(x));
-  H = pattern_ + 0.5 * (space_.basis.transpose() * L * space_.basis);
+  wt_.dualLengthsAndAreas(expand(x), ls_, areas_);
+  assembler_.assemble(ls_.cwiseQuotient(wt_.edgeLengths()), H, 0.5);
 }
 
 bool SpaceCapacity::inDomain(const Eigen::VectorXd& x) {
@@ -79,37 +74,40 @@ bool SpaceCapacity::inDomain(const Eigen::VectorXd& x) {
   return !enforce_ || wt_.satisfiesDualMetric(w);
 }
 
-CapacityResult solveCapacityInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
-                                    const WeightSpace& space, const Eigen::VectorXd& x0, const CapacityOptions& options,
-                                    const NewtonProgress& progress) {
-  options.validate();
-  const auto start = std::chrono::steady_clock::now();
-  const int nv = wt.numVertices();
-  if (x0.size() != space.numUnknowns())
-    throw Error("capacity: " + std::to_string(x0.size()) + " start coordinates for a space of " +
-                std::to_string(space.numUnknowns()));
-  std::vector<bool> has_row, own;
-  rowsAndOwnColumns(space, has_row, own);
+double capacityGradientTolerance(const Eigen::VectorXd& targets, const std::vector<bool>& counted,
+                                 const CapacityOptions& options, double* sum) {
+  if (counted.size() != static_cast<size_t>(targets.size()))
+    throw Error("capacity: expected one target per vertex (" + std::to_string(counted.size()) + ")");
   double target_sum = 0;
   int n_targets = 0;
-  for (int v = 0; v < nv; ++v)
-    if (has_row[v]) {
+  for (int v = 0; v < static_cast<int>(counted.size()); ++v)
+    if (counted[v]) {
       if (!std::isfinite(targets[v])) throw Error("capacity: target of vertex " + std::to_string(v) + " is not a number");
       target_sum += targets[v];
       ++n_targets;
     }
+  if (sum) *sum = target_sum;
+  const double mean_target = n_targets ? std::abs(target_sum) / n_targets : 1.0;
+  return options.relative_tolerance * (mean_target > 0 ? mean_target : 1.0);
+}
+
+CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                       const WeightSpace& space, const Eigen::VectorXd& x0, double gradient_tolerance,
+                                       const std::vector<bool>& judged, bool zero_mean, const CapacityOptions& options,
+                                       const NewtonProgress& progress) {
+  const Stopwatch stopwatch;
   SpaceCapacity problem(wt, targets, space, 1.0, options.enforce_dual_metric);
   NewtonOptions newton;
   newton.max_iterations = options.max_iterations;
-  const double mean_target = n_targets ? std::abs(target_sum) / n_targets : 1.0;
-  newton.gradient_tolerance = options.relative_tolerance * (mean_target > 0 ? mean_target : 1.0);
+  newton.gradient_tolerance = gradient_tolerance;
   const NewtonResult nr = minimizeNewton(problem, x0, newton, progress);
 
   CapacityResult result;
   result.weights = problem.expand(nr.x);
+  if (zero_mean) result.weights.array() -= result.weights.mean();
   result.dual_areas = wt.dualAreas(result.weights);
-  for (int v = 0; v < nv; ++v)
-    if (own[v]) {
+  for (int v = 0; v < wt.numVertices(); ++v)
+    if (judged[v]) {
       const double err = std::abs(result.dual_areas[v] - targets[v]);
       result.max_abs_area_error = std::max(result.max_abs_area_error, err);
       result.max_rel_area_error = std::max(result.max_rel_area_error, err / std::max(std::abs(targets[v]), 1e-300));
@@ -118,8 +116,21 @@ CapacityResult solveCapacityInSpace(const WeightedTriangulation& wt, const Eigen
   result.status = nr.status;
   result.converged = nr.converged();
   result.message = nr.message;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = stopwatch.seconds();
   return result;
+}
+
+CapacityResult solveCapacityInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                    const WeightSpace& space, const Eigen::VectorXd& x0, const CapacityOptions& options,
+                                    const NewtonProgress& progress) {
+  options.validate();
+  if (x0.size() != space.numUnknowns())
+    throw Error("capacity: " + std::to_string(x0.size()) + " start coordinates for a space of " +
+                std::to_string(space.numUnknowns()));
+  std::vector<bool> has_row, own;
+  rowsAndOwnColumns(space, has_row, own);
+  const double tolerance = capacityGradientTolerance(targets, has_row, options);
+  return minimizeCapacityInSpace(wt, targets, space, x0, tolerance, own, false, options, progress);
 }
 
 }  // namespace ff

@@ -9,14 +9,19 @@
 // cells closed at one dual point each, so C is minimised over the weights that close them. Where
 // the space gives a vertex a column of its own, a minimiser meets its target; a chain's vertices
 // share a few columns and meet their targets only in the least-squares sense of B^T (a* - t) = 0.
-// scale = 1 is Newton on C; a squared mean edge length makes the problem O(1) for Ipopt.
-// Sizes: targets #V, x #U (space.numUnknowns()). Units: weights and areas length^2.
-// The Hessian keeps one sparsity pattern (B^T L B of the plan's edges).
+// scale = 1 is Newton on C (capacity_weights.h, and the closure space of weight_step.h); a squared
+// mean edge length makes the problem O(1) for Ipopt (compression_ipopt.h). For the supports held
+// at w = 0 and every other vertex free (WeightSpace::allBut), this is C over the free weights.
+// One class serves both solvers: it is a NewtonProblem and an IpoptObjective.
+// Sizes: targets #V, x #U (space.numUnknowns()). Units: weights and areas length^2, C length^4.
+// The Hessian keeps one sparsity pattern (space_laplacian.h) and is assembled without allocation.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <vector>
 
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/capacity_weights.h"
+#include "formfinding/weights/space_laplacian.h"
 #include "formfinding/weights/weight_space.h"
 #include "solver/ipopt_problem.h"
 #include "solver/newton.h"
@@ -43,7 +48,7 @@ class SpaceCapacity : public NewtonProblem, public IpoptObjective {
   double scale_;
   bool enforce_;
   Eigen::VectorXd targets_;   // masked: 0 on the rows the space holds
-  Eigen::SparseMatrix<double> pattern_;  // structural zeros: B^T L B's pattern for every x
+  SpaceLaplacianAssembler assembler_;
   Eigen::VectorXd w_, ls_, areas_;
 };
 
@@ -55,5 +60,19 @@ class SpaceCapacity : public NewtonProblem, public IpoptObjective {
 CapacityResult solveCapacityInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
                                     const WeightSpace& space, const Eigen::VectorXd& x0,
                                     const CapacityOptions& options = {}, const NewtonProgress& progress = {});
+
+// What the two Newton entry points share (solveCapacityWeights, solveCapacityInSpace): Newton on C
+// over `space` from x0 until |grad|_inf <= gradient_tolerance; `judged` (#V) are the vertices whose
+// area errors the result reports; zero_mean shifts the final weights to mean 0 (the all-free gauge).
+CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                       const WeightSpace& space, const Eigen::VectorXd& x0, double gradient_tolerance,
+                                       const std::vector<bool>& judged, bool zero_mean, const CapacityOptions& options,
+                                       const NewtonProgress& progress);
+
+// The Newton gradient tolerance of options.relative_tolerance at the mean target of the `counted`
+// vertices (#V flags; each such target must be finite, else ff::Error naming the vertex); `sum`
+// receives their target sum.
+double capacityGradientTolerance(const Eigen::VectorXd& targets, const std::vector<bool>& counted,
+                                 const CapacityOptions& options, double* sum = nullptr);
 
 }  // namespace ff

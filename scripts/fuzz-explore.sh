@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Explores one libFuzzer target with a random seed for a time budget, then grows the committed corpus:
 #   bash scripts/fuzz-explore.sh TARGET SECONDS        (TARGET: mesh_fuzzer, csv_fuzzer, ...; "all" = every one in turn)
-# Builds build-fuzz/ first (clang, ASan + UBSan, as CI's replay step). The run starts from
+# Builds its target in build-sanitize/ first (clang, ASan + UBSan: the test command's second tree). The run starts from
 # fuzz/corpus/TARGET and fuzz/regressions/TARGET and keeps going after a finding (fork mode). Then:
 #   - the new inputs that add coverage are merged, minimised (-merge=1), into fuzz/corpus/TARGET;
 #   - every finding (crash, leak, timeout, out of memory) is copied into fuzz/regressions/TARGET,
@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 target=${1:?usage: fuzz-explore.sh TARGET SECONDS}
 seconds=${2:?usage: fuzz-explore.sh TARGET SECONDS}
-build=${FF_FUZZ_BUILD:-build-fuzz}
+build=${FF_FUZZ_BUILD:-build-sanitize}
 targets=(project_file_fuzzer outline_fuzzer csv_fuzzer load_map_fuzzer mesh_fuzzer)
 if [[ $target == all ]]; then
   status=0
@@ -22,7 +22,7 @@ fi
 [[ " ${targets[*]} " == *" $target "* ]] || { echo "unknown fuzz target '$target' (one of: ${targets[*]}, all)" >&2; exit 2; }
 if [[ ! -f $build/CMakeCache.txt ]]; then
   cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFF_BUILD_FUZZERS=ON -DFF_SANITIZE=ON \
-    -DFF_BUILD_GUI=OFF -DFF_BUILD_BENCH=OFF -DFF_BUILD_PYTHON=OFF -DFF_BUILD_TESTS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
+    -DFF_BUILD_GUI=OFF -DFF_BUILD_BENCH=OFF -DFF_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
 fi
 cmake --build "$build" -j"${FF_JOBS:-2}" --target "$target" > /dev/null
 fuzzer=$build/bin/$target

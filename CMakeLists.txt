@@ -15,6 +15,9 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(FF_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+# The GoogleTest unit tests (solver_tests, formfinding_tests). The test command builds them once, in its
+# sanitizer tree; its Release tree builds the product and the end-to-end tests (CLI, GUI, Python) only.
+option(FF_BUILD_UNIT_TESTS "Build the unit test executables (with FF_BUILD_TESTS)" ON)
 option(FF_BUILD_GUI "Build the Qt 6 GUI formfind-gui" ON)
 option(FF_BUILD_BENCH "Build the benchmarks" ON)
 option(FF_BUILD_PYTHON "Build the Python bindings" ON)

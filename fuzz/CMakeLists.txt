@@ -1,7 +1,6 @@
 # libFuzzer targets, built with clang when FF_BUILD_FUZZERS is ON, in the sanitizer build of
 # scripts/setup-and-test.sh (build-sanitize/: the unit tests and the fuzzers from one compilation):
-#   cmake -S . -B build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFF_SANITIZE=ON \
-#         -DFF_BUILD_FUZZERS=ON -DFF_BUILD_GUI=OFF -DFF_BUILD_BENCH=OFF -DFF_BUILD_PYTHON=OFF
+#   bash scripts/configure-sanitize.sh build-sanitize
 #   cmake --build build-sanitize --target fuzzers && ctest --test-dir build-sanitize -L fuzz
 # Each target links libFuzzer's main and the domain layers, with the readers instrumented (below).
 # CTest (label fuzz) *replays* every target over its committed corpus (fuzz/corpus/<target>) and its

@@ -20,10 +20,7 @@ if [[ $target == all ]]; then
   exit $status
 fi
 [[ " ${targets[*]} " == *" $target "* ]] || { echo "unknown fuzz target '$target' (one of: ${targets[*]}, all)" >&2; exit 2; }
-if [[ ! -f $build/CMakeCache.txt ]]; then
-  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFF_BUILD_FUZZERS=ON -DFF_SANITIZE=ON \
-    -DFF_BUILD_GUI=OFF -DFF_BUILD_BENCH=OFF -DFF_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-fi
+[[ -f $build/CMakeCache.txt ]] || bash scripts/configure-sanitize.sh "$build" > /dev/null
 cmake --build "$build" -j"${FF_JOBS:-2}" --target "$target" > /dev/null
 fuzzer=$build/bin/$target
 corpus=fuzz/corpus/$target regressions=fuzz/regressions/$target

@@ -1,24 +1,29 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One GoogleTest executable per layer; tests mirror the source tree.
-foreach(layer solver formfinding)
-  file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+# One GoogleTest executable per layer; tests mirror the source tree. tests/support (fixtures, the disk
+# dome, arched plans) is one library, compiled once for both.
+if(FF_BUILD_UNIT_TESTS)
   file(GLOB _support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-  if(_tests)
-    add_executable(${layer}_tests ${_tests} ${_support})
-    target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${layer}_tests PRIVATE formfinding GTest::gtest_main)
-    if(TARGET ff_cad_readback)
-      target_link_libraries(${layer}_tests PRIVATE ff_cad_readback)  # export tests read CAD files back
+  add_library(fftest_support STATIC ${_support})
+  target_include_directories(fftest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fftest_support PUBLIC formfinding GTest::gtest)
+  foreach(layer solver formfinding)
+    file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+    if(_tests)
+      add_executable(${layer}_tests ${_tests})
+      target_link_libraries(${layer}_tests PRIVATE fftest_support formfinding GTest::gtest_main)
+      if(TARGET ff_cad_readback)
+        target_link_libraries(${layer}_tests PRIVATE ff_cad_readback)  # export tests read CAD files back
+      endif()
+      target_compile_definitions(${layer}_tests PRIVATE
+        FF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}"
+        FF_FORMFIND="$<TARGET_FILE:formfind>")
+      add_dependencies(${layer}_tests formfind)
+      gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()
-    target_compile_definitions(${layer}_tests PRIVATE
-      FF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}"
-      FF_FORMFIND="$<TARGET_FILE:formfind>")
-    add_dependencies(${layer}_tests formfind)
-    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  endif()
-endforeach()
+  endforeach()
+endif()
 
 # End-to-end tests of the command line (shell scripts, one per file); exit 77 = skipped (a script
 # that needs what this machine lacks, e.g. Slurm daemons, says why).

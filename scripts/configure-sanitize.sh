@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Configures build-sanitize/ (or the folder given first; further arguments go to cmake, e.g. a compiler launcher): clang with AddressSanitizer + UBSan, the unit tests and
-# the libFuzzer targets (the test command's second tree; scripts/fuzz-explore.sh builds its targets here).
+# Configures build-sanitize/ (or the folder given first; further arguments go to cmake, e.g. a compiler
+# launcher): clang with AddressSanitizer + UBSan, the unit tests and the libFuzzer targets (the test
+# command's second tree; scripts/fuzz-explore.sh builds its targets here).
 # -O2 with line tables only: sanitizer reports name file and line; full debug info would double the link time.
 set -euo pipefail
 cd "$(dirname "$0")/.."

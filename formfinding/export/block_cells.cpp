@@ -33,25 +33,35 @@ double loopArea2(const std::vector<Vec2>& p) {
 
 std::uint64_t pairKey(int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); }
 
-// The plan geometry the clipping reads: positions, power lines (from the edge splits d_ij) and the
-// dual vertices c_ijk of the weighted triangulation, plus adjacency.
+// The plan geometry the clipping reads: positions, power lines and the dual vertices c_ijk of the
+// weighted triangulation, plus adjacency. Power line e < #E is edge e's, through its power point
+// (edge splits d_ij); beyond, lines between vertices that share no edge, made when a cell meets a
+// vertex it is not joined to (only where the triangulation is not regular, as between two
+// supports), with the same d = (l^2 + w_lo - w_hi) / (2 l).
 struct PowerPlan {
   const WeightedTriangulation& wt;
+  const Eigen::VectorXd& w;
   std::vector<Vec2> x;                        // #V plan positions
-  Eigen::VectorXd d;                          // #E edge splits d_ij (i < j)
+  std::vector<std::array<int, 2>> ends;       // each line's vertices, lower first
+  std::vector<double> split;                  // each line's d (from its lower vertex)
   Eigen::MatrixX3d dual;                      // #F dual vertices
   std::vector<std::vector<int>> vertex_edges;  // edges at each vertex
   std::vector<std::vector<int>> vertex_faces;  // faces at each vertex
   std::vector<std::array<int, 2>> edge_faces;  // faces of each edge (second -1 on the boundary)
+  std::unordered_map<std::uint64_t, int> line_of;
 
-  PowerPlan(const WeightedTriangulation& t, const Eigen::VectorXd& w)
-      : wt(t), d(t.edgeSplits(w)), dual(t.dualVertices(w)) {
+  PowerPlan(const WeightedTriangulation& t, const Eigen::VectorXd& weights) : wt(t), w(weights), dual(t.dualVertices(weights)) {
     const int nv = t.numVertices(), ne = t.numEdges(), nf = t.numFaces();
     x.resize(static_cast<size_t>(nv));
     for (int i = 0; i < nv; ++i) x[i] = t.positions().row(i).head<2>().transpose();
+    const Eigen::VectorXd d = t.edgeSplits(weights);
     vertex_edges.resize(static_cast<size_t>(nv));
-    for (int e = 0; e < ne; ++e)
+    for (int e = 0; e < ne; ++e) {
+      ends.push_back({t.edges()(e, 0), t.edges()(e, 1)});
+      split.push_back(d[e]);
+      line_of.emplace(pairKey(t.edges()(e, 0), t.edges()(e, 1)), e);
       for (int k = 0; k < 2; ++k) vertex_edges[t.edges()(e, k)].push_back(e);
+    }
     vertex_faces.resize(static_cast<size_t>(nv));
     edge_faces.assign(static_cast<size_t>(ne), {-1, -1});
     for (int f = 0; f < nf; ++f)
@@ -61,10 +71,22 @@ struct PowerPlan {
         (ef[0] < 0 ? ef[0] : ef[1]) = f;
       }
   }
-  int lo(int e) const { return wt.edges()(e, 0); }
-  int hi(int e) const { return wt.edges()(e, 1); }
+  int line(int a, int b) {
+    const int l = std::min(a, b), h = std::max(a, b);
+    auto it = line_of.find(pairKey(l, h));
+    if (it != line_of.end()) return it->second;
+    const double len = (x[h] - x[l]).norm();
+    ends.push_back({l, h});
+    split.push_back((len * len + w[l] - w[h]) / (2 * len));
+    line_of.emplace(pairKey(l, h), static_cast<int>(ends.size()) - 1);
+    return static_cast<int>(ends.size()) - 1;
+  }
+  bool isEdge(int e) const { return e < wt.numEdges(); }
+  int lo(int e) const { return ends[e][0]; }
+  int hi(int e) const { return ends[e][1]; }
   Vec2 direction(int e) const { return x[hi(e)] - x[lo(e)]; }
-  Vec2 powerPoint(int e) const { return x[lo(e)] + (d[e] / wt.edgeLengths()[e]) * direction(e); }
+  double length(int e) const { return isEdge(e) ? wt.edgeLengths()[e] : direction(e).norm(); }
+  Vec2 powerPoint(int e) const { return x[lo(e)] + (split[e] / length(e)) * direction(e); }
   // Signed distance (times l_e) of p from the power line of e, positive towards hi(e).
   double side(int e, const Vec2& p) const { return (p - powerPoint(e)).dot(direction(e)); }
 };
@@ -90,12 +112,13 @@ struct ClipVertex {
 
 class DualClipper {
  public:
-  explicit DualClipper(const PowerPlan& plan) : plan_(plan) {
+  explicit DualClipper(PowerPlan& plan) : plan_(plan) {
     for (size_t i = 0; i < plan.x.size(); ++i) raw_.push_back({plan.x[i], RawKind::Corner, -1});
   }
   const std::vector<RawPoint>& raw() const { return raw_; }
 
-  // The piece of cell i in face f: the triangle clipped by the power lines of i's edges.
+  // The piece of cell i in face f: the triangle clipped by the power lines of i's edges, and by
+  // those between i and the other vertices of f and of its neighbouring faces.
   std::vector<ClipVertex> piece(int i, int f) {
     const auto& F = plan_.wt.faces();
     std::vector<ClipVertex> poly;
@@ -103,7 +126,19 @@ class DualClipper {
       if (raw_[F(f, c)].face < 0) raw_[F(f, c)].face = f;
       poly.push_back({F(f, c), true, plan_.wt.faceEdges()(f, (c + 2) % 3)});
     }
-    for (int e : plan_.vertex_edges[i]) {
+    std::vector<int> lines = plan_.vertex_edges[i];
+    auto compete = [&](int k) {
+      if (k == i) return;
+      const int e = plan_.line(i, k);
+      if (std::find(lines.begin(), lines.end(), e) == lines.end()) lines.push_back(e);
+    };
+    for (int c = 0; c < 3; ++c) {
+      compete(F(f, c));
+      for (int g : plan_.edge_faces[plan_.wt.faceEdges()(f, c)])
+        if (g >= 0)
+          for (int k = 0; k < 3; ++k) compete(F(g, k));
+    }
+    for (int e : lines) {
       poly = clip(poly, e, i == plan_.lo(e) ? 1.0 : -1.0, f);
       if (poly.size() < 3) return {};
     }
@@ -155,7 +190,7 @@ class DualClipper {
   // degenerate contact) at the intersection of the lines. Either lies in the face being clipped,
   // which crossing() records (a dual vertex may lie outside its own face).
   RawPoint powerVertex(int e1, int e2) const {
-    for (int g : plan_.edge_faces[e1]) {
+    for (int g : plan_.isEdge(e1) ? plan_.edge_faces[e1] : std::array<int, 2>{-1, -1}) {
       if (g < 0) continue;
       const auto fe = plan_.wt.faceEdges().row(g);
       if (fe[0] == e2 || fe[1] == e2 || fe[2] == e2) return {plan_.dual.row(g).head<2>().transpose(), RawKind::PowerVertex, -1};
@@ -168,7 +203,7 @@ class DualClipper {
     return {p, RawKind::PowerVertex, -1};
   }
 
-  const PowerPlan& plan_;
+  PowerPlan& plan_;
   std::vector<RawPoint> raw_;
   std::unordered_map<std::uint64_t, int> edge_cross_, power_vertex_;
 };
@@ -178,10 +213,37 @@ struct RawPiece {
   std::vector<int> loop;  // raw point indices
 };
 
-// Cell i's pieces: the faces around i, and beyond them every face its cell reaches through a side
-// of positive length.
+// The face that holds plan point p, walking from face f towards it across the edge p lies beyond
+// (a straight walk); -1 when the walk leaves the mesh or does not arrive.
+int locateFace(const PowerPlan& plan, int f, const Vec2& p) {
+  const auto& F = plan.wt.faces();
+  for (int step = 0; step < 4 * plan.wt.numFaces() + 8 && f >= 0; ++step) {
+    int worst = -1;
+    double most = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Vec2 a = plan.x[F(f, (c + 1) % 3)], b = plan.x[F(f, (c + 2) % 3)];
+      const double s = cross2(b - a, p - a) / (b - a).norm();  // < 0: beyond the edge opposite c
+      if (s < most) most = s, worst = c;
+    }
+    if (worst < 0) return f;
+    const auto& ef = plan.edge_faces[plan.wt.faceEdges()(f, worst)];
+    f = ef[0] == f ? ef[1] : ef[0];
+  }
+  return -1;
+}
+
+// Cell i's pieces: the faces around i and those that hold the dual vertices of its faces (a cell
+// can lie away from its vertex when weights differ by more than the edge lengths squared), and
+// beyond them every face the cell reaches through a side of positive length or a mesh vertex.
 void collectCellPieces(const PowerPlan& plan, DualClipper& clipper, int i, double eps, std::vector<RawPiece>& out) {
   std::vector<int> queue = plan.vertex_faces[i], seen = queue;
+  for (int f : plan.vertex_faces[i]) {
+    const int g = locateFace(plan, f, plan.dual.row(f).head<2>().transpose());
+    if (g >= 0 && std::find(seen.begin(), seen.end(), g) == seen.end()) {
+      seen.push_back(g);
+      queue.push_back(g);
+    }
+  }
   for (size_t q = 0; q < queue.size(); ++q) {
     const int f = queue[q];
     const std::vector<ClipVertex> poly = clipper.piece(i, f);
@@ -190,14 +252,18 @@ void collectCellPieces(const PowerPlan& plan, DualClipper& clipper, int i, doubl
     for (const auto& v : poly) pts.push_back(clipper.at(v.raw));
     if (!(loopArea2(pts) > 0)) continue;
     RawPiece piece{i, f, {}};
+    auto visit = [&](int g) {
+      if (g >= 0 && std::find(seen.begin(), seen.end(), g) == seen.end()) {
+        seen.push_back(g);
+        queue.push_back(g);
+      }
+    };
     for (size_t k = 0; k < poly.size(); ++k) {
       piece.loop.push_back(poly[k].raw);
+      if (poly[k].raw < static_cast<int>(plan.x.size()))  // a mesh vertex: the cell may go on around it
+        for (int g : plan.vertex_faces[poly[k].raw]) visit(g);
       if (!poly[k].on_mesh_edge || (pts[(k + 1) % pts.size()] - pts[k]).norm() <= eps) continue;
-      for (int g : plan.edge_faces[poly[k].side])
-        if (g >= 0 && std::find(seen.begin(), seen.end(), g) == seen.end()) {
-          seen.push_back(g);
-          queue.push_back(g);
-        }
+      for (int g : plan.edge_faces[poly[k].side]) visit(g);
     }
     out.push_back(std::move(piece));
   }
@@ -302,10 +368,12 @@ void splitSides(std::vector<CellPiece>& pieces, const std::vector<size_t>& in_fa
   }
 }
 
-void requireCompression(const WeightedTriangulation& wt, const Eigen::VectorXd& w, double eps) {
+void requireCompression(const WeightedTriangulation& wt, const Eigen::VectorXd& w, const std::vector<bool>& support,
+                        double eps) {
   const Eigen::VectorXd l = wt.dualLengths(w);
+  auto fixed = [&](int v) { return !support.empty() && support[v]; };
   for (int e = 0; e < wt.numEdges(); ++e)
-    if (l[e] < -eps)
+    if (l[e] < -eps && !(fixed(wt.edges()(e, 0)) && fixed(wt.edges()(e, 1))))
       throw Error("edge " + std::to_string(wt.edges()(e, 0)) + "-" + std::to_string(wt.edges()(e, 1)) +
                   " has a negative dual length (" + formatNumber(l[e]) +
                   ", a tension member): the dual cells of its two vertices overlap, so the shell cannot be cut "
@@ -367,7 +435,7 @@ BlockCellSubdivision assemble(const PowerPlan& plan, const std::vector<RawPoint>
 }  // namespace
 
 BlockCellSubdivision dualBlockCells(const Eigen::MatrixX3d& shell, const Eigen::MatrixX3i& F,
-                                    const Eigen::VectorXd& weights) {
+                                    const Eigen::VectorXd& weights, const std::vector<bool>& support) {
   Eigen::MatrixX3d plan = shell;
   plan.col(2).setZero();
   const WeightedTriangulation wt(buildMesh(plan, F));
@@ -376,8 +444,10 @@ BlockCellSubdivision dualBlockCells(const Eigen::MatrixX3d& shell, const Eigen::
                 std::to_string(wt.numVertices()) + " vertices)");
   const double diag = (plan.colwise().maxCoeff() - plan.colwise().minCoeff()).norm();
   const double eps = std::max(1e-6, 1e-9 * diag);
-  requireCompression(wt, weights, eps);
-  const PowerPlan power(wt, weights);
+  if (!support.empty() && static_cast<int>(support.size()) != wt.numVertices())
+    throw Error("dual cells need one support flag per vertex");
+  requireCompression(wt, weights, support, eps);
+  PowerPlan power(wt, weights);
   DualClipper clipper(power);
   std::vector<RawPiece> pieces;
   for (int i = 0; i < wt.numVertices(); ++i) collectCellPieces(power, clipper, i, eps, pieces);

@@ -76,7 +76,7 @@ BlockCut cutIntoBlocks(const ResultFolder& result, const BlockOptions& options) 
                     formatNumber(cut.thickness[i]) + "; it must be positive");
   }
   input.thickness = cut.thickness;
-  cells = options.cells == BlockCells::Dual ? dualBlockCells(input.X, input.F, result.weights)
+  cells = options.cells == BlockCells::Dual ? dualBlockCells(input.X, input.F, result.weights, input.support)
                                             : packingBlockCells(input.X, input.F, result.sphere_radius);
   cut.blocks = buildVoussoirs(cells, input);
   cut.joints = summarizeJointAngles(cut.blocks, options.friction_deg);

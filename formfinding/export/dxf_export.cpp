@@ -3,16 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <Eigen/Geometry>
-#include <memory>
+#include <vector>
 
 #include <dl_attributes.h>
-#include <dl_codes.h>
 #include <dl_dxf.h>
 #include <dl_entities.h>
 #include <dl_writer_ascii.h>
 
-#include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/export/dxf_document.h"
 #include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/io/result_folder_reader.h"
 #include "formfinding/export/step_export.h"
@@ -20,17 +19,6 @@
 namespace ff {
 
 namespace {
-
-int insUnits(const std::string& unit) {
-  if (unit == "m") return 6;
-  if (unit == "mm") return 4;
-  if (unit == "cm") return 5;
-  if (unit == "ft") return 2;
-  if (unit == "in") return 1;
-  throw Error("unknown length unit \"" + unit + "\": use m, mm, cm, ft or in");
-}
-
-DL_Attributes onLayer(const char* layer) { return DL_Attributes(layer, 256 /*BYLAYER*/, -1, "BYLAYER", 1.0); }
 
 // DXF's arbitrary-axis algorithm: the object coordinate system of a planar entity with normal n.
 void arbitraryAxes(const Eigen::Vector3d& n, Eigen::Vector3d& ax, Eigen::Vector3d& ay) {
@@ -42,69 +30,10 @@ void arbitraryAxes(const Eigen::Vector3d& n, Eigen::Vector3d& ax, Eigen::Vector3
   ay = n.cross(ax).normalized();
 }
 
-// dxflib leaves DL_Dxf's handle of the standard text style uninitialised (it sets it only for a
-// style named "Standard", and ours is "standard"), and writeDimStyle writes it (group 340): the file
-// would hold whatever the stack held. Value-initialising this wrapper, ZeroedDxf(), zero-fills the
-// object before DL_Dxf's constructor runs, so that handle is always written as 0.
-struct ZeroedDxf : DL_Dxf {};
-
-void writeTables(DL_Dxf& dxf, DL_WriterA& dw, const std::string& unit, bool members, bool spheres,
-                 long entities) {
-  // dxflib's writeHeader() states $HANDSEED = FFFF, which a shell of more than ~30k triangles
-  // exceeds (AutoCAD then asks to repair the file): write the same header with a seed above
-  // every handle this file will use (one per entity plus the tables').
-  dw.comment("formfind (dxflib)");
-  dw.sectionHeader();
-  dw.dxfString(9, "$ACADVER");
-  dw.dxfString(1, "AC1015");
-  dw.dxfString(9, "$HANDSEED");
-  dw.dxfHex(5, static_cast<int>(std::max(0xFFFFL, 0x1000L + 2 * entities)));
-  dw.dxfString(9, "$INSUNITS");
-  dw.dxfInt(70, insUnits(unit));
-  dw.dxfString(9, "$MEASUREMENT");
-  dw.dxfInt(70, (unit == "ft" || unit == "in") ? 0 : 1);
-  dw.sectionEnd();
-
-  dw.sectionTables();
-  dxf.writeVPort(dw);
-  dw.tableLinetypes(3);
-  dxf.writeLinetype(dw, DL_LinetypeData("BYBLOCK", "", 0, 0, 0.0));
-  dxf.writeLinetype(dw, DL_LinetypeData("BYLAYER", "", 0, 0, 0.0));
-  dxf.writeLinetype(dw, DL_LinetypeData("CONTINUOUS", "Solid line", 0, 0, 0.0));
-  dw.tableEnd();
-  dw.tableLayers(2 + (members ? 1 : 0) + (spheres ? 1 : 0));
-  dxf.writeLayer(dw, DL_LayerData("0", 0), DL_Attributes("", 7, 0, "CONTINUOUS", 1.0));
-  dxf.writeLayer(dw, DL_LayerData("SHELL", 0), DL_Attributes("", 8, 0, "CONTINUOUS", 1.0));  // grey
-  if (members) dxf.writeLayer(dw, DL_LayerData("MEMBERS", 0), DL_Attributes("", 1, 0, "CONTINUOUS", 1.0));  // red
-  if (spheres) dxf.writeLayer(dw, DL_LayerData("SPHERES", 0), DL_Attributes("", 5, 0, "CONTINUOUS", 1.0));  // blue
-  dw.tableEnd();
-  dw.tableStyle(1);
-  dxf.writeStyle(dw, DL_StyleData("standard", 0, 2.5, 1.0, 0.0, 0, 2.5, "txt", ""));
-  dw.tableEnd();
-  dxf.writeView(dw);
-  dxf.writeUcs(dw);
-  dw.tableAppid(1);
-  dxf.writeAppid(dw, "ACAD");
-  dw.tableEnd();
-  dxf.writeDimStyle(dw, 1, 1, 1, 1, 1);
-  dxf.writeBlockRecord(dw);
-  dw.tableEnd();
-  dw.sectionEnd();
-
-  dw.sectionBlocks();
-  dxf.writeBlock(dw, DL_BlockData("*Model_Space", 0, 0.0, 0.0, 0.0));
-  dxf.writeEndBlock(dw, "*Model_Space");
-  dxf.writeBlock(dw, DL_BlockData("*Paper_Space", 0, 0.0, 0.0, 0.0));
-  dxf.writeEndBlock(dw, "*Paper_Space");
-  dxf.writeBlock(dw, DL_BlockData("*Paper_Space0", 0, 0.0, 0.0, 0.0));
-  dxf.writeEndBlock(dw, "*Paper_Space0");
-  dw.sectionEnd();
-}
-
 void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const DxfExportOptions& o) {
   const Eigen::MatrixX3d& V = r.positions;
   dw.sectionEntities();
-  const DL_Attributes shell = onLayer("SHELL");
+  const DL_Attributes shell = dxfOnLayer("SHELL");
   for (int f = 0; f < r.numFaces(); ++f) {
     const int a = r.faces(f, 0), b = r.faces(f, 1), c = r.faces(f, 2);
     dxf.write3dFace(dw,
@@ -113,7 +42,7 @@ void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const Dxf
                     shell);
   }
   if (o.members) {
-    const DL_Attributes layer = onLayer("MEMBERS");
+    const DL_Attributes layer = dxfOnLayer("MEMBERS");
     auto line = [&](int i, int j) {
       dxf.writeLine(dw, DL_LineData(V(i, 0), V(i, 1), V(i, 2), V(j, 0), V(j, 1), V(j, 2)), layer);
     };
@@ -128,7 +57,7 @@ void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const Dxf
   }
   if (o.spheres) {
     const Eigen::MatrixX3d N = vertexNormals(V, r.faces);
-    const DL_Attributes layer = onLayer("SPHERES");
+    const DL_Attributes layer = dxfOnLayer("SPHERES");
     for (Eigen::Index i = 0; i < r.sphere_radius.size(); ++i) {
       const Eigen::Vector3d n = N.row(i).transpose();
       Eigen::Vector3d ax, ay;
@@ -151,28 +80,18 @@ void writeEntities(DL_Dxf& dxf, DL_WriterA& dw, const ResultFolder& r, const Dxf
 }  // namespace
 
 void writeDxf(const ResultFolder& result, const DxfExportOptions& options, const std::string& path) {
-  insUnits(options.unit);
+  dxfInsUnits(options.unit);
   if (options.spheres && !result.has_spheres)
     throw Error("--spheres needs spheres.csv in " + result.dir + ": run formfind pack on the shell first");
-  writePathAtomically(
-      path,
-      [&](const std::string& tmp) {
-        ZeroedDxf dxf = ZeroedDxf();
-        std::unique_ptr<DL_WriterA> dw(dxf.out(tmp.c_str(), DL_Codes::AC1015));
-        if (!dw) return false;
-        const long entities = static_cast<long>(result.numFaces()) +
-                              (options.members ? static_cast<long>(result.shell.n_edges()) : 0L) +
-                              (options.spheres ? static_cast<long>(result.sphere_radius.size()) : 0L);
-        if (entities > 0x3FFFFFFFL) throw Error("too many DXF entities for one file: export a coarser mesh");
-        writeTables(dxf, *dw, options.unit, options.members, options.spheres, entities);
-        writeEntities(dxf, *dw, result, options);
-        dxf.writeObjects(*dw);
-        dxf.writeObjectsEnd(*dw);
-        dw->dxfEOF();
-        dw->close();
-        return !dw->openFailed();
-      },
-      "DXF file");
+  const long entities = static_cast<long>(result.numFaces()) +
+                        (options.members ? static_cast<long>(result.shell.n_edges()) : 0L) +
+                        (options.spheres ? static_cast<long>(result.sphere_radius.size()) : 0L);
+  if (entities > 0x3FFFFFFFL) throw Error("too many DXF entities for one file: export a coarser mesh");
+  std::vector<DxfLayer> layers{{"SHELL", 8}};              // grey
+  if (options.members) layers.push_back({"MEMBERS", 1});  // red
+  if (options.spheres) layers.push_back({"SPHERES", 5});  // blue
+  writeDxfFile(path, options.unit, layers, entities,
+               [&](DL_Dxf& dxf, DL_WriterA& dw) { writeEntities(dxf, dw, result, options); });
 }
 
 }  // namespace ff

@@ -26,9 +26,6 @@
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESCAFControl_Writer.hxx>
 #include <IGESControl_Controller.hxx>
-#include <Interface_Static.hxx>
-#include <Message.hxx>
-#include <Message_Messenger.hxx>
 #include <Precision.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <STEPControl_Controller.hxx>
@@ -48,54 +45,12 @@
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/export/occt_exchange.h"
 #include "formfinding/mesh/mesh_geometry.h"
 
 namespace ff {
 
 namespace {
-
-std::mutex& dataExchangeMutex() {
-  static std::mutex m;
-  return m;
-}
-
-// Sets OCCT data exchange parameters (process-global) and restores them on destruction, so an
-// export does not change how a later import in the same process scales lengths.
-class StaticParameters {
- public:
-  void set(const char* name, const char* value) {
-    const char* old = Interface_Static::CVal(name);
-    strings_.emplace_back(name, old ? old : "");
-    Interface_Static::SetCVal(name, value);
-  }
-  void set(const char* name, int value) {
-    ints_.emplace_back(name, Interface_Static::IVal(name));
-    Interface_Static::SetIVal(name, value);
-  }
-  ~StaticParameters() {
-    for (auto it = strings_.rbegin(); it != strings_.rend(); ++it)
-      if (!it->second.empty()) Interface_Static::SetCVal(it->first.c_str(), it->second.c_str());
-    for (auto it = ints_.rbegin(); it != ints_.rend(); ++it) Interface_Static::SetIVal(it->first.c_str(), it->second);
-  }
-
- private:
-  std::vector<std::pair<std::string, std::string>> strings_;
-  std::vector<std::pair<std::string, int>> ints_;
-};
-
-// OCCT's unit names (Interface_Static "write.step.unit", "write.iges.unit", "xstep.cascade.unit").
-struct UnitInfo {
-  const char* name;
-  const char* occt;
-  double metres;
-};
-UnitInfo unitInfo(const std::string& unit) {
-  static const UnitInfo units[] = {
-      {"m", "M", 1.0}, {"mm", "MM", 1e-3}, {"cm", "CM", 1e-2}, {"ft", "FT", 0.3048}, {"in", "INCH", 0.0254}};
-  for (const auto& u : units)
-    if (unit == u.name) return u;
-  throw Error("unknown length unit \"" + unit + "\": use m, mm, cm, ft or in");
-}
 
 gp_Pnt point(const Eigen::MatrixX3d& V, int i) { return gp_Pnt(V(i, 0), V(i, 1), V(i, 2)); }
 
@@ -247,14 +202,6 @@ class NamedDocument {
   Handle(TDocStd_Document) doc_;
 };
 
-// OCCT prints its own progress/trace to stdout; keep our CLI output to one line per file.
-void silenceOcct() {
-  static bool done = false;
-  if (done) return;
-  done = true;
-  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_Printer));
-}
-
 }  // namespace
 
 ThickenedShell thickenShell(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double thickness) {
@@ -315,15 +262,15 @@ namespace {
 // configure() initialises the format's controller and sets its parameters; write() transfers the
 // document and writes it to tmp, returning false on failure.
 void writeCad(const ResultFolder& result, const CadExportOptions& options, const std::string& path, const char* what,
-              const std::function<void(StaticParameters&, const UnitInfo&, const CadShapes&)>& configure,
+              const std::function<void(OcctStaticParameters&, const OcctUnit&, const CadShapes&)>& configure,
               const std::function<bool(const NamedDocument&, const std::string& tmp)>& write) {
-  const UnitInfo unit = unitInfo(options.unit);
-  std::lock_guard<std::mutex> lock(dataExchangeMutex());
+  const OcctUnit unit = occtUnit(options.unit);
+  std::lock_guard<std::mutex> lock(occtDataExchangeMutex());
   silenceOcct();
   try {
     const CadShapes shapes = buildShapes(result, options);
     NamedDocument document(shapes, unit.metres);
-    StaticParameters parameters;
+    OcctStaticParameters parameters;
     configure(parameters, unit, shapes);
     writePathAtomically(path, [&](const std::string& tmp) { return write(document, tmp); }, what);
   } catch (const Standard_Failure& e) {
@@ -336,7 +283,7 @@ void writeCad(const ResultFolder& result, const CadExportOptions& options, const
 void writeStep(const ResultFolder& result, const CadExportOptions& options, const std::string& path) {
   writeCad(
       result, options, path, "STEP file",
-      [](StaticParameters& parameters, const UnitInfo& unit, const CadShapes& shapes) {
+      [](OcctStaticParameters& parameters, const OcctUnit& unit, const CadShapes& shapes) {
         STEPControl_Controller::Init();
         parameters.set("write.step.schema", "AP214IS");
         parameters.set("write.step.unit", unit.occt);
@@ -357,7 +304,7 @@ void writeStep(const ResultFolder& result, const CadExportOptions& options, cons
 void writeIges(const ResultFolder& result, const CadExportOptions& options, const std::string& path) {
   writeCad(
       result, options, path, "IGES file",
-      [](StaticParameters& parameters, const UnitInfo& unit, const CadShapes&) {
+      [](OcctStaticParameters& parameters, const OcctUnit& unit, const CadShapes&) {
         IGESControl_Controller::Init();
         parameters.set("write.iges.brep.mode", 1);
         parameters.set("write.iges.unit", unit.occt);

@@ -283,6 +283,10 @@ double shellSolidVolume(const VoussoirInput& in, const Eigen::MatrixX3d& R) {
 // Joint normals and angles (from the springer's side where one is cut), the blocks' maxima, and
 // the free blocks that reach below a neighbouring support plane.
 void measureJoints(Voussoirs& out, const VoussoirInput& in, const std::vector<int>& block_of) {
+  std::unordered_map<std::uint64_t, int> edges;  // (lo, hi) of every mesh edge
+  for (Eigen::Index f = 0; f < in.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c)
+      edges.emplace(edgeKey(std::min(in.F(f, c), in.F(f, (c + 1) % 3)), std::max(in.F(f, c), in.F(f, (c + 1) % 3))), 1);
   std::vector<Eigen::Vector3d> sum_a(out.joints.size(), Eigen::Vector3d::Zero()), sum_b = sum_a;
   for (const Block& block : out.blocks)
     for (const BlockFace& f : block.faces) {
@@ -303,6 +307,8 @@ void measureJoints(Voussoirs& out, const VoussoirInput& in, const std::vector<in
     joint.area = 0.5 * N.norm();
     if (!(joint.area > 0)) continue;
     joint.normal = N.normalized();
+    joint.member = edges.count(edgeKey(joint.vertex_a, joint.vertex_b)) > 0;
+    if (!joint.member) continue;
     const Eigen::Vector3d e = in.X.row(joint.vertex_b) - in.X.row(joint.vertex_a);
     joint.angle_deg = std::atan2(joint.normal.cross(e).norm(), std::abs(joint.normal.dot(e))) * 180 / M_PI;
     a.max_joint_angle_deg = std::max(a.max_joint_angle_deg, joint.angle_deg);
@@ -338,7 +344,9 @@ Voussoirs buildVoussoirs(const BlockCellSubdivision& cells, const VoussoirInput&
   out.joints = std::move(assembler.joints());
   std::vector<int> block_of(static_cast<size_t>(nv), -1);
   const double diag = (in.X.colwise().maxCoeff() - in.X.colwise().minCoeff()).norm();
-  PlaneCutter cutter(out.points, 1e-12 * (diag + in.thickness.maxCoeff()));
+  // Points this close to a support plane count as on it, so that no edge of a cut springer is
+  // shorter than OCCT's tolerance (1e-7).
+  PlaneCutter cutter(out.points, std::max(2e-7, 1e-10 * diag));
   for (Eigen::Index i = 0; i < nv; ++i) {
     std::vector<BlockFace>& faces = assembler.faces()[i];
     if (faces.empty()) continue;
@@ -382,9 +390,12 @@ Voussoirs buildVoussoirs(const BlockCellSubdivision& cells, const VoussoirInput&
 
 JointAngleSummary summarizeJointAngles(const Voussoirs& blocks, double friction_deg) {
   std::vector<double> angles;
-  for (const BlockJoint& j : blocks.joints)
-    if (j.area > 0) angles.push_back(j.angle_deg);
   JointAngleSummary s;
+  for (const BlockJoint& j : blocks.joints) {
+    if (!(j.area > 0)) continue;
+    if (j.member) angles.push_back(j.angle_deg);
+    else ++s.without_member;
+  }
   s.count = static_cast<int>(angles.size());
   if (angles.empty()) return s;
   std::sort(angles.begin(), angles.end());

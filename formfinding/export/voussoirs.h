@@ -60,6 +60,10 @@ struct BlockJoint {
   int vertex_a = -1, vertex_b = -1;  // their vertices: the member vertex_a - vertex_b
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, from block_a towards block_b
   double area = 0;
+  // Whether vertex_a - vertex_b is an edge of the mesh. Cells of two vertices that share no edge
+  // meet only where the triangulation is not regular (between supports, whose edges carry no
+  // force): such a joint has no member and no angle.
+  bool member = true;
   double angle_deg = 0;  // between the member and the normal, [0, 90]
 };
 
@@ -92,11 +96,13 @@ Voussoirs buildVoussoirs(const BlockCellSubdivision& cells, const VoussoirInput&
 double polyhedronVolume(const std::vector<Eigen::Vector3d>& points, const std::vector<std::vector<int>>& loops,
                         const Eigen::Vector3d& origin);
 
+// Over the joints with a member and an area (after the springer cuts).
 struct JointAngleSummary {
   double max_deg = 0;
   double p95_deg = 0;      // 95th percentile (nearest rank) over the joints
   int count = 0;           // joints
   int over_friction = 0;   // joints whose angle exceeds friction_deg
+  int without_member = 0;  // joints with an area but no member (not counted above)
 };
 JointAngleSummary summarizeJointAngles(const Voussoirs& blocks, double friction_deg);
 

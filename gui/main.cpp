@@ -2,9 +2,11 @@
 //
 //   formfind-gui [--open PROJECT] [--run] [--screenshot FILE.png] [--quit] [--view both|plan|shell]
 //                [--size WxH] [--colour height|force-density|dual-length] [--pack] [--plan-zoom F,X,Y]
+//                [--blocks THICKNESS]
 //
 // Scripted use (documentation, tests): open the project, solve, optionally run the sphere
-// packing, save a screenshot of the whole main window once the result is shown, and exit 0; any
+// packing, show the shell cut into blocks (--blocks: dual cells, friction angle 30 degrees), save a
+// screenshot of the whole main window once the result is shown, and exit 0; any
 // failure prints "formfind-gui: <message>" on stderr and exits 1 (2 when a shell came back but is
 // not converged, as `formfind solve` reports it; the screenshot is still taken).
 #include <QApplication>
@@ -19,6 +21,7 @@
 #include <memory>
 #include <optional>
 
+#include "gui/blocks_controller.h"
 #include "gui/main_window.h"
 #include "gui/plan_view.h"
 #include "gui/shell_view.h"
@@ -33,7 +36,7 @@ int fail(const QString& message) {
 
 // The command line, as given (an option that was not given: nullopt).
 struct CommandLine {
-  std::optional<QString> open, size, colour, plan_zoom;
+  std::optional<QString> open, size, colour, plan_zoom, blocks;
   QString screenshot, view;
   bool run = false, pack = false, quit = false;
   bool scripted() const { return run || !screenshot.isEmpty() || quit; }
@@ -53,14 +56,16 @@ CommandLine parseCommandLine(const QApplication& app) {
   QCommandLineOption colour("colour", "3D colouring: height (default), force-density or dual-length.", "MODE");
   QCommandLineOption plan_zoom("plan-zoom", "Zoom the plan view by F about the plan point X,Y (for screenshots).",
                                "F,X,Y");
-  parser.addOptions({open, run, pack, shot, quit, view, size, colour, plan_zoom});
+  QCommandLineOption blocks("blocks", "After the solve, show the shell cut into blocks this thick (needs --run).",
+                            "THICKNESS");
+  parser.addOptions({open, run, pack, shot, quit, view, size, colour, plan_zoom, blocks});
   parser.process(app);
   const auto given = [&parser](const QCommandLineOption& o) {
     return parser.isSet(o) ? std::optional<QString>(parser.value(o)) : std::nullopt;
   };
   return CommandLine{given(open),         given(size),        given(colour),      given(plan_zoom),
-                     parser.value(shot),  parser.value(view), parser.isSet(run),  parser.isSet(pack),
-                     parser.isSet(quit)};
+                     given(blocks),       parser.value(shot), parser.value(view), parser.isSet(run),
+                     parser.isSet(pack),  parser.isSet(quit)};
 }
 
 // --size and --colour. Returns false for an unknown colouring.
@@ -168,7 +173,21 @@ int main(int argc, char** argv) {
   auto exit_code = std::make_shared<int>(0);  // 2: a shell came back, but not converged
   const QString screenshot = c.screenshot;
   const bool do_quit = c.quit;
-  const auto done = [&window, screenshot, do_quit, zoom, exit_code] {
+  std::optional<double> blocks;
+  if (c.blocks) {
+    bool ok = false;
+    blocks = c.blocks->toDouble(&ok);
+    if (!ok) return fail("--blocks needs a thickness (a number)");
+  }
+  const auto done = [&window, screenshot, do_quit, zoom, exit_code, blocks] {
+    if (blocks) {
+      ff::BlockOptions options;
+      options.thickness = *blocks;
+      if (!window.blocks()->show(options)) {
+        fail("cannot cut the shell into blocks");
+        return;
+      }
+    }
     finish(window, screenshot, do_quit, zoom, exit_code);
   };
   if (c.run) {

@@ -27,6 +27,7 @@
 #include "formfinding/io/packing_spec.h"
 #include "formfinding/plan/outline.h"
 #include "gui/background_job.h"
+#include "gui/blocks_controller.h"
 #include "gui/colour_map.h"
 #include "gui/export_dialog.h"
 #include "gui/parameters_panel.h"
@@ -92,6 +93,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   status_label_ = new QLabel(this);
   statusBar()->addWidget(status_label_, 1);
+  blocks_ = new BlocksController(
+      this, shell_, [this](const QString& title, const QString& message) { showError(title, message); },
+      [this](const QString& text) { status_label_->setText(text); });
   connect(plan_, &PlanView::statusMessage, status_label_, &QLabel::setText);
 
   connect(params_, &ParametersPanel::solveRequested, this, &MainWindow::solve);
@@ -162,6 +166,10 @@ void MainWindow::buildFileMenu() {
     a->setObjectName("export_" + format);
     export_actions_.emplace_back(format, a);
   }
+  export_menu_->addSeparator();
+  export_menu_->addAction(tr("Blocks (voussoirs): STEP solids, DXF, OBJ, PLY, CSV..."), this, [this] {
+    blocks_->exportDialog();
+  })->setObjectName("export_blocks");
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   updateRecentMenu();
@@ -220,6 +228,9 @@ void MainWindow::buildViewMenu() {
     auto s = setter;
     connect(a, &QAction::toggled, this, [this, s](bool on) { (shell_->*s)(on); });
   }
+  view->addSeparator();
+  view->addAction(tr("&Blocks (voussoirs)..."), this, [this] { blocks_->showDialog(); })->setObjectName("view_blocks");
+  view->addAction(tr("Shell (hide the blocks)"), this, [this] { blocks_->hide(); })->setObjectName("view_shell");
   view->addSeparator();
   view->addAction(tr("&Fit views"), this, [this] {
     plan_->fit();
@@ -508,6 +519,11 @@ void MainWindow::setOutcome(SolveOutcomePtr outcome) {
   packing_report_ = nlohmann::json();
   if (outcome_) shell_->setResult(outcome_, doc_->lengthUnit());
   else shell_->clear();
+  const QString base = doc_->filePath().isEmpty() ? QString::fromStdString(doc_->project().base_dir)
+                                                  : QFileInfo(doc_->filePath()).absolutePath();
+  const QString stem = doc_->filePath().isEmpty() ? QString("shell") : QFileInfo(doc_->filePath()).completeBaseName();
+  blocks_->setResult(outcome_ ? outcome_->result_dir : QString(), QString::fromStdString(doc_->project().units),
+                     QDir(base).filePath(stem + "-blocks"));
   pack_action_->setEnabled(outcome_ != nullptr && !job_->isRunning());
   refreshResultsPanel();
 }

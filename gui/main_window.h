@@ -23,6 +23,7 @@ class QUndoStack;
 namespace ffgui {
 
 class BackgroundJob;
+class BlocksController;
 class ParametersPanel;
 class PlanView;
 class ProjectDocument;
@@ -42,6 +43,7 @@ class MainWindow : public QMainWindow {
   ResultsPanel* resultsPanel() const { return results_; }
   ParametersPanel* parametersPanel() const { return params_; }
   BackgroundJob* job() const { return job_; }
+  BlocksController* blocks() const { return blocks_; }
   SolveOutcomePtr outcome() const { return outcome_; }
   // The export action of a format name ("step", "iges", "dxf", "obj", "ply", "stl", "csv").
   QAction* exportAction(const QString& format) const;
@@ -109,6 +111,7 @@ class MainWindow : public QMainWindow {
   ParametersPanel* params_;
   ResultsPanel* results_;
   BackgroundJob* job_;
+  BlocksController* blocks_;
   QLabel* status_label_;
   QMenu* recent_menu_ = nullptr;
   QMenu* export_menu_ = nullptr;

@@ -95,6 +95,7 @@ void ShellView::setResult(SolveOutcomePtr outcome, const QString& length_unit) {
   outcome_ = std::move(outcome);
   settings_.length_unit = length_unit;
   packing_.reset();
+  blocks_.reset();
   dirty_ = true;
   if (first) fit();
   update();
@@ -105,9 +106,15 @@ void ShellView::setPacking(std::shared_ptr<const PackingDisplay> packing) {
   changed();
 }
 
+void ShellView::setBlocks(std::shared_ptr<const BlocksDisplay> blocks) {
+  blocks_ = std::move(blocks);
+  changed();
+}
+
 void ShellView::clear() {
   outcome_.reset();
   packing_.reset();
+  blocks_.reset();
   changed();
 }
 
@@ -200,7 +207,9 @@ void ShellView::fit() {
 
 void ShellView::paintGL() {
   if (dirty_) {
-    scene_ = outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_) : ShellScene{};
+    scene_ = blocks_    ? buildBlocksScene(*blocks_)
+             : outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_)
+                        : ShellScene{};
     upload();
     dirty_ = false;
   }
@@ -239,12 +248,18 @@ void ShellView::paintOverlay(QPainter& p) {
     p.drawText(rect(), Qt::AlignCenter, tr("The 3D shell appears here after a solve."));
     return;
   }
-  if (scene_.has_scale && !packed()) drawLegend(p, QRect(10, 10, 120, 170), scene_.scale);
+  if (scene_.has_scale && (blocks_ || !packed())) drawLegend(p, QRect(10, 10, 120, 170), scene_.scale);
   QFont font = p.font();
   font.setPointSizeF(9);
   p.setFont(font);
   QStringList key;
-  if (packed()) key << tr("packed mesh: spheres (blue) and incircles");
+  if (blocks_)
+    key << tr("%1 blocks, each coloured by its largest joint angle (member to joint normal); %2 of %3 joints over %4°")
+               .arg(blocks_->blocks.blocks.size())
+               .arg(blocks_->joints.over_friction)
+               .arg(blocks_->joints.count)
+               .arg(formatNumber(blocks_->friction_deg));
+  else if (packed()) key << tr("packed mesh: spheres (blue) and incircles");
   else {
     if (settings_.members) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
     if (settings_.reactions)

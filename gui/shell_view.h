@@ -3,7 +3,8 @@
 // coloured by height, force density or dual length (legend in the corner), members as ribbons
 // in the surface with width proportional to |axial force| (dark: compression, red: tension),
 // supports as small pyramids, reactions as arrows (the force each support exerts on the shell,
-// length proportional to its magnitude), and after a packing its spheres and incircles.
+// length proportional to its magnitude), and after a packing its spheres and incircles; or the
+// shell cut into masonry blocks, coloured by joint angle.
 //
 // Mouse: left drag orbits, right/middle drag (or Shift+left) pans, wheel zooms, double click or
 // F fits. The scene is rebuilt on the CPU (buildShellScene, shell_scene.h) only when the data or
@@ -17,6 +18,7 @@
 
 #include <memory>
 
+#include "gui/blocks_scene.h"
 #include "gui/shell_scene.h"
 #include "gui/solve_outcome.h"
 
@@ -32,6 +34,9 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
 
   void setResult(SolveOutcomePtr outcome, const QString& length_unit);
   void setPacking(std::shared_ptr<const PackingDisplay> packing);
+  // Masonry blocks to show in place of the shell (blocks_scene.h), or null for the shell again.
+  void setBlocks(std::shared_ptr<const BlocksDisplay> blocks);
+  bool showsBlocks() const { return blocks_ != nullptr; }
   void clear();
   bool hasResult() const { return outcome_ != nullptr; }
 
@@ -69,6 +74,7 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
 
   SolveOutcomePtr outcome_;
   std::shared_ptr<const PackingDisplay> packing_;
+  std::shared_ptr<const BlocksDisplay> blocks_;
   ShellSceneSettings settings_;
   ShellScene scene_;
   bool dirty_ = true;

@@ -35,6 +35,7 @@
 
 #include "formfinding/shell/load_map.h"
 #include "formfinding/io/project.h"
+#include "gui/blocks_controller.h"
 #include "gui/export_dialog.h"
 #include "gui/main_window.h"
 #include "gui/plan_view.h"
@@ -508,6 +509,48 @@ class GuiTest : public QObject {
     // A solid STEP with thickness.
     QVERIFY(w.exportTo("step", dir.filePath("solid.step"), 0.1, false, false));
     QVERIFY(QFileInfo(dir.filePath("solid.step")).size() > QFileInfo(dir.filePath("shell.step")).size());
+  }
+
+  // View > Blocks shows the shell cut into blocks coloured by joint angle; Export > Blocks writes the
+  // block folder `formfind blocks` writes; a refused cut is one message and leaves the shell shown.
+  void blocksViewAndExport() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w, QString()));
+    QTemporaryDir dir;
+    std::vector<std::array<double, 2>> disk;
+    for (int k = 0; k < 24; ++k) disk.push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
+    QVERIFY(w.openProject(writeOutlineProject(dir, disk)));
+    QVERIFY(w.findChild<QAction*>("view_blocks") != nullptr);
+    QVERIFY(w.findChild<QAction*>("export_blocks") != nullptr);
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    ff::BlockOptions options;
+    options.thickness = 50;  // folds the lower surface: refused, the shell stays
+    QVERIFY(!w.blocks()->show(options));
+    QVERIFY(!w.shellView()->showsBlocks());
+    options.thickness = 0.1;
+    QVERIFY(w.blocks()->show(options));
+    QVERIFY(w.shellView()->showsBlocks());
+    QCOMPARE(static_cast<int>(w.blocks()->shown()->blocks.blocks.size()), w.document()->numVertices());
+    QTest::qWait(100);
+    QVERIFY(sampledColours(w.shellView()->grabFramebuffer(), 2).size() > 50);
+
+    QSignalSpy exported(w.blocks(), &BlocksController::exported);
+    const QString out = dir.filePath("blocks");
+    QVERIFY(w.blocks()->exportTo(options, out));
+    QVERIFY(exported.wait(600000));
+    QVERIFY2(exported.at(0).at(0).toBool(), qPrintable(exported.at(0).at(1).toString()));
+    for (const char* name : {"blocks.step", "blocks.dxf", "blocks.obj", "blocks.ply", "blocks.csv", "report.json"})
+      QVERIFY2(QFileInfo(QDir(out).filePath(name)).size() > 0, name);
+    // The same cut as the command line's.
+    QProcess cli;
+    cli.start(FF_FORMFIND, {"blocks", w.resultFolder(), "--thickness", "0.1", "-o", dir.filePath("cli")});
+    QVERIFY(cli.waitForFinished(600000));
+    QCOMPARE(cli.exitCode(), 0);
+    QCOMPARE(fileBytes(QDir(out).filePath("blocks.csv")), fileBytes(dir.filePath("cli/blocks.csv")));
+    QCOMPARE(fileBytes(QDir(out).filePath("blocks.obj")), fileBytes(dir.filePath("cli/blocks.obj")));
+    w.findChild<QAction*>("view_shell")->trigger();
+    QVERIFY(!w.shellView()->showsBlocks());
   }
 
   // Solve > Sphere packing: spheres are shown, spheres.csv lands in the result folder.

@@ -19,8 +19,8 @@
 namespace {
 
 // Every directed side of a piece is matched by the reverse side of another piece, or lies on a
-// boundary edge; pieces of one face add up to the face.
-void expectConforming(const ff::BlockCellSubdivision& cells, const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) {
+// boundary edge (its ends are mesh vertices or points inside boundary edges).
+void expectConforming(const ff::BlockCellSubdivision& cells) {
   std::map<std::pair<int, int>, int> sides;
   for (size_t p = 0; p < cells.pieces.size(); ++p) {
     const auto& loop = cells.pieces[p].loop;
@@ -41,8 +41,6 @@ void expectConforming(const ff::BlockCellSubdivision& cells, const Eigen::Matrix
     ++unmatched;
   }
   EXPECT_GT(unmatched, 0);
-  (void)X;
-  (void)F;
 }
 
 ff::SelfSupportingResult solvedDome(double max_edge, ff::CompressionMethod method) {
@@ -60,7 +58,7 @@ TEST(BlockCells, DualCellAreasAreTheDualAreas) {
     const Eigen::VectorXd area = ff::cellAreas(cells, X, r.faces);
     const double total = area.sum();
     for (int i = 0; i < area.size(); ++i) EXPECT_NEAR(area[i], r.dual_areas[i], 1e-9 * total) << "vertex " << i;
-    expectConforming(cells, X, r.faces);
+    expectConforming(cells);
     // Off-centred dual vertices occur: some cell has a piece outside its vertex's faces.
     int outside = 0;
     for (const auto& piece : cells.pieces)
@@ -93,7 +91,7 @@ TEST(BlockCells, DelaunayDiskWithZeroWeightsIsItsVoronoiDiagram) {
   const Eigen::VectorXd expected = ff::WeightedTriangulation(plan).dualAreas(w);
   for (int i = 0; i < area.size(); ++i) EXPECT_NEAR(area[i], expected[i], 1e-12) << i;
   EXPECT_NEAR(area.sum(), ff::meshArea(plan), 1e-12);
-  expectConforming(cells, X, F);
+  expectConforming(cells);
 }
 
 TEST(BlockCells, PackingKitesTileTheFacesThroughTheTangencyPoints) {
@@ -105,7 +103,7 @@ TEST(BlockCells, PackingKitesTileTheFacesThroughTheTangencyPoints) {
   ASSERT_EQ(cells.pieces.size(), 3 * static_cast<size_t>(F.rows()));
   const Eigen::VectorXd area = ff::cellAreas(cells, X, F);
   EXPECT_NEAR(area.sum(), ff::meshArea(cap), 1e-12);
-  expectConforming(cells, X, F);
+  expectConforming(cells);
   // The point on edge ij splits it as r_i : r_j.
   for (const auto& p : cells.points) {
     if (p.corner >= 0 || p.face < 0) continue;

@@ -368,18 +368,6 @@ void splitSides(std::vector<CellPiece>& pieces, const std::vector<size_t>& in_fa
   }
 }
 
-void requireCompression(const WeightedTriangulation& wt, const Eigen::VectorXd& w, const std::vector<bool>& support,
-                        double eps) {
-  const Eigen::VectorXd l = wt.dualLengths(w);
-  auto fixed = [&](int v) { return !support.empty() && support[v]; };
-  for (int e = 0; e < wt.numEdges(); ++e)
-    if (l[e] < -eps && !(fixed(wt.edges()(e, 0)) && fixed(wt.edges()(e, 1))))
-      throw Error("edge " + std::to_string(wt.edges()(e, 0)) + "-" + std::to_string(wt.edges()(e, 1)) +
-                  " has a negative dual length (" + formatNumber(l[e]) +
-                  ", a tension member): the dual cells of its two vertices overlap, so the shell cannot be cut "
-                  "along its force diagram; solve with method flips or ipopt (compression-only)");
-}
-
 // The merged points and pieces, sides split at every point on them, tiny pieces dropped; checks
 // that the pieces tile each face.
 BlockCellSubdivision assemble(const PowerPlan& plan, const std::vector<RawPoint>& raw,
@@ -426,27 +414,28 @@ BlockCellSubdivision assemble(const PowerPlan& plan, const std::vector<RawPoint>
     const double area = plan.wt.faceAreas()[f];
     if (!(std::abs(covered - area) <= 1e-6 * area))
       throw Error("the dual cells cover " + formatNumber(100 * covered / area) + "% of face " + std::to_string(f) +
-                  " instead of 100% (the triangulation is not regular for its weights there): solve with method "
-                  "flips to make it so");
+                  " instead of 100% (they overlap or leave a gap: the triangulation is not regular for its weights "
+                  "there); solve with method flips to make it so");
   }
   return out;
 }
 
 }  // namespace
 
+double dualCellTolerance(const Eigen::MatrixX3d& shell) {
+  const Eigen::MatrixX2d plan = shell.leftCols<2>();
+  return std::max(1e-6, 1e-9 * (plan.colwise().maxCoeff() - plan.colwise().minCoeff()).norm());
+}
+
 BlockCellSubdivision dualBlockCells(const Eigen::MatrixX3d& shell, const Eigen::MatrixX3i& F,
-                                    const Eigen::VectorXd& weights, const std::vector<bool>& support) {
+                                    const Eigen::VectorXd& weights) {
   Eigen::MatrixX3d plan = shell;
   plan.col(2).setZero();
   const WeightedTriangulation wt(buildMesh(plan, F));
   if (weights.size() != wt.numVertices())
     throw Error("dual cells need one weight per vertex (" + std::to_string(weights.size()) + " for " +
                 std::to_string(wt.numVertices()) + " vertices)");
-  const double diag = (plan.colwise().maxCoeff() - plan.colwise().minCoeff()).norm();
-  const double eps = std::max(1e-6, 1e-9 * diag);
-  if (!support.empty() && static_cast<int>(support.size()) != wt.numVertices())
-    throw Error("dual cells need one support flag per vertex");
-  requireCompression(wt, weights, support, eps);
+  const double eps = dualCellTolerance(shell);
   PowerPlan power(wt, weights);
   DualClipper clipper(power);
   std::vector<RawPiece> pieces;

@@ -51,16 +51,21 @@ struct BlockCellSubdivision {
 };
 
 // The dual cells of a solved shell. shell: #V x 3 (the plan is its x, y), F: #F x 3 ccw in plan,
-// weights: #V (the solve's w, length^2), support: #V or empty. Points closer than
-// max(1e-6, 1e-9 * plan diagonal) (length units) are merged, so no side is shorter than that.
-// Throws ff::Error (one line) when an edge with a free endpoint has a negative dual length below
-// that tolerance (a tension member: the two cells overlap; names the edge) or when the cells do
-// not tile a face (the triangulation is not regular for its weights; names the face). An edge
-// between two supports carries no force, and the solve does not keep its dual length >= 0: there
-// the cells are the power diagram of the face's vertices, which may let a free vertex's cell
-// reach the boundary between two supports.
+// weights: #V (the solve's w, length^2). Points closer than dualCellTolerance(shell) (length
+// units) are merged, so no side is shorter than that. The cells are the power diagram of the
+// vertices restricted to the plan (a free boundary vertex's cell, which closes outside the plan
+// through its chain's dual point, is cut by the boundary); each cell is bounded by the power lines
+// of its vertex's edges and of the other vertices of the faces it covers, which is the dual cell
+// where the triangulation is regular for the weights. An edge between two supports carries no
+// force and the solve does not keep its dual length >= 0: there a free vertex's cell may reach the
+// boundary between the two supports.
+// Throws ff::Error (one line, naming the face) when the cells do not tile a face: overlapping
+// cells, as around a tension member (negative dual length), or a triangulation that is not
+// regular for its weights.
 BlockCellSubdivision dualBlockCells(const Eigen::MatrixX3d& shell, const Eigen::MatrixX3i& F,
-                                    const Eigen::VectorXd& weights, const std::vector<bool>& support = {});
+                                    const Eigen::VectorXd& weights);
+// max(1e-6, 1e-9 * the plan's bounding-box diagonal).
+double dualCellTolerance(const Eigen::MatrixX3d& shell);
 
 // The incircle-tangent cells of a packed mesh X (#V x 3, F #F x 3) with sphere radii r (#V, > 0).
 // Throws ff::Error for a degenerate face (its incentre is undefined) or a non-positive radius.

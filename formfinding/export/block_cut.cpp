@@ -46,6 +46,20 @@ TriangleSoup packedSurface(const ResultFolder& r, std::string& file) {
   return soup;
 }
 
+// A member in tension (negative dual length in edges.csv, an edge with a free endpoint) means
+// overlapping cells: refused naming the edge. Edges between two supports carry no force.
+void requireCompression(const ResultFolder& r) {
+  const double eps = dualCellTolerance(r.positions);
+  for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
+    const int i = r.edges(e, 0), j = r.edges(e, 1);
+    if (r.dual_lengths[e] < -eps && !(r.support[i] && r.support[j]))
+      throw Error("edge " + std::to_string(i) + "-" + std::to_string(j) + " has a negative dual length (" +
+                  formatNumber(r.dual_lengths[e]) +
+                  ", a tension member): the dual cells of its two vertices overlap, so the shell cannot be cut "
+                  "along its force diagram; solve with method flips or ipopt (compression-only)");
+  }
+}
+
 }  // namespace
 
 BlockCut cutIntoBlocks(const ResultFolder& result, const BlockOptions& options) {
@@ -56,6 +70,7 @@ BlockCut cutIntoBlocks(const ResultFolder& result, const BlockOptions& options) 
   if (options.cells == BlockCells::Dual) {
     if (!result.has_solve_data)
       throw Error(result.dir + " is a packing folder: it has no force diagram (weights) to cut along; use --cells packing");
+    requireCompression(result);
     input.X = result.positions;
     input.F = result.faces;
     cut.surface_file = result.shell_file;
@@ -76,7 +91,7 @@ BlockCut cutIntoBlocks(const ResultFolder& result, const BlockOptions& options) 
                     formatNumber(cut.thickness[i]) + "; it must be positive");
   }
   input.thickness = cut.thickness;
-  cells = options.cells == BlockCells::Dual ? dualBlockCells(input.X, input.F, result.weights, input.support)
+  cells = options.cells == BlockCells::Dual ? dualBlockCells(input.X, input.F, result.weights)
                                             : packingBlockCells(input.X, input.F, result.sphere_radius);
   cut.blocks = buildVoussoirs(cells, input);
   cut.joints = summarizeJointAngles(cut.blocks, options.friction_deg);

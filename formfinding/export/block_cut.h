@@ -43,10 +43,12 @@ struct BlockCut {
 };
 
 // Throws ff::Error (one line) for options that do not validate, a folder that is not a shell
-// (readResultFolder's errors), dual cells on a packing folder (no force diagram), packing cells on
-// a folder without a packing, a thickness file that does not fit the shell, and every error of
-// dualBlockCells / packingBlockCells / buildVoussoirs (tension members, a thickness that makes a
-// block's surfaces cross, naming the vertex).
+// (readResultFolder's errors), dual cells on a packing folder (no force diagram) or of a shell with
+// a tension member (an edge with a free endpoint whose dual length in edges.csv is negative: the
+// cells overlap; names the edge), packing cells on a folder without a packing, a thickness file
+// that does not fit the shell, and every error of dualBlockCells / packingBlockCells /
+// buildVoussoirs (cells that do not tile, a thickness that makes a block's surfaces cross, naming
+// the vertex).
 BlockCut cutIntoBlocks(const ResultFolder& result, const BlockOptions& options);
 
 }  // namespace ff

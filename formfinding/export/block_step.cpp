@@ -24,7 +24,6 @@
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
 #include <TopoDS.hxx>
-#include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shell.hxx>
@@ -130,29 +129,24 @@ class BlockBrep {
   std::map<std::vector<int>, TopoDS_Face> joints_;
 };
 
-// Every block's solid, checked by BRepCheck_Analyzer (geometric checks included) on one compound,
-// in parallel; a failure is then located block by block. With volumes: OCCT's volume of each.
+// Every block's solid, each checked by BRepCheck_Analyzer (geometric checks included) on its own:
+// one analyzer over all of them would hold every sub-shape's result at once (5 GB at 1e4 blocks).
+// With volumes: OCCT's volume of each.
 std::vector<TopoDS_Solid> checkedSolids(const Voussoirs& v, BlockSolidCheck& check, bool volumes) {
   std::vector<TopoDS_Solid> solids;
   solids.reserve(v.blocks.size());
   BlockBrep brep(v);
-  BRep_Builder builder;
-  TopoDS_Compound all;
-  builder.MakeCompound(all);
   for (size_t b = 0; b < v.blocks.size(); ++b) {
     solids.push_back(brep.solid(static_cast<int>(b)));
-    builder.Add(all, solids.back());
-  }
-  check.checked = static_cast<int>(solids.size());
-  if (!BRepCheck_Analyzer(all, Standard_True, Standard_True).IsValid())
-    for (size_t b = 0; b < solids.size() && check.first_invalid < 0; ++b)
-      if (!BRepCheck_Analyzer(solids[b], Standard_True).IsValid()) check.first_invalid = static_cast<int>(b);
-  if (volumes)
-    for (const TopoDS_Solid& solid : solids) {
+    if (check.first_invalid < 0 && !BRepCheck_Analyzer(solids.back(), Standard_True).IsValid())
+      check.first_invalid = static_cast<int>(b);
+    if (volumes) {
       GProp_GProps props;
-      BRepGProp::VolumeProperties(solid, props);
+      BRepGProp::VolumeProperties(solids.back(), props);
       check.volumes.push_back(props.Mass());
     }
+  }
+  check.checked = static_cast<int>(solids.size());
   return solids;
 }
 

@@ -63,6 +63,9 @@ int PlaneCutter::crossing(int a, int b, double height) {
 }
 
 std::vector<CutFace> PlaneCutter::keepAbove(const std::vector<std::vector<int>>& faces, double height) {
+  for (const auto& loop : faces)
+    for (int p : loop)
+      if (side(p, height) == 0) points_[p].z() = height;
   std::vector<CutFace> out;
   for (size_t f = 0; f < faces.size(); ++f) {
     const std::vector<int>& loop = faces[f];

@@ -4,8 +4,9 @@
 //
 // The polyhedron is a list of planar faces, each a loop of point ids (>= 3, outward by the
 // right-hand rule) into a shared point pool; every edge is used by two faces in opposite
-// directions. Points within `on_plane` of the plane count as on it (kept, not moved); where an
-// edge crosses the plane a new point is appended to the pool with z = height exactly. The new
+// directions. Points within `on_plane` of the plane count as on it and are moved onto it (z =
+// height), so that the cut is exactly planar and no edge of the cut is shorter than on_plane; where
+// an edge crosses the plane a new point is appended to the pool with z = height exactly. The new
 // point of an edge is made once per (edge, height) for the lifetime of the PlaneCutter, so two
 // polyhedra that share an edge (neighbouring blocks) get the same point there.
 #include <cstdint>

@@ -343,10 +343,6 @@ Voussoirs buildVoussoirs(const BlockCellSubdivision& cells, const VoussoirInput&
   assembler.run();
   out.joints = std::move(assembler.joints());
   std::vector<int> block_of(static_cast<size_t>(nv), -1);
-  const double diag = (in.X.colwise().maxCoeff() - in.X.colwise().minCoeff()).norm();
-  // Points this close to a support plane count as on it, so that no edge of a cut springer is
-  // shorter than OCCT's tolerance (1e-7).
-  PlaneCutter cutter(out.points, std::max(2e-7, 1e-10 * diag));
   for (Eigen::Index i = 0; i < nv; ++i) {
     std::vector<BlockFace>& faces = assembler.faces()[i];
     if (faces.empty()) continue;
@@ -356,32 +352,40 @@ Voussoirs buildVoussoirs(const BlockCellSubdivision& cells, const VoussoirInput&
     block.support_height = in.X(i, 2);
     block.faces = std::move(faces);
     requireClosed(block);
-    const Eigen::Vector3d origin = out.points[block.faces[0].loop[0]];
-    block.volume = polyhedronVolume(out.points, loopsOf(block.faces), origin);
+    block.volume = polyhedronVolume(out.points, loopsOf(block.faces), out.points[block.faces[0].loop[0]]);
+    block_of[i] = static_cast<int>(out.blocks.size());
+    out.blocks.push_back(std::move(block));
+  }
+  // The springer cuts move points near a support plane onto it: the volumes are measured after
+  // all of them.
+  const double diag = (in.X.colwise().maxCoeff() - in.X.colwise().minCoeff()).norm();
+  PlaneCutter cutter(out.points, std::max(2e-7, 1e-10 * diag));  // no cut edge shorter (OCCT: 1e-7)
+  for (Block& block : out.blocks) {
+    if (!block.springer) continue;
+    std::vector<BlockFace> kept;
+    for (CutFace& f : cutter.keepAbove(loopsOf(block.faces), block.support_height)) {
+      const BlockFace source = f.source >= 0 ? block.faces[f.source] : BlockFace{BlockFaceKind::Cut, -1, {}};
+      kept.push_back({source.kind, source.joint, std::move(f.loop)});
+    }
+    block.cut_volume = block.volume;  // the whole block until it is measured again below
+    block.faces = std::move(kept);
+    requireClosed(block);
+  }
+  for (Block& block : out.blocks) {
+    block.volume = polyhedronVolume(out.points, loopsOf(block.faces), out.points[block.faces[0].loop[0]]);
     if (block.springer) {
-      std::vector<BlockFace> kept;
-      for (CutFace& f : cutter.keepAbove(loopsOf(block.faces), block.support_height)) {
-        const BlockFace source = f.source >= 0 ? block.faces[f.source] : BlockFace{BlockFaceKind::Cut, -1, {}};
-        kept.push_back({source.kind, source.joint, std::move(f.loop)});
-      }
-      block.faces = std::move(kept);
-      const double whole = block.volume;
-      block.volume = polyhedronVolume(out.points, loopsOf(block.faces), origin);
-      block.cut_volume = whole - block.volume;
+      block.cut_volume -= block.volume;
       out.cut_volume += block.cut_volume;
-      requireClosed(block);
     }
     if (!(block.volume > 0))
-      throw Error("the block of vertex " + std::to_string(i) + " has no volume (volume " + formatNumber(block.volume) +
-                  "): its surfaces cross; use a smaller thickness");
+      throw Error("the block of vertex " + std::to_string(block.vertex) + " has no volume (volume " +
+                  formatNumber(block.volume) + "): its surfaces cross; use a smaller thickness");
     for (const BlockFace& f : block.faces)
       if (f.kind == BlockFaceKind::Top) {
         std::vector<Eigen::Vector3d> loop;
         for (int p : f.loop) loop.push_back(out.points[p]);
         block.top_area += 0.5 * newellNormal(loop).norm();
       }
-    block_of[i] = static_cast<int>(out.blocks.size());
-    out.blocks.push_back(std::move(block));
   }
   measureJoints(out, in, block_of);
   out.shell_solid_volume = shellSolidVolume(in, R);

@@ -69,15 +69,29 @@ TEST(BlockCells, DualCellAreasAreTheDualAreas) {
   }
 }
 
-TEST(BlockCells, TensionEdgesAreRefused) {
+TEST(BlockCells, LocallyIrregularTriangulationsStillTile) {
+  // Zero weights on a non-Delaunay plan: negative dual lengths, but the cells are cut by the power
+  // lines of the nearby vertices too, so they are the plan's Voronoi cells and still tile it.
   const ff::TriMesh plan = fftest::obtuseWithHole();
   const Eigen::MatrixX3d X = ff::vertexMatrix(plan);
   const Eigen::MatrixX3i F = ff::faceMatrix(plan);
+  const ff::BlockCellSubdivision cells = ff::dualBlockCells(X, F, Eigen::VectorXd::Zero(X.rows()));
+  EXPECT_NEAR(ff::cellAreas(cells, X, F).sum(), ff::meshArea(plan), 1e-12);
+  expectConforming(cells);
+}
+
+TEST(BlockCells, CellsThatDoNotTileAreRefused) {
+  // The centre's weight makes its power cell the whole disk: the far cells overlap it.
+  const ff::TriMesh plan = fftest::delaunayDisk(8);
+  const Eigen::MatrixX3d X = ff::vertexMatrix(plan);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(X.rows());
+  w[0] = 1.0;
+  ASSERT_LT(X.row(0).norm(), 1e-12);
   try {
-    ff::dualBlockCells(X, F, Eigen::VectorXd::Zero(X.rows()));
-    FAIL() << "negative dual lengths were accepted";
+    ff::dualBlockCells(X, ff::faceMatrix(plan), w);
+    FAIL() << "overlapping cells were accepted";
   } catch (const ff::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("negative dual length"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("instead of 100%"), std::string::npos) << e.what();
   }
 }
 

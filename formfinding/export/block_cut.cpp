@@ -50,13 +50,18 @@ TriangleSoup packedSurface(const ResultFolder& r, std::string& file) {
 // overlapping cells: refused naming the edge. Edges between two supports carry no force.
 void requireCompression(const ResultFolder& r) {
   const double eps = dualCellTolerance(r.positions);
+  const auto free_edges = r.report.find("free_edges");
+  const bool chains = free_edges != r.report.end() && free_edges->is_array() && !free_edges->empty();
   for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
     const int i = r.edges(e, 0), j = r.edges(e, 1);
     if (r.dual_lengths[e] < -eps && !(r.support[i] && r.support[j]))
       throw Error("edge " + std::to_string(i) + "-" + std::to_string(j) + " has a negative dual length (" +
                   formatNumber(r.dual_lengths[e]) +
                   ", a tension member): the dual cells of its two vertices overlap, so the shell cannot be cut "
-                  "along its force diagram; solve with method flips or ipopt (compression-only)");
+                  "along its force diagram; " +
+                  (chains ? "a shell with free edges is solved by method newton only, which keeps it: change the "
+                            "plan, the supports or the loads"
+                          : "solve with method flips or ipopt (compression-only)"));
   }
 }
 

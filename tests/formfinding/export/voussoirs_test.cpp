@@ -165,6 +165,29 @@ TEST(Voussoirs, PackingCellsFillTheSolidToo) {
   EXPECT_NEAR(sum, v.shell_solid_volume, 1e-12 * v.shell_solid_volume);
 }
 
+TEST(Voussoirs, FreeBoundaryBlocksKeepTheSolidsSide) {
+  // No supports: every boundary block ends on the side of the shell solid (bent rulings on the
+  // side's diagonal), and the blocks still fill the solid exactly.
+  const ff::TriMesh plan = fftest::delaunayDisk(6);
+  const ff::BlockCellSubdivision cells =
+      ff::dualBlockCells(ff::vertexMatrix(plan), ff::faceMatrix(plan), Eigen::VectorXd::Zero(plan.n_vertices()));
+  ff::VoussoirInput in;
+  in.X = ff::vertexMatrix(plan);
+  for (Eigen::Index i = 0; i < in.X.rows(); ++i) in.X(i, 2) = 0.3 * (1 - in.X.row(i).head<2>().squaredNorm()) + 0.1 * in.X(i, 0);
+  in.F = ff::faceMatrix(plan);
+  in.thickness = Eigen::VectorXd::Constant(in.X.rows(), 0.08);
+  const ff::Voussoirs v = ff::buildVoussoirs(cells, in);
+  double sum = 0;
+  int sides = 0;
+  for (const auto& b : v.blocks) {
+    sum += b.volume;
+    for (const auto& f : b.faces) sides += f.kind == ff::BlockFaceKind::Side ? 1 : 0;
+  }
+  EXPECT_GT(sides, 0);
+  EXPECT_EQ(v.cut_volume, 0);
+  EXPECT_NEAR(sum, thickenedVolume(in.X, in.F, 0.08), 1e-12 * sum);
+}
+
 TEST(Voussoirs, TooThickNamesTheVertex) {
   const Solved& s = solvedDome();
   const ff::BlockCellSubdivision cells = ff::dualBlockCells(s.X, s.result.faces, s.result.weights);

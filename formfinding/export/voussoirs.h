@@ -18,6 +18,8 @@
 //                 a boundary edge bends at that diagonal;
 //   Cut           springers only: the block of a support vertex s is cut at its support plane
 //                 z = z_s and keeps the part above; the cut faces lie in that plane (outward -z).
+//                 Block points within max(2e-7, 1e-10 x diagonal) of the plane are moved onto it
+//                 first (plane_cut.h), so no edge of a cut is shorter than that.
 // All faces are planar loops of point ids into Voussoirs::points, outward by the right-hand rule,
 // every edge of a block is used by exactly two of its faces. Lengths are the mesh's; angles in
 // degrees.

@@ -208,6 +208,9 @@ nlohmann::json blockReport(const BlockCut& cut, const BlockOptions& options, con
 
 void writeBlockFolder(const std::string& dir, const BlockCut& cut, const BlockOptions& options, BlockSource source) {
   std::error_code ec;
+  if (!source.dir.empty() && fs::equivalent(dir, source.dir, ec))
+    throw Error("-o " + dir + " is the result folder itself, whose report.json the blocks' report would replace: "
+                "write the blocks to a folder of their own");
   const bool created = !fs::exists(dir, ec);
   try {
     prepareOutputFolder(dir);

@@ -44,9 +44,10 @@ std::vector<std::string> blockFileNames();
 // "mass", "free_blocks_below_support", "files", "seconds"}.
 nlohmann::json blockReport(const BlockCut& cut, const BlockOptions& options, const BlockSource& source);
 
-// Writes the six files into dir (created if missing). The STEP writer checks every solid first
-// (BRepCheck). Throws ff::Error (one line) on any failure; then no file is left in dir (an
-// earlier cut's files are kept as they were) and a folder this call created is removed again.
+// Writes the six files into dir (created if missing; not the result folder source.dir itself). The
+// STEP writer checks every solid first (BRepCheck). Throws ff::Error (one line) on any failure; then
+// no file is left in dir (an earlier cut's files are kept as they were) and a folder this call
+// created is removed again.
 void writeBlockFolder(const std::string& dir, const BlockCut& cut, const BlockOptions& options, BlockSource source);
 
 }  // namespace ff

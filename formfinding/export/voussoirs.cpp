@@ -111,6 +111,69 @@ class LiftedPoints {
   std::vector<int> middle_;
 };
 
+// A joint that ends inside a boundary edge bends its ruling there onto the side's diagonal. When
+// the joint's next point lies closer to that end than 4 times the bend, the bent wall would fold
+// over itself: the next point is moved onto the end (the cell gains or loses a sliver narrower
+// than the bend), provided every piece that holds it lies in the end's own face and stays simple.
+BlockCellSubdivision unfoldBoundaryJoints(const BlockCellSubdivision& cells, const VoussoirInput& in,
+                                          const Eigen::MatrixX3d& R) {
+  auto mid = [&](int k) {
+    const CellPoint& p = cells.points[k];
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (int c = 0; c < 3; ++c) m += p.bary[c] * in.X.row(in.F(p.face, c)).transpose();
+    return m;
+  };
+  auto bend = [&](int k) {
+    const CellPoint& p = cells.points[k];
+    const Eigen::Vector3d below = in.X.row(p.boundary_from) - 0.5 * R.row(p.boundary_from);
+    const Eigen::Vector3d above = in.X.row(p.boundary_to) + 0.5 * R.row(p.boundary_to);
+    return ((1 - p.boundary_t) * below + p.boundary_t * above - mid(k)).norm();
+  };
+  std::unordered_map<std::uint64_t, int> side_cell;
+  std::vector<std::vector<int>> holders(cells.points.size());
+  for (size_t q = 0; q < cells.pieces.size(); ++q) {
+    const auto& loop = cells.pieces[q].loop;
+    for (size_t k = 0; k < loop.size(); ++k) {
+      side_cell[edgeKey(loop[k], loop[(k + 1) % loop.size()])] = cells.pieces[q].cell;
+      holders[loop[k]].push_back(static_cast<int>(q));
+    }
+  }
+  BlockCellSubdivision out = cells;
+  for (const CellPiece& piece : cells.pieces)
+    for (size_t k = 0; k < piece.loop.size(); ++k) {
+      const int u = piece.loop[k], w = piece.loop[(k + 1) % piece.loop.size()];
+      for (const auto& [end, next] : {std::make_pair(u, w), std::make_pair(w, u)}) {
+        const CellPoint& e = cells.points[end];
+        const CellPoint& n = cells.points[next];
+        auto other = side_cell.find(edgeKey(w, u));
+        if (e.boundary_from < 0 || n.boundary_from >= 0 || n.corner >= 0 || other == side_cell.end() ||
+            other->second == piece.cell || !((mid(next) - mid(end)).norm() < 4 * bend(end)))
+          continue;
+        std::vector<std::pair<int, std::vector<int>>> moved;  // (piece, its loop with next at end)
+        bool simple = !holders[next].empty();
+        for (int q : holders[next]) {
+          std::vector<int> loop = out.pieces[q].loop;
+          std::replace(loop.begin(), loop.end(), next, end);
+          loop = compact(loop);
+          std::vector<int> sorted = loop;
+          std::sort(sorted.begin(), sorted.end());
+          simple = simple && out.pieces[q].face == e.face &&
+                   std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+          moved.emplace_back(q, std::move(loop));
+        }
+        if (!simple) continue;
+        for (auto& [q, loop] : moved) {
+          out.pieces[q].loop = std::move(loop);
+          holders[end].push_back(q);
+        }
+        holders[next].clear();
+      }
+    }
+  out.pieces.erase(std::remove_if(out.pieces.begin(), out.pieces.end(), [](const CellPiece& p) { return p.loop.size() < 3; }),
+                   out.pieces.end());
+  return out;
+}
+
 // Area of a piece measured in its face's barycentric coordinates (proportional to its area).
 double baryArea(const BlockCellSubdivision& cells, const CellPiece& piece) {
   double a = 0;
@@ -335,11 +398,12 @@ Voussoirs buildVoussoirs(const BlockCellSubdivision& cells, const VoussoirInput&
   const Eigen::MatrixX3d N = vertexNormals(in.X, in.F);
   const Eigen::MatrixX3d R = N.array().colwise() * in.thickness.array();
   requireNoFold(cells, in, R);
+  const BlockCellSubdivision unfolded = unfoldBoundaryJoints(cells, in, R);
 
   Voussoirs out;
   out.cells = cells.cells;
-  const LiftedPoints lifted(cells, in, R, out.points);
-  BlockAssembler assembler(cells, lifted, static_cast<int>(nv));
+  const LiftedPoints lifted(unfolded, in, R, out.points);
+  BlockAssembler assembler(unfolded, lifted, static_cast<int>(nv));
   assembler.run();
   out.joints = std::move(assembler.joints());
   std::vector<int> block_of(static_cast<size_t>(nv), -1);

@@ -15,7 +15,9 @@
 //   Side          on a boundary edge, the part of the shell solid's side that `export
 //                 --thickness` writes there (the two triangles x_a+ x_b+ / x_a- x_b- split by the
 //                 diagonal x_a- x_b+), so the blocks fill exactly that solid; a ruling that ends on
-//                 a boundary edge bends at that diagonal;
+//                 a boundary edge bends at that diagonal. Where a joint's next point lies within 4
+//                 bends of such an end, that point is moved onto the end first (the bent wall
+//                 would fold over itself: slivers narrower than the bend at the boundary);
 //   Cut           springers only: the block of a support vertex s is cut at its support plane
 //                 z = z_s and keeps the part above; the cut faces lie in that plane (outward -z).
 //                 Block points within max(2e-7, 1e-10 x diagonal) of the plane are moved onto it

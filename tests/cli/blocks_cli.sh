@@ -81,6 +81,9 @@ refuse "packing cells without a packing" "holds no packing" "$S" --thickness 0.1
 refuse "dual cells of a packing folder" "is a packing folder" "$P" --thickness 0.1 -o "$O"
 refuse "unknown cells" "--cells voronoi" "$S" --thickness 0.1 --cells voronoi -o "$O"
 refuse "unknown unit" "unknown length unit" "$S" --thickness 0.1 --unit furlong -o "$O"
+sum_solve=$(cd "$S" && md5sum * | md5sum)
+refuse "into the result folder itself" "result folder itself" "$S" --thickness 0.1 -o "$S"
+check "the result folder untouched" test "$(cd "$S" && md5sum * | md5sum)" = "$sum_solve"
 # projects/outline solved with plain Newton keeps two tension edges: its cells overlap.
 "$FF" solve "$SRC/projects/outline/project.json" -o "$WORK/tension" -q > /dev/null 2>&1
 refuse "tension members" "tension member" "$WORK/tension" --thickness 0.1 -o "$WORK/never"

@@ -237,13 +237,13 @@ int locateFace(const PowerPlan& plan, int f, const Vec2& p) {
 // beyond them every face the cell reaches through a side of positive length or a mesh vertex.
 void collectCellPieces(const PowerPlan& plan, DualClipper& clipper, int i, double eps, std::vector<RawPiece>& out) {
   std::vector<int> queue = plan.vertex_faces[i], seen = queue;
-  for (int f : plan.vertex_faces[i]) {
-    const int g = locateFace(plan, f, plan.dual.row(f).head<2>().transpose());
+  auto visit = [&](int g) {
     if (g >= 0 && std::find(seen.begin(), seen.end(), g) == seen.end()) {
       seen.push_back(g);
       queue.push_back(g);
     }
-  }
+  };
+  for (int f : plan.vertex_faces[i]) visit(locateFace(plan, f, plan.dual.row(f).head<2>().transpose()));
   for (size_t q = 0; q < queue.size(); ++q) {
     const int f = queue[q];
     const std::vector<ClipVertex> poly = clipper.piece(i, f);
@@ -252,12 +252,6 @@ void collectCellPieces(const PowerPlan& plan, DualClipper& clipper, int i, doubl
     for (const auto& v : poly) pts.push_back(clipper.at(v.raw));
     if (!(loopArea2(pts) > 0)) continue;
     RawPiece piece{i, f, {}};
-    auto visit = [&](int g) {
-      if (g >= 0 && std::find(seen.begin(), seen.end(), g) == seen.end()) {
-        seen.push_back(g);
-        queue.push_back(g);
-      }
-    };
     for (size_t k = 0; k < poly.size(); ++k) {
       piece.loop.push_back(poly[k].raw);
       if (poly[k].raw < static_cast<int>(plan.x.size()))  // a mesh vertex: the cell may go on around it

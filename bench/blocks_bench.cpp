@@ -9,9 +9,6 @@
 //   blocks_bench              sizes 1e3 1e4
 //   blocks_bench 3000         one size
 // and copy the printed table into bench/README.md (with the load average).
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -21,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "formfinding/base/format_number.h"
 #include "formfinding/export/block_cut.h"
 #include "formfinding/export/block_files.h"
@@ -35,8 +33,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using ffbench::Clock;
+using ffbench::since;
 
 struct Row {
   double wall = 0, cpu = 0, peak_mb = 0, inner = 0;  // inner: the cut's own wall seconds, when measured
@@ -44,64 +42,22 @@ struct Row {
   char status[160] = {0};
 };
 
-double cpuSeconds() {
-  rusage u;
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 // Runs f(row) in a child process: wall and CPU time of all of f, peak RSS.
 template <typename F>
 Row forked(F f) {
-  int fd[2];
-  if (pipe(fd) != 0) std::abort();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
+  return ffbench::forkedRow<Row>([&] {
     Row r;
-    const double cpu = cpuSeconds();
+    const double cpu = ffbench::cpuSeconds();
     const auto t = Clock::now();
-    try {
-      f(r);
-      r.ok = 1;
-    } catch (const std::exception& e) {
-      std::snprintf(r.status, sizeof r.status, "%s", e.what());
-    }
+    f(r);
     r.wall = since(t);
-    r.cpu = cpuSeconds() - cpu;
-    rusage u;
-    getrusage(RUSAGE_SELF, &u);
-    r.peak_mb = u.ru_maxrss / 1024.0;
-    if (write(fd[1], &r, sizeof r) != sizeof r) _exit(2);
-    _exit(0);
-  }
-  close(fd[1]);
-  Row r;
-  const ssize_t n = read(fd[0], &r, sizeof r);
-  close(fd[0]);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  if (n != sizeof r) {
-    r = Row();
-    std::snprintf(r.status, sizeof r.status, "child died (signal %d)", WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-  }
-  return r;
+    r.cpu = ffbench::cpuSeconds() - cpu;
+    return r;
+  });
 }
 
 ff::ShellProblem diskProblem(long target_vertices) {
-  ff::Outline o;
-  for (int k = 0; k < 256; ++k) o.outer.emplace_back(10 * std::cos(2 * M_PI * k / 256), 10 * std::sin(2 * M_PI * k / 256));
-  ff::PlanMeshOptions m;
-  m.lattice_seed = false;
-  m.max_edge = std::sqrt(2.2 * M_PI * 100 / target_vertices);  // ~2.2 area / h^2 vertices (solve_bench)
-  ff::ShellProblem p;
-  p.plan = ff::meshPlan(o, m).mesh;
-  const ff::WeightedTriangulation wt(p.plan);
-  p.loads = Eigen::VectorXd::Zero(wt.numVertices());
-  for (int f = 0; f < wt.numFaces(); ++f)
-    for (int c = 0; c < 3; ++c) p.loads[wt.faces()(f, c)] += wt.faceAreas()[f] / 3;
-  p.support = wt.isBoundaryVertex();
-  p.support_height = Eigen::VectorXd::Zero(wt.numVertices());
+  ff::ShellProblem p = ffbench::uniformProblem(ffbench::benchDisk(target_vertices));
   p.method = ff::CompressionMethod::Flips;
   return p;
 }

@@ -7,9 +7,6 @@
 //   solve_bench                  sizes 1e3 1e4 1e5, all methods
 //   solve_bench 1000000 newton   one size, some methods
 // and copy the printed table into bench/README.md.
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "formfinding/mesh/laplacian.h"
 #include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/self_supporting.h"
@@ -27,8 +25,8 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using ffbench::Clock;
+using ffbench::since;
 
 struct Row {
   double weights = 0, heights = 0, total = 0, residual = 0, min_dual = 0, peak_mb = 0;
@@ -36,71 +34,9 @@ struct Row {
   char status[96] = {0};
 };
 
-double peakMb() {
-  rusage u;
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-
-// Runs f() in a child process; returns its Row (ok = 0 if it crashed or threw).
 template <typename F>
 Row forked(F f) {
-  int fd[2];
-  if (pipe(fd) != 0) std::abort();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
-    Row r;
-    try {
-      r = f();
-      r.ok = 1;
-    } catch (const std::exception& e) {
-      std::snprintf(r.status, sizeof r.status, "%s", e.what());
-    }
-    r.peak_mb = peakMb();
-    if (write(fd[1], &r, sizeof r) != sizeof r) _exit(2);
-    _exit(0);
-  }
-  close(fd[1]);
-  Row r;
-  const ssize_t n = read(fd[0], &r, sizeof r);
-  close(fd[0]);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  if (n != sizeof r) {
-    r = Row();
-    std::snprintf(r.status, sizeof r.status, "child died (signal %d)", WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-  }
-  return r;
-}
-
-ff::TriMesh disk(long target_vertices, double& mesh_seconds) {
-  ff::Outline o;
-  const int sides = 256;
-  for (int k = 0; k < sides; ++k) {
-    const double t = 2 * M_PI * k / sides;
-    o.outer.emplace_back(10 * std::cos(t), 10 * std::sin(t));
-  }
-  ff::PlanMeshOptions m;
-  m.lattice_seed = false;
-  // Delaunay refinement with a size bound h gives ~ 2.2 * area / h^2 vertices here (calibrated).
-  m.max_edge = std::sqrt(2.2 * M_PI * 100 / target_vertices);
-  const auto t = Clock::now();
-  ff::PlanMeshResult r = ff::meshPlan(o, m);
-  mesh_seconds = since(t);
-  return std::move(r.mesh);
-}
-
-ff::ShellProblem uniform(const ff::TriMesh& plan) {
-  ff::ShellProblem p;
-  p.plan = plan;
-  const ff::WeightedTriangulation wt(plan);
-  p.loads = Eigen::VectorXd::Zero(wt.numVertices());
-  for (int f = 0; f < wt.numFaces(); ++f)
-    for (int c = 0; c < 3; ++c) p.loads[wt.faces()(f, c)] += wt.faceAreas()[f] / 3;
-  p.support = wt.isBoundaryVertex();
-  p.support_height = Eigen::VectorXd::Zero(wt.numVertices());
-  return p;
+  return ffbench::forkedRow<Row>(f);
 }
 
 }  // namespace
@@ -124,8 +60,8 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   for (long n : sizes) {
     double mesh_s = 0;
-    const ff::TriMesh plan = disk(n, mesh_s);
-    const ff::ShellProblem problem = uniform(plan);
+    const ff::TriMesh plan = ffbench::benchDisk(n, &mesh_s);
+    const ff::ShellProblem problem = ffbench::uniformProblem(plan);
     // Reference: one CHOLMOD analyse + factorise + solve of the cotan Laplacian, boundary fixed.
     const Row ref = forked([&] {
       const ff::WeightedTriangulation wt(plan);

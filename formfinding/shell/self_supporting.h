@@ -16,8 +16,9 @@
 // Each chain's dual cells are closed at one dual point p_c, so its vertices are in horizontal and
 // vertical equilibrium with no reaction: the weights stay in the chains' closure space, the stars
 // of the chain edges get the closure's dual length (closure_lengths), and C is minimised there
-// (weight_step.h; method newton only for now). A chain that is straight, bulges outward or
-// crosses itself cannot be closed: ff::ChainError (an ff::Error) names it and the fix.
+// (weight_step.h; every method: ipopt keeps every closed dual length >= 0, flips never flip a chain
+// edge). A chain that is straight, bulges outward or crosses itself cannot be closed:
+// ff::ChainError (an ff::Error) names it and the fix.
 //
 // Results: exact equilibrium at free vertices, sum_j q_ij (z_i - z_j) = rho_i. Reactions are the
 // forces the supports exert on the shell, R_b = rho_b e_z - sum_j q_bj (X_b - X_j) (3D), so

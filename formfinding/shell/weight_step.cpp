@@ -72,6 +72,13 @@ WeightFailure newtonFailure(const CapacityResult& cr, const WeightedTriangulatio
   return f;
 }
 
+// With free chains: the closure's dual lengths at coordinates u and the chain weights made
+// consistent with the dual points (ChainClosure::consistentWeights), for the lift and figures.
+void closeChains(const TriMesh& plan, const ChainClosure& closure, const Eigen::VectorXd& u, WeightStep& step) {
+  step.closure_lengths = closure.ghost(u);
+  step.weights = closure.consistentWeights(plan, step.weights, u);
+}
+
 }  // namespace
 
 Eigen::VectorXd capacityTargets(const Eigen::VectorXd& loads, const std::vector<bool>& support, double H) {
@@ -90,15 +97,15 @@ WeightStep solveWeightsNewton(const TriMesh& plan, const Eigen::VectorXd& target
   WeightStep step;
   step.mesh = plan;
   if (!cr.converged) step.failure = newtonFailure(cr, wt, outside, 0);
-  if (closure.hasChains()) step.closure_lengths = closure.ghost(closure.space.coordinates(cr.weights));
   step.weights = std::move(cr.weights);
+  if (closure.hasChains()) closeChains(plan, closure, closure.space.coordinates(step.weights), step);
   step.iterations = cr.iterations;
   return step;
 }
 
 WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
-                             const Eigen::VectorXd& start_weights, const WeightOptions& options,
-                             const SolveCallback& progress) {
+                             const ChainClosure& closure, const Eigen::VectorXd& start_weights,
+                             const WeightOptions& options, const SolveCallback& progress) {
   const WeightedTriangulation wt(plan);
   CompressionIpoptOptions io;
   io.dual_metric = options.ipopt_dual_metric;
@@ -111,11 +118,16 @@ WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets
   int newton_iterations = 0;
   {
     bool outside = false;
-    CapacityResult cr = newtonOnC(wt, targets, support, nullptr, start_weights, options.capacity, progress, outside);
+    CapacityResult cr = newtonOnC(wt, targets, support, &closure, start_weights, options.capacity, progress, outside);
     newton_iterations = cr.iterations;
     if (cr.converged) start = std::move(cr.weights);
   }
-  CompressionIpoptResult ir = solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
+  // With free chains: C over the closure's space, l* closed at the chains' dual points.
+  CompressionIpoptResult ir =
+      closure.hasChains()
+          ? solveCompressionIpoptInSpace(wt, targets, closure.space, {closure.ghost_offset, closure.ghost_jacobian},
+                                         closure.space.coordinates(start), io, ip)
+          : solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
   if (ir.failure == CompressionIpoptFailure::Cancelled) cancelled();
   WeightStep step;
   step.mesh = plan;
@@ -129,6 +141,7 @@ WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets
     step.failure.ipopt_message = std::move(ir.message);
   }
   step.weights = std::move(ir.weights);  // the last iterate on failure
+  if (closure.hasChains()) closeChains(plan, closure, ir.coordinates, step);
   step.iterations = ir.iterations;
   step.newton_iterations = newton_iterations;
   step.ipopt_status = ir.status;
@@ -139,20 +152,21 @@ WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets
 }
 
 WeightStep solveWeightsFlips(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
-                             const Eigen::VectorXd& start_weights, const WeightOptions& options,
-                             const SolveCallback& progress) {
+                             const ChainClosure& closure, const Eigen::VectorXd& start_weights,
+                             const WeightOptions& options, const SolveCallback& progress) {
   EdgeFlipOptions fo;
   fo.capacity = options.capacity;
   fo.max_rounds = options.max_flip_rounds;
   EdgeFlipCallback cb;
   if (progress)
     cb = [&](const EdgeFlipProgress& p) { return progress({SolveStage::Flips, p.round, p.capacity_error}); };
-  EdgeFlipResult fr = solveWithEdgeFlips(plan, targets, support, start_weights, fo, cb);
+  EdgeFlipResult fr = solveWithEdgeFlips(plan, targets, support, start_weights, fo, cb, &closure);
   if (fr.cancelled) cancelled();
   WeightStep step;
   if (!fr.newton_converged) step.failure = newtonFailure(fr.capacity, WeightedTriangulation(fr.mesh), false, fr.rounds);
   step.mesh = std::move(fr.mesh);
   step.weights = std::move(fr.weights);
+  if (closure.hasChains()) closeChains(step.mesh, closure, closure.space.coordinates(step.weights), step);
   step.iterations = fr.newton_iterations;
   step.flips = fr.flips;
   step.flip_rounds = fr.rounds;
@@ -164,15 +178,13 @@ WeightStep solveWeights(CompressionMethod method, const TriMesh& plan, const Eig
                         const std::vector<bool>& support, const ChainClosure& closure,
                         const Eigen::VectorXd& start_weights, const WeightOptions& options,
                         const SolveCallback& progress) {
-  if (closure.hasChains() && method != CompressionMethod::Newton)
-    throw Error(std::string("method ") + toString(method) + " does not handle free edges yet (the plan has " +
-                std::to_string(closure.chains.size()) + " free chain(s)): use \"method\": \"newton\", or support every "
-                "boundary vertex");
   switch (method) {
     case CompressionMethod::Newton:
       return solveWeightsNewton(plan, targets, support, closure, start_weights, options, progress);
-    case CompressionMethod::Ipopt: return solveWeightsIpopt(plan, targets, support, start_weights, options, progress);
-    case CompressionMethod::Flips: return solveWeightsFlips(plan, targets, support, start_weights, options, progress);
+    case CompressionMethod::Ipopt:
+      return solveWeightsIpopt(plan, targets, support, closure, start_weights, options, progress);
+    case CompressionMethod::Flips:
+      return solveWeightsFlips(plan, targets, support, closure, start_weights, options, progress);
   }
   throw Error("unknown compression method");
 }

@@ -11,8 +11,9 @@
 // Input: the plan (planar, #V vertices), the targets (#V, used at free vertices: capacityTargets),
 // the support flags (#V), the closure of its free chains (free_chains.h: closeFreeChains; no chain
 // when every boundary vertex is a support) and start weights (#V, 0 at supports). With free chains
-// the weights stay in the closure's space, and only method newton takes them (ipopt and flips:
-// ff::Error naming the fix). Output: the weights and the
+// the weights stay in the closure's space for every method: ipopt constrains the closed dual
+// lengths (compression_ipopt.h: solveCompressionIpoptInSpace), flips never flip a chain edge (a
+// boundary edge; edge_flips.h). Output: the weights and the
 // solver's figures. A solver that fails does not throw: the step holds its best iterate (Newton:
 // smallest capacity error; Ipopt: its last iterate) and a WeightFailure of values, which
 // weight_failure.h words with its fix. Throws ff::Error("solve cancelled by the user") when the
@@ -87,11 +88,11 @@ WeightStep solveWeightsNewton(const TriMesh& plan, const Eigen::VectorXd& target
                               const ChainClosure& closure, const Eigen::VectorXd& start_weights,
                               const WeightOptions& options, const SolveCallback& progress = {});
 WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
-                             const Eigen::VectorXd& start_weights, const WeightOptions& options,
-                             const SolveCallback& progress = {});
+                             const ChainClosure& closure, const Eigen::VectorXd& start_weights,
+                             const WeightOptions& options, const SolveCallback& progress = {});
 // Starts from the plan's own triangulation with start_weights.
 WeightStep solveWeightsFlips(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& support,
-                             const Eigen::VectorXd& start_weights, const WeightOptions& options,
-                             const SolveCallback& progress = {});
+                             const ChainClosure& closure, const Eigen::VectorXd& start_weights,
+                             const WeightOptions& options, const SolveCallback& progress = {});
 
 }  // namespace ff

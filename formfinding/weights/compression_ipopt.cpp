@@ -25,17 +25,22 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The constraints of a compression solve in the scaled unknowns x = w_F / L^2 (L the mean edge
-// length): l*_e / L >= min_dual_length on edges with a free endpoint, and Eq. 8 (optional).
+// The constraints of a compression solve in the scaled coordinates x = u / L^2 of the weight space
+// (w = offset + L^2 B x; L the mean edge length): l*_e / L >= min_dual_length on edges with a free
+// endpoint (a vertex with a row in B), where l* is the plan's dual length plus the extra term
+// (affine in u), and Eq. 8 (optional). For WeightSpace::allBut and no extra term, the rows are those
+// of the free weights (J B has J's entries at the free vertices).
 class CompressionConstraints {
  public:
-  CompressionConstraints(const WeightedTriangulation& wt, const std::vector<bool>& fixed, const FreeVertexIndex& index,
-                         const Eigen::VectorXd& base, const CompressionIpoptOptions& options)
-      : wt_(wt), index_(index), base_(base), options_(options), L_(wt.edgeLengths().mean()), L2_(L_ * L_) {
-    J_ = wt.dualLengthJacobian();  // l*(w) = l*(0) + J w
-    l0_ = wt.dualLengths(base);    // includes the fixed weights' contribution
+  CompressionConstraints(const WeightedTriangulation& wt, const WeightSpace& space, const ExtraDualLengths& extra,
+                         const std::vector<bool>& has_row, const CompressionIpoptOptions& options)
+      : wt_(wt), space_(space), extra_(extra), options_(options), L_(wt.edgeLengths().mean()), L2_(L_ * L_) {
+    D_ = closedDualLengthJacobian(wt, space, extra);
+    rows_of_basis_ = space.basis;
+    l0_ = wt.dualLengths(space.offset);  // includes the held weights' contribution
+    if (!extra.empty()) l0_ += extra.offset;
     for (int e = 0; e < wt.numEdges(); ++e)
-      if (!fixed[wt.edges()(e, 0)] || !fixed[wt.edges()(e, 1)]) constrained_.push_back(e);
+      if (has_row[wt.edges()(e, 0)] || has_row[wt.edges()(e, 1)]) constrained_.push_back(e);
     // Round-off allowance of the constraints (the final check uses the same).
     tolerance_ = std::max(1e-12, 1e3 * options.ipopt.constraint_violation) * L_;
   }
@@ -43,14 +48,24 @@ class CompressionConstraints {
   double meanEdgeLength() const { return L_; }
   double scale() const { return L2_; }
   double tolerance() const { return tolerance_; }
-  const Eigen::VectorXd& dualLengthsAtBase() const { return l0_; }
+  const Eigen::VectorXd& dualLengthsAtOffset() const { return l0_; }
   const std::vector<int>& constrained() const { return constrained_; }  // edges with a free endpoint
+
+  // The constrained dual lengths (#E) at weights w = the space's at scaled coordinates x.
+  Eigen::VectorXd dualLengths(const Eigen::VectorXd& w, const Eigen::VectorXd& x) const {
+    Eigen::VectorXd ls = wt_.dualLengths(w);
+    addExtra(x, ls);
+    return ls;
+  }
+  // Adds the extra term at scaled coordinates x to the plan's dual lengths ls (#E).
+  void addExtra(const Eigen::VectorXd& x, Eigen::VectorXd& ls) const {
+    if (!extra_.empty()) ls += extra_.offset + extra_.jacobian * (L2_ * x);
+  }
 
   // The rows of the edges in `set`: first their l* bounds, then (with Eq. 8) their |w_i - w_j| bounds.
   LinearConstraints build(const std::vector<int>& set) const {
     const auto& E = wt_.edges();
     const auto& len = wt_.edgeLengths();
-    const std::vector<int>& unknown = index_.unknown;
     const int m_l = static_cast<int>(set.size());
     const int m = m_l * (options_.dual_metric ? 2 : 1);
     std::vector<Eigen::Triplet<double>> trip;
@@ -58,11 +73,11 @@ class CompressionConstraints {
     LinearConstraints lc;
     lc.lower.resize(m);
     lc.upper.resize(m);
+    using RowIterator = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
     for (int r = 0; r < m_l; ++r) {
       const int e = set[r];
-      // l*_e(w) / L = l0_e / L + sum_F J_ev L x_v  (base holds the fixed weights, zero at free ones)
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J_, e); it; ++it)
-        if (unknown[it.col()] >= 0) trip.emplace_back(r, unknown[it.col()], it.value() * L_);
+      // l*_e / L = l0_e / L + sum_k D_ek L x_k  (l0 holds the space's offset and the extra offset)
+      for (RowIterator it(D_, e); it; ++it) trip.emplace_back(r, it.col(), it.value() * L_);
       lc.lower[r] = options_.min_dual_length - l0_[e] / L_;
       lc.upper[r] = kInf;
     }
@@ -71,13 +86,15 @@ class CompressionConstraints {
         const int e = set[r], i = E(e, 0), j = E(e, 1);
         // -l^2 <= w_i - w_j <= l^2 in units of L^2
         double offset = 0;
-        if (unknown[i] >= 0) trip.emplace_back(m_l + r, unknown[i], 1.0); else offset += base_[i] / L2_;
-        if (unknown[j] >= 0) trip.emplace_back(m_l + r, unknown[j], -1.0); else offset -= base_[j] / L2_;
+        for (RowIterator it(rows_of_basis_, i); it; ++it) trip.emplace_back(m_l + r, it.col(), it.value());
+        offset += space_.offset[i] / L2_;
+        for (RowIterator it(rows_of_basis_, j); it; ++it) trip.emplace_back(m_l + r, it.col(), -it.value());
+        offset -= space_.offset[j] / L2_;
         const double bound = len[e] * len[e] / L2_;
         lc.lower[m_l + r] = -bound - offset;
         lc.upper[m_l + r] = bound - offset;
       }
-    lc.A.resize(m, index_.size());
+    lc.A.resize(m, space_.numUnknowns());
     lc.A.setFromTriplets(trip.begin(), trip.end());
     return lc;
   }
@@ -98,11 +115,12 @@ class CompressionConstraints {
 
  private:
   const WeightedTriangulation& wt_;
-  const FreeVertexIndex& index_;
-  const Eigen::VectorXd& base_;
+  const WeightSpace& space_;
+  const ExtraDualLengths& extra_;
   const CompressionIpoptOptions& options_;
   double L_, L2_, tolerance_ = 0;
-  Eigen::SparseMatrix<double, Eigen::RowMajor> J_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> D_;              // d l* / d u (#E x #U)
+  Eigen::SparseMatrix<double, Eigen::RowMajor> rows_of_basis_;  // B by rows
   Eigen::VectorXd l0_;
   std::vector<int> constrained_;
 };
@@ -132,7 +150,7 @@ struct Rounds {
 };
 
 // Ipopt on the working set, grown until the solution satisfies every left-out constraint.
-Rounds solveInRounds(const WeightedTriangulation& wt, SpaceCapacity& objective, const CompressionConstraints& cons,
+Rounds solveInRounds(SpaceCapacity& objective, const CompressionConstraints& cons,
                      WorkingSet& set, Eigen::VectorXd x, const CompressionIpoptOptions& options,
                      const IpoptProgress& progress) {
   const std::vector<int>& constrained = cons.constrained();
@@ -154,7 +172,7 @@ Rounds solveInRounds(const WeightedTriangulation& wt, SpaceCapacity& objective, 
     if (!ir.success) break;
     x = ir.x;
     const Eigen::VectorXd& w = objective.expand(x);
-    const Eigen::VectorXd ls = wt.dualLengths(w);
+    const Eigen::VectorXd ls = cons.dualLengths(w, x);
     // x minimises C over a superset of the feasible set; if it satisfies every left-out
     // constraint it is the full problem's minimiser and no further round is needed. Otherwise
     // add every near edge (not only the violated ones) so that few rounds follow.
@@ -171,11 +189,14 @@ Rounds solveInRounds(const WeightedTriangulation& wt, SpaceCapacity& objective, 
   return out;
 }
 
-// The figures of the returned weights: min dual length, active constraints, capacity error, empty cells.
-void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, const FreeVertexIndex& index,
-             const CompressionConstraints& cons, const CompressionIpoptOptions& options, CompressionIpoptResult& result) {
+// The figures of the returned weights: min dual length, active constraints, capacity error (over the
+// vertices with a column of their own), empty cells (over the vertices with a row).
+void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, const std::vector<bool>& has_row,
+             const std::vector<bool>& own_column, const CompressionConstraints& cons, const Eigen::VectorXd& x,
+             const CompressionIpoptOptions& options, CompressionIpoptResult& result) {
   Eigen::VectorXd ls, areas;
   wt.dualLengthsAndAreas(result.weights, ls, areas);
+  cons.addExtra(x, ls);
   result.min_dual_length = kInf;
   for (int e : cons.constrained()) {
     result.min_dual_length = std::min(result.min_dual_length, ls[e]);
@@ -183,10 +204,14 @@ void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, co
   }
   if (cons.constrained().empty()) result.min_dual_length = 0;
   double target_scale = 0;
-  for (int v : index.vertex_of) target_scale = std::max(target_scale, std::abs(targets[v]));
-  for (int v : index.vertex_of) {
-    result.max_rel_area_error =
-        std::max(result.max_rel_area_error, std::abs(areas[v] - targets[v]) / std::max(std::abs(targets[v]), 1e-300));
+  const int nv = wt.numVertices();
+  for (int v = 0; v < nv; ++v)
+    if (has_row[v]) target_scale = std::max(target_scale, std::abs(targets[v]));
+  for (int v = 0; v < nv; ++v) {
+    if (!has_row[v]) continue;
+    if (own_column[v])
+      result.max_rel_area_error =
+          std::max(result.max_rel_area_error, std::abs(areas[v] - targets[v]) / std::max(std::abs(targets[v]), 1e-300));
     // An empty dual cell cannot carry its load: q = 0 on all its edges, the heights blow up.
     if (targets[v] > kEmptyCell * target_scale && areas[v] <= kEmptyCell * targets[v]) ++result.empty_cells;
   }
@@ -197,9 +222,11 @@ void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, co
 // constraint (no working set), so on a large plan it could cost more than the failed solve: its
 // CPU time is capped at that of the failed solve (at least 10 s), and an LP that did not finish
 // explains nothing.
-void explainFailure(const WeightedTriangulation& wt, const std::vector<bool>& fixed, const Eigen::VectorXd& base,
+// The LP runs only on a space of free weights without an extra term (lp_fixed non-empty: the held vertices).
+void explainFailure(const WeightedTriangulation& wt, const std::vector<bool>& lp_fixed, const Eigen::VectorXd& base,
                     const IpoptResult& ir, double seconds, CompressionIpoptResult& result) {
-  const CompressionFeasibility feasible = compressionFeasibility(wt, fixed, base, std::max(10.0, seconds));
+  CompressionFeasibility feasible;
+  if (!lp_fixed.empty()) feasible = compressionFeasibility(wt, lp_fixed, base, std::max(10.0, seconds));
   if (feasible.solved) result.feasibility = feasible.t_max;
   const std::string status = toString(ir.status);
   const std::string capacity_error = formatNumber(result.max_rel_area_error);
@@ -235,6 +262,75 @@ void explainFailure(const WeightedTriangulation& wt, const std::vector<bool>& fi
 
 }  // namespace
 
+Eigen::SparseMatrix<double> closedDualLengthJacobian(const WeightedTriangulation& wt, const WeightSpace& space,
+                                                     const ExtraDualLengths& extra) {
+  Eigen::SparseMatrix<double> D = wt.dualLengthJacobian() * space.basis;  // l*(w) = l*(0) + J w
+  if (!extra.empty()) D += extra.jacobian;
+  return D;
+}
+
+CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                                    const WeightSpace& space, const ExtraDualLengths& extra,
+                                                    const Eigen::VectorXd& u0, const CompressionIpoptOptions& options,
+                                                    const IpoptProgress& progress) {
+  options.validate();
+  const int nv = wt.numVertices(), n = space.numUnknowns();
+  if (targets.size() != nv || space.numVertices() != nv)
+    throw Error("ipopt: targets and the weight space need one entry per vertex (" + std::to_string(nv) + ")");
+  if (u0.size() != n)
+    throw Error("ipopt: " + std::to_string(u0.size()) + " start coordinates for a space of " + std::to_string(n));
+  if (!extra.empty() && (extra.offset.size() != wt.numEdges() || extra.jacobian.rows() != wt.numEdges() ||
+                         extra.jacobian.cols() != n))
+    throw Error("ipopt: the extra dual lengths need one row per edge (" + std::to_string(wt.numEdges()) +
+                ") and one column per unknown (" + std::to_string(n) + ")");
+  if (n == 0) throw Error("ipopt: every vertex is fixed, there is nothing to solve");
+  std::vector<bool> has_row, own_column;
+  space.vertexRoles(has_row, own_column);
+  for (int v = 0; v < nv; ++v)
+    if (has_row[v] && !std::isfinite(targets[v]))
+      throw Error("ipopt: the target area of vertex " + std::to_string(v) + " is not a number");
+
+  const CompressionConstraints cons(wt, space, extra, has_row, options);
+  const double L2 = cons.scale();
+  const Eigen::VectorXd w_start = space.weights(u0);
+  const Eigen::VectorXd x = u0 / L2;
+  SpaceCapacity objective(wt, targets, space, L2);
+  WorkingSet set(wt.numEdges());
+  {
+    const Eigen::VectorXd ls_start = cons.dualLengths(w_start, x);
+    for (int e : cons.constrained())
+      if (cons.near(e, w_start, ls_start) || cons.near(e, space.offset, cons.dualLengthsAtOffset())) set.add(e);
+  }
+  const Rounds rounds = solveInRounds(objective, cons, set, x, options, progress);
+  const IpoptResult& ir = rounds.last;
+
+  CompressionIpoptResult result;
+  result.status = ir.status;
+  result.iterations = rounds.iterations;
+  result.seconds = rounds.seconds;
+  result.rounds = rounds.rounds;
+  result.working_set = set.size();
+  result.weights = objective.expand(ir.x);
+  result.coordinates = L2 * ir.x;
+  measure(wt, targets, has_row, own_column, cons, ir.x, options, result);
+  if (ir.success && result.min_dual_length >= -cons.tolerance() && result.empty_cells == 0) {
+    result.success = true;
+    return result;
+  }
+  if (ir.status == IpoptStatus::UserRequestedStop) {
+    result.failure = CompressionIpoptFailure::Cancelled;
+    result.message = "Ipopt stopped by the user";
+    return result;
+  }
+  // The feasibility LP knows free weights only: run it when the space is one (every vertex with a
+  // row has a column of its own) and nothing is added to the dual lengths.
+  std::vector<bool> lp_fixed;
+  if (extra.empty() && has_row == own_column)
+    for (int v = 0; v < nv; ++v) lp_fixed.push_back(!has_row[v]);
+  explainFailure(wt, lp_fixed, space.offset, ir, rounds.seconds, result);
+  return result;
+}
+
 CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
                                              const std::vector<bool>& fixed, const Eigen::VectorXd& fixed_weights,
                                              const Eigen::VectorXd& initial, const CompressionIpoptOptions& options,
@@ -247,50 +343,11 @@ CompressionIpoptResult solveCompressionIpopt(const WeightedTriangulation& wt, co
     throw Error("ipopt: weights need one entry per vertex (" + std::to_string(nv) + ")");
   Eigen::VectorXd base = fixed_weights.size() ? fixed_weights : Eigen::VectorXd::Zero(nv);
   const FreeVertexIndex index(fixed);
-  for (int v : index.vertex_of) {
-    if (!std::isfinite(targets[v])) throw Error("ipopt: the target area of vertex " + std::to_string(v) + " is not a number");
-    base[v] = 0;  // base carries only the fixed weights
-  }
-  const int n = index.size();
-  if (n == 0) throw Error("ipopt: every vertex is fixed, there is nothing to solve");
-
-  const CompressionConstraints cons(wt, fixed, index, base, options);
-  const double L2 = cons.scale();
-  Eigen::VectorXd w_start = initial.size() ? initial : base;
-  for (int v = 0; v < nv; ++v)
-    if (fixed[v]) w_start[v] = base[v];  // fixed weights always win
-  Eigen::VectorXd x(n);
-  for (int r = 0; r < n; ++r) x[r] = w_start[index.vertex_of[r]] / L2;
+  for (int v : index.vertex_of) base[v] = 0;  // base carries only the fixed weights
   const WeightSpace space = WeightSpace::allBut(fixed, base);  // unknowns in the order of index
-  SpaceCapacity objective(wt, targets, space, L2);
-  WorkingSet set(wt.numEdges());
-  {
-    const Eigen::VectorXd ls_start = wt.dualLengths(w_start);
-    for (int e : cons.constrained())
-      if (cons.near(e, w_start, ls_start) || cons.near(e, base, cons.dualLengthsAtBase())) set.add(e);
-  }
-  const Rounds rounds = solveInRounds(wt, objective, cons, set, x, options, progress);
-  const IpoptResult& ir = rounds.last;
-
-  CompressionIpoptResult result;
-  result.status = ir.status;
-  result.iterations = rounds.iterations;
-  result.seconds = rounds.seconds;
-  result.rounds = rounds.rounds;
-  result.working_set = set.size();
-  result.weights = objective.expand(ir.x);
-  measure(wt, targets, index, cons, options, result);
-  if (ir.success && result.min_dual_length >= -cons.tolerance() && result.empty_cells == 0) {
-    result.success = true;
-    return result;
-  }
-  if (ir.status == IpoptStatus::UserRequestedStop) {
-    result.failure = CompressionIpoptFailure::Cancelled;
-    result.message = "Ipopt stopped by the user";
-    return result;
-  }
-  explainFailure(wt, fixed, base, ir, rounds.seconds, result);
-  return result;
+  Eigen::VectorXd u0(index.size());
+  for (int r = 0; r < index.size(); ++r) u0[r] = initial.size() ? initial[index.vertex_of[r]] : 0.0;
+  return solveCompressionIpoptInSpace(wt, targets, space, {}, u0, options, progress);
 }
 
 }  // namespace ff

@@ -33,6 +33,7 @@
 
 #include "formfinding/weights/compression_feasibility.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/weight_space.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
@@ -71,6 +72,7 @@ struct CompressionIpoptResult {
   CompressionIpoptFailure failure = CompressionIpoptFailure::None;
   std::string message;            // why not, one line (empty on success)
   Eigen::VectorXd weights;        // #V (fixed entries as given); the last iterate on failure
+  Eigen::VectorXd coordinates;    // #U: the weights' coordinates u in the solve's weight space
   IpoptStatus status = IpoptStatus::Unknown;  // Ipopt's return code (of the last round)
   int iterations = 0;
   double seconds = 0;
@@ -83,6 +85,36 @@ struct CompressionIpoptResult {
   double feasibility = -1;        // on failure: CompressionFeasibility::t_max (-1: the LP did not
                                   // finish within max(10 s, the failed solve's time))
 };
+
+// An affine term added to the plan's dual lengths, in the weight space's coordinates u:
+// offset + jacobian * u (#E, #E x #U; an empty offset: no term). The ghost term of a plan's free
+// chains (free_chains.h: ChainClosure::ghost_offset, ghost_jacobian), with which a chain edge's dual
+// length is the closed one.
+struct ExtraDualLengths {
+  Eigen::VectorXd offset;
+  Eigen::SparseMatrix<double> jacobian;
+  bool empty() const { return offset.size() == 0; }
+};
+
+// The derivative of the constrained dual lengths l*(w(u)) + extra(u) in u (#E x #U): J B plus the
+// extra term's jacobian (J = WeightedTriangulation::dualLengthJacobian; l* is affine in w for a fixed connectivity).
+Eigen::SparseMatrix<double> closedDualLengthJacobian(const WeightedTriangulation& wt, const WeightSpace& space,
+                                                     const ExtraDualLengths& extra);
+
+// The same problem over an affine weight space w = offset + B u (weight_space.h), the objective
+// SpaceCapacity (space_capacity.h): the vertices the space holds (zero rows of B) play the fixed
+// ones, the constrained dual lengths are the plan's plus `extra` on every edge with a vertex that
+// has a row (closed dual lengths: l*(w(u)) + extra(u), affine in u), u0 the start coordinates
+// (#U). The capacity error is over the vertices with a column of their own (a free chain's
+// vertices share theirs and cannot all meet their targets); empty cells over every vertex with a
+// row. On failure the feasibility LP explains it only for a space of free weights without an
+// extra term (feasibility stays -1 otherwise). solveCompressionIpopt below is this on
+// WeightSpace::allBut(fixed, fixed_weights) without an extra term.
+CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                                                    const WeightSpace& space, const ExtraDualLengths& extra,
+                                                    const Eigen::VectorXd& u0,
+                                                    const CompressionIpoptOptions& options = {},
+                                                    const IpoptProgress& progress = {});
 
 // targets: #V (used at free vertices); fixed: #V flags (true = weight held); fixed_weights: #V
 // (empty: zeros); initial: #V starting weights (empty: fixed_weights).

@@ -11,6 +11,7 @@
 #include "formfinding/base/stopwatch.h"
 #include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/space_capacity.h"
 #include "formfinding/weights/tension_rule.h"
 
 namespace ff {
@@ -107,9 +108,22 @@ int flipNegativeEdges(TriMesh& mesh, const Eigen::VectorXd& w) {
   return flips;
 }
 
+namespace {
+
+// Newton on C over the free weights, or over the closure's space when the plan has free chains.
+CapacityResult flipRoundNewton(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
+                               const std::vector<bool>& fixed, const ChainClosure* closure, const Eigen::VectorXd& w0,
+                               const CapacityOptions& options) {
+  if (closure && closure->hasChains())
+    return solveCapacityInSpace(wt, targets, closure->space, closure->space.coordinates(w0), options);
+  return solveCapacityWeights(wt, targets, fixed, w0, options);
+}
+
+}  // namespace
+
 EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& fixed,
                                   const Eigen::VectorXd& initial, const EdgeFlipOptions& options,
-                                  const EdgeFlipCallback& progress) {
+                                  const EdgeFlipCallback& progress, const ChainClosure* closure) {
   options.validate();
   const Stopwatch stopwatch;
   const int nv = static_cast<int>(plan.n_vertices());
@@ -127,11 +141,11 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
     // A flip may leave the previous weights outside Eq. 8 of the new edges: Newton then starts
     // (and stays) outside the convex domain, which it can, as C is smooth there.
     if (copt.enforce_dual_metric && !wt.satisfiesDualMetric(result.weights)) copt.enforce_dual_metric = false;
-    result.capacity = solveCapacityWeights(wt, targets, fixed, result.weights, copt);
+    result.capacity = flipRoundNewton(wt, targets, fixed, closure, result.weights, copt);
     if (!result.capacity.converged && options.capacity.enforce_dual_metric && copt.enforce_dual_metric) {
       copt.enforce_dual_metric = false;  // the search held inside Eq. 8 stalled: continue outside it
       const int before = result.capacity.iterations;
-      result.capacity = solveCapacityWeights(wt, targets, fixed, result.capacity.weights, copt);
+      result.capacity = flipRoundNewton(wt, targets, fixed, closure, result.capacity.weights, copt);
       result.capacity.iterations += before;
     }
     result.newton_iterations += result.capacity.iterations;
@@ -142,7 +156,11 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
                        result.capacity.message;
       break;
     }
-    const Eigen::VectorXd ls = wt.dualLengths(result.weights);
+    Eigen::VectorXd ls = wt.dualLengths(result.weights);
+    if (closure && closure->hasChains()) {
+      result.closure_lengths = closure->ghost(closure->space.coordinates(result.weights));
+      ls += result.closure_lengths;
+    }
     result.negative_edges.clear();
     int negative_interior = 0;
     for (int e = 0; e < wt.numEdges(); ++e) {
@@ -184,8 +202,10 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
       const WeightedTriangulation wt_last(result.mesh);
       CapacityOptions c2 = options.capacity;
       c2.enforce_dual_metric = false;
-      result.capacity = solveCapacityWeights(wt_last, targets, fixed, result.weights, c2);
+      result.capacity = flipRoundNewton(wt_last, targets, fixed, closure, result.weights, c2);
       result.weights = result.capacity.weights;
+      if (closure && closure->hasChains())
+        result.closure_lengths = closure->ghost(closure->space.coordinates(result.weights));
       result.newton_converged = result.capacity.converged;
     }
   }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "formfinding/weights/capacity_weights.h"
+#include "formfinding/weights/free_chains.h"
 #include "formfinding/mesh/mesh.h"
 
 namespace ff {
@@ -47,15 +48,21 @@ struct EdgeFlipResult {
   bool compression_only = false; // no negative edge with a free endpoint is left
   bool cancelled = false;
   std::vector<std::array<int, 2>> negative_edges;  // vertex pairs of the tension edges left
+  Eigen::VectorXd closure_lengths;  // #E with free chains (ChainClosure::ghost of the weights), else empty
   std::string message;
   double seconds = 0;
 };
 
 // plan: planar (or any) triangle mesh; targets: #V (used at free vertices); fixed: #V flags
 // (held at `initial`'s value, zero when initial is empty).
+// closure: the plan's free chains (free_chains.h; null or none: every boundary vertex is fixed).
+// With chains each Newton runs in the closure's space and a chain edge's dual length is the closed
+// one (plus the ghost term). Chain edges are boundary edges and are never flipped; a flip keeps
+// every edge id (the flipped edge keeps its own), so the closure of the plan stays valid on the
+// flipped mesh. A chain edge left negative is reported with the others.
 EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& targets, const std::vector<bool>& fixed,
                                   const Eigen::VectorXd& initial = {}, const EdgeFlipOptions& options = {},
-                                  const EdgeFlipCallback& progress = {});
+                                  const EdgeFlipCallback& progress = {}, const ChainClosure* closure = nullptr);
 
 // Lawson flips of interior edges with a negative dual length (tension_rule.h's allowance) for
 // fixed weights w (#V): repeatedly flips until none is negative or the negative ones cannot be

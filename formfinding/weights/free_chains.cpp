@@ -208,6 +208,31 @@ Eigen::Vector2d ChainClosure::dualPoint(int c, const Eigen::VectorXd& u) const {
   return point_offset[c] + point_basis[c] * u.segment(chain.first_column, chain.columns);
 }
 
+Eigen::VectorXd ChainClosure::consistentWeights(const TriMesh& plan, const Eigen::VectorXd& w,
+                                                const Eigen::VectorXd& u) const {
+  if (w.size() != space.numVertices() || u.size() != space.numUnknowns())
+    throw Error("free chains: " + std::to_string(w.size()) + " weights and " + std::to_string(u.size()) +
+                " coordinates for a closure of " + std::to_string(space.numVertices()) + " vertices and " +
+                std::to_string(space.numUnknowns()) + " unknowns");
+  Eigen::VectorXd out = w;
+  for (size_t c = 0; c < chains.size(); ++c) {
+    const FreeChain& chain = chains[c];
+    if (chain.closed) continue;
+    const Eigen::Vector2d p = dualPoint(static_cast<int>(c), u);
+    const size_t n = chain.vertices.size();
+    std::vector<double> walked(n), arc(n, 0.0);
+    walked[0] = w[chain.vertices[0]];
+    for (size_t k = 1; k < n; ++k) {
+      const Eigen::Vector2d a = xy(plan, chain.vertices[k - 1]), b = xy(plan, chain.vertices[k]);
+      walked[k] = walked[k - 1] + (b - a).dot(b + a - 2 * p);
+      arc[k] = arc[k - 1] + (b - a).norm();
+    }
+    const double mismatch = walked[n - 1] - w[chain.vertices[n - 1]];
+    for (size_t k = 1; k + 1 < n; ++k) out[chain.vertices[k]] = walked[k] - mismatch * (arc[k] / arc[n - 1]);
+  }
+  return out;
+}
+
 ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support) {
   ChainClosure out;
   out.chains = findFreeChains(plan, support);

@@ -83,6 +83,17 @@ struct ChainClosure {
   bool hasChains() const { return !chains.empty(); }
   Eigen::Vector2d dualPoint(int c, const Eigen::VectorXd& u) const;
   Eigen::VectorXd ghost(const Eigen::VectorXd& u) const { return ghost_offset + ghost_jacobian * u; }
+
+  // The weights w (#V, the space's at coordinates u) with the free vertices of every open chain
+  // recomputed from the chain's dual point p_c(u): walking from its first support,
+  //     w_b = w_a + (x_b - x_a) . (x_b + x_a - 2 p_c)     (equal power distance to p_c),
+  // and the mismatch left at its last support (the round-off of p_c) spread over the chain in
+  // proportion to arc length. The same weights to round-off, but the power distances of
+  // consecutive chain vertices agree to the round-off of their own (small) weights instead of that
+  // of the space's large intermediate terms (|2 p_c . x| >> |w|), which is what keeps the chain
+  // vertices' cells closed, i.e. their horizontal equilibrium. Closed chains are left as they are.
+  // Throws ff::Error for wrong sizes.
+  Eigen::VectorXd consistentWeights(const TriMesh& plan, const Eigen::VectorXd& w, const Eigen::VectorXd& u) const;
 };
 
 // Closes every free chain of the plan. A plan without free boundary vertices gives no chain,

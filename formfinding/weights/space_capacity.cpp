@@ -11,29 +11,6 @@
 
 namespace ff {
 
-namespace {
-
-// #V: whether the space gives the vertex a row (it is not held) / a column of its own.
-void rowsAndOwnColumns(const WeightSpace& space, std::vector<bool>& has_row, std::vector<bool>& own_column) {
-  const int nv = space.numVertices();
-  std::vector<int> row_entries(nv, 0), column_of(nv, -1), column_entries(space.numUnknowns(), 0);
-  for (int c = 0; c < space.basis.outerSize(); ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(space.basis, c); it; ++it) {
-      if (it.value() == 0) continue;
-      ++row_entries[it.row()];
-      ++column_entries[c];
-      column_of[it.row()] = c;
-    }
-  has_row.assign(nv, false);
-  own_column.assign(nv, false);
-  for (int v = 0; v < nv; ++v) {
-    has_row[v] = row_entries[v] > 0;
-    own_column[v] = row_entries[v] == 1 && column_entries[column_of[v]] == 1;
-  }
-}
-
-}  // namespace
-
 SpaceCapacity::SpaceCapacity(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, const WeightSpace& space,
                              double scale, bool enforce_dual_metric)
     : wt_(wt),
@@ -46,7 +23,7 @@ SpaceCapacity::SpaceCapacity(const WeightedTriangulation& wt, const Eigen::Vecto
     throw Error("space capacity: targets and weight space need one entry per vertex (" +
                 std::to_string(wt.numVertices()) + ")");
   std::vector<bool> has_row, own;
-  rowsAndOwnColumns(space, has_row, own);
+  space.vertexRoles(has_row, own);
   for (int v = 0; v < wt.numVertices(); ++v)
     if (!has_row[v]) targets_[v] = 0;
 }
@@ -128,7 +105,7 @@ CapacityResult solveCapacityInSpace(const WeightedTriangulation& wt, const Eigen
     throw Error("capacity: " + std::to_string(x0.size()) + " start coordinates for a space of " +
                 std::to_string(space.numUnknowns()));
   std::vector<bool> has_row, own;
-  rowsAndOwnColumns(space, has_row, own);
+  space.vertexRoles(has_row, own);
   const double tolerance = capacityGradientTolerance(targets, has_row, options);
   return minimizeCapacityInSpace(wt, targets, space, x0, tolerance, own, false, options, progress);
 }

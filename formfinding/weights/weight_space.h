@@ -22,6 +22,9 @@ struct WeightSpace {
   // The coordinates of the point of the space nearest to w (least squares; exact when w is in it).
   // Throws ff::Error when w has the wrong size.
   Eigen::VectorXd coordinates(const Eigen::VectorXd& w) const;
+  // #V flags: has_row, the vertex has a non-zero row in the basis (the space does not hold its
+  // weight); own_column, its row is one entry in a column that has no other (a free vertex).
+  void vertexRoles(std::vector<bool>& has_row, std::vector<bool>& own_column) const;
 
   // Every vertex free but the fixed ones, which keep their value in `fixed_values` (#V; empty: 0).
   static WeightSpace allBut(const std::vector<bool>& fixed, const Eigen::VectorXd& fixed_values = {});

@@ -4,9 +4,12 @@
 #      4 free chains in report.json, every free vertex in equilibrium (recomputed here from
 #      edges.csv and vertices.csv, 3D, relative to the largest load), no reaction at a free vertex,
 #      every free edge in compression, the rise met;
-#   2. projects/oculus: one closed chain around the opening, in compression;
-#   3. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
-#      "free_edges"), a sag outside (0, 0.5), method ipopt on free edges, "segments" on a mesh plan.
+#   2. projects/oculus: one closed chain around the opening, in compression; projects/arcade (method
+#      ipopt): 12 free arches (10 between the supports, 2 open ends), compression-only;
+#   3. methods ipopt and flips on both projects: compression-only (tension_edges
+#      0, every edge with a free end has force density >= 0), the same equilibrium checks;
+#   4. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
+#      "free_edges", also with method ipopt and flips), a sag outside (0, 0.5), "segments" on a mesh plan.
 # Usage: bash free_edges_cli.sh /path/to/formfind /path/to/source
 set -uo pipefail
 FF=$(realpath "$1")
@@ -18,10 +21,11 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 ok() { echo "ok: $*"; }
 
 # Recomputes equilibrium from the written files; prints the worst residual and checks the report.
-check() {  # dir chains closed rise
+check() {  # dir chains closed rise [compression]
   "$PY" - "$@" <<'PY' || exit 1
 import csv, json, math, sys
 d, chains, closed, rise = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "closed", sys.argv[4]
+compression = len(sys.argv) > 5
 r = json.load(open(d + "/report.json"))
 assert r["converged"], r["message"]
 assert len(r["free_edges"]) == chains, r["free_edges"]
@@ -51,6 +55,12 @@ for c in r["free_edges"]:
     assert closed or len(c["supports"]) == 2, c
 if rise != "-":
     assert abs(r["max_height"] - float(rise)) < 1e-9, r["max_height"]
+if compression:
+    assert r["tension_edges"] == 0, r["tension_edges"]
+    support = [row["support"] == "1" for row in V]
+    for e in E:
+        i, j = int(e["i"]), int(e["j"])
+        assert support[i] and support[j] or float(e["force_density"]) >= -1e-12, e
 print("recomputed residual %.2e, %d chains" % (worst, chains))
 PY
 }
@@ -59,6 +69,14 @@ PY
 check "$WORK/vault" 4 open 3 && ok "cross vault on its corners: 4 closed free edges in compression, rise 3"
 "$FF" solve "$SRC/projects/oculus/project.json" -o "$WORK/oculus" > "$WORK/oculus.log" 2>&1 || fail "oculus: $(tail -2 "$WORK/oculus.log")"
 check "$WORK/oculus" 1 closed - && ok "oculus: one closed chain in compression"
+"$FF" solve "$SRC/projects/arcade/project.json" -o "$WORK/arcade" > "$WORK/arcade.log" 2>&1 || fail "arcade: $(tail -2 "$WORK/arcade.log")"
+check "$WORK/arcade" 12 open 2.5 compression && ok "arcade (ipopt): 12 free arches in compression, no tension member, rise 2.5"
+for m in ipopt flips; do
+  "$FF" solve "$SRC/projects/cross_vault/project.json" --method $m -o "$WORK/vault-$m" > "$WORK/vault-$m.log" 2>&1 || fail "cross_vault $m: $(tail -2 "$WORK/vault-$m.log")"
+  check "$WORK/vault-$m" 4 open 3 compression && ok "cross vault, $m: compression-only"
+  "$FF" solve "$SRC/projects/oculus/project.json" --method $m -o "$WORK/oculus-$m" > "$WORK/oculus-$m.log" 2>&1 || fail "oculus $m: $(tail -2 "$WORK/oculus-$m.log")"
+  check "$WORK/oculus-$m" 1 closed - compression && ok "oculus, $m: compression-only"
+done
 
 # Refusals: exit 1, one line naming the problem, the earlier result untouched.
 before=$(md5sum "$WORK/vault/report.json")
@@ -77,7 +95,8 @@ refuse() {  # name project-json words...
 plan='"plan": {"outline": "outline.json", "max_edge": 0.8}, "supports": {"corners": true}'
 refuse straight "{$plan}" "is straight in plan" '"free_edges": {"sag": 0.1}'
 refuse sag "{$plan, \"free_edges\": {\"sag\": 0.7}}" "free_edges.sag = 0.7" "(0, 0.5)"
-refuse ipopt "{$plan, \"free_edges\": {\"sag\": 0.1}, \"method\": \"ipopt\"}" "does not handle free edges yet" '"method": "newton"'
+refuse straight-ipopt "{$plan, \"method\": \"ipopt\"}" "is straight in plan" "between supports"
+refuse straight-flips "{$plan, \"method\": \"flips\"}" "is straight in plan" "between supports"
 "$FF" mesh-plan "$SRC/projects/cross_vault/outline.json" -o "$WORK/plan.obj" --max-edge 1 > /dev/null 2>&1 || fail "mesh-plan"
 mkdir -p "$WORK/segments" && cp "$WORK/plan.obj" "$WORK/segments/"
 refuse segments '{"plan": "plan.obj", "supports": {"segments": [0]}}' "supports.segments names parts of an outline"

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/load_map.h"
@@ -89,17 +90,66 @@ TEST(FreeEdgesSolve, AnOculusIsOneClosedChainInCompression) {
   EXPECT_LT(r.free_edges[0].dual_point.norm(), 0.02);
 }
 
-TEST(FreeEdgesSolve, ChainsThatCannotCloseAndOtherMethodsAreRefusedInOneLine) {
+TEST(FreeEdgesSolve, StraightAndOutwardChainsAreRefusedInOneLineForEveryMethod) {
   const ff::TriMesh straight = fftest::archedSquare(10, 0, 0.8);
   fftest::expectError([&] { ff::solveSelfSupporting(problemOn(straight, corners(straight, 10))); },
                       {"is straight in plan", "\"free_edges\": {\"sag\": 0.1}"});
   const ff::TriMesh outward = fftest::archedSquare(10, -0.1, 0.8);
   fftest::expectError([&] { ff::solveSelfSupporting(problemOn(outward, corners(outward, 10))); }, {"bulges outward"});
-  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.8);
   for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
-    ff::ShellProblem p = problemOn(plan, corners(plan, 10));
+    ff::ShellProblem p = problemOn(outward, corners(outward, 10));
     p.method = method;
-    fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"does not handle free edges yet", "4 free chain(s)"});
+    fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"bulges outward", "between supports", "or support it"});
+    p = problemOn(straight, corners(straight, 10));
+    p.method = method;
+    fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"is straight in plan", "between supports"});
+  }
+}
+
+// Ipopt and flips deliver compression-only shells with the chains closed: every closed dual length
+// of an edge with a free end >= 0 (the chain edges' with the ghost term), the same exact equilibrium
+// as Newton's, zero reactions at free vertices.
+void expectCompressionOnly(const ff::ShellProblem& p, const ff::SelfSupportingResult& r, size_t chains) {
+  expectClosedEquilibrium(p, r, chains);
+  EXPECT_EQ(r.tension_edges, 0);
+  const ff::WeightedTriangulation wt(r.shell);
+  const double allowance = 1e-13 * wt.edgeLengths().mean();
+  for (int e = 0; e < wt.numEdges(); ++e)
+    if (!p.support[wt.edges()(e, 0)] || !p.support[wt.edges()(e, 1)]) {
+      EXPECT_GE(r.dual_lengths[e], -allowance) << e;
+    }
+  ASSERT_EQ(r.closure_lengths.size(), wt.numEdges());
+}
+
+TEST(FreeEdgesSolve, IpoptAndFlipsAreCompressionOnlyOnAnArchedSquare) {
+  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.5);
+  ff::ShellProblem p = problemOn(plan, corners(plan, 10));
+  p.rise = 3;
+  const ff::SelfSupportingResult newton = ff::solveSelfSupporting(p);
+  for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
+    p.method = method;
+    const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
+    SCOPED_TRACE(ff::toString(method));
+    expectCompressionOnly(p, r, 4);
+    EXPECT_NEAR(r.max_height, 3, 1e-9);
+    std::printf("%s: %d iterations, %d flips, residual %.2e, min dual length %.3g (newton: %d tension edges)\n",
+                ff::toString(method), r.iterations, r.flips, r.equilibrium_residual, r.min_dual_length,
+                newton.tension_edges);
+  }
+}
+
+TEST(FreeEdgesSolve, IpoptAndFlipsCloseAnOculusInCompression) {
+  const ff::TriMesh plan = fftest::diskWithOculus(5, 1, 0.5);
+  std::vector<bool> support(plan.n_vertices(), false);
+  for (auto v : plan.vertices())
+    if (plan.is_boundary(v) && plan.point(v).norm() > 3) support[v.idx()] = true;
+  for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
+    ff::ShellProblem p = problemOn(plan, support);
+    p.method = method;
+    const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
+    SCOPED_TRACE(ff::toString(method));
+    expectCompressionOnly(p, r, 1);
+    EXPECT_TRUE(r.free_edges[0].closed);
   }
 }
 

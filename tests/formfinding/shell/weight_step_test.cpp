@@ -87,13 +87,13 @@ TEST(WeightStep, FlipsAndIpoptCapsNameTheirSolver) {
   o.capacity.max_iterations = 1;
   o.ipopt.max_iterations = 1;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(c.loads.size());
-  const ff::WeightStep flips = ff::solveWeightsFlips(c.plan, c.targets, c.support, zero, o);
+  const ff::WeightStep flips = ff::solveWeightsFlips(c.plan, c.targets, c.support, ff::closeFreeChains(c.plan, c.support), zero, o);
   ASSERT_TRUE(flips.failed());
   EXPECT_EQ(flips.failure.kind, ff::SolveFailure::IterationLimit);
   EXPECT_EQ(flips.failure.flip_round, 1);
   EXPECT_NE(ff::describeWeightFailure(flips, {c.plan, c.loads, c.support, ff::closeFreeChains(c.plan, c.support), c.H, c.H, o}).find("flip round 1"),
             std::string::npos);
-  const ff::WeightStep ipopt = ff::solveWeightsIpopt(c.plan, c.targets, c.support, zero, o);
+  const ff::WeightStep ipopt = ff::solveWeightsIpopt(c.plan, c.targets, c.support, ff::closeFreeChains(c.plan, c.support), zero, o);
   ASSERT_TRUE(ipopt.failed());
   EXPECT_EQ(ipopt.failure.kind, ff::SolveFailure::IterationLimit);
   EXPECT_EQ(ipopt.failure.ipopt_failure, ff::CompressionIpoptFailure::IpoptFailed);

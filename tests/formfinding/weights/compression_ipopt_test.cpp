@@ -6,9 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <random>
 
 #include "formfinding/weights/capacity_weights.h"
 #include "formfinding/base/error.h"
+#include "formfinding/shell/supports.h"
+#include "formfinding/weights/free_chains.h"
+#include "support/arched_plans.h"
 #include "support/fixtures.h"
 
 namespace {
@@ -145,6 +149,78 @@ TEST(CompressionIpopt, WorkingSetGivesTheFullProblemsSolution) {
   EXPECT_GE(c.min_dual_length, -1e-12);
   std::printf("working set: default %d of %d constraints in %d round(s); star 0.05: %d in %d round(s)\n",
               b.working_set, a.working_set, b.rounds, c.working_set, c.rounds);
+}
+
+}  // namespace
+
+namespace {
+
+// The corners of archedSquare(10, ...) as supports.
+std::vector<bool> squareCorners(const ff::TriMesh& plan) {
+  std::vector<bool> s(plan.n_vertices(), false);
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, {10.0, 0.0}, {10.0, 10.0}, {0.0, 10.0}})
+    s[ff::nearestVertex(plan, x, y)] = true;
+  return s;
+}
+
+TEST(CompressionIpopt, ClosedDualLengthJacobianMatchesFiniteDifferences) {
+  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 1.0);
+  const ff::ChainClosure closure = ff::closeFreeChains(plan, squareCorners(plan));
+  const ff::WeightedTriangulation wt(plan);
+  const ff::ExtraDualLengths ghost{closure.ghost_offset, closure.ghost_jacobian};
+  const Eigen::SparseMatrix<double> D = ff::closedDualLengthJacobian(wt, closure.space, ghost);
+  ASSERT_EQ(D.rows(), wt.numEdges());
+  ASSERT_EQ(D.cols(), closure.space.numUnknowns());
+  auto closed = [&](const Eigen::VectorXd& u) { return wt.dualLengths(closure.space.weights(u)) + closure.ghost(u); };
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd u(closure.space.numUnknowns());
+  for (Eigen::Index k = 0; k < u.size(); ++k) u[k] = normal(rng);
+  const Eigen::VectorXd l = closed(u);
+  const Eigen::MatrixXd Dd(D);
+  double worst = 0;
+  const double h = 1e-3;
+  for (Eigen::Index k = 0; k < u.size(); ++k) {
+    Eigen::VectorXd up = u, um = u;
+    up[k] += h;
+    um[k] -= h;
+    const Eigen::VectorXd fd = (closed(up) - closed(um)) / (2 * h);
+    worst = std::max(worst, (fd - Dd.col(k)).cwiseAbs().maxCoeff() / (1 + Dd.col(k).cwiseAbs().maxCoeff()));
+  }
+  EXPECT_LT(worst, 1e-8) << "l* is affine in u: central differences agree to round-off";
+  // Affine: l(u) = l(0) + D u.
+  const Eigen::VectorXd l0 = closed(Eigen::VectorXd::Zero(u.size()));
+  EXPECT_LT((l0 + D * u - l).cwiseAbs().maxCoeff(), 1e-10 * (1 + l.cwiseAbs().maxCoeff()));
+}
+
+TEST(CompressionIpopt, InAChainClosureEveryClosedDualLengthIsNonNegative) {
+  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.8);
+  const std::vector<bool> support = squareCorners(plan);
+  const ff::ChainClosure closure = ff::closeFreeChains(plan, support);
+  const ff::WeightedTriangulation wt(plan);
+  Eigen::VectorXd targets = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs();
+  for (int v = 0; v < wt.numVertices(); ++v)
+    if (support[v]) targets[v] = 0;
+  const ff::ExtraDualLengths ghost{closure.ghost_offset, closure.ghost_jacobian};
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(closure.space.numUnknowns());
+  const auto r = ff::solveCompressionIpoptInSpace(wt, targets, closure.space, ghost, u0);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.coordinates.size(), closure.space.numUnknowns());
+  EXPECT_LT((closure.space.weights(r.coordinates) - r.weights).cwiseAbs().maxCoeff(), 1e-9);
+  const Eigen::VectorXd l = wt.dualLengths(r.weights) + closure.ghost(r.coordinates);
+  for (int e = 0; e < wt.numEdges(); ++e)
+    if (!support[wt.edges()(e, 0)] || !support[wt.edges()(e, 1)]) {
+      EXPECT_GE(l[e], -1e-12) << e;
+    }
+  EXPECT_NEAR(r.min_dual_length, [&] {
+    double m = 1e300;
+    for (int e = 0; e < wt.numEdges(); ++e)
+      if (!support[wt.edges()(e, 0)] || !support[wt.edges()(e, 1)]) m = std::min(m, l[e]);
+    return m;
+  }(), 1e-12);
+  // A wrong-sized extra term is refused.
+  const ff::ExtraDualLengths bad{Eigen::VectorXd::Zero(3), closure.ghost_jacobian};
+  EXPECT_THROW(ff::solveCompressionIpoptInSpace(wt, targets, closure.space, bad, u0), ff::Error);
 }
 
 }  // namespace

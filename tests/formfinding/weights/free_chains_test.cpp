@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -125,6 +126,42 @@ TEST(FreeChains, ArchedSquareOnItsCornersHasFourChainsThatClose) {
   }
   EXPECT_EQ(closure.ghost_jacobian.nonZeros(), chain_edges);  // one chain column per chain edge
   expectClosedForRandomWeights(plan, closure, support, 0.5);
+}
+
+// consistentWeights: the same weights to round-off, supports untouched, and consecutive chain
+// vertices at one power distance from p_c to the round-off of their own weights.
+TEST(FreeChains, ConsistentWeightsKeepConsecutiveChainVerticesAtOnePowerDistance) {
+  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.5);
+  const std::vector<bool> support = cornerSupports(plan);
+  const ff::ChainClosure closure = ff::closeFreeChains(plan, support);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd u(closure.space.numUnknowns());
+  for (Eigen::Index k = 0; k < u.size(); ++k) u[k] = 5 * normal(rng);
+  const Eigen::VectorXd w = closure.space.weights(u);
+  const Eigen::VectorXd c = closure.consistentWeights(plan, w, u);
+  EXPECT_LT((c - w).cwiseAbs().maxCoeff(), 1e-11 * (1 + w.cwiseAbs().maxCoeff()));
+  for (int v = 0; v < static_cast<int>(support.size()); ++v)
+    if (support[v] || !plan.is_boundary(ff::TriMesh::VertexHandle(v))) {
+      EXPECT_EQ(c[v], w[v]) << v;
+    }
+  double before = 0, after = 0;
+  for (size_t k = 0; k < closure.chains.size(); ++k) {
+    const ff::FreeChain& chain = closure.chains[k];
+    const Eigen::Vector2d p = closure.dualPoint(static_cast<int>(k), u);
+    for (size_t i = 1; i < chain.vertices.size(); ++i) {
+      const int a = chain.vertices[i - 1], b = chain.vertices[i];
+      const Eigen::Vector2d xa(plan.point(ff::TriMesh::VertexHandle(a))[0], plan.point(ff::TriMesh::VertexHandle(a))[1]);
+      const Eigen::Vector2d xb(plan.point(ff::TriMesh::VertexHandle(b))[0], plan.point(ff::TriMesh::VertexHandle(b))[1]);
+      const double exact = (xb - xa).dot(xb + xa - 2 * p);  // w_b - w_a on the family
+      before = std::max(before, std::abs(w[b] - w[a] - exact));
+      after = std::max(after, std::abs(c[b] - c[a] - exact));
+    }
+  }
+  EXPECT_LE(after, before);
+  EXPECT_LT(after, 1e-13 * (1 + w.cwiseAbs().maxCoeff()));
+  std::printf("power mismatch of consecutive chain vertices: %.2e before, %.2e after\n", before, after);
+  EXPECT_THROW(closure.consistentWeights(plan, w.head(3), u), ff::Error);
 }
 
 TEST(FreeChains, CircularChainsStartAtZeroWeightsWithTheirCentreAsDualPoint) {

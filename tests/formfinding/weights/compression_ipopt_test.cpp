@@ -171,7 +171,7 @@ TEST(CompressionIpopt, ClosedDualLengthJacobianMatchesFiniteDifferences) {
   const Eigen::SparseMatrix<double> D = ff::closedDualLengthJacobian(wt, closure.space, ghost);
   ASSERT_EQ(D.rows(), wt.numEdges());
   ASSERT_EQ(D.cols(), closure.space.numUnknowns());
-  auto closed = [&](const Eigen::VectorXd& u) { return wt.dualLengths(closure.space.weights(u)) + closure.ghost(u); };
+  auto closed = [&](const Eigen::VectorXd& u) -> Eigen::VectorXd { return wt.dualLengths(closure.space.weights(u)) + closure.ghost(u); };
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
   Eigen::VectorXd u(closure.space.numUnknowns());

@@ -122,4 +122,11 @@ std::vector<bool> supportsOnOutline(const TriMesh& plan, const Outline& outline,
   return support;
 }
 
+OutlineToMesh outlineToMesh(const Outline& outline, const SupportSpec& spec, std::optional<double> sag, double max_edge) {
+  OutlineToMesh out{outlineSupports(outline, spec), {}};
+  out.arched = sag ? archOutline(out.supports.outline, out.supports.parts, *sag, 0.5 * max_edge)
+                   : ArchedOutline{out.supports.outline, out.supports.parts, 0};
+  return out;
+}
+
 }  // namespace ff

@@ -10,6 +10,7 @@
 // points, inserted into their segment where they do not coincide with a point; points inside the
 // domain stay pillars. "vertices" (ids) and "heights" are for the mesh and are not used here.
 // Failure: ff::Error naming the key for a segment or hole index that does not exist.
+#include <optional>
 #include <vector>
 
 #include "formfinding/mesh/mesh.h"
@@ -27,6 +28,17 @@ struct OutlineSupports {
 };
 
 OutlineSupports outlineSupports(const Outline& outline, const SupportSpec& spec);
+
+// The outline an outline plan is meshed on (project.h, `formfind mesh-plan --sag`): its supports
+// resolved on it (outlineSupports), then with a sag its free runs arched inward by sag x chord
+// (archOutline) with arc points every max_edge / 2. Without a sag, arched is the resolved outline
+// and parts unchanged (runs 0). Failure: as outlineSupports and archOutline (a sag outside
+// (0, 0.5), arcs that cross).
+struct OutlineToMesh {
+  OutlineSupports supports;
+  ArchedOutline arched;
+};
+OutlineToMesh outlineToMesh(const Outline& outline, const SupportSpec& spec, std::optional<double> sag, double max_edge);
 
 // #V: the boundary vertices of `plan` (a mesh of `outline`) that lie on a supported part.
 std::vector<bool> supportsOnOutline(const TriMesh& plan, const Outline& outline, const OutlineSupportParts& parts);

@@ -472,10 +472,10 @@ namespace {
 // An outline plan: the supports are resolved on the outline (outline_supports.h), its free runs
 // arched when "free_edges" asks, the (arched) outline meshed with the pillars as vertices.
 void outlinePlanWithParts(const Project& project, ShellProblem& problem) {
-  const OutlineSupports on = outlineSupports(readOutline(project.plan.outline_path), project.supports);
-  ArchedOutline arched{on.outline, on.parts, 0};
-  if (project.free_edge_sag)
-    arched = archOutline(on.outline, on.parts, *project.free_edge_sag, 0.5 * project.plan.max_edge);
+  const OutlineToMesh resolved =
+      outlineToMesh(readOutline(project.plan.outline_path), project.supports, project.free_edge_sag, project.plan.max_edge);
+  const OutlineSupports& on = resolved.supports;
+  const ArchedOutline& arched = resolved.arched;
   std::vector<Eigen::Vector2d> pillars;
   for (const auto& p : on.pillars) pillars.emplace_back(p.x, p.y);
   problem.plan = checkedPlan(meshOutlinePlan(arched.outline, project.plan, pillars), project.plan.outline_path);

@@ -54,4 +54,23 @@ expect_error "would give about" "$T/tri.json" --max-edge 1e-5
 expect_error "must be a positive length" "$T/tri.json" --max-edge -1
 printf '0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\n0\n20\n0\n11\n1\n21\n1\n0\nENDSEC\n0\nEOF\n' > "$T/lines.dxf"
 expect_error "no closed LWPOLYLINE/POLYLINE or CIRCLE" "$T/lines.dxf" --max-edge 0.1
+# --sag: the outline is meshed with its free edges arched between its corners, exactly as a project
+# on the corners with "free_edges": {"sag": ...} meshes it (projects/cross_vault).
+out="$("$FF" mesh-plan "$SRC/projects/cross_vault/outline.json" -o "$T/arched.obj" --max-edge 0.35 --sag 0.1)" \
+  || fail "mesh-plan --sag failed: $out"
+echo "$out"
+echo "$out" | grep -q "4 free edges arched by sag 0.1" || fail "not 4 arched free edges: $out"
+area="$(echo "$out" | sed -n 's/.*area \([0-9.]*\) (outline.*/\1/p')"
+awk -v a="$area" 'BEGIN { exit !(a > 70 && a < 77) }' || fail "arched area $area is not 100 - 4 arc segments (~73.4)"
+"$FF" solve "$SRC/projects/cross_vault/project.json" -o "$T/vault" -q > /dev/null 2>&1 || fail "solve cross_vault"
+# Same plan vertices in the same order (x, y of shell.obj = the plan's).
+paste -d' ' <(grep '^v ' "$T/arched.obj") <(grep '^v ' "$T/vault/shell.obj") | awk '
+  { n++; if ($2 - $6 > 1e-12 || $6 - $2 > 1e-12 || $3 - $7 > 1e-12 || $7 - $3 > 1e-12) bad++ }
+  END { if (n < 1000 || bad) { print "plans differ: " n " vertices, " bad " moved"; exit 1 } }' \
+  || fail "mesh-plan --sag is not the plan of projects/cross_vault"
+[[ "$(grep -c '^v ' "$T/arched.obj")" == "$(grep -c '^v ' "$T/vault/shell.obj")" ]] || fail "vertex counts differ"
+for s in 0 0.5 -0.1 0.7; do
+  expect_error "--sag $s must be in (0, 0.5)" "$SRC/projects/cross_vault/outline.json" --max-edge 0.35 --sag "$s"
+done
+expect_error "--sag: the outline has no two corners" "$SRC/projects/oculus/outline.json" --max-edge 0.35 --sag 0.1
 echo "mesh_plan_cli: all checks passed"

@@ -16,6 +16,8 @@ const double kViridis[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},   
 const double kDiverging[5][3] = {{33, 102, 172}, {146, 197, 222}, {247, 247, 247}, {244, 165, 130}, {178, 24, 43}};
 // white - light orange - orange - dark red
 const double kLight[5][3] = {{255, 255, 255}, {254, 242, 225}, {252, 224, 190}, {248, 200, 150}, {242, 172, 112}};
+// purple - red - orange (inferno's middle part: distinct from viridis surfaces)
+const double kWarm[5][3] = {{74, 12, 107}, {147, 38, 103}, {210, 70, 66}, {243, 120, 25}, {250, 180, 30}};
 
 template <int N>
 QColor interpolate(const double (&stops)[N][3], double t) {
@@ -35,6 +37,7 @@ QColor rampColour(Ramp ramp, double t) {
   switch (ramp) {
     case Ramp::Sequential: return interpolate(kViridis, t);
     case Ramp::Diverging: return interpolate(kDiverging, t);
+    case Ramp::Warm: return interpolate(kWarm, t);
     case Ramp::Light: break;
   }
   return interpolate(kLight, t);

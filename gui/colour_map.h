@@ -5,6 +5,8 @@
 //   Diverging (signed quantities such as force densities or weights): blue (negative) -> white
 //   -> red (positive), symmetric about 0.
 //   Light (load maps, drawn under the force diagram): near white -> orange.
+//   Warm (free-edge arch forces, drawn over a surface coloured by the other ramps): purple -> red
+//   -> orange.
 #include <QColor>
 #include <QPainter>
 #include <QRect>
@@ -12,7 +14,7 @@
 
 namespace ffgui {
 
-enum class Ramp { Sequential, Diverging, Light };
+enum class Ramp { Sequential, Diverging, Light, Warm };
 
 // t in [0, 1] (clamped).
 QColor rampColour(Ramp ramp, double t);

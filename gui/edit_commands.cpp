@@ -1,18 +1,52 @@
 #include "gui/edit_commands.h"
 
 #include <QObject>
+#include <QUndoStack>
 
 #include "gui/project_document.h"
 
 namespace ffgui {
 
-ToggleSupportCommand::ToggleSupportCommand(ProjectDocument* doc, int vertex)
-    : doc_(doc), vertex_(vertex), was_support_(doc->supports().at(vertex)) {
+ToggleSupportCommand::ToggleSupportCommand(ProjectDocument* doc, int vertex, bool was_support)
+    : doc_(doc), vertex_(vertex), was_support_(was_support) {
   setText(was_support_ ? QObject::tr("free vertex %1").arg(vertex) : QObject::tr("support vertex %1").arg(vertex));
 }
 
-void ToggleSupportCommand::redo() { doc_->setSupport(vertex_, !was_support_); }
+void ToggleSupportCommand::applyAndPush(ProjectDocument* doc, QUndoStack* stack, int vertex) {
+  const bool was = doc->supports().at(vertex);
+  doc->setSupport(vertex, !was);  // throws when refused
+  stack->push(new ToggleSupportCommand(doc, vertex, was));
+}
+
+void ToggleSupportCommand::redo() {
+  if (first_) {
+    first_ = false;  // applied by applyAndPush
+    return;
+  }
+  doc_->setSupport(vertex_, !was_support_);
+}
 void ToggleSupportCommand::undo() { doc_->setSupport(vertex_, was_support_); }
+
+PlanEditCommand::PlanEditCommand(ProjectDocument* doc, ProjectDocument::PlanSnapshot before, const QString& text)
+    : doc_(doc), before_(std::move(before)), after_(doc->snapshot()) {
+  setText(text);
+}
+
+void PlanEditCommand::redo() {
+  if (first_) {
+    first_ = false;  // applied by pushPlanEdit
+    return;
+  }
+  doc_->restore(after_);
+}
+void PlanEditCommand::undo() { doc_->restore(before_); }
+
+void pushPlanEdit(ProjectDocument* doc, QUndoStack* stack, const QString& text, const std::function<void()>& edit) {
+  ProjectDocument::PlanSnapshot before = doc->snapshot();
+  const int revision = doc->revision();
+  edit();  // throws when refused
+  if (doc->revision() != revision) stack->push(new PlanEditCommand(doc, std::move(before), text));
+}
 
 PaintLoadsCommand::PaintLoadsCommand(ProjectDocument* doc, std::vector<int> vertices, std::vector<double> before,
                                      std::vector<double> after, bool was_painted)

@@ -1,31 +1,58 @@
 #pragma once
 // Every edit a designer makes is one of these QUndoCommands, pushed on the main window's
 // QUndoStack: toggling a support, a brush stroke on the load map, adding/removing a point load,
-// changing H, the target rise or the method. Each stores what it needs to restore the previous
-// state exactly (a brush stroke stores the old and new loads of the vertices it touched only).
+// changing H, the target rise or the method, the sag and "corners only". Each stores what it
+// needs to restore the previous state exactly (a brush stroke stores the old and new loads of the
+// vertices it touched only; a plan edit the plan and supports before and after).
+// Edits the document can refuse (free edges: project_document.h) are applied before they are
+// pushed (pushPlanEdit, ToggleSupportCommand::applyAndPush), so a refused edit leaves no step.
 #include <QUndoCommand>
+
+#include <functional>
 
 #include <optional>
 #include <vector>
 
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/shell_problem.h"
+#include "gui/project_document.h"
+
+class QUndoStack;
 
 namespace ffgui {
 
-class ProjectDocument;
-
 class ToggleSupportCommand : public QUndoCommand {
  public:
-  ToggleSupportCommand(ProjectDocument* doc, int vertex);
+  // Toggles the vertex's support and pushes the step; throws ff::Error (nothing pushed, the
+  // document unchanged) when the document refuses it.
+  static void applyAndPush(ProjectDocument* doc, QUndoStack* stack, int vertex);
+  void redo() override;
+  void undo() override;
+
+ private:
+  ToggleSupportCommand(ProjectDocument* doc, int vertex, bool was_support);
+  ProjectDocument* doc_;
+  int vertex_;
+  bool was_support_;
+  bool first_ = true;
+};
+
+// A plan edit (sag, corners only): the document before and after.
+class PlanEditCommand : public QUndoCommand {
+ public:
+  PlanEditCommand(ProjectDocument* doc, ProjectDocument::PlanSnapshot before, const QString& text);
   void redo() override;
   void undo() override;
 
  private:
   ProjectDocument* doc_;
-  int vertex_;
-  bool was_support_;
+  ProjectDocument::PlanSnapshot before_, after_;
+  bool first_ = true;
 };
+
+// Runs `edit` on the document and pushes it as one PlanEditCommand; rethrows ff::Error (nothing
+// pushed, the document unchanged) when the document refuses it.
+void pushPlanEdit(ProjectDocument* doc, QUndoStack* stack, const QString& text, const std::function<void()>& edit);
 
 // A brush stroke: the document already holds the new values when the command is pushed (the
 // stroke was applied live while painting), so the first redo() does nothing.

@@ -29,6 +29,7 @@
 #include "gui/background_job.h"
 #include "gui/blocks_controller.h"
 #include "gui/colour_map.h"
+#include "gui/edit_commands.h"
 #include "gui/export_dialog.h"
 #include "gui/parameters_panel.h"
 #include "gui/plan_view.h"
@@ -97,6 +98,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
       this, shell_, [this](const QString& title, const QString& message) { showError(title, message); },
       [this](const QString& text) { status_label_->setText(text); });
   connect(plan_, &PlanView::statusMessage, status_label_, &QLabel::setText);
+  connect(plan_, &PlanView::editRefused, this, &MainWindow::showError);
+  connect(params_, &ParametersPanel::editRefused, this, &MainWindow::showError);
+  connect(params_, &ParametersPanel::cornersOnlyRequested, this, &MainWindow::cornersOnly);
 
   connect(params_, &ParametersPanel::solveRequested, this, &MainWindow::solve);
   connect(params_, &ParametersPanel::cancelRequested, this, &MainWindow::cancelJob);
@@ -140,6 +144,8 @@ void MainWindow::buildMenus() {
   tools->setObjectName("main_toolbar");
   tools->addAction(undo_action_);
   tools->addAction(redo_action_);
+  tools->addSeparator();
+  tools->addAction(corners_action_);
   tools->addSeparator();
   tools->addAction(solve_action_);
   tools->addAction(cancel_action_);
@@ -185,6 +191,18 @@ void MainWindow::buildEditMenu() {
   redo_action_->setObjectName("redo");
   edit->addAction(undo_action_);
   edit->addAction(redo_action_);
+  edit->addSeparator();
+  corners_action_ = edit->addAction(tr("Supports at the &corners only"), this, &MainWindow::cornersOnly);
+  corners_action_->setObjectName("corners_only_action");
+  corners_action_->setToolTip(tr("Support the plan at its corners only: every other boundary vertex becomes free"));
+}
+
+void MainWindow::cornersOnly() {
+  try {
+    pushPlanEdit(doc_, undo_, tr("supports at the corners only"), [this] { doc_->setCornersOnly(); });
+  } catch (const std::exception& e) {
+    showError(tr("Cannot support the corners"), QString::fromUtf8(e.what()));
+  }
 }
 
 void MainWindow::buildViewMenu() {
@@ -217,6 +235,7 @@ void MainWindow::buildViewMenu() {
   QMenu* shell_items = view->addMenu(tr("3D &items"));
   const std::pair<void (ShellView::*)(bool), const char*> items[] = {
       {&ShellView::setShowMembers, "Members (width ∝ axial force)"},
+      {&ShellView::setShowArches, "Free edges (arches) by axial force"},
       {&ShellView::setShowSupports, "Supports"},
       {&ShellView::setShowReactions, "Reaction arrows"},
       {&ShellView::setShowSpheres, "Spheres (packing)"},

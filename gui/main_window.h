@@ -66,6 +66,8 @@ class MainWindow : public QMainWindow {
   void solve();
   void cancelJob();
   void runPacking();
+  // Edit > Supports at the corners only (also the panel's button): one undo step.
+  void cornersOnly();
 
  signals:
   void solveFinished(bool ok, const QString& message);
@@ -119,6 +121,7 @@ class MainWindow : public QMainWindow {
   QAction* redo_action_ = nullptr;
   QAction* solve_action_ = nullptr;
   QAction* cancel_action_ = nullptr;
+  QAction* corners_action_ = nullptr;
   QAction* pack_action_ = nullptr;
   std::vector<std::pair<QString, QAction*>> export_actions_;
   SolveOutcomePtr outcome_;

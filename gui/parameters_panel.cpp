@@ -83,6 +83,22 @@ QGroupBox* ParametersPanel::buildShellGroup() {
   method_->addItem("ipopt", static_cast<int>(ff::CompressionMethod::Ipopt));
   method_->addItem("flips", static_cast<int>(ff::CompressionMethod::Flips));
   form->addRow(tr("Method"), method_);
+  sag_on_ = new QCheckBox(tr("arch"), shell);
+  sag_on_->setObjectName("sag_on");
+  sag_ = new QDoubleSpinBox(shell);
+  sag_->setObjectName("sag");
+  sag_->setDecimals(3);
+  sag_->setRange(0.001, 0.499);
+  sag_->setSingleStep(0.01);
+  sag_->setValue(0.1);
+  sag_->setSuffix(tr(" × chord"));
+  sag_->setKeyboardTracking(false);
+  sag_->setToolTip(tr("Each free edge between two supports arches inward by this fraction of its chord "
+                      "(\"free_edges\": {\"sag\": s}, 0 < s < 0.5); a straight free edge cannot carry itself."));
+  auto* srow = new QHBoxLayout;
+  srow->addWidget(sag_on_);
+  srow->addWidget(sag_, 1);
+  form->addRow(tr("Free edges"), srow);
   method_help_ = new QLabel(shell);
   method_help_->setWordWrap(true);
   method_help_->setStyleSheet("color: #555;");
@@ -121,6 +137,18 @@ void ParametersPanel::connectShellGroup() {
     }
     pushRise();
   });
+  connect(sag_on_, &QCheckBox::toggled, this, [this] {
+    if (!updating_) pushSag();
+  });
+  connect(sag_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
+    if (updating_) return;
+    if (!sag_on_->isChecked()) {
+      updating_ = true;
+      sag_on_->setChecked(true);
+      updating_ = false;
+    }
+    pushSag();
+  });
   connect(method_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
     if (updating_) return;
     undo_->push(SetParameterCommand::setMethod(doc_, static_cast<ff::CompressionMethod>(method_->currentData().toInt())));
@@ -143,6 +171,12 @@ QGroupBox* ParametersPanel::buildToolsGroup() {
   }
   tools_->button(0)->setChecked(true);
   tform->addRow(tgrid);
+  corners_only_ = new QPushButton(tr("Corners only"), tools);
+  corners_only_->setObjectName("corners_only");
+  corners_only_->setToolTip(tr("Support the plan at its corners only (where the boundary turns by more than 30°): "
+                               "every other boundary vertex becomes free."));
+  tform->addRow(tr("Supports"), corners_only_);
+  connect(corners_only_, &QPushButton::clicked, this, &ParametersPanel::cornersOnlyRequested);
   connect(tools_, &QButtonGroup::idClicked, this, [this](int id) { plan_->setTool(static_cast<PlanView::Tool>(id)); });
   brush_radius_ = new QDoubleSpinBox(tools);
   brush_radius_->setDecimals(3);
@@ -206,6 +240,17 @@ void ParametersPanel::pushRise() {
                                                                         : std::nullopt));
 }
 
+void ParametersPanel::pushSag() {
+  const std::optional<double> sag = sag_on_->isChecked() ? std::optional<double>(sag_->value()) : std::nullopt;
+  const QString text = sag ? tr("sag %1").arg(*sag) : tr("straight free edges");
+  try {
+    pushPlanEdit(doc_, undo_, text, [&] { doc_->setSag(sag); });
+  } catch (const std::exception& e) {
+    refresh();  // back to the document's value
+    emit editRefused(tr("Cannot arch the free edges"), QString::fromUtf8(e.what()));
+  }
+}
+
 void ParametersPanel::refresh() {
   updating_ = true;
   const bool have = doc_->hasPlan();
@@ -226,6 +271,8 @@ void ParametersPanel::refresh() {
   rise_on_->setChecked(doc_->rise().has_value());
   if (doc_->rise()) rise_->setValue(*doc_->rise());
   method_->setCurrentIndex(method_->findData(static_cast<int>(doc_->method())));
+  sag_on_->setChecked(doc_->sag().has_value());
+  if (doc_->sag()) sag_->setValue(*doc_->sag());
   switch (doc_->method()) {
     case ff::CompressionMethod::Newton:
       method_help_->setText(tr("Newton on the capacity energy; negative dual lengths become tension members."));

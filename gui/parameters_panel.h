@@ -1,6 +1,6 @@
 #pragma once
 // The side panel: solve parameters (H as a fine adjustment around its automatic value, target
-// rise, method, all with units), the edit tools of the plan view with their settings, and the
+// rise, method, the free edges' sag, all with units), the edit tools (and "Corners only") of the plan view with their settings, and the
 // Solve / Cancel buttons with the progress bar. Parameter edits become undoable commands; the
 // panel follows the document (undo, open) through its signals.
 #include <QWidget>
@@ -40,6 +40,9 @@ class ParametersPanel : public QWidget {
  signals:
   void solveRequested();
   void cancelRequested();
+  void cornersOnlyRequested();
+  // An edit the document refused (one line from the library), for the window to show.
+  void editRefused(const QString& title, const QString& message);
 
  private:
   // The three groups of the panel (they set the member widgets below).
@@ -49,6 +52,7 @@ class ParametersPanel : public QWidget {
   QGroupBox* buildSolveGroup();
   void pushH();
   void pushRise();
+  void pushSag();  // an undoable plan edit; a refusal is reported by editRefused
 
   ProjectDocument* doc_;
   QUndoStack* undo_;
@@ -62,6 +66,9 @@ class ParametersPanel : public QWidget {
   QCheckBox* rise_on_;
   QDoubleSpinBox* rise_;
   QComboBox* method_;
+  QCheckBox* sag_on_;
+  QDoubleSpinBox* sag_;
+  QPushButton* corners_only_;
   QLabel* method_help_;
   QButtonGroup* tools_;
   QDoubleSpinBox* brush_radius_;

@@ -16,6 +16,8 @@
 namespace ffgui {
 
 namespace {
+const QColor kClosingColour(130, 40, 170);  // free chains' duals and their dual points p_c
+
 std::vector<std::pair<int, int>> uniqueEdges(const Eigen::MatrixX3i& F) {
   std::vector<std::pair<int, int>> edges;
   edges.reserve(F.rows() * 3);
@@ -41,6 +43,7 @@ void PlanView::setDocument(ProjectDocument* doc) {
   doc_ = doc;
   connect(doc_, &ProjectDocument::reset, this, &PlanView::documentReset);
   connect(doc_, &ProjectDocument::supportsChanged, this, &PlanView::invalidate);
+  connect(doc_, &ProjectDocument::planChanged, this, &PlanView::planChanged);
   connect(doc_, &ProjectDocument::loadsChanged, this, &PlanView::invalidate);
   documentReset();
 }
@@ -56,11 +59,18 @@ void PlanView::documentReset() {
   fit();
 }
 
+void PlanView::planChanged() {
+  edges_ = uniqueEdges(doc_->planFaces());
+  if (!user_moved_) fit();
+  invalidate();
+}
+
 void PlanView::setResult(SolveOutcomePtr outcome) {
   outcome_ = std::move(outcome);
   // After flips the solved triangulation differs from the plan's: draw the solved one.
   result_edges_.clear();
   if (outcome_ && outcome_->result.numFaces() > 0) result_edges_ = uniqueEdges(outcome_->result.faces);
+  if (!user_moved_) fit();
   invalidate();
 }
 
@@ -87,8 +97,13 @@ void PlanView::fit() {
     return;
   }
   const Eigen::MatrixX3d& V = doc_->planVertices();
-  const double x0 = V.col(0).minCoeff(), x1 = V.col(0).maxCoeff();
-  const double y0 = V.col(1).minCoeff(), y1 = V.col(1).maxCoeff();
+  double x0 = V.col(0).minCoeff(), x1 = V.col(0).maxCoeff();
+  double y0 = V.col(1).minCoeff(), y1 = V.col(1).maxCoeff();
+  if (outcome_ && layer(ForceDiagram))  // the free chains' dual points lie outside the plan
+    for (const QPointF& d : outcome_->force_diagram.dual_points) {
+      x0 = std::min(x0, d.x()), x1 = std::max(x1, d.x());
+      y0 = std::min(y0, d.y()), y1 = std::max(y1, d.y());
+    }
   const double w = std::max(x1 - x0, 1e-12), h = std::max(y1 - y0, 1e-12);
   // keep the legends clear of the plan when the view is wide enough to afford it
   const double margin = 36, legend = layer(Legend) && (width() > 700 || width() > 1.15 * height()) ? 160 : 0;
@@ -226,17 +241,28 @@ void PlanView::drawWeights(QPainter& p, const std::vector<QPointF>& S) const {
 
 void PlanView::drawForceDiagram(QPainter& p, double edge_px) const {
   const ffgui::ForceDiagram& fd = outcome_->force_diagram;
-  std::vector<QLineF> pos, neg;
+  std::vector<QLineF> pos, neg, closing;
   pos.reserve(fd.segments.size());
   for (size_t k = 0; k < fd.segments.size(); ++k) {
     const QLineF& l = fd.segments[k];
     const QLineF s(toScreen(l.p1().x(), l.p1().y()), toScreen(l.p2().x(), l.p2().y()));
-    (fd.negative[k] ? neg : pos).push_back(s);
+    const bool to_dual_point = k < fd.chain.size() && fd.chain[k] >= 0;
+    (fd.negative[k] ? neg : to_dual_point ? closing : pos).push_back(s);
   }
   p.setPen(QPen(QColor(10, 90, 40), edge_px > 12 ? 1.4 : 0.9));
   p.drawLines(pos.data(), static_cast<int>(pos.size()));
+  // The free chains' closed cells: their edges' duals run to the chain's dual point p_c.
+  p.setPen(QPen(kClosingColour, 1.2));
+  p.drawLines(closing.data(), static_cast<int>(closing.size()));
   p.setPen(QPen(QColor(220, 0, 0), 1.8));
   p.drawLines(neg.data(), static_cast<int>(neg.size()));
+  p.setPen(QPen(QColor(60, 0, 90), 1.2));
+  p.setBrush(kClosingColour);
+  for (size_t c = 0; c < fd.dual_points.size(); ++c) {
+    const QPointF s = toScreen(fd.dual_points[c].x(), fd.dual_points[c].y());
+    p.drawEllipse(s, 4.5, 4.5);
+    p.drawText(s + QPointF(7, -6), fd.dual_points.size() > 1 ? tr("p%1").arg(c + 1) : tr("p"));
+  }
 }
 
 void PlanView::drawSupports(QPainter& p, const std::vector<QPointF>& S, double edge_px) const {
@@ -250,6 +276,11 @@ void PlanView::drawSupports(QPainter& p, const std::vector<QPointF>& S, double e
     const double ri = bnd[i] ? r : r + 2;
     p.drawRect(QRectF(S[i].x() - ri, S[i].y() - ri, 2 * ri, 2 * ri));
   }
+  // Free boundary vertices (free edges): rings, so that what the Supports tool freed shows.
+  p.setPen(QPen(kClosingColour, 1.0));
+  p.setBrush(Qt::white);
+  for (size_t i = 0; i < S.size(); ++i)
+    if (bnd[i] && !sup[i]) p.drawEllipse(S[i], 0.7 * r, 0.7 * r);
 }
 
 void PlanView::drawPointLoads(QPainter& p, const std::vector<QPointF>& S) const {
@@ -280,7 +311,8 @@ void PlanView::drawLegends(QPainter& p, int width, const ColourScale& load_scale
   QFont font = p.font();
   font.setPointSizeF(9);
   p.setFont(font);
-  const int lines = 2 + (layer(Weights) ? 2 : 0);
+  const bool chains = layer(ForceDiagram) && !outcome_->force_diagram.dual_points.empty();
+  const int lines = 2 + (chains ? 1 : 0) + (layer(Weights) ? 2 : 0);
   p.setPen(QColor(0, 0, 0, 60));
   p.setBrush(QColor(255, 255, 255, 215));
   p.drawRoundedRect(QRect(x, y, 160, 18 * lines + 8), 4, 4);
@@ -297,6 +329,7 @@ void PlanView::drawLegends(QPainter& p, int width, const ColourScale& load_scale
   if (layer(ForceDiagram)) {
     key(QColor(10, 90, 40), false, tr("force diagram (l* ≥ 0)"));
     key(QColor(220, 0, 0), false, tr("tension (l* < 0): %1").arg(outcome_->force_diagram.negative_count));
+    if (chains) key(kClosingColour, false, tr("free edges, to p: %1").arg(outcome_->force_diagram.dual_points.size()));
   }
   if (layer(Weights)) {
     key(QColor(20, 70, 200), true, tr("weight > 0, radius √w"));
@@ -361,7 +394,13 @@ void PlanView::mousePressEvent(QMouseEvent* e) {
   const bool shift = e->modifiers() & Qt::ShiftModifier;
   if (tool_ == Tool::Supports) {
     const int v = vertexAt(e->position());
-    if (v >= 0 && undo_) undo_->push(new ToggleSupportCommand(doc_, v));
+    if (v >= 0 && undo_) {
+      try {
+        ToggleSupportCommand::applyAndPush(doc_, undo_, v);
+      } catch (const std::exception& e) {
+        emit editRefused(tr("Cannot change the support"), QString::fromUtf8(e.what()));
+      }
+    }
   } else if (tool_ == Tool::PointLoad) {
     const int v = vertexAt(e->position());
     if (v >= 0) clickPointLoad(v, shift);

@@ -6,7 +6,8 @@
 // Navigation in every tool: wheel zooms at the cursor, right or middle drag pans, double click
 // or F fits. Tools (left button):
 //   Navigate   drag pans
-//   Supports   click toggles the nearest vertex between support and free
+//   Supports   click toggles the nearest vertex between support and free (a boundary vertex
+//              that is not a support is free: it belongs to a free edge, drawn as a ring)
 //   Brush      drag paints load intensity: + strength (force/area) at the centre with a smooth
 //              fall-off to 0 at the radius; Shift removes. One stroke = one undo step.
 //   PointLoad  click adds the point load to the nearest vertex (adds up); Shift+click removes the
@@ -60,6 +61,8 @@ class PlanView : public QWidget {
 
  signals:
   void statusMessage(const QString& text);
+  // An edit the document refused (one line from the library), for the window to show.
+  void editRefused(const QString& title, const QString& message);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -74,6 +77,7 @@ class PlanView : public QWidget {
 
  private:
   void documentReset();
+  void planChanged();  // same document, new geometry (sag, re-meshed outline, undo)
   void invalidate();
   // The cached picture: faces (load map), edges, weights, force diagram, supports, point loads,
   // legends, the out-of-date note and the scale bar, in this order (later ones on top).

@@ -10,6 +10,7 @@
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
+#include "formfinding/shell/free_edge_arching.h"
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/supports.h"
@@ -27,6 +28,23 @@ Eigen::VectorXd distributedPart(const ff::TriMesh& plan, const ff::LoadSpec& spe
   ff::LoadSpec base = spec;
   base.point_loads.clear();
   return ff::computeVertexLoads(plan, base);
+}
+
+// {"boundary": b, "vertices": [...], "heights": {...}} for the flags: boundary kept when every
+// boundary vertex is a support, the fewest explicit ids otherwise.
+ff::SupportSpec explicitSupportSpec(const std::vector<bool>& boundary, const std::vector<bool>& support,
+                                    const Eigen::VectorXd& heights) {
+  ff::SupportSpec spec;
+  bool all_boundary = true;
+  for (size_t i = 0; i < support.size(); ++i)
+    if (boundary[i] && !support[i]) all_boundary = false;
+  spec.boundary = all_boundary ? ff::BoundarySupports::All : ff::BoundarySupports::None;
+  for (size_t i = 0; i < support.size(); ++i) {
+    if (!support[i]) continue;
+    if (!(all_boundary && boundary[i])) spec.vertices.push_back(static_cast<int>(i));
+    if (heights[i] != 0.0) spec.heights[static_cast<int>(i)] = heights[i];
+  }
+  return spec;
 }
 
 }  // namespace
@@ -50,7 +68,10 @@ void ProjectDocument::open(const QString& project_file) {
   ff::ShellProblem problem = ff::buildShellProblem(project);
   Eigen::VectorXd distributed = distributedPart(problem.plan, project.loads);
   ff::TriMesh plan = problem.plan;
+  // A mesh plan with a sag was arched by buildShellProblem: keep it as loaded for re-arching.
+  ff::TriMesh base = project.plan.isOutline() ? ff::TriMesh() : project.free_edge_sag ? ff::loadPlan(project.plan) : plan;
   adopt(std::move(project), std::move(plan), std::move(distributed), problem);
+  base_plan_ = std::move(base);
 }
 
 void ProjectDocument::newFromPlanMesh(const QString& mesh_file) {
@@ -62,6 +83,7 @@ void ProjectDocument::newFromPlanMesh(const QString& mesh_file) {
   Eigen::VectorXd distributed = distributedPart(problem.plan, project.loads);
   ff::TriMesh plan = problem.plan;
   adopt(std::move(project), std::move(plan), std::move(distributed), problem);
+  base_plan_ = plan_;
   setModified(true);
 }
 
@@ -84,12 +106,8 @@ void ProjectDocument::adopt(ff::Project project, ff::TriMesh plan, Eigen::Vector
                             const ff::ShellProblem& problem) {
   ff::WeightedTriangulation wt(plan);  // throws for degenerate faces before anything changes
   project_ = std::move(project);
-  plan_ = std::move(plan);
-  V_ = ff::vertexMatrix(plan_);
-  F_ = ff::faceMatrix(plan_);
-  boundary_ = ff::boundaryVertices(plan_);
-  area_shares_ = ff::vertexAreaShares(plan_);
-  mean_edge_ = wt.numEdges() > 0 ? wt.edgeLengths().mean() : 1.0;
+  base_plan_ = ff::TriMesh();
+  setGeometry(std::move(plan));
   support_ = problem.support;
   support_height_ = problem.support_height;
   distributed_ = std::move(distributed);
@@ -98,6 +116,16 @@ void ProjectDocument::adopt(ff::Project project, ff::TriMesh plan, Eigen::Vector
   ++revision_;
   emit reset();
   emit modifiedChanged(false);
+}
+
+void ProjectDocument::setGeometry(ff::TriMesh plan) {
+  const ff::WeightedTriangulation wt(plan);
+  plan_ = std::move(plan);
+  V_ = ff::vertexMatrix(plan_);
+  F_ = ff::faceMatrix(plan_);
+  boundary_ = ff::boundaryVertices(plan_);
+  area_shares_ = ff::vertexAreaShares(plan_);
+  mean_edge_ = wt.numEdges() > 0 ? wt.edgeLengths().mean() : 1.0;
 }
 
 void ProjectDocument::saveAs(const QString& path) {
@@ -130,26 +158,114 @@ int ProjectDocument::supportCount() const {
 void ProjectDocument::setSupport(int v, bool is_support) {
   if (v < 0 || v >= numVertices()) return;
   if (support_[v] == is_support) return;
-  support_[v] = is_support;
-  support_height_[v] = 0.0;
-  rewriteSupportSpec();
+  std::vector<bool> support = support_;
+  support[v] = is_support;
+  Eigen::VectorXd heights = support_height_;
+  heights[v] = 0.0;
+  ff::Project project = project_;
+  project.supports = toggledSpec(v, is_support, support, heights);
+  if (!project.plan.isOutline() && project.free_edge_sag) {
+    rebuildPlan(std::move(project), &support, &heights);  // the arches follow the supports
+    return;
+  }
+  project_ = std::move(project);
+  support_ = std::move(support);
+  support_height_ = std::move(heights);
   setModified(true);
   ++revision_;
   emit supportsChanged();
 }
 
-void ProjectDocument::rewriteSupportSpec() {
-  ff::SupportSpec spec;
-  bool all_boundary = true;
-  for (int i = 0; i < numVertices(); ++i)
-    if (boundary_[i] && !support_[i]) all_boundary = false;
-  spec.boundary = all_boundary ? ff::BoundarySupports::All : ff::BoundarySupports::None;
-  for (int i = 0; i < numVertices(); ++i) {
-    if (!support_[i]) continue;
-    if (!(all_boundary && boundary_[i])) spec.vertices.push_back(i);
-    if (support_height_[i] != 0.0) spec.heights[i] = support_height_[i];
+ff::SupportSpec ProjectDocument::toggledSpec(int v, bool is_support, const std::vector<bool>& support,
+                                             const Eigen::VectorXd& heights) const {
+  if (!project_.plan.isOutline()) return explicitSupportSpec(boundary_, support, heights);
+  // An outline plan: its outline-level supports decide how it is meshed; keep them.
+  ff::SupportSpec spec = project_.supports;
+  if (is_support) {
+    spec.vertices.push_back(v);
+    return spec;
   }
-  project_.supports = spec;
+  const auto listed = std::find(spec.vertices.begin(), spec.vertices.end(), v);
+  if (listed != spec.vertices.end()) {
+    spec.vertices.erase(listed);
+    spec.heights.erase(v);
+    return spec;
+  }
+  if (project_.free_edge_sag || !spec.points.empty())
+    throw ff::Error("vertex " + std::to_string(v) + " is supported by the outline's own supports, around which this "
+                    "plan is meshed and arched: use Corners only, or turn the sag off, then free it");
+  return explicitSupportSpec(boundary_, support, heights);
+}
+
+void ProjectDocument::setCornersOnly() {
+  if (!hasPlan()) throw ff::Error("no plan: open a project or start a new one first");
+  ff::Project project = project_;
+  project.supports = ff::SupportSpec();
+  project.supports.boundary = ff::BoundarySupports::None;
+  project.supports.corners = true;
+  rebuildPlan(std::move(project), nullptr, nullptr);
+}
+
+void ProjectDocument::setSag(std::optional<double> sag) {
+  if (project_.free_edge_sag == sag) return;
+  if (!hasPlan()) throw ff::Error("no plan: open a project or start a new one first");
+  ff::Project project = project_;
+  project.free_edge_sag = sag;
+  // The library checks the sag and says what is wrong (ff::archFreeEdges, ff::archOutline).
+  const std::vector<bool> support = support_;
+  const Eigen::VectorXd heights = support_height_;
+  rebuildPlan(std::move(project), &support, &heights);
+}
+
+void ProjectDocument::rebuildPlan(ff::Project project, const std::vector<bool>* support, const Eigen::VectorXd* heights) {
+  ff::TriMesh plan;
+  std::vector<bool> flags;
+  Eigen::VectorXd z;
+  if (project.plan.isOutline()) {
+    if (loads_painted_)
+      throw ff::Error("this change meshes the outline plan again, and the painted loads belong to the current mesh: "
+                      "undo the painting first, or paint after the change");
+    ff::ShellProblem problem = ff::buildShellProblem(project);
+    plan = std::move(problem.plan);
+    flags = std::move(problem.support);
+    z = std::move(problem.support_height);
+  } else {
+    if (support && heights) {
+      flags = *support;
+      z = *heights;
+    } else {
+      ff::ResolvedSupports r = ff::resolveSupports(base_plan_, project.supports);
+      flags = std::move(r.support);
+      z = std::move(r.heights);
+    }
+    // As ff::buildShellProblem: supports resolved on the loaded plan, then the free edges arched.
+    plan = project.free_edge_sag ? ff::archFreeEdges(base_plan_, flags, *project.free_edge_sag).plan : base_plan_;
+  }
+  Eigen::VectorXd distributed = loads_painted_ ? distributed_ : distributedPart(plan, project.loads);
+  commitPlan(std::move(project), std::move(plan), std::move(flags), std::move(z), std::move(distributed));
+}
+
+void ProjectDocument::commitPlan(ff::Project project, ff::TriMesh plan, std::vector<bool> support,
+                                 Eigen::VectorXd heights, Eigen::VectorXd distributed) {
+  setGeometry(std::move(plan));  // throws for degenerate faces before anything else changes
+  project_ = std::move(project);
+  support_ = std::move(support);
+  support_height_ = std::move(heights);
+  distributed_ = std::move(distributed);
+  setModified(true);
+  ++revision_;
+  emit planChanged();
+  emit supportsChanged();
+  emit loadsChanged();
+  emit parametersChanged();
+}
+
+ProjectDocument::PlanSnapshot ProjectDocument::snapshot() const {
+  return {project_, plan_, support_, support_height_, distributed_};
+}
+
+void ProjectDocument::restore(const PlanSnapshot& s) {
+  commitPlan(s.project, s.plan, s.support, s.support_height, s.distributed);
 }
 
 Eigen::VectorXd ProjectDocument::loadIntensity() const {

@@ -12,7 +12,17 @@
 // CSV source, or painted); point loads (ff::PointLoad, force) are kept as a list and added on
 // top. Painting turns the intensity source into per-vertex loads, written on save as a CSV
 // ("id,load") next to the project file and referenced by "loads": {"csv": ...}.
-// Failure behaviour: open/new/save throw ff::Error (one line) and leave the document unchanged.
+// Free edges (issue 14): the Supports tool frees boundary vertices, setCornersOnly() supports the
+// plan's corners by the library's rule ("supports": {"corners": true}), setSag() arches the free
+// edges ("free_edges": {"sag": s}). The plan then is what ff::buildShellProblem makes of the
+// project: a mesh plan is the loaded plan (basePlan()) arched for the current supports
+// (ff::archFreeEdges), so a support change re-arches it (vertex ids kept); an outline plan is
+// meshed again (ff::buildShellProblem) when its outline-level supports or the sag change, and
+// vertex-level support changes are written as "vertices" ids of that mesh.
+// Failure behaviour: open/new/save and every edit that can be refused (a sag the library refuses,
+// an arch that folds a triangle, freeing an outline-level support of an arched outline plan,
+// re-meshing an outline plan with painted loads) throw ff::Error (one line) and leave the document
+// unchanged.
 #include <QObject>
 #include <QString>
 
@@ -58,10 +68,33 @@ class ProjectDocument : public QObject {
   const std::vector<bool>& supports() const { return support_; }
   const Eigen::VectorXd& supportHeights() const { return support_height_; }
   int supportCount() const;
-  // Makes vertex v a support (height 0) or a free vertex. Rewrites the project's support spec as
-  // {"boundary": b, "vertices": [...]} with the fewest explicit ids (boundary kept when every
-  // boundary vertex is still a support).
+  // Makes vertex v a support (height 0) or a free vertex. A mesh plan's support spec is rewritten
+  // as {"boundary": b, "vertices": [...]} with the fewest explicit ids (boundary kept when every
+  // boundary vertex is still a support), and re-arched when a sag is set. An outline plan adds or
+  // removes v in "vertices"; freeing a vertex its outline-level supports (boundary, corners,
+  // segments, holes) pin rewrites them as explicit ids, which is refused (ff::Error) when the sag
+  // or on-outline "points" make the mesh depend on them.
   void setSupport(int v, bool is_support);
+  // Supports exactly at the plan's corners ({"boundary": false, "corners": true}: the library's
+  // corner rule, ff::planCorners); pillars, points and heights are dropped.
+  void setCornersOnly();
+
+  // --- free edges ---------------------------------------------------------------------------
+  std::optional<double> sag() const { return project_.free_edge_sag; }
+  // "free_edges": {"sag": s} (0 < s < 0.5), or nullopt for straight free edges.
+  void setSag(std::optional<double> sag);
+  // A mesh plan as loaded, before arching (== plan() without a sag); empty for outline plans.
+  const ff::TriMesh& basePlan() const { return base_plan_; }
+
+  // Everything a plan edit (supports, sag) can change, for undo (edit_commands.h).
+  struct PlanSnapshot {
+    ff::Project project;
+    ff::TriMesh plan;
+    std::vector<bool> support;
+    Eigen::VectorXd support_height, distributed;
+  };
+  PlanSnapshot snapshot() const;
+  void restore(const PlanSnapshot& snapshot);
 
   // --- loads --------------------------------------------------------------------------------
   const Eigen::VectorXd& distributedLoads() const { return distributed_; }
@@ -91,6 +124,7 @@ class ProjectDocument : public QObject {
 
  signals:
   void reset();            // new plan (everything changed)
+  void planChanged();      // the plan's geometry or mesh changed (sag, outline re-meshed, undo)
   void supportsChanged();
   void loadsChanged();
   void parametersChanged();
@@ -98,10 +132,20 @@ class ProjectDocument : public QObject {
 
  private:
   void adopt(ff::Project project, ff::TriMesh plan, Eigen::VectorXd distributed, const ff::ShellProblem& problem);
-  void rewriteSupportSpec();
+  void setGeometry(ff::TriMesh plan);
+  // The support spec after toggling v (see setSupport); throws when it cannot be written.
+  ff::SupportSpec toggledSpec(int v, bool is_support, const std::vector<bool>& support,
+                              const Eigen::VectorXd& heights) const;
+  // Replaces the plan for `project` as ff::buildShellProblem makes it (see the top); a mesh
+  // plan keeps `support` / `heights` when given, else resolves project.supports. Throws
+  // without changing anything.
+  void rebuildPlan(ff::Project project, const std::vector<bool>* support, const Eigen::VectorXd* heights);
+  void commitPlan(ff::Project project, ff::TriMesh plan, std::vector<bool> support, Eigen::VectorXd heights,
+                  Eigen::VectorXd distributed);
 
   ff::Project project_;
   ff::TriMesh plan_;
+  ff::TriMesh base_plan_;
   Eigen::MatrixX3d V_;
   Eigen::MatrixX3i F_;
   std::vector<bool> boundary_;

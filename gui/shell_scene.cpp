@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "formfinding/mesh/mesh_geometry.h"
@@ -212,6 +213,55 @@ void addMembers(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometry
   }
 }
 
+// The edges.csv rows of the free chains' edges (consecutive chain vertices; closed chains wrap).
+std::vector<int> chainEdges(const EdgeTable& edges, const std::vector<ff::FreeEdgeFigures>& free_edges) {
+  std::vector<int> out;
+  for (const ff::FreeEdgeFigures& f : free_edges) {
+    const size_t n = f.vertices.size(), sides = f.closed ? n : (n > 0 ? n - 1 : 0);
+    for (size_t k = 0; k < sides; ++k) {
+      const int e = edges.edgeOf(f.vertices[k], f.vertices[(k + 1) % n]);
+      if (e >= 0) out.push_back(e);
+    }
+  }
+  return out;
+}
+
+// A beam of square section (side `side`) from a to b, its faces turned by n.
+void addBeam(SceneWriter& out, const Vec3& a, const Vec3& b, const Vec3& n, double side, const Vec3& col) {
+  const Vec3 d = (b - a).normalized();
+  const Vec3 u = (n - n.dot(d) * d).norm() > 1e-12 ? Vec3((n - n.dot(d) * d).normalized()) : perpendicular(d);
+  const Vec3 v = d.cross(u);
+  const Vec3 corner[4] = {0.5 * side * (u + v), 0.5 * side * (-u + v), 0.5 * side * (-u - v), 0.5 * side * (u - v)};
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 c0 = corner[k], c1 = corner[(k + 1) % 4];
+    const Vec3 fn = (c0 + c1).normalized();
+    out.triangle(a + c0, a + c1, b + c1, fn, fn, fn, col, col, col);
+    out.triangle(a + c0, b + c1, b + c0, fn, fn, fn, col, col, col);
+  }
+}
+
+// Arches: the free chains' edges as beams coloured by axial force on their own scale.
+void addArches(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometry& g, const std::vector<int>& chain,
+               ShellScene& scene) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, amax = 0;
+  for (int e : chain) {
+    lo = std::min(lo, r.axial_forces[e]);
+    hi = std::max(hi, r.axial_forces[e]);
+    amax = std::max(amax, std::abs(r.axial_forces[e]));
+  }
+  scene.arch_scale = ColourScale::fromRange(lo < 0 ? Ramp::Diverging : Ramp::Warm, lo, hi,
+                                            tr("free edges: axial force [kN]"));
+  scene.has_arch_scale = true;
+  const double lift = 0.006 * g.diag;
+  for (int e : chain) {
+    const int i = r.edges(e, 0), j = r.edges(e, 1);
+    const double t = amax > 0 ? std::abs(r.axial_forces[e]) / amax : 0.0;
+    const Vec3 n = (Vec3(g.N.row(i)) + Vec3(g.N.row(j))).normalized();
+    addBeam(out, Vec3(r.positions.row(i)) + lift * n, Vec3(r.positions.row(j)) + lift * n, n,
+            (0.25 + 0.35 * t) * g.mean_edge, rgb(scene.arch_scale.colour(r.axial_forces[e])));
+  }
+}
+
 // Supports: a pyramid below each support point.
 void addSupports(SceneWriter& out, const ff::ResultFolder& r, const ShellGeometry& g) {
   const double s = 0.45 * g.mean_edge;
@@ -327,7 +377,7 @@ void addPacking(SceneWriter& out, const PackingDisplay& pk, const ShellSceneSett
 }  // namespace
 
 ShellScene buildShellScene(const ff::ResultFolder& r, const PackingDisplay* packing,
-                           const ShellSceneSettings& settings) {
+                           const ShellSceneSettings& settings, const std::vector<ff::FreeEdgeFigures>& free_edges) {
   ShellScene scene;
   if (r.numFaces() == 0) return scene;
   const ShellGeometry geometry = shellGeometry(r.positions, r.faces);
@@ -342,6 +392,10 @@ ShellScene buildShellScene(const ff::ResultFolder& r, const PackingDisplay* pack
   const bool packed = packing && packing->V.rows() > 0;
   if (!packed) addShell(out, r, geometry, colour, edges);
   if (settings.members && edges.present && !packed) addMembers(out, r, geometry, edges);
+  if (settings.arches && edges.present && !packed) {
+    const std::vector<int> chain = chainEdges(edges, free_edges);
+    if (!chain.empty()) addArches(out, r, geometry, chain, scene);
+  }
   if (r.support.size() == static_cast<size_t>(r.numVertices())) {
     if (settings.supports) addSupports(out, r, geometry);
     if (settings.reactions && r.has_solve_data) scene.reaction_stride = addReactions(out, r, geometry);

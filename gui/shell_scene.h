@@ -9,6 +9,9 @@
 //   members: a ribbon per such edge, lifted 0.004 diagonal off the surface on its normal side,
 //     width 0.3 mean edge length x |axial force| / max |axial force| (dark: compression, red:
 //     tension), none below 1e-3 of the maximum;
+//   arches (free edges, issue 14): each free chain's edges as a square beam of side 0.25 to 0.6
+//     mean edge length (growing with |axial force| / the chains' max), coloured by axial force on
+//     its own scale (arch_scale: the warm ramp over the chains' forces, diverging if one is tension);
 //   supports: a pyramid below each support point; reactions: an arrow ending at each support,
 //     length 0.07 diagonal x |R| / max |R| (every reaction_stride-th boundary support, every pillar);
 //   after a packing, in place of the shell and its members: the packed mesh (grey), one sphere per
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "formfinding/io/result_folder_reader.h"
+#include "formfinding/shell/self_supporting.h"
 #include "gui/colour_map.h"
 
 namespace ffgui {
@@ -35,7 +39,7 @@ struct PackingDisplay {
 
 struct ShellSceneSettings {
   ColourBy colour_by = ColourBy::Height;  // falls back to Height for a result without edges.csv
-  bool members = true, reactions = true, supports = true, spheres = true, incircles = true;
+  bool members = true, reactions = true, supports = true, spheres = true, incircles = true, arches = true;
   QString length_unit = "m";              // for the colour scale's title
 };
 
@@ -49,11 +53,15 @@ struct ShellScene {
   std::vector<SceneVertex> lines;      // unlit line list, 2 vertices per segment
   bool has_scale = false;              // scale holds the surface colours' legend
   ColourScale scale;
+  bool has_arch_scale = false;         // arch_scale holds the free edges' axial force legend
+  ColourScale arch_scale;
   int reaction_stride = 1;             // reactions: one arrow per this many supports
 };
 
-// packing: null or a packing with no vertices shows the shell itself.
+// packing: null or a packing with no vertices shows the shell itself. free_edges: the solve's
+// free chains (SelfSupportingResult::free_edges; their vertex pairs must be edges of the result).
 ShellScene buildShellScene(const ff::ResultFolder& result, const PackingDisplay* packing,
-                           const ShellSceneSettings& settings);
+                           const ShellSceneSettings& settings,
+                           const std::vector<ff::FreeEdgeFigures>& free_edges = {});
 
 }  // namespace ffgui

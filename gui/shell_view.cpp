@@ -127,6 +127,7 @@ void ShellView::setShowReactions(bool on) { settings_.reactions = on; changed();
 void ShellView::setShowSupports(bool on) { settings_.supports = on; changed(); }
 void ShellView::setShowSpheres(bool on) { settings_.spheres = on; changed(); }
 void ShellView::setShowIncircles(bool on) { settings_.incircles = on; changed(); }
+void ShellView::setShowArches(bool on) { settings_.arches = on; changed(); }
 
 void ShellView::initializeGL() {
   initializeOpenGLFunctions();
@@ -208,7 +209,7 @@ void ShellView::fit() {
 void ShellView::paintGL() {
   if (dirty_) {
     scene_ = blocks_    ? buildBlocksScene(*blocks_)
-             : outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_)
+             : outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_, outcome_->solved.free_edges)
                         : ShellScene{};
     upload();
     dirty_ = false;
@@ -249,6 +250,7 @@ void ShellView::paintOverlay(QPainter& p) {
     return;
   }
   if (scene_.has_scale && (blocks_ || !packed())) drawLegend(p, QRect(10, 10, 120, 170), scene_.scale);
+  if (scene_.has_arch_scale && !blocks_ && !packed()) drawLegend(p, QRect(10, 190, 120, 170), scene_.arch_scale);
   QFont font = p.font();
   font.setPointSizeF(9);
   p.setFont(font);
@@ -262,6 +264,8 @@ void ShellView::paintOverlay(QPainter& p) {
   else if (packed()) key << tr("packed mesh: spheres (blue) and incircles");
   else {
     if (settings_.members) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
+    if (scene_.has_arch_scale)
+      key << tr("free edges (arches): thickness ∝ |axial force|, colour = axial force (compression > 0)");
     if (settings_.reactions)
       key << (scene_.reaction_stride > 1
                   ? tr("orange arrows: support reactions (force on the shell), one arrow per %1 supports")

@@ -2,7 +2,7 @@
 // The 3D shell view (QOpenGLWidget, OpenGL 3.3 core): the lifted shell shaded with a headlight,
 // coloured by height, force density or dual length (legend in the corner), members as ribbons
 // in the surface with width proportional to |axial force| (dark: compression, red: tension),
-// supports as small pyramids, reactions as arrows (the force each support exerts on the shell,
+// free edges as beams coloured by their axial force (own legend), supports as small pyramids, reactions as arrows (the force each support exerts on the shell,
 // length proportional to its magnitude), and after a packing its spheres and incircles; or the
 // shell cut into masonry blocks, coloured by joint angle.
 //
@@ -47,6 +47,7 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void setShowSupports(bool on);
   void setShowSpheres(bool on);
   void setShowIncircles(bool on);
+  void setShowArches(bool on);
 
  public slots:
   void fit();

@@ -20,15 +20,20 @@ namespace ffgui {
 // power point x_i + d_ij e_ij / l_ij), in the edge order of the plan's triangulation. Its
 // length is the dual length l*, i.e. the horizontal force of the member for unit stress scale:
 // this is the thrust network's force diagram, drawn in place (rotated by 90 degrees).
+// With free edges (issue 14) the segments of a free chain's edges end at the chain's dual point
+// p_c, which closes the cells of its vertices (ff::forceDiagramSegments).
 struct ForceDiagram {
   std::vector<QLineF> segments;    // plan coordinates
   std::vector<char> negative;      // per segment: l* < 0 on an edge with a free endpoint (tension)
+  std::vector<int> chain;          // per segment: the free chain whose p_c it ends at, or -1
+  std::vector<QPointF> dual_points;  // per free chain: p_c (plan coordinates)
   int negative_count = 0;
 };
 
 // Computes the force diagram of a solve folder (plan = the shell's x, y with the shell's faces,
-// which include any flips; weights from vertices.csv). Throws ff::Error for a degenerate plan.
-ForceDiagram computeForceDiagram(const ff::ResultFolder& result);
+// which include any flips; weights from vertices.csv; tension from edges.csv's dual lengths, the
+// closure included) with the solve's free chains. Throws ff::Error for a degenerate plan.
+ForceDiagram computeForceDiagram(const ff::ResultFolder& result, const std::vector<ff::FreeEdgeFigures>& free_edges);
 
 struct SolveOutcome {
   ff::ResultFolder result;

@@ -35,9 +35,12 @@
 
 #include "formfinding/shell/load_map.h"
 #include "formfinding/io/project.h"
+#include "formfinding/mesh/mesh.h"
+#include "formfinding/shell/supports.h"
 #include "gui/blocks_controller.h"
 #include "gui/export_dialog.h"
 #include "gui/main_window.h"
+#include "gui/parameters_panel.h"
 #include "gui/plan_view.h"
 #include "gui/project_document.h"
 #include "gui/results_panel.h"
@@ -138,6 +141,59 @@ bool packAndWait(MainWindow& w, QString* message) {
 QByteArray fileBytes(const QString& path) {
   QFile f(path);
   return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray("<cannot read " + path.toUtf8() + ">");
+}
+
+// `formfind solve PROJECT`'s report.json without its timings (null when the solve failed).
+nlohmann::json cliReport(const QString& project) {
+  QTemporaryDir out;
+  QProcess cli;
+  cli.start(FF_FORMFIND, {"solve", project, "-q", "-o", out.path()});
+  if (!cli.waitForFinished(300000) || cli.exitCode() != 0) return nullptr;
+  std::ifstream in(out.filePath("report.json").toStdString());
+  nlohmann::json report = nlohmann::json::parse(in);
+  report.erase("seconds");
+  return report;
+}
+
+// A 10 x 10 square outline (max edge 0.5) on its boundary, rise 3: projects/cross_vault before
+// the corners and the sag are set.
+QString writeSquareProject(const QTemporaryDir& dir) {
+  std::ofstream(dir.filePath("outline.json").toStdString()) << R"({"outer": [[0, 0], [10, 0], [10, 10], [0, 10]]})";
+  const nlohmann::json project = {{"plan", {{"outline", "outline.json"}, {"max_edge", 0.5}}},
+                                  {"loads", {{"uniform", 1.0}}}, {"rise", 3.0}};
+  std::ofstream(dir.filePath("project.json").toStdString()) << project.dump();
+  return dir.filePath("project.json");
+}
+
+// Sets the panel's sag control as a designer does (check box, then value).
+void setSagControl(MainWindow& w, std::optional<double> sag) {
+  auto* on = w.parametersPanel()->findChild<QCheckBox*>("sag_on");
+  auto* value = w.parametersPanel()->findChild<QDoubleSpinBox*>("sag");
+  QVERIFY(on && value);
+  if (!sag) {
+    on->setChecked(false);
+    return;
+  }
+  if (value->value() == *sag) on->setChecked(true);
+  else value->setValue(*sag);  // checks the box too
+}
+
+// Pixels of the image within `tolerance` of colour c (per channel).
+long pixelsNear(const QImage& image, const QColor& c, int tolerance) {
+  long n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const QColor p = image.pixelColor(x, y);
+      n += std::abs(p.red() - c.red()) <= tolerance && std::abs(p.green() - c.green()) <= tolerance &&
+           std::abs(p.blue() - c.blue()) <= tolerance;
+    }
+  return n;
+}
+
+// Where the tests leave screenshots to look at: $FF_GUI_SCREENSHOTS, or nowhere.
+void keepScreenshot(const QImage& image, const QString& name) {
+  const QString dir = qEnvironmentVariable("FF_GUI_SCREENSHOTS");
+  if (!dir.isEmpty()) image.save(QDir(dir).filePath(name));
 }
 
 }  // namespace
@@ -551,6 +607,153 @@ class GuiTest : public QObject {
     QCOMPARE(fileBytes(QDir(out).filePath("blocks.obj")), fileBytes(dir.filePath("cli/blocks.obj")));
     w.findChild<QAction*>("view_shell")->trigger();
     QVERIFY(!w.shellView()->showsBlocks());
+  }
+
+  // Free edges (issue 14): Corners only and a sag on a square outline, solved in the window, give
+  // the report `formfind solve` gives for the saved project; undo takes both back.
+  void cornersOnlyAndSagMatchCli() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w, QString()));
+    QTemporaryDir dir;
+    QVERIFY(w.openProject(writeSquareProject(dir)));
+    ProjectDocument* doc = w.document();
+    const int boundary_supports = doc->supportCount();
+    const int straight_vertices = doc->numVertices();
+    QAction* corners = w.findChild<QAction*>("corners_only_action");
+    QVERIFY(corners);
+    corners->trigger();
+    QCOMPARE(doc->supportCount(), 4);
+    QVERIFY(doc->project().supports.corners);
+    QVERIFY(doc->project().supports.boundary == ff::BoundarySupports::None);
+    setSagControl(w, 0.1);
+    QCOMPARE(doc->sag(), std::optional<double>(0.1));
+    QCOMPARE(doc->supportCount(), 4);
+    QVERIFY(doc->planVertices().col(1).maxCoeff() <= 10 + 1e-12);
+    const int mid = ff::nearestVertex(doc->plan(), 5, 0);
+    QVERIFY(std::abs(doc->planVertices()(mid, 1) - 1.0) < 1e-2);  // the side arched in by 0.1 x 10
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QCOMPARE(w.outcome()->solved.free_edges.size(), size_t(4));
+    const QString saved = dir.filePath("vault.json");
+    QVERIFY(w.saveProjectAs(saved));
+    const nlohmann::json cli = cliReport(saved);
+    QVERIFY2(!cli.is_null(), "formfind solve of the saved project failed");
+    nlohmann::json gui = w.outcome()->result.report;
+    gui.erase("seconds");
+    QVERIFY2(gui == cli, qPrintable(QString::fromStdString(gui.dump() + "\n" + cli.dump())));
+    const nlohmann::json written = nlohmann::json::parse(fileBytes(saved).toStdString());
+    QCOMPARE(written["free_edges"]["sag"].get<double>(), 0.1);
+    QCOMPARE(written["supports"]["corners"].get<bool>(), true);
+    // An outline-level support of an arched outline cannot be freed by a click: refused, no step.
+    const int steps = w.undoStack()->count();
+    const int corner = ff::nearestVertex(doc->plan(), 0, 0);
+    w.planView()->setTool(PlanView::Tool::Supports);
+    QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, corner));
+    QVERIFY(doc->supports()[corner]);
+    QCOMPARE(w.undoStack()->count(), steps);
+    // Undo: straight edges again, then every boundary vertex a support.
+    w.undoStack()->undo();
+    QVERIFY(!doc->sag());
+    QCOMPARE(doc->numVertices(), straight_vertices);
+    w.undoStack()->undo();
+    QCOMPARE(doc->supportCount(), boundary_supports);
+    QVERIFY(!doc->project().supports.corners);
+  }
+
+  // On a mesh plan a support clicked on a free edge splits it, and the arches follow (the plan
+  // is re-arched from the loaded one); the sag round-trips through the project file; a sag the
+  // library refuses is one message and changes nothing.
+  void toggleFreeEdgeSupportAndSag() {
+    QTemporaryDir dir;
+    QProcess mesher;
+    mesher.start(FF_FORMFIND, {"mesh-plan", FF_SOURCE_DIR "/projects/cross_vault/outline.json", "-o",
+                               dir.filePath("square.obj"), "--max-edge", "0.6"});
+    QVERIFY(mesher.waitForFinished(60000) && mesher.exitCode() == 0);
+    std::ofstream(dir.filePath("project.json").toStdString())
+        << R"({"plan": "square.obj", "supports": {"corners": true}, "free_edges": {"sag": 0.1}})";
+    MainWindow w;
+    QVERIFY(showAndOpen(w, dir.filePath("project.json")));
+    ProjectDocument* doc = w.document();
+    QCOMPARE(doc->sag(), std::optional<double>(0.1));
+    QCOMPARE(w.parametersPanel()->findChild<QDoubleSpinBox*>("sag")->value(), 0.1);
+    QVERIFY(w.parametersPanel()->findChild<QCheckBox*>("sag_on")->isChecked());
+    // The side's midpoint (on the arch, 1 m in) becomes a support: two arches of half the chord.
+    const int mid = ff::nearestVertex(doc->basePlan(), 5, 0);
+    QVERIFY(!doc->supports()[mid]);
+    QVERIFY(std::abs(doc->planVertices()(mid, 1) - 1.0) < 1e-2);  // near the arch's middle
+    w.planView()->setTool(PlanView::Tool::Supports);
+    QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, mid));
+    QVERIFY(doc->supports()[mid]);
+    QCOMPARE(doc->supportCount(), 5);
+    QVERIFY(std::abs(doc->planVertices()(mid, 1)) < 1e-12);  // a support stays where it was loaded
+    const int quarter = ff::nearestVertex(doc->basePlan(), 2.5, 0);
+    QVERIFY(std::abs(doc->planVertices()(quarter, 1) - 0.5) < 0.05);  // 0.1 x 5 m at the middle of a half
+    const QString saved = dir.filePath("saved.json");
+    QVERIFY(w.saveProjectAs(saved));
+    const ff::ShellProblem again = ff::buildShellProblem(ff::loadProject(saved.toStdString()));
+    const ff::ShellProblem shown = doc->problem();
+    QCOMPARE(again.support, shown.support);
+    QCOMPARE((ff::vertexMatrix(again.plan) - ff::vertexMatrix(shown.plan)).cwiseAbs().maxCoeff(), 0.0);
+    QCOMPARE((again.loads - shown.loads).cwiseAbs().maxCoeff(), 0.0);
+    // Sag round trip: 0.2 written and read back; off removes the key.
+    setSagControl(w, 0.2);
+    QVERIFY(w.saveProjectAs(saved));
+    QCOMPARE(nlohmann::json::parse(fileBytes(saved).toStdString())["free_edges"]["sag"].get<double>(), 0.2);
+    QVERIFY(w.openProject(saved));
+    QCOMPARE(w.document()->sag(), std::optional<double>(0.2));
+    setSagControl(w, std::nullopt);
+    QVERIFY(!doc->sag());
+    QCOMPARE((doc->planVertices() - ff::vertexMatrix(doc->basePlan())).cwiseAbs().maxCoeff(), 0.0);
+    QVERIFY(w.saveProjectAs(saved));
+    QVERIFY(!nlohmann::json::parse(fileBytes(saved).toStdString()).contains("free_edges"));
+    // Refusals: out of range (the library's words), and nothing to arch on the boundary-supported dome.
+    try {
+      doc->setSag(0.6);
+      QFAIL("a sag of 0.6 was accepted");
+    } catch (const ff::Error& e) {
+      QVERIFY2(QString(e.what()).contains("must be in (0, 0.5)"), e.what());
+    }
+    QVERIFY(!doc->sag());
+    QVERIFY(w.openProject(kDome));
+    const int steps = w.undoStack()->count();
+    setSagControl(w, 0.1);
+    QVERIFY(!w.document()->sag());
+    QVERIFY(!w.parametersPanel()->findChild<QCheckBox*>("sag_on")->isChecked());
+    QCOMPARE(w.undoStack()->count(), steps);
+  }
+
+  // The force diagram of a vault on its corners closes the free chains' cells at their dual
+  // points p_c, and the 3D view shows the arches by axial force with their own legend.
+  void forceDiagramClosesFreeEdges() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w, FF_SOURCE_DIR "/projects/cross_vault/project.json"));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    const ForceDiagram& fd = w.outcome()->force_diagram;
+    QCOMPARE(fd.dual_points.size(), size_t(4));
+    const auto& chains = w.outcome()->solved.free_edges;
+    for (size_t c = 0; c < chains.size(); ++c)
+      QCOMPARE(fd.dual_points[c], QPointF(chains[c].dual_point.x(), chains[c].dual_point.y()));
+    size_t closing = 0;
+    for (size_t k = 0; k < fd.segments.size(); ++k) {
+      if (fd.chain[k] < 0) continue;
+      ++closing;
+      QCOMPARE(fd.segments[k].p2(), fd.dual_points[fd.chain[k]]);
+    }
+    size_t chain_edges = 0;
+    for (const auto& c : chains) chain_edges += c.vertices.size() - 1;
+    QCOMPARE(closing, chain_edges);
+    // The picture: the closed cells' colour and the dual point markers are drawn.
+    w.planView()->fit();
+    QTest::qWait(100);
+    const QImage plan = w.planView()->grab().toImage();
+    keepScreenshot(plan, "free_edges_plan.png");
+    QVERIFY2(pixelsNear(plan, QColor(130, 40, 170), 30) > 2000, "no closed cells drawn");
+    const QImage window = w.grab().toImage();
+    keepScreenshot(window, "free_edges_window.png");
+    const QImage shell = w.shellView()->grabFramebuffer();
+    keepScreenshot(shell, "free_edges_shell.png");
+    QVERIFY(sampledColours(shell, 2).size() > 100);
   }
 
   // Solve > Sphere packing: spheres are shown, spheres.csv lands in the result folder.

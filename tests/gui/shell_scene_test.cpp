@@ -303,6 +303,47 @@ class ShellSceneTest : public QObject {
         QVERIFY(std::abs((p - Vec3(pk.V.row(i))).norm() - 0.0999) < 1e-6);
       }
   }
+
+  // Free edges: a beam (4 sides, 2 triangles each) per chain edge, coloured on the arch scale,
+  // which spans the chain edges' axial forces; none when the arches are off or there is no chain.
+  void freeEdgesAreBeamsColouredByAxialForce() {
+    const ff::ResultFolder r = dome(8, false);
+    ff::FreeEdgeFigures chain;
+    chain.vertices = {1, 2, 3, 4};  // along the inner ring: three edges
+    ShellSceneSettings settings = nothingButTheShell();
+    const ShellScene plain = buildShellScene(r, nullptr, settings);
+    QVERIFY(!plain.has_arch_scale);
+    settings.arches = true;
+    const ShellScene scene = buildShellScene(r, nullptr, settings, {chain});
+    QVERIFY(scene.has_arch_scale);
+    QCOMPARE(scene.arch_scale.ramp, Ramp::Warm);
+    QCOMPARE(scene.triangles.size(), plain.triangles.size() + 3 * 2 * 4 * 3);
+    double lo = 1e300, hi = -1e300;
+    std::vector<Vec3> colours;
+    for (int k = 0; k < 3; ++k)
+      for (Eigen::Index e = 0; e < r.edges.rows(); ++e)
+        if (r.edges(e, 0) == 1 + k && r.edges(e, 1) == 2 + k) {
+          lo = std::min(lo, r.axial_forces[e]);
+          hi = std::max(hi, r.axial_forces[e]);
+          colours.push_back(rgb(scene.arch_scale.colour(r.axial_forces[e])));
+        }
+    QCOMPARE(colours.size(), size_t(3));
+    QCOMPARE(scene.arch_scale.min, lo);
+    QCOMPARE(scene.arch_scale.max, hi);
+    for (int k = 0; k < 3; ++k) {  // each beam's 24 vertices carry its edge's colour, near the edge
+      const Vec3 a = r.positions.row(1 + k), b = r.positions.row(2 + k);
+      for (int q = 0; q < 24; ++q) {
+        const SceneVertex& v = scene.triangles[plain.triangles.size() + 24 * k + q];
+        QVERIFY((colour(v) - colours[k]).norm() < 1e-6);
+        const Vec3 p = point(v);
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        // half the diagonal of a section of side <= 0.6 mean edge, lifted 0.006 diagonal
+        QVERIFY((p - (a + t * (b - a))).norm() < 0.43 * meanFirstEdge(r) + 0.0061 * diagonal(r));
+      }
+    }
+    settings.arches = false;
+    QCOMPARE(buildShellScene(r, nullptr, settings, {chain}).triangles.size(), plain.triangles.size());
+  }
 };
 
 QTEST_APPLESS_MAIN(ShellSceneTest)

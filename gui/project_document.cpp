@@ -191,9 +191,12 @@ ff::SupportSpec ProjectDocument::toggledSpec(int v, bool is_support, const std::
     spec.heights.erase(v);
     return spec;
   }
-  if (project_.free_edge_sag || !spec.points.empty())
-    throw ff::Error("vertex " + std::to_string(v) + " is supported by the outline's own supports, around which this "
-                    "plan is meshed and arched: use Corners only, or turn the sag off, then free it");
+  const std::string which = "vertex " + std::to_string(v) + " is supported by the outline's own supports";
+  if (project_.free_edge_sag)
+    throw ff::Error(which + ", between which its free edges are arched: change them with Corners only or in the "
+                    "project file (\"supports\": corners, segments, holes, points)");
+  if (!spec.points.empty())
+    throw ff::Error(which + ", and this plan is meshed with its support points: edit \"supports\" in the project file");
   return explicitSupportSpec(boundary_, support, heights);
 }
 

@@ -117,6 +117,13 @@ void onNextModal(std::function<void(QWidget*)> fill) {
   QTimer::singleShot(50, *attempt);
 }
 
+// A 24-gon of radius 3, counter-clockwise: a plan small enough for quick packings and cuts.
+std::vector<std::array<double, 2>> smallDisk() {
+  std::vector<std::array<double, 2>> disk;
+  for (int k = 0; k < 24; ++k) disk.push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
+  return disk;
+}
+
 // Writes DIR/outline.json (a polygon of the given corners, counter-clockwise) and DIR/project.json
 // meshing it at load time with max_edge 0.6 (small, so that packings are quick); returns the project.
 QString writeOutlineProject(const QTemporaryDir& dir, const std::vector<std::array<double, 2>>& corners) {
@@ -573,9 +580,7 @@ class GuiTest : public QObject {
     MainWindow w;
     QVERIFY(showAndOpen(w, QString()));
     QTemporaryDir dir;
-    std::vector<std::array<double, 2>> disk;
-    for (int k = 0; k < 24; ++k) disk.push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
-    QVERIFY(w.openProject(writeOutlineProject(dir, disk)));
+    QVERIFY(w.openProject(writeOutlineProject(dir, smallDisk())));
     QVERIFY(w.findChild<QAction*>("view_blocks") != nullptr);
     QVERIFY(w.findChild<QAction*>("export_blocks") != nullptr);
     QString message;
@@ -762,9 +767,7 @@ class GuiTest : public QObject {
     QVERIFY(showAndOpen(w, QString()));
     // A small disk (outline meshed at load time) keeps the packing quick.
     QTemporaryDir dir;
-    std::vector<std::array<double, 2>> disk;
-    for (int k = 0; k < 24; ++k) disk.push_back({3 * std::cos(2 * M_PI * k / 24), 3 * std::sin(2 * M_PI * k / 24)});
-    QVERIFY(w.openProject(writeOutlineProject(dir, disk)));
+    QVERIFY(w.openProject(writeOutlineProject(dir, smallDisk())));
     QVERIFY(w.document()->numVertices() < 400);
     QString message;
     QVERIFY2(solveAndWait(w, &message), qPrintable(message));

@@ -3,6 +3,8 @@
 // - the bench plan: a disk of radius 10 (a 256-gon), CGAL Delaunay refinement to about
 //   `target_vertices` vertices, and its uniform problem (unit load per area, lumped to the vertices
 //   as area / 3 per triangle corner, every boundary vertex a support at height 0);
+// - the irregular plan that users bring: the Delaunay triangulation of seeded random points in the
+//   same disk, with evenly spaced points on its rim (short edges and obtuse triangles);
 // - forkedRow: one measurement in a forked child process, so that its peak memory (getrusage) and CPU
 //   time are its own and a crash ends only the child.
 #include <sys/resource.h>
@@ -15,6 +17,15 @@
 #include <cstdlib>
 #include <exception>
 
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "formfinding/mesh/mesh.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/shell_problem.h"
@@ -28,6 +39,12 @@ inline double peakMb() {
   rusage u;
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss / 1024.0;
+}
+
+// The 1-minute load average, printed beside each measurement (the machine may be shared).
+inline double loadAverage() {
+  double load[1] = {0};
+  return getloadavg(load, 1) == 1 ? load[0] : -1;
 }
 
 inline double cpuSeconds() {
@@ -86,6 +103,37 @@ inline ff::TriMesh benchDisk(long target_vertices, double* mesh_seconds = nullpt
   ff::PlanMeshResult r = ff::meshPlan(o, m);
   if (mesh_seconds) *mesh_seconds = since(t);
   return std::move(r.mesh);
+}
+
+// The Delaunay triangulation of `vertices` points in the disk of radius 10: 2 pi sqrt(n / pi) of
+// them evenly on the rim, the others uniform at random (std::mt19937 seeded with `seed`) inside
+// radius 9.9. Vertex order: rim first, then the random points as drawn.
+inline ff::TriMesh randomPointDisk(long vertices, unsigned seed) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Delaunay = CGAL::Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<Vb>>;
+  const double radius = 10;
+  std::vector<std::pair<K::Point_2, int>> points;
+  const long rim = std::lround(2 * M_PI * std::sqrt(vertices / M_PI));
+  for (long k = 0; k < rim; ++k) {
+    const double t = 2 * M_PI * k / rim;
+    points.push_back({K::Point_2(radius * std::cos(t), radius * std::sin(t)), static_cast<int>(points.size())});
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  while (static_cast<long>(points.size()) < vertices) {
+    const double x = u(rng), y = u(rng);
+    if (x * x + y * y < 0.99 * 0.99)
+      points.push_back({K::Point_2(radius * x, radius * y), static_cast<int>(points.size())});
+  }
+  const Delaunay dt(points.begin(), points.end());
+  Eigen::MatrixX3d V(points.size(), 3);
+  for (const auto& [p, i] : points) V.row(i) << p.x(), p.y(), 0;
+  Eigen::MatrixX3i F(dt.number_of_faces(), 3);
+  int f = 0;
+  for (auto it = dt.finite_faces_begin(); it != dt.finite_faces_end(); ++it, ++f)
+    for (int c = 0; c < 3; ++c) F(f, c) = it->vertex(c)->info();
+  return ff::buildMesh(V, F);
 }
 
 // The uniform problem on a plan: unit load per area, every boundary vertex a support at height 0.

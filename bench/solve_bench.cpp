@@ -6,6 +6,7 @@
 // its own. Not a timed test: run by hand, e.g.
 //   solve_bench                  sizes 1e3 1e4 1e5, all methods
 //   solve_bench 1000000 newton   one size, some methods
+//   solve_bench random 100000    the random-point Delaunay plan (ffbench::randomPointDisk, seed 1)
 // and copy the printed table into bench/README.md.
 
 #include <chrono>
@@ -44,9 +45,12 @@ Row forked(F f) {
 int main(int argc, char** argv) {
   std::vector<long> sizes;
   std::vector<ff::CompressionMethod> methods;
+  bool random_points = false;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
-    if (s == "newton" || s == "ipopt" || s == "flips")
+    if (s == "random")
+      random_points = true;
+    else if (s == "newton" || s == "ipopt" || s == "flips")
       methods.push_back(ff::parseCompressionMethod(s));
     else
       sizes.push_back(std::atol(argv[a]));
@@ -54,13 +58,15 @@ int main(int argc, char** argv) {
   if (sizes.empty()) sizes = {1000, 10000, 100000};
   if (methods.empty()) methods = {ff::CompressionMethod::Newton, ff::CompressionMethod::Flips, ff::CompressionMethod::Ipopt};
 
-  std::printf("| vertices | method | weights s | heights s | total s | iterations | flips | peak MB | "
-              "reference s | total / reference | residual | min l* | tension | status |\n");
-  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("| plan | vertices | method | weights s | heights s | total s | iterations | flips | peak MB | "
+              "reference s | total / reference | residual | min l* | tension | load | status |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  const char* plan_name = random_points ? "random" : "quality";
   std::fflush(stdout);
   for (long n : sizes) {
-    double mesh_s = 0;
-    const ff::TriMesh plan = ffbench::benchDisk(n, &mesh_s);
+    const auto t_mesh = Clock::now();
+    const ff::TriMesh plan = random_points ? ffbench::randomPointDisk(n, 1) : ffbench::benchDisk(n);
+    const double mesh_s = since(t_mesh);
     const ff::ShellProblem problem = ffbench::uniformProblem(plan);
     // Reference: one CHOLMOD analyse + factorise + solve of the cotan Laplacian, boundary fixed.
     const Row ref = forked([&] {
@@ -106,12 +112,14 @@ int main(int argc, char** argv) {
         return row;
       });
       if (!r.ok) {
-        std::printf("| %zu | %s | - | - | - | - | - | %.0f | %.3f | - | - | - | - | failed: %s |\n", plan.n_vertices(),
-                    ff::toString(method), r.peak_mb, ref.total, r.status);
+        std::printf("| %s | %zu | %s | - | - | - | - | - | %.0f | %.3f | - | - | - | - | %.1f | failed: %s |\n",
+                    plan_name, plan.n_vertices(), ff::toString(method), r.peak_mb, ref.total, ffbench::loadAverage(),
+                    r.status);
       } else {
-        std::printf("| %zu | %s | %.3f | %.3f | %.3f | %d | %d | %.0f | %.3f | %.1f | %.1e | %.1e | %d | %s |\n",
-                    plan.n_vertices(), ff::toString(method), r.weights, r.heights, r.total, r.iterations, r.flips,
-                    r.peak_mb, ref.total, r.total / ref.total, r.residual, r.min_dual, r.tension, r.status);
+        std::printf("| %s | %zu | %s | %.3f | %.3f | %.3f | %d | %d | %.0f | %.3f | %.1f | %.1e | %.1e | %d | %.1f | %s |\n",
+                    plan_name, plan.n_vertices(), ff::toString(method), r.weights, r.heights, r.total, r.iterations,
+                    r.flips, r.peak_mb, ref.total, r.total / ref.total, r.residual, r.min_dual, r.tension,
+                    ffbench::loadAverage(), r.status);
       }
       std::fflush(stdout);
     }

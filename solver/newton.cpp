@@ -15,6 +15,9 @@ void NewtonOptions::validate() const {
   if (!(backtrack > 0 && backtrack < 1)) throw std::invalid_argument("backtrack must lie in (0, 1)");
   if (!(min_step > 0 && min_step < 1)) throw std::invalid_argument("min_step must lie in (0, 1)");
   if (max_shift_attempts < 0) throw std::invalid_argument("max_shift_attempts must be >= 0");
+  if (max_boundary_crawl < 0) throw std::invalid_argument("max_boundary_crawl must be >= 0");
+  if (!(roundoff_gradient == 0 || roundoff_gradient >= gradient_tolerance))
+    throw std::invalid_argument("roundoff_gradient must be 0 or at least gradient_tolerance");
 }
 
 const char* toString(NewtonStatus s) {
@@ -27,6 +30,63 @@ const char* toString(NewtonStatus s) {
   }
   return "unknown";
 }
+
+namespace {
+
+struct LineSearch {
+  bool accepted = false;
+  bool domain_cut = false;  // some trial step left the domain
+  double t = 1.0;
+  double f = 0;
+};
+
+// Backtracking from t = 1 along p (slope = p.g < 0): the first x + t p inside the domain with
+// Armijo decrease, or, where energy differences are at round-off, with a smaller |g|_inf.
+// x_trial, g_trial: scratch of x's size.
+LineSearch searchLine(NewtonProblem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& p, double slope,
+                      double f, double gnorm, const NewtonOptions& options, Eigen::VectorXd& x_trial,
+                      Eigen::VectorXd& g_trial) {
+  LineSearch ls;
+  for (; ls.t >= options.min_step; ls.t *= options.backtrack) {
+    x_trial = x + ls.t * p;
+    if (!problem.inDomain(x_trial)) {
+      ls.domain_cut = true;
+      continue;
+    }
+    ls.f = problem.value(x_trial);
+    if (!std::isfinite(ls.f)) continue;
+    if (ls.f <= f + options.armijo * ls.t * slope) {
+      ls.accepted = true;
+    } else if (std::abs(ls.f - f) <= 1e-12 * (std::abs(f) + 1e-300) * 16) {
+      // Energy differences are at round-off: judge the step by the gradient instead.
+      problem.gradient(x_trial, g_trial);
+      if (g_trial.lpNorm<Eigen::Infinity>() < gnorm) ls.accepted = true;
+    }
+    if (ls.accepted) return ls;
+  }
+  return ls;
+}
+
+// The Newton direction -H^-1 g (H shifted along its diagonal if it is not positive definite),
+// or -g where that fails or is not a descent direction.
+void newtonDirection(NewtonProblem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& g,
+                     const NewtonOptions& options, Eigen::SparseMatrix<double>& H, SparseCholesky& cholesky,
+                     Eigen::VectorXd& p, int& shifted_factorizations) {
+  problem.hessian(x, H);
+  if (!cholesky.analyzed()) cholesky.analyze(H);
+  bool ok = cholesky.factorize(H);
+  if (!ok) {
+    // Not positive definite: shift the diagonal, growing from a fraction of its mean.
+    const double mean_diag = std::abs(H.diagonal().mean()) + 1e-300;
+    double shift = 1e-8 * mean_diag;
+    for (int s = 0; s < options.max_shift_attempts && !ok; ++s, shift *= 100) ok = cholesky.factorize(H, shift);
+    ++shifted_factorizations;
+  }
+  if (ok) p = -cholesky.solve(g);
+  if (!ok || !p.allFinite() || p.dot(g) >= 0) p = -g;  // steepest descent as the last resort
+}
+
+}  // namespace
 
 NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const NewtonOptions& options,
                             const NewtonProgress& progress) {
@@ -45,45 +105,18 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
   double f = problem.value(x);
   problem.gradient(x, g);
   double gnorm = n ? g.lpNorm<Eigen::Infinity>() : 0.0;
+  int crawl = 0, stagnant = 0;  // iterations in a row: crawling along the domain; not halving |g|
 
   int it = 0;
   for (; it < options.max_iterations; ++it) {
     if (gnorm <= options.gradient_tolerance) break;
-    problem.hessian(x, H);
-    if (!cholesky.analyzed()) cholesky.analyze(H);
-    bool ok = cholesky.factorize(H);
-    if (!ok) {
-      // Not positive definite: shift the diagonal, growing from a fraction of its mean.
-      const double mean_diag = std::abs(H.diagonal().mean()) + 1e-300;
-      double shift = 1e-8 * mean_diag;
-      for (int s = 0; s < options.max_shift_attempts && !ok; ++s, shift *= 100) ok = cholesky.factorize(H, shift);
-      ++result.shifted_factorizations;
+    if (options.roundoff_gradient > 0 && gnorm <= options.roundoff_gradient && stagnant >= 2) {
+      result.at_roundoff = true;
+      break;
     }
-    if (ok) p = -cholesky.solve(g);
-    if (!ok || !p.allFinite() || p.dot(g) >= 0) p = -g;  // steepest descent as the last resort
-
-    const double slope = p.dot(g);
-    double t = 1.0;
-    bool accepted = false;
-    double f_trial = f;
-    while (t >= options.min_step) {
-      x_trial = x + t * p;
-      if (problem.inDomain(x_trial)) {
-        f_trial = problem.value(x_trial);
-        if (std::isfinite(f_trial)) {
-          if (f_trial <= f + options.armijo * t * slope) {
-            accepted = true;
-          } else if (std::abs(f_trial - f) <= 1e-12 * (std::abs(f) + 1e-300) * 16) {
-            // Energy differences are at round-off: judge the step by the gradient instead.
-            problem.gradient(x_trial, g_trial);
-            if (g_trial.lpNorm<Eigen::Infinity>() < gnorm) accepted = true;
-          }
-        }
-      }
-      if (accepted) break;
-      t *= options.backtrack;
-    }
-    if (!accepted) {
+    newtonDirection(problem, x, g, options, H, cholesky, p, result.shifted_factorizations);
+    const LineSearch ls = searchLine(problem, x, p, p.dot(g), f, gnorm, options, x_trial, g_trial);
+    if (!ls.accepted) {
       result.status = NewtonStatus::LineSearchStalled;
       std::ostringstream msg;
       msg << "Newton line search stalled at iteration " << it + 1 << " with gradient " << gnorm
@@ -92,20 +125,36 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
       break;
     }
     x.swap(x_trial);
-    f = f_trial;
+    f = ls.f;
     problem.gradient(x, g);
+    const double previous = gnorm;
     gnorm = g.lpNorm<Eigen::Infinity>();
-    if (progress && !progress({it + 1, f, gnorm, t})) {
+    stagnant = gnorm > 0.5 * previous ? stagnant + 1 : 0;
+    crawl = ls.domain_cut && gnorm > 0.9 * previous ? crawl + 1 : 0;
+    if (progress && !progress({it + 1, f, gnorm, ls.t})) {
       ++it;
       result.status = NewtonStatus::Cancelled;
       result.message = "cancelled by the user";
       break;
     }
+    if (options.max_boundary_crawl > 0 && crawl >= options.max_boundary_crawl) {
+      ++it;
+      result.status = NewtonStatus::LineSearchStalled;
+      std::ostringstream msg;
+      msg << "Newton crawls along the domain's boundary: " << crawl << " steps in a row cut short by the domain "
+          << "(the last to " << ls.t << ") left the gradient at " << gnorm;
+      result.message = msg.str();
+      break;
+    }
   }
   if (result.message.empty()) {
-    if (gnorm <= options.gradient_tolerance) {
+    if (gnorm <= options.gradient_tolerance || result.at_roundoff) {
       result.status = NewtonStatus::Converged;
-      result.message = "converged";
+      std::ostringstream msg;
+      msg << "converged";
+      if (result.at_roundoff && gnorm > options.gradient_tolerance) msg << " at round-off (gradient " << gnorm << ")";
+      result.message = msg.str();
+      if (gnorm <= options.gradient_tolerance) result.at_roundoff = false;
     } else {
       result.status = NewtonStatus::MaxIterations;
       std::ostringstream msg;

@@ -6,8 +6,11 @@
 // backtracks from t = 1 until x + t p lies in the problem's domain (e.g. the dual metric
 // polytope, Eq. 8) and the energy decreases (Armijo). Near the optimum, where energy differences
 // drown in round-off, a step that reduces |g|_inf is accepted instead.
-// Convergence: |g|_inf <= gradient_tolerance. Failure is reported, never thrown: the result holds
-// the best iterate, its status and a one-line message.
+// Convergence: |g|_inf <= gradient_tolerance, or, with roundoff_gradient set, |g|_inf at or below
+// it and no longer falling (round-off: more iterations cannot help). A search that crawls along
+// the domain's boundary (every step cut short by the domain, the gradient barely moving) stops at
+// once as LineSearchStalled instead of creeping on to the iteration limit. Failure is reported,
+// never thrown: the result holds the best iterate, its status and a one-line message.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <functional>
@@ -32,6 +35,12 @@ struct NewtonOptions {
   double backtrack = 0.5;           // step shrink factor
   double min_step = 1e-12;          // a line search below this step has stalled
   int max_shift_attempts = 8;       // diagonal shifts tried when H is not positive definite
+  // Crawl: this many iterations in a row whose step the domain cut below 1 while |g|_inf fell by
+  // less than 10% end the solve (LineSearchStalled). 0 turns the test off.
+  int max_boundary_crawl = 2;
+  // Round-off floor (0 = none; else >= gradient_tolerance): once |g|_inf <= roundoff_gradient,
+  // two iterations in a row that do not halve it count as convergence (at_roundoff).
+  double roundoff_gradient = 0;
   void validate() const;            // throws std::invalid_argument naming the bad option
 };
 
@@ -54,6 +63,7 @@ struct NewtonResult {
   double value = 0;
   double gradient_norm = 0;
   int shifted_factorizations = 0;
+  bool at_roundoff = false;  // converged by the round-off floor, not by gradient_tolerance
   std::string message;
   bool converged() const { return status == NewtonStatus::Converged; }
 };

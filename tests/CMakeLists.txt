@@ -7,7 +7,7 @@ if(FF_BUILD_UNIT_TESTS)
   file(GLOB _support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
   add_library(fftest_support STATIC ${_support})
   target_include_directories(fftest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(fftest_support PUBLIC formfinding GTest::gtest)
+  target_link_libraries(fftest_support PUBLIC formfinding GTest::gtest CGAL::CGAL)  # CGAL: bench's randomPointDisk
   foreach(layer solver formfinding)
     file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
     if(_tests)

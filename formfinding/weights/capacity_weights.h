@@ -21,8 +21,12 @@ namespace ff {
 
 struct CapacityOptions {
   bool enforce_dual_metric = true;
-  // Converged when max_i |a*_i - target_i| <= relative_tolerance * mean target area.
+  // Converged when the error, max |grad C|_inf / mean target area (over free vertices: max_i
+  // |a*_i - target_i| / mean target), is <= relative_tolerance, or when it stops falling (two
+  // Newton steps in a row that do not halve it) at or below roundoff_factor * relative_tolerance:
+  // the round-off floor of a* on large or irregular plans, which more iterations cannot lower.
   double relative_tolerance = 1e-13;
+  double roundoff_factor = 1e3;
   int max_iterations = 100;
   void validate() const;
 };
@@ -32,6 +36,8 @@ struct CapacityResult {
   Eigen::VectorXd dual_areas;   // #V, a*(weights)
   int iterations = 0;
   bool converged = false;
+  double error = 0;               // the convergence test's error (CapacityOptions), also what progress reports
+  bool at_roundoff = false;       // converged at the round-off floor above relative_tolerance
   double max_abs_area_error = 0;   // over free vertices
   double max_rel_area_error = 0;   // over free vertices, |a* - target| / |target|
   double seconds = 0;
@@ -39,6 +45,7 @@ struct CapacityResult {
   std::string message;
 };
 
+// progress: after every Newton step, its gradient_norm being the error above (relative).
 // targets: #V (entries of fixed vertices are ignored). fixed: #V flags, or empty for all free.
 // initial: #V starting weights (fixed entries are the prescribed values), or empty for zeros.
 CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,

@@ -170,7 +170,7 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
       if (isTensionEdge(ls[e], !fixed[i] || !fixed[j], tol)) result.negative_edges.push_back({i, j});
     }
     if (progress && !progress({round, result.flips, static_cast<int>(result.negative_edges.size()),
-                               result.capacity.max_rel_area_error})) {
+                               result.capacity.error})) {
       result.cancelled = true;
       result.message = "cancelled by the user";
       break;

@@ -33,7 +33,7 @@ struct EdgeFlipProgress {
   int round;
   int flips;            // flips made so far
   int negative_edges;   // negative edges with a free endpoint after this round's Newton
-  double capacity_error;
+  double capacity_error;  // this round's Newton error (CapacityResult::error)
 };
 using EdgeFlipCallback = std::function<bool(const EdgeFlipProgress&)>;  // false: cancel
 

@@ -77,7 +77,13 @@ CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Ei
   NewtonOptions newton;
   newton.max_iterations = options.max_iterations;
   newton.gradient_tolerance = gradient_tolerance;
-  const NewtonResult nr = minimizeNewton(problem, x0, newton, progress);
+  newton.roundoff_gradient = options.roundoff_factor * gradient_tolerance;
+  // Progress and result report the tested quantity on the tolerance's scale: |grad|_inf / mean target.
+  const double scale = gradient_tolerance / options.relative_tolerance;
+  NewtonProgress relative;
+  if (progress)
+    relative = [&](const NewtonIterate& it) { return progress({it.iteration, it.value, it.gradient_norm / scale, it.step}); };
+  const NewtonResult nr = minimizeNewton(problem, x0, newton, relative);
 
   CapacityResult result;
   result.weights = problem.expand(nr.x);
@@ -90,6 +96,8 @@ CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Ei
       result.max_rel_area_error = std::max(result.max_rel_area_error, err / std::max(std::abs(targets[v]), 1e-300));
     }
   result.iterations = nr.iterations;
+  result.error = nr.gradient_norm / scale;
+  result.at_roundoff = nr.at_roundoff;
   result.status = nr.status;
   result.converged = nr.converged();
   result.message = nr.message;

@@ -88,6 +88,72 @@ TEST(Newton, StallsAtTheDomainBoundaryAndSaysSo) {
   EXPECT_FALSE(r.message.empty());
 }
 
+// f(x) = 1/2 |x - c|^2 on the open half-space x_0 < 0, c_0 = 1 outside it: every full step leaves
+// the domain, and the backtracked steps creep towards x_0 = 0 while |g|_inf stays near 1.
+class HalfSpaceQuadratic : public ff::NewtonProblem {
+ public:
+  double value(const Eigen::VectorXd& x) override { return 0.5 * (x - c()).squaredNorm(); }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override { g = x - c(); }
+  void hessian(const Eigen::VectorXd& x, Eigen::SparseMatrix<double>& H) override {
+    H.resize(x.size(), x.size());
+    H.setIdentity();
+  }
+  bool inDomain(const Eigen::VectorXd& x) override { return x[0] < 0; }
+  static Eigen::VectorXd c() { return Eigen::Vector3d(1, 2, 3); }
+};
+
+TEST(Newton, StopsAtOnceWhenItCrawlsAlongTheDomainBoundary) {
+  HalfSpaceQuadratic p;
+  ff::NewtonOptions opt;
+  const auto r = ff::minimizeNewton(p, Eigen::Vector3d(-1, 0, 0), opt);
+  EXPECT_EQ(r.status, ff::NewtonStatus::LineSearchStalled);
+  EXPECT_NE(r.message.find("crawls along the domain's boundary"), std::string::npos) << r.message;
+  EXPECT_LE(r.iterations, 6);
+  EXPECT_LT(r.x[0], 0);
+  // Without the test the same search creeps on until its steps fall below min_step.
+  opt.max_boundary_crawl = 0;
+  const auto slow = ff::minimizeNewton(p, Eigen::Vector3d(-1, 0, 0), opt);
+  EXPECT_EQ(slow.status, ff::NewtonStatus::LineSearchStalled);
+  EXPECT_GT(slow.iterations, 3 * r.iterations);
+}
+
+// f(x) = 1/2 |x|^2 whose gradient carries a deterministic error of size 1e-10: below that the
+// gradient cannot fall, as with the round-off of a large mesh's dual areas.
+class NoisyQuadratic : public ff::NewtonProblem {
+ public:
+  double value(const Eigen::VectorXd& x) override { return 0.5 * x.squaredNorm(); }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
+    g = x;
+    for (int i = 0; i < x.size(); ++i) g[i] += 1e-10 * std::sin(1e12 * x[i] + i);
+  }
+  void hessian(const Eigen::VectorXd& x, Eigen::SparseMatrix<double>& H) override {
+    H.resize(x.size(), x.size());
+    H.setIdentity();
+  }
+};
+
+TEST(Newton, StopsAtTheRoundOffFloorWhenAskedTo) {
+  NoisyQuadratic p;
+  ff::NewtonOptions opt;
+  opt.gradient_tolerance = 1e-14;  // below the floor
+  opt.max_iterations = 40;
+  opt.roundoff_gradient = 1e-8;
+  const auto r = ff::minimizeNewton(p, Eigen::Vector3d(1, -2, 3), opt);
+  ASSERT_TRUE(r.converged()) << r.message;
+  EXPECT_TRUE(r.at_roundoff);
+  EXPECT_LE(r.gradient_norm, 1e-8);
+  EXPECT_LE(r.iterations, 6);
+  EXPECT_NE(r.message.find("round-off"), std::string::npos) << r.message;
+  // Without a floor the same run is not converged (limit or stalled line search), never at_roundoff.
+  opt.roundoff_gradient = 0;
+  const auto plain = ff::minimizeNewton(p, Eigen::Vector3d(1, -2, 3), opt);
+  EXPECT_FALSE(plain.converged());
+  EXPECT_FALSE(plain.at_roundoff);
+  // A floor below the tolerance is refused.
+  opt.roundoff_gradient = 1e-15;
+  EXPECT_THROW(opt.validate(), std::invalid_argument);
+}
+
 TEST(Newton, ReportsIterationLimitAndCancel) {
   ExpChain p(Eigen::VectorXd::Ones(5));
   ff::NewtonOptions opt;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/bench_support.h"
 #include "formfinding/base/error.h"
 #include "formfinding/io/project.h"
 #include "formfinding/mesh/weighted_triangulation.h"
@@ -168,6 +169,22 @@ TEST(SelfSupporting, GivenHSlightlyAboveAutoConvergesForAllMethods) {
     EXPECT_DOUBLE_EQ(r.H, 1.02 * H_auto);
     EXPECT_TRUE(r.converged) << r.message;
     if (method != ff::CompressionMethod::Ipopt) EXPECT_LT(r.capacity_residual, 1e-10);
+  }
+}
+
+TEST(SelfSupporting, RandomPointPlansConvergeInFewNewtonStepsAndExactly) {
+  // The plan users bring: Delaunay of random points (short edges, obtuse triangles). The search
+  // held inside Eq. 8 crawls along its boundary there; it must be cut off at once and continued
+  // outside Eq. 8, not after tens of iterations (issue 16).
+  const ff::TriMesh plan = ffbench::randomPointDisk(3000, 1);
+  for (auto method : {ff::CompressionMethod::Newton, ff::CompressionMethod::Flips}) {
+    const auto r = ff::solveSelfSupporting(uniformProblem(plan, 1.0, method));
+    ASSERT_TRUE(r.converged) << r.message;
+    EXPECT_LE(r.iterations, method == ff::CompressionMethod::Newton ? 9 : 16) << ff::toString(method);
+    EXPECT_LE(r.equilibrium_residual, 1e-12);
+    EXPECT_LE(recomputedResidual(r), 1e-12);
+    EXPECT_LT(r.capacity_residual, 1e-10);
+    if (method == ff::CompressionMethod::Flips) EXPECT_EQ(r.tension_edges, 0);
   }
 }
 

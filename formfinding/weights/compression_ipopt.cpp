@@ -143,6 +143,9 @@ class WorkingSet {
   std::vector<int> edges_;
 };
 
+// A relaxed round has run away when C fell below its start by this many |C(start)|.
+constexpr double kRunaway = 4;
+
 struct Rounds {
   IpoptResult last;  // the last round's Ipopt result
   int iterations = 0, rounds = 0;
@@ -158,14 +161,26 @@ Rounds solveInRounds(SpaceCapacity& objective, const CompressionConstraints& con
   for (;;) {
     ++out.rounds;
     const LinearConstraints lc = cons.build(set.edges());
-    out.last = solveWithIpopt(objective, lc, x, {}, {}, options.ipopt, progress);
+    const bool relaxed = set.size() < static_cast<int>(constrained.size());
+    // Without the left-out constraints C (a cubic) can be unbounded below: Ipopt then runs off to
+    // |w| ~ 1e15 and C ~ -1e44 over a thousand iterations (random-point plans). A relaxed round
+    // whose C falls below its start by more than kRunaway times |C(start)| is stopped at once:
+    // a real optimum lies near the start on C's own scale (mesh area x edge length^2).
+    bool ran_away = false;
+    double f_start = 0;
+    IpoptProgress watched = progress;
+    if (relaxed)
+      watched = [&](const IpoptIterate& it) {
+        if (it.iteration == 0) f_start = it.value;
+        if (it.value < f_start - kRunaway * std::abs(f_start)) ran_away = true;
+        return !ran_away && (!progress || progress(it));
+      };
+    out.last = solveWithIpopt(objective, lc, x, {}, {}, options.ipopt, watched);
     const IpoptResult& ir = out.last;
     out.iterations += ir.iterations;
     out.seconds += ir.seconds;
-    if (!ir.success && set.size() < static_cast<int>(constrained.size()) && ir.status != IpoptStatus::UserRequestedStop) {
-      // Without the left-out constraints C (a cubic) can be unbounded below: Ipopt then runs off
-      // to |w| ~ 1e15 (measured with working_set_star 0.05 on the obtuse plan with a hole). Solve
-      // again with every constraint, from the last good point (x is only updated on success).
+    if (relaxed && !ir.success && (ran_away || ir.status != IpoptStatus::UserRequestedStop)) {
+      // Solve again with every constraint, from the last good point (x is only updated on success).
       for (int e : constrained) set.add(e);
       continue;
     }

@@ -50,7 +50,8 @@ struct CompressionIpoptOptions {
   // is violated, the solution minimises C over a superset of the feasible set while being
   // feasible, so it is the full problem's minimiser; otherwise every near edge is added and Ipopt
   // runs again. A round that fails (the relaxed problem can be unbounded below: C is a cubic) is
-  // repeated with every constraint. Off: every edge from the start.
+  // repeated with every constraint; so is one whose C runs away (falls below its start by 4
+  // |C(start)|), stopped at that iteration. Off: every edge from the start.
   bool working_set = true;
   double working_set_star = 0.1;
   IpoptOptions ipopt;              // tolerances, iteration limit, print level

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <random>
 
+#include "bench/bench_support.h"
 #include "formfinding/weights/capacity_weights.h"
 #include "formfinding/base/error.h"
 #include "formfinding/shell/supports.h"
@@ -149,6 +150,41 @@ TEST(CompressionIpopt, WorkingSetGivesTheFullProblemsSolution) {
   EXPECT_GE(c.min_dual_length, -1e-12);
   std::printf("working set: default %d of %d constraints in %d round(s); star 0.05: %d in %d round(s)\n",
               b.working_set, a.working_set, b.rounds, c.working_set, c.rounds);
+}
+
+TEST(CompressionIpopt, ARelaxedRoundThatRunsAwayIsStoppedAtOnce) {
+  // Delaunay of random points, uniform load, H auto, from plain Newton's weights: the relaxed
+  // working-set round ran off (C from -4e2 to -1e44) for about 1000 iterations before the round
+  // with every constraint solved it in 15 (issue 16). It must be cut off within tens.
+  const ff::WeightedTriangulation wt(ffbench::randomPointDisk(2000, 1));
+  const std::vector<bool> fixed = wt.isBoundaryVertex();
+  const int nv = wt.numVertices();
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(nv);
+  for (int f = 0; f < wt.numFaces(); ++f)
+    for (int c = 0; c < 3; ++c) rho[wt.faces()(f, c)] += wt.faceAreas()[f] / 3;
+  const Eigen::VectorXd a0 = wt.dualAreas(Eigen::VectorXd::Zero(nv));
+  double sr = 0, sa = 0;
+  for (int v = 0; v < nv; ++v)
+    if (!fixed[v]) sr += rho[v], sa += a0[v];
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(nv);
+  for (int v = 0; v < nv; ++v)
+    if (!fixed[v]) t[v] = rho[v] * sa / sr;
+  ff::CapacityOptions outside;
+  outside.enforce_dual_metric = false;
+  const auto newton = ff::solveCapacityWeights(wt, t, fixed, {}, outside);
+  ASSERT_TRUE(newton.converged) << newton.message;
+  ff::CompressionIpoptOptions full, ws;
+  full.working_set = false;
+  const auto a = ff::solveCompressionIpopt(wt, t, fixed, {}, newton.weights, full);
+  const auto b = ff::solveCompressionIpopt(wt, t, fixed, {}, newton.weights, ws);
+  ASSERT_TRUE(a.success) << a.message;
+  ASSERT_TRUE(b.success) << b.message;
+  EXPECT_GE(b.rounds, 2);  // the relaxed round ran away here
+  EXPECT_LE(b.iterations, a.iterations + 60);
+  EXPECT_LT((a.weights - b.weights).cwiseAbs().maxCoeff(), 1e-7 * a.weights.cwiseAbs().maxCoeff());
+  EXPECT_GE(b.min_dual_length, -1e-12);
+  std::printf("random-point plan: all constraints %d iterations; working set %d iterations in %d rounds\n",
+              a.iterations, b.iterations, b.rounds);
 }
 
 }  // namespace

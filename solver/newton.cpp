@@ -1,5 +1,6 @@
 #include "solver/newton.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +17,7 @@ void NewtonOptions::validate() const {
   if (!(min_step > 0 && min_step < 1)) throw std::invalid_argument("min_step must lie in (0, 1)");
   if (max_shift_attempts < 0) throw std::invalid_argument("max_shift_attempts must be >= 0");
   if (max_boundary_crawl < 0) throw std::invalid_argument("max_boundary_crawl must be >= 0");
+  if (!(runaway_growth == 0 || runaway_growth > 1)) throw std::invalid_argument("runaway_growth must be 0 or above 1");
   if (!(roundoff_gradient == 0 || roundoff_gradient >= gradient_tolerance))
     throw std::invalid_argument("roundoff_gradient must be 0 or at least gradient_tolerance");
 }
@@ -106,6 +108,7 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
   problem.gradient(x, g);
   double gnorm = n ? g.lpNorm<Eigen::Infinity>() : 0.0;
   int crawl = 0, stagnant = 0;  // iterations in a row: crawling along the domain; not halving |g|
+  double smallest = gnorm;      // the smallest |g|_inf so far
 
   int it = 0;
   for (; it < options.max_iterations; ++it) {
@@ -135,6 +138,16 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
       ++it;
       result.status = NewtonStatus::Cancelled;
       result.message = "cancelled by the user";
+      break;
+    }
+    smallest = std::min(smallest, gnorm);
+    if (options.runaway_growth > 0 && gnorm > options.runaway_growth * smallest) {
+      ++it;
+      result.status = NewtonStatus::LineSearchStalled;
+      std::ostringstream msg;
+      msg << "Newton runs away: the gradient grew from " << smallest << " to " << gnorm
+          << " (the energy falls without bound along the search)";
+      result.message = msg.str();
       break;
     }
     if (options.max_boundary_crawl > 0 && crawl >= options.max_boundary_crawl) {

@@ -9,7 +9,8 @@
 // Convergence: |g|_inf <= gradient_tolerance, or, with roundoff_gradient set, |g|_inf at or below
 // it and no longer falling (round-off: more iterations cannot help). A search that crawls along
 // the domain's boundary (every step cut short by the domain, the gradient barely moving) stops at
-// once as LineSearchStalled instead of creeping on to the iteration limit. Failure is reported,
+// once as LineSearchStalled instead of creeping on to the iteration limit; so does one whose
+// gradient runs away (an energy unbounded below outside its convex domain). Failure is reported,
 // never thrown: the result holds the best iterate, its status and a one-line message.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -38,6 +39,9 @@ struct NewtonOptions {
   // Crawl: this many iterations in a row whose step the domain cut below 1 while |g|_inf fell by
   // less than 10% end the solve (LineSearchStalled). 0 turns the test off.
   int max_boundary_crawl = 2;
+  // Runaway: |g|_inf above this multiple of the smallest |g|_inf seen ends the solve
+  // (LineSearchStalled): the energy is unbounded below where the search went. 0 turns it off.
+  double runaway_growth = 1e6;
   // Round-off floor (0 = none; else >= gradient_tolerance): once |g|_inf <= roundoff_gradient,
   // two iterations in a row that do not halve it count as convergence (at_roundoff).
   double roundoff_gradient = 0;

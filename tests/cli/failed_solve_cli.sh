@@ -92,7 +92,7 @@ ok "Newton cap via \"max_iterations\": exit 2, whole set replaced, converged fal
 "$FF" solve "$WORK/dome_cap.json" --max-iterations 100 -o "$WORK/override" -q > /dev/null 2>&1 || fail "--max-iterations does not override the project key"
 ok "--max-iterations overrides the project's max_iterations"
 
-# --- 2. Newton line-search stall: the fix is about H (courtyard at 3 x H auto stalls after 286
+# --- 2. Newton line-search stall: the fix is about H (courtyard at 3 x H auto runs away after 251
 #        iterations; --max-iterations 400 lets it get there) ---
 "$FF" solve "$SRC/projects/courtyard/project.json" --method newton -o "$WORK/court_auto" -q > /dev/null 2>&1 || fail "courtyard newton does not solve"
 H3=$(json "$WORK/court_auto/report.json" '3 * r["H"]')

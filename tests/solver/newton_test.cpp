@@ -154,6 +154,33 @@ TEST(Newton, StopsAtTheRoundOffFloorWhenAskedTo) {
   EXPECT_THROW(opt.validate(), std::invalid_argument);
 }
 
+// f(x) = -exp(x_0): unbounded below; with an identity model Hessian every step decreases f and
+// the gradient grows without bound.
+class Runaway : public ff::NewtonProblem {
+ public:
+  double value(const Eigen::VectorXd& x) override { return -std::exp(x[0]); }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
+    g = Eigen::VectorXd::Zero(x.size());
+    g[0] = -std::exp(x[0]);
+  }
+  void hessian(const Eigen::VectorXd& x, Eigen::SparseMatrix<double>& H) override {
+    H.resize(x.size(), x.size());
+    H.setIdentity();
+  }
+};
+
+TEST(Newton, StopsWhenTheGradientRunsAway) {
+  Runaway p;
+  ff::NewtonOptions opt;
+  const auto r = ff::minimizeNewton(p, Eigen::Vector2d(0, 0), opt);
+  EXPECT_EQ(r.status, ff::NewtonStatus::LineSearchStalled);
+  EXPECT_NE(r.message.find("runs away"), std::string::npos) << r.message;
+  EXPECT_LE(r.iterations, 10);
+  EXPECT_TRUE(std::isfinite(r.value));
+  opt.runaway_growth = 0.5;
+  EXPECT_THROW(opt.validate(), std::invalid_argument);
+}
+
 TEST(Newton, ReportsIterationLimitAndCancel) {
   ExpChain p(Eigen::VectorXd::Ones(5));
   ff::NewtonOptions opt;

@@ -4,7 +4,6 @@
 #include <limits>
 
 #include "formfinding/base/error.h"
-#include "formfinding/base/free_vertex_index.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
@@ -33,25 +32,37 @@ CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, c
   if (static_cast<int>(fixed.size()) != nv || (fixed_weights.size() && fixed_weights.size() != nv))
     throw Error("compression feasibility: fixed flags and weights need one entry per vertex (" + std::to_string(nv) + ")");
   Eigen::VectorXd base = fixed_weights.size() ? fixed_weights : Eigen::VectorXd::Zero(nv);
-  const FreeVertexIndex index(fixed);
-  const std::vector<int>& unknown = index.unknown;
-  const std::vector<int>& vertex_of = index.vertex_of;
-  for (int v : vertex_of) base[v] = 0;  // base carries only the fixed weights
-  const int n = index.size();
-  if (n == 0) throw Error("compression feasibility: every vertex is fixed");
+  for (int v = 0; v < nv; ++v)
+    if (!fixed[v]) base[v] = 0;  // base carries only the fixed weights
+  return compressionFeasibilityInSpace(wt, WeightSpace::allBut(fixed, base), {}, max_seconds);
+}
 
-  // Unknowns x = (w_F / L^2, t): every row reads l*_e / L - t l_e / L >= -l*_e(base) / L.
-  const double L = wt.edgeLengths().mean();
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> J = wt.dualLengthJacobian();
-  const Eigen::VectorXd l0 = wt.dualLengths(base);
+CompressionFeasibility compressionFeasibilityInSpace(const WeightedTriangulation& wt, const WeightSpace& space,
+                                                     const ExtraDualLengths& extra, double max_seconds) {
+  const int nv = wt.numVertices(), n = space.numUnknowns();
+  if (space.numVertices() != nv)
+    throw Error("compression feasibility: the weight space needs one entry per vertex (" + std::to_string(nv) + ")");
+  if (n == 0) throw Error("compression feasibility: every vertex is fixed");
+  checkExtraDualLengths(wt, space, extra, "compression feasibility");
+  std::vector<bool> has_row, own;
+  space.vertexRoles(has_row, own);
   const auto& E = wt.edges();
+  std::vector<int> constrained;  // the edges with a vertex whose weight the space moves
+  for (int e = 0; e < wt.numEdges(); ++e)
+    if (has_row[E(e, 0)] || has_row[E(e, 1)]) constrained.push_back(e);
+
+  // Unknowns x = (u / L^2, t): every row reads l*_e / L - t l_e / L >= -l*_e(offset) / L, with l*
+  // the closed dual lengths.
+  const double L = wt.edgeLengths().mean();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> D = closedDualLengthJacobian(wt, space, extra);
+  Eigen::VectorXd l0 = wt.dualLengths(space.offset);
+  if (!extra.empty()) l0 += extra.offset;
   std::vector<Eigen::Triplet<double>> trip;
   std::vector<double> lower;
   int rows = 0;
-  for (int e = 0; e < wt.numEdges(); ++e) {
-    if (fixed[E(e, 0)] && fixed[E(e, 1)]) continue;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, e); it; ++it)
-      if (unknown[it.col()] >= 0) trip.emplace_back(rows, unknown[it.col()], it.value() * L);
+  for (int e : constrained) {
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(D, e); it; ++it)
+      trip.emplace_back(rows, static_cast<int>(it.col()), it.value() * L);
     trip.emplace_back(rows, n, -wt.edgeLengths()[e] / L);
     lower.push_back(-l0[e] / L);
     ++rows;
@@ -64,11 +75,10 @@ CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, c
   lc.upper = Eigen::VectorXd::Constant(rows, inf);
   Eigen::VectorXd x_lower = Eigen::VectorXd::Constant(n + 1, -inf), x_upper = Eigen::VectorXd::Constant(n + 1, inf);
   x_upper[n] = 1;
-  // Start at w = 0 with t = the w = 0 margin (feasible, so Ipopt starts on the constraint set).
+  // Start at u = 0 with t = the u = 0 margin (feasible, so Ipopt starts on the constraint set).
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n + 1);
   x0[n] = 1;
-  for (int e = 0; e < wt.numEdges(); ++e)
-    if (!(fixed[E(e, 0)] && fixed[E(e, 1)])) x0[n] = std::min(x0[n], l0[e] / wt.edgeLengths()[e]);
+  for (int e : constrained) x0[n] = std::min(x0[n], l0[e] / wt.edgeLengths()[e]);
   MaximiseLast objective(n + 1);
   IpoptOptions o;
   o.tolerance = 1e-9;
@@ -79,14 +89,14 @@ CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, c
   CompressionFeasibility result;
   result.solved = ir.success;
   result.status = ir.status;
-  result.weights = base;
   const Eigen::VectorXd& x = ir.x.size() == n + 1 ? ir.x : x0;
-  for (int r = 0; r < n; ++r) result.weights[vertex_of[r]] = L * L * x[r];
+  const Eigen::VectorXd u = L * L * x.head(n);
+  result.weights = space.weights(u);
   // Measured, not Ipopt's t: the minimum over the constrained edges at the returned weights.
-  const Eigen::VectorXd ls = wt.dualLengths(result.weights);
+  Eigen::VectorXd ls = wt.dualLengths(result.weights);
+  if (!extra.empty()) ls += extra.offset + extra.jacobian * u;
   result.t_max = 1;
-  for (int e = 0; e < wt.numEdges(); ++e)
-    if (!(fixed[E(e, 0)] && fixed[E(e, 1)])) result.t_max = std::min(result.t_max, ls[e] / wt.edgeLengths()[e]);
+  for (int e : constrained) result.t_max = std::min(result.t_max, ls[e] / wt.edgeLengths()[e]);
   return result;
 }
 

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/closed_dual_lengths.h"
+#include "formfinding/weights/weight_space.h"
 #include "solver/ipopt_problem.h"
 
 namespace ff {
@@ -33,5 +35,13 @@ struct CompressionFeasibility {
 // max_seconds: Ipopt's CPU limit for the LP (then solved = false and t_max a lower bound).
 CompressionFeasibility compressionFeasibility(const WeightedTriangulation& wt, const std::vector<bool>& fixed,
                                               const Eigen::VectorXd& fixed_weights = {}, double max_seconds = 1e6);
+
+// The same LP over an affine weight space w = offset + B u (weight_space.h) and the closed dual
+// lengths l*(w(u)) + extra(u) (closed_dual_lengths.h; a plan's free chains): the rows are the edges
+// with a vertex that has a row of B; u unbounded. compressionFeasibility is this on
+// WeightSpace::allBut(fixed, fixed_weights) without an extra term. weights: the space's weights at
+// the optimum (#V). Throws ff::Error for bad sizes or a space without unknowns.
+CompressionFeasibility compressionFeasibilityInSpace(const WeightedTriangulation& wt, const WeightSpace& space,
+                                                     const ExtraDualLengths& extra, double max_seconds = 1e6);
 
 }  // namespace ff

@@ -238,10 +238,9 @@ void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, co
 // CPU time is capped at that of the failed solve (at least 10 s), and an LP that did not finish
 // explains nothing.
 // The LP runs only on a space of free weights without an extra term (lp_fixed non-empty: the held vertices).
-void explainFailure(const WeightedTriangulation& wt, const std::vector<bool>& lp_fixed, const Eigen::VectorXd& base,
+void explainFailure(const WeightedTriangulation& wt, const WeightSpace& space, const ExtraDualLengths& extra,
                     const IpoptResult& ir, double seconds, CompressionIpoptResult& result) {
-  CompressionFeasibility feasible;
-  if (!lp_fixed.empty()) feasible = compressionFeasibility(wt, lp_fixed, base, std::max(10.0, seconds));
+  const CompressionFeasibility feasible = compressionFeasibilityInSpace(wt, space, extra, std::max(10.0, seconds));
   if (feasible.solved) result.feasibility = feasible.t_max;
   const std::string status = toString(ir.status);
   const std::string capacity_error = formatNumber(result.max_rel_area_error);
@@ -277,13 +276,6 @@ void explainFailure(const WeightedTriangulation& wt, const std::vector<bool>& lp
 
 }  // namespace
 
-Eigen::SparseMatrix<double> closedDualLengthJacobian(const WeightedTriangulation& wt, const WeightSpace& space,
-                                                     const ExtraDualLengths& extra) {
-  Eigen::SparseMatrix<double> D = wt.dualLengthJacobian() * space.basis;  // l*(w) = l*(0) + J w
-  if (!extra.empty()) D += extra.jacobian;
-  return D;
-}
-
 CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
                                                     const WeightSpace& space, const ExtraDualLengths& extra,
                                                     const Eigen::VectorXd& u0, const CompressionIpoptOptions& options,
@@ -294,10 +286,7 @@ CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation&
     throw Error("ipopt: targets and the weight space need one entry per vertex (" + std::to_string(nv) + ")");
   if (u0.size() != n)
     throw Error("ipopt: " + std::to_string(u0.size()) + " start coordinates for a space of " + std::to_string(n));
-  if (!extra.empty() && (extra.offset.size() != wt.numEdges() || extra.jacobian.rows() != wt.numEdges() ||
-                         extra.jacobian.cols() != n))
-    throw Error("ipopt: the extra dual lengths need one row per edge (" + std::to_string(wt.numEdges()) +
-                ") and one column per unknown (" + std::to_string(n) + ")");
+  checkExtraDualLengths(wt, space, extra, "ipopt");
   if (n == 0) throw Error("ipopt: every vertex is fixed, there is nothing to solve");
   std::vector<bool> has_row, own_column;
   space.vertexRoles(has_row, own_column);
@@ -337,12 +326,7 @@ CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation&
     result.message = "Ipopt stopped by the user";
     return result;
   }
-  // The feasibility LP knows free weights only: run it when the space is one (every vertex with a
-  // row has a column of its own) and nothing is added to the dual lengths.
-  std::vector<bool> lp_fixed;
-  if (extra.empty() && has_row == own_column)
-    for (int v = 0; v < nv; ++v) lp_fixed.push_back(!has_row[v]);
-  explainFailure(wt, lp_fixed, space.offset, ir, rounds.seconds, result);
+  explainFailure(wt, space, extra, ir, rounds.seconds, result);
   return result;
 }
 

@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "formfinding/weights/closed_dual_lengths.h"
 #include "formfinding/weights/compression_feasibility.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/weight_space.h"
@@ -87,29 +88,14 @@ struct CompressionIpoptResult {
                                   // finish within max(10 s, the failed solve's time))
 };
 
-// An affine term added to the plan's dual lengths, in the weight space's coordinates u:
-// offset + jacobian * u (#E, #E x #U; an empty offset: no term). The ghost term of a plan's free
-// chains (free_chains.h: ChainClosure::ghost_offset, ghost_jacobian), with which a chain edge's dual
-// length is the closed one.
-struct ExtraDualLengths {
-  Eigen::VectorXd offset;
-  Eigen::SparseMatrix<double> jacobian;
-  bool empty() const { return offset.size() == 0; }
-};
-
-// The derivative of the constrained dual lengths l*(w(u)) + extra(u) in u (#E x #U): J B plus the
-// extra term's jacobian (J = WeightedTriangulation::dualLengthJacobian; l* is affine in w for a fixed connectivity).
-Eigen::SparseMatrix<double> closedDualLengthJacobian(const WeightedTriangulation& wt, const WeightSpace& space,
-                                                     const ExtraDualLengths& extra);
-
 // The same problem over an affine weight space w = offset + B u (weight_space.h), the objective
 // SpaceCapacity (space_capacity.h): the vertices the space holds (zero rows of B) play the fixed
 // ones, the constrained dual lengths are the plan's plus `extra` on every edge with a vertex that
 // has a row (closed dual lengths: l*(w(u)) + extra(u), affine in u), u0 the start coordinates
 // (#U). The capacity error is over the vertices with a column of their own (a free chain's
 // vertices share theirs and cannot all meet their targets); empty cells over every vertex with a
-// row. On failure the feasibility LP explains it only for a space of free weights without an
-// extra term (feasibility stays -1 otherwise). solveCompressionIpopt below is this on
+// row. On failure the feasibility LP (compressionFeasibilityInSpace) explains it, over the same
+// space and closed dual lengths. solveCompressionIpopt below is this on
 // WeightSpace::allBut(fixed, fixed_weights) without an extra term.
 CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
                                                     const WeightSpace& space, const ExtraDualLengths& extra,

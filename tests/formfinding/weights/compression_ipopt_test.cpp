@@ -259,4 +259,41 @@ TEST(CompressionIpopt, InAChainClosureEveryClosedDualLengthIsNonNegative) {
   EXPECT_THROW(ff::solveCompressionIpoptInSpace(wt, targets, closure.space, bad, u0), ff::Error);
 }
 
+TEST(CompressionIpopt, AFailureWithFreeChainsIsExplainedByTheLpOverTheClosure) {
+  const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.8);
+  const std::vector<bool> support = squareCorners(plan);
+  const ff::ChainClosure closure = ff::closeFreeChains(plan, support);
+  const ff::WeightedTriangulation wt(plan);
+  const ff::ExtraDualLengths ghost{closure.ghost_offset, closure.ghost_jacobian};
+  // The LP over the closure: an inward-arched vault admits closed dual lengths all positive.
+  const ff::CompressionFeasibility lp = ff::compressionFeasibilityInSpace(wt, closure.space, ghost);
+  ASSERT_TRUE(lp.solved);
+  EXPECT_GT(lp.t_max, 0);
+  ASSERT_EQ(lp.weights.size(), wt.numVertices());
+  const Eigen::VectorXd u = closure.space.coordinates(lp.weights);
+  const Eigen::VectorXd l = wt.dualLengths(lp.weights) + closure.ghost(u);
+  for (int e = 0; e < wt.numEdges(); ++e)
+    if (!support[wt.edges()(e, 0)] || !support[wt.edges()(e, 1)]) {
+      EXPECT_GE(l[e], (lp.t_max - 1e-9) * wt.edgeLengths()[e]) << e;
+    }
+  // An Ipopt stopped by its limit says that compression weights exist (it used to skip the LP).
+  Eigen::VectorXd targets = wt.dualAreas(Eigen::VectorXd::Zero(wt.numVertices())).cwiseAbs();
+  for (int v = 0; v < wt.numVertices(); ++v)
+    if (support[v]) targets[v] = 0;
+  ff::CompressionIpoptOptions capped;
+  capped.ipopt.max_iterations = 1;
+  const auto r = ff::solveCompressionIpoptInSpace(wt, targets, closure.space, ghost,
+                                                  Eigen::VectorXd::Zero(closure.space.numUnknowns()), capped);
+  ASSERT_FALSE(r.success);
+  EXPECT_EQ(r.failure, ff::CompressionIpoptFailure::IpoptFailed);
+  EXPECT_NEAR(r.feasibility, lp.t_max, 1e-6);
+  EXPECT_NE(r.message.find("although weights with every dual length"), std::string::npos) << r.message;
+  // The plain entry point is the same LP on WeightSpace::allBut.
+  const ff::CompressionFeasibility plain = ff::compressionFeasibility(wt, wt.isBoundaryVertex());
+  const ff::CompressionFeasibility space = ff::compressionFeasibilityInSpace(
+      wt, ff::WeightSpace::allBut(wt.isBoundaryVertex(), Eigen::VectorXd::Zero(wt.numVertices())), {});
+  EXPECT_EQ(plain.t_max, space.t_max);
+  EXPECT_EQ(plain.weights, space.weights);
+}
+
 }  // namespace

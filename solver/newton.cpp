@@ -153,6 +153,7 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
     if (options.max_boundary_crawl > 0 && crawl >= options.max_boundary_crawl) {
       ++it;
       result.status = NewtonStatus::LineSearchStalled;
+      result.crawled = true;
       std::ostringstream msg;
       msg << "Newton crawls along the domain's boundary: " << crawl << " steps in a row cut short by the domain "
           << "(the last to " << ls.t << ") left the gradient at " << gnorm;

@@ -68,6 +68,7 @@ struct NewtonResult {
   double gradient_norm = 0;
   int shifted_factorizations = 0;
   bool at_roundoff = false;  // converged by the round-off floor, not by gradient_tolerance
+  bool crawled = false;      // stopped because it crawled along the domain's boundary
   std::string message;
   bool converged() const { return status == NewtonStatus::Converged; }
 };

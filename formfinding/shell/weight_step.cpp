@@ -4,6 +4,7 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/capacity_stages.h"
 #include "formfinding/weights/edge_flips.h"
 #include "formfinding/weights/space_capacity.h"
 
@@ -23,39 +24,21 @@ CapacityResult capacityNewton(const WeightedTriangulation& wt, const Eigen::Vect
   return solveCapacityWeights(wt, targets, support, w0, options, progress);
 }
 
-// Newton on C, held inside Eq. 8 and continued outside it when that does not converge.
-// outside_dual_metric: set when both stages ran and neither converged.
+// Newton on C, held inside Eq. 8 and continued outside it when that does not converge
+// (capacity_stages.h). outside_dual_metric: set when both stages ran and neither converged.
 CapacityResult newtonOnC(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,
                          const std::vector<bool>& support, const ChainClosure* closure, const Eigen::VectorXd& w0,
                          const CapacityOptions& options, const SolveCallback& progress, bool& outside_dual_metric) {
-  outside_dual_metric = false;
   NewtonProgress np;
   if (progress)
     np = [&](const NewtonIterate& it) { return progress({SolveStage::Weights, it.iteration, it.gradient_norm}); };
-  CapacityOptions copt = options;
-  if (copt.enforce_dual_metric && !wt.satisfiesDualMetric(w0)) copt.enforce_dual_metric = false;
-  CapacityResult r = capacityNewton(wt, targets, support, closure, w0, copt, np);
-  if (r.status == NewtonStatus::Cancelled) cancelled();
-  if (!r.converged && copt.enforce_dual_metric) {
-    // The search held inside Eq. 8 stalled or crawled along it up to the limit (DESIGN.md): C is
-    // smooth beyond it, continue there (with the same limit).
-    copt.enforce_dual_metric = false;
-    CapacityResult first = r;
-    r = capacityNewton(wt, targets, support, closure, first.weights, copt, np);
-    if (r.status == NewtonStatus::Cancelled) cancelled();
-    r.iterations += first.iterations;
-    if (!r.converged) {
-      outside_dual_metric = true;
-      r.message = first.message + "; outside Eq. 8: " + r.message;
-      if (first.max_rel_area_error < r.max_rel_area_error) {  // keep the best iterate
-        r.weights = std::move(first.weights);
-        r.dual_areas = std::move(first.dual_areas);
-        r.max_abs_area_error = first.max_abs_area_error;
-        r.max_rel_area_error = first.max_rel_area_error;
-      }
-    }
-  }
-  return r;
+  const CapacityNewton newton = [&](const Eigen::VectorXd& start, const CapacityOptions& o) {
+    return capacityNewton(wt, targets, support, closure, start, o, np);
+  };
+  StagedCapacity staged = solveCapacityAcrossEq8(wt, newton, w0, options);
+  if (staged.result.status == NewtonStatus::Cancelled) cancelled();
+  outside_dual_metric = staged.outside_dual_metric;
+  return std::move(staged.result);
 }
 
 // The failure of a Newton on C that did not converge (plain, or inside flip round `flip_round`).

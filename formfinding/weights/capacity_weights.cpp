@@ -14,6 +14,7 @@ void CapacityOptions::validate() const {
   if (!(relative_tolerance > 0)) throw Error("capacity tolerance must be positive");
   if (max_iterations < 1) throw Error("capacity iterations must be at least 1");
   if (!(roundoff_factor >= 1)) throw Error("capacity round-off factor must be at least 1");
+  if (max_boundary_crawl < 0) throw Error("capacity crawl limit must be >= 0");
 }
 
 CapacityResult solveCapacityWeights(const WeightedTriangulation& wt, const Eigen::VectorXd& targets,

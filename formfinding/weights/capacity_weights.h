@@ -27,6 +27,9 @@ struct CapacityOptions {
   // the round-off floor of a* on large or irregular plans, which more iterations cannot lower.
   double relative_tolerance = 1e-13;
   double roundoff_factor = 1e3;
+  // Inside Eq. 8: stop after this many steps in a row that crawl along its boundary
+  // (NewtonOptions::max_boundary_crawl; 0: crawl on until the line search stalls).
+  int max_boundary_crawl = 2;
   int max_iterations = 100;
   void validate() const;
 };
@@ -38,6 +41,7 @@ struct CapacityResult {
   bool converged = false;
   double error = 0;               // the convergence test's error (CapacityOptions), also what progress reports
   bool at_roundoff = false;       // converged at the round-off floor above relative_tolerance
+  bool crawled = false;           // stopped crawling along Eq. 8's boundary (capacity_stages.h)
   double max_abs_area_error = 0;   // over free vertices
   double max_rel_area_error = 0;   // over free vertices, |a* - target| / |target|
   double seconds = 0;

@@ -11,6 +11,7 @@
 #include "formfinding/base/stopwatch.h"
 #include "formfinding/mesh/mesh_geometry.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/capacity_stages.h"
 #include "formfinding/weights/space_capacity.h"
 #include "formfinding/weights/tension_rule.h"
 
@@ -137,17 +138,12 @@ EdgeFlipResult solveWithEdgeFlips(const TriMesh& plan, const Eigen::VectorXd& ta
   for (int round = 1; round <= options.max_rounds; ++round) {
     result.rounds = round;
     const WeightedTriangulation wt(result.mesh);
-    CapacityOptions copt = options.capacity;
     // A flip may leave the previous weights outside Eq. 8 of the new edges: Newton then starts
-    // (and stays) outside the convex domain, which it can, as C is smooth there.
-    if (copt.enforce_dual_metric && !wt.satisfiesDualMetric(result.weights)) copt.enforce_dual_metric = false;
-    result.capacity = flipRoundNewton(wt, targets, fixed, closure, result.weights, copt);
-    if (!result.capacity.converged && options.capacity.enforce_dual_metric && copt.enforce_dual_metric) {
-      copt.enforce_dual_metric = false;  // the search held inside Eq. 8 stalled: continue outside it
-      const int before = result.capacity.iterations;
-      result.capacity = flipRoundNewton(wt, targets, fixed, closure, result.capacity.weights, copt);
-      result.capacity.iterations += before;
-    }
+    // (and stays) outside the convex domain, which it can, as C is smooth there (capacity_stages.h).
+    const CapacityNewton newton = [&](const Eigen::VectorXd& start, const CapacityOptions& o) {
+      return flipRoundNewton(wt, targets, fixed, closure, start, o);
+    };
+    result.capacity = solveCapacityAcrossEq8(wt, newton, result.weights, options.capacity).result;
     result.newton_iterations += result.capacity.iterations;
     result.weights = result.capacity.weights;
     result.newton_converged = result.capacity.converged;

@@ -78,6 +78,7 @@ CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Ei
   newton.max_iterations = options.max_iterations;
   newton.gradient_tolerance = gradient_tolerance;
   newton.roundoff_gradient = options.roundoff_factor * gradient_tolerance;
+  newton.max_boundary_crawl = options.max_boundary_crawl;
   // Progress and result report the tested quantity on the tolerance's scale: |grad|_inf / mean target.
   const double scale = gradient_tolerance / options.relative_tolerance;
   NewtonProgress relative;
@@ -98,6 +99,7 @@ CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Ei
   result.iterations = nr.iterations;
   result.error = nr.gradient_norm / scale;
   result.at_roundoff = nr.at_roundoff;
+  result.crawled = nr.crawled;
   result.status = nr.status;
   result.converged = nr.converged();
   result.message = nr.message;

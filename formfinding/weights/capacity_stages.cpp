@@ -1,0 +1,51 @@
+#include "formfinding/weights/capacity_stages.h"
+
+#include <utility>
+
+namespace ff {
+
+namespace {
+
+// b after a: iterations summed; the converged one, else the one with the smaller error.
+CapacityResult better(CapacityResult a, CapacityResult b) {
+  const int iterations = a.iterations + b.iterations;
+  CapacityResult& kept = b.converged || b.max_rel_area_error <= a.max_rel_area_error ? b : a;
+  if (!b.converged) kept.message = a.message + "; outside Eq. 8: " + b.message;
+  if (!b.converged && &kept == &a) kept.status = b.status;
+  kept.iterations = iterations;
+  return std::move(kept);
+}
+
+}  // namespace
+
+StagedCapacity solveCapacityAcrossEq8(const WeightedTriangulation& wt, const CapacityNewton& newton,
+                                      const Eigen::VectorXd& w0, const CapacityOptions& options) {
+  StagedCapacity out;
+  CapacityOptions inside = options;
+  if (inside.enforce_dual_metric && !wt.satisfiesDualMetric(w0)) inside.enforce_dual_metric = false;
+  out.result = newton(w0, inside);
+  if (out.result.converged || out.result.status == NewtonStatus::Cancelled || !inside.enforce_dual_metric)
+    return out;
+  CapacityOptions outside = inside;
+  outside.enforce_dual_metric = false;
+  CapacityResult first = out.result;
+  CapacityResult second = newton(first.weights, outside);
+  if (!second.converged && second.status != NewtonStatus::Cancelled && first.crawled) {
+    // The outside stage from the cut-off point failed: crawl on to the boundary, then outside again.
+    CapacityOptions slow = inside;
+    slow.max_boundary_crawl = 0;
+    CapacityResult crawl = newton(first.weights, slow);
+    crawl.iterations += first.iterations + second.iterations;
+    if (crawl.converged || crawl.status == NewtonStatus::Cancelled) {
+      out.result = std::move(crawl);
+      return out;
+    }
+    first = std::move(crawl);
+    second = newton(first.weights, outside);
+  }
+  out.outside_dual_metric = !second.converged;
+  out.result = better(std::move(first), std::move(second));
+  return out;
+}
+
+}  // namespace ff

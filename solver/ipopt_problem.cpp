@@ -1,4 +1,5 @@
 #include "solver/ipopt_problem.h"
+#include "solver/ipopt_limited_memory.h"
 
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
@@ -100,13 +101,13 @@ double ipoptBound(double b) {
 class Adapter : public Ipopt::TNLP {
  public:
   Adapter(IpoptObjective& f, const LinearConstraints& c, const Eigen::VectorXd& x0, const Eigen::VectorXd& xl,
-          const Eigen::VectorXd& xu, const IpoptProgress& progress, IpoptResult& result)
+          const Eigen::VectorXd& xu, const IpoptProgress& progress, IpoptResult& result, bool exact_hessian)
       : f_(f), c_(c), x0_(x0), xl_(xl), xu_(xu), progress_(progress), result_(result), n_(x0.size()) {
     A_ = c.A;  // compressed column-major copy
     A_.makeCompressed();
     x_.resize(n_);
     g_.resize(n_);
-    f_.hessian(x0_, H_);
+    if (exact_hessian) f_.hessian(x0_, H_);
     H_.makeCompressed();
     pattern_nnz_ = 0;
     for (int k = 0; k < H_.outerSize(); ++k)
@@ -232,11 +233,21 @@ class Adapter : public Ipopt::TNLP {
   Eigen::VectorXd x_, g_;
 };
 
-}  // namespace
+// A value-and-gradient objective as an IpoptObjective whose Hessian is never asked for.
+class GradientOnly : public IpoptObjective {
+ public:
+  explicit GradientOnly(IpoptGradientObjective& f) : f_(f) {}
+  double value(const Eigen::VectorXd& x) override { return f_.value(x); }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override { f_.gradient(x, g); }
+  void hessian(const Eigen::VectorXd&, Eigen::SparseMatrix<double>&) override {}
 
-IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& constraints, const Eigen::VectorXd& x0,
-                           const Eigen::VectorXd& x_lower, const Eigen::VectorXd& x_upper, const IpoptOptions& options,
-                           const IpoptProgress& progress) {
+ private:
+  IpoptGradientObjective& f_;
+};
+
+IpoptResult solve(IpoptObjective& objective, const LinearConstraints& constraints, const Eigen::VectorXd& x0,
+                  const Eigen::VectorXd& x_lower, const Eigen::VectorXd& x_upper, const IpoptOptions& options,
+                  const IpoptProgress& progress, bool exact_hessian) {
   options.validate();
   const Eigen::Index n = x0.size();
   if (constraints.A.cols() != n && constraints.A.rows() > 0)
@@ -252,7 +263,8 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
   const auto start = std::chrono::steady_clock::now();
   IpoptResult result;
   result.x = x0;
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new Adapter(objective, constraints, x0, x_lower, x_upper, progress, result);
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new Adapter(objective, constraints, x0, x_lower, x_upper, progress, result,
+                                                 exact_hessian);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& o = *app->Options();
   o.SetNumericValue("tol", options.tolerance);
@@ -267,6 +279,7 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
   o.SetStringValue("jac_c_constant", "yes");
   o.SetStringValue("jac_d_constant", "yes");
   o.SetStringValue("sb", "yes");  // no banner
+  if (!exact_hessian) o.SetStringValue("hessian_approximation", "limited-memory");
   Ipopt::ApplicationReturnStatus status = app->Initialize("");  // "": no ipopt.opt from the working directory changes a run
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
   app = nullptr;  // MUMPS' instance is released here, still under the lock
@@ -275,6 +288,22 @@ IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& c
   result.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+IpoptResult solveWithIpopt(IpoptObjective& objective, const LinearConstraints& constraints, const Eigen::VectorXd& x0,
+                           const Eigen::VectorXd& x_lower, const Eigen::VectorXd& x_upper, const IpoptOptions& options,
+                           const IpoptProgress& progress) {
+  return solve(objective, constraints, x0, x_lower, x_upper, options, progress, true);
+}
+
+IpoptResult solveWithIpoptLimitedMemory(IpoptGradientObjective& objective, const LinearConstraints& constraints,
+                                        const Eigen::VectorXd& x0, const Eigen::VectorXd& x_lower,
+                                        const Eigen::VectorXd& x_upper, const IpoptOptions& options,
+                                        const IpoptProgress& progress) {
+  GradientOnly f(objective);
+  return solve(f, constraints, x0, x_lower, x_upper, options, progress, false);
 }
 
 }  // namespace ff

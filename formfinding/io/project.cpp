@@ -13,6 +13,7 @@
 #include "formfinding/base/format_number.h"
 #include "formfinding/base/json_file.h"
 #include "formfinding/mesh/mesh_io.h"
+#include "formfinding/io/fit_target.h"
 #include "formfinding/io/outline_supports.h"
 #include "formfinding/plan/outline_arching.h"
 #include "formfinding/plan/plan_mesher.h"
@@ -261,7 +262,7 @@ double metresPerUnit(const std::string& units) {
 Project parseProject(const json& j, const std::string& base_dir) {
   if (!j.is_object()) throw Error("a project must be a JSON object with at least a \"plan\"");
   checkKeys(j, "", {"name", "description", "plan", "supports", "loads", "H", "rise", "method", "ipopt_dual_metric",
-                    "max_iterations", "free_edges", "units", "packing", "export"});
+                    "max_iterations", "free_edges", "units", "packing", "export", "target", "fit"});
   Project p;
   p.base_dir = base_dir;
   p.raw = j;
@@ -324,6 +325,9 @@ Project parseProject(const json& j, const std::string& base_dir) {
     if (!j["export"].is_array()) throw Error("export must be an array");
     p.exports = j["export"];
   }
+  // formfind fit's sections (fit_target.h), checked here so that a bad one fails at load time.
+  if (j.contains("target")) parseTargetSection(j["target"], base_dir);
+  if (j.contains("fit")) parseFitSection(j["fit"]);
   return p;
 }
 
@@ -402,6 +406,9 @@ json toJson(const Project& p, const std::string& base_dir_in) {
   j["units"] = p.units;
   if (!p.packing.empty()) j["packing"] = p.packing;
   if (!p.exports.empty()) j["export"] = p.exports;
+  if (p.raw.is_object() && p.raw.contains("target"))
+    j["target"] = targetToJson(parseTargetSection(p.raw["target"], p.base_dir), base);
+  if (p.raw.is_object() && p.raw.contains("fit")) j["fit"] = fitToJson(parseFitSection(p.raw["fit"]));
   return j;
 }
 

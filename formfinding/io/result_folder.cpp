@@ -8,6 +8,7 @@
 #include "formfinding/base/atomic_file_set.h"
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
+#include "formfinding/io/result_extras.h"
 
 namespace ff {
 
@@ -58,6 +59,11 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
 }
 
 void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfSupportingResult& r) {
+  writeResultFolder(files, dir, r, ResultExtras{});
+}
+
+void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfSupportingResult& r,
+                       const ResultExtras& extras) {
   const int nv = static_cast<int>(r.heights.size());
   if (nv == 0 || r.shell.n_vertices() != static_cast<size_t>(nv))
     throw Error("result folder: the result has no shell to write");
@@ -76,15 +82,37 @@ void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfS
     }
     for (int f = 0; f < r.faces.rows(); ++f) obj.row("f", r.faces(f, 0) + 1, r.faces(f, 1) + 1, r.faces(f, 2) + 1);
   });
+  for (const auto& column : extras.vertex_columns)
+    if (column.second.size() != nv)
+      throw Error("result folder: vertices.csv column " + column.first + " has " + std::to_string(column.second.size()) +
+                  " values for " + std::to_string(nv) + " vertices");
   stage("vertices.csv", [&](std::ostream& os) {
     CsvWriter csv(os);
-    csv.row("id", "x", "y", "z", "weight", "load", "dual_area", "target_dual_area", "support", "reaction_x",
-            "reaction_y", "reaction_z");
+    if (extras.vertex_columns.empty()) {
+      csv.row("id", "x", "y", "z", "weight", "load", "dual_area", "target_dual_area", "support", "reaction_x",
+              "reaction_y", "reaction_z");
+      for (auto v : r.shell.vertices()) {
+        const int i = v.idx();
+        const auto& p = r.shell.point(v);
+        csv.row(i, p[0], p[1], p[2], r.weights[i], r.loads[i], r.dual_areas[i], r.targets[i], r.support[i] ? 1 : 0,
+                r.reactions(i, 0), r.reactions(i, 1), r.reactions(i, 2));
+      }
+      return;
+    }
+    std::vector<std::string> header = {"id", "x", "y", "z", "weight", "load", "dual_area", "target_dual_area",
+                                       "support", "reaction_x", "reaction_y", "reaction_z"};
+    for (const auto& column : extras.vertex_columns) header.push_back(column.first);
+    csv.row(header);
     for (auto v : r.shell.vertices()) {
       const int i = v.idx();
       const auto& p = r.shell.point(v);
-      csv.row(i, p[0], p[1], p[2], r.weights[i], r.loads[i], r.dual_areas[i], r.targets[i], r.support[i] ? 1 : 0,
-              r.reactions(i, 0), r.reactions(i, 1), r.reactions(i, 2));
+      std::vector<std::string> row = {std::to_string(i), formatDouble(p[0]), formatDouble(p[1]), formatDouble(p[2]),
+                                      formatDouble(r.weights[i]), formatDouble(r.loads[i]),
+                                      formatDouble(r.dual_areas[i]), formatDouble(r.targets[i]),
+                                      r.support[i] ? "1" : "0", formatDouble(r.reactions(i, 0)),
+                                      formatDouble(r.reactions(i, 1)), formatDouble(r.reactions(i, 2))};
+      for (const auto& column : extras.vertex_columns) row.push_back(formatDouble(column.second[i]));
+      csv.row(row);
     }
   });
   stage("edges.csv", [&](std::ostream& os) {
@@ -93,7 +121,11 @@ void writeResultFolder(AtomicFileSet& files, const std::string& dir, const SelfS
     for (int e = 0; e < r.edges.rows(); ++e)
       csv.row(r.edges(e, 0), r.edges(e, 1), r.dual_lengths[e], r.stars[e], r.force_densities[e], r.axial_forces[e]);
   });
-  stage("report.json", [&](std::ostream& os) { os << solveReport(r).dump(2) << "\n"; });
+  stage("report.json", [&](std::ostream& os) {
+    nlohmann::json report = solveReport(r);
+    for (auto it = extras.report.begin(); it != extras.report.end(); ++it) report[it.key()] = it.value();
+    os << report.dump(2) << "\n";
+  });
 }
 
 void writeResultFolder(const std::string& dir, const SelfSupportingResult& r) {

@@ -1,0 +1,76 @@
+// formfind fit PROJECT -o DIR: the self-supporting shell nearest to the project's "target" (issue 15;
+// shell/shell_fit.h). Outputs DIR/shell.obj, vertices.csv (plus target_z, deviation), edges.csv and
+// report.json (plus "fit"), written all or nothing. Exit codes:
+//   0  the fitted shell is in equilibrium (residual <= 1e-12) and compression-only;
+//   1  refused: bad input (no target, a target that does not cover the plan or folds, NaN heights,
+//      an image target without min/max, a CSV without a height for every vertex, an option not
+//      supported yet), unwritable folder; nothing written, DIR untouched;
+//   2  not converged (tension edges, equilibrium residual above 1e-12, self weight not settled):
+//      the result is written with "converged": false.
+#include <cstdio>
+#include <memory>
+
+#include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
+#include "formfinding/cli/command_registry.h"
+#include "formfinding/io/fit_project.h"
+#include "formfinding/io/project.h"
+#include "formfinding/shell/shell_fit.h"
+
+namespace {
+
+struct FitArgs {
+  std::string project, out;
+  bool no_refine = false;
+};
+
+void printStep(const char* name, const ff::FitDeviationFigures& f, double diameter) {
+  std::printf("  %-10s deviation max %.3e, RMS %.3e (%.3e of the diameter), %d Ipopt iteration(s), %d tension "
+              "edge(s), %.3f s\n",
+              name, f.max_abs, f.rms, f.rms / diameter, f.iterations, f.tension_edges, f.seconds);
+}
+
+ff::cli::CommandRegistrar registrar(
+    "fit", "Self-supporting shell nearest to the project's \"target\" surface: shell.obj, CSVs, report",
+    [](CLI::App& sub) {
+      auto args = std::make_shared<FitArgs>();
+      sub.add_option("PROJECT", args->project, "project file (JSON) with a \"target\"")->required();
+      sub.add_option("-o,--output", args->out, "output folder (created if missing)")->required();
+      sub.add_flag("--no-refine", args->no_refine, "only the convex first step (no adjoint refinement)");
+      sub.footer(
+          "Exit codes:\n"
+          "  0  the fitted shell is in equilibrium (residual <= 1e-12) and compression-only\n"
+          "  1  refused (bad input or target, unwritable output folder): nothing written, DIR untouched\n"
+          "  2  not converged (tension edges, residual above 1e-12, self weight not settled): the result is\n"
+          "     written with \"converged\": false; the reason is on stderr");
+      return [args]() {
+        ff::prepareOutputFolder(args->out);
+        const ff::Project project = ff::loadProject(args->project);
+        const ff::FitProblem problem = ff::buildFitProblem(project);
+        std::printf("fit: %s, %zu vertices, %zu faces\n", args->project.c_str(), problem.shell.plan.n_vertices(),
+                    problem.shell.plan.n_faces());
+        std::fflush(stdout);
+        ff::FitOptions options;
+        options.refine = !args->no_refine;
+        const ff::FitResult r = ff::fitShell(problem, options);
+        printStep("first step", r.first_step, r.diameter);
+        if (options.refine) printStep("refined", r.refined, r.diameter);
+        std::printf("  target %s self-supporting (residual %.3e under compression-only weights)\n",
+                    r.target_self_supporting ? "is" : "is not", r.target_residual);
+        std::printf("  equilibrium residual %.3e, tension edges %d, stress scale %.6g; %.3f s\n",
+                    r.shell.equilibrium_residual, r.shell.tension_edges, r.shell.stress_scale, r.seconds);
+        ff::AtomicFileSet files;
+        ff::writeFitFolder(files, args->out, r, project);
+        files.commit();
+        std::printf("  -> %s\n", args->out.c_str());
+        if (!r.converged) {
+          std::printf("fit: NOT converged: %s\n", r.message.c_str());
+          std::fprintf(stderr, "formfind fit: not converged: %s\n", r.message.c_str());
+          return 2;
+        }
+        std::printf("fit: %s\n", r.message.c_str());
+        return 0;
+      };
+    });
+
+}  // namespace

@@ -1,0 +1,77 @@
+#include "formfinding/shell/fit_deviation.h"
+
+#include <string>
+
+#include "formfinding/base/error.h"
+#include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/shell/load_map.h"
+
+namespace ff {
+
+FitDeviation::FitDeviation(const TriMesh& plan, const std::vector<bool>& support, const Eigen::VectorXd& loads,
+                           const Eigen::VectorXd& support_height, const Eigen::VectorXd& target)
+    : support_(support), loads_(loads), support_height_(support_height), target_(target) {
+  const int nv = static_cast<int>(plan.n_vertices());
+  if (support.size() != plan.n_vertices() || loads.size() != nv || support_height.size() != nv || target.size() != nv)
+    throw Error("fit: support flags, loads, support heights and target heights need one entry per plan vertex (" +
+                std::to_string(nv) + ")");
+  const WeightedTriangulation wt(plan);
+  edges_ = wt.edges();
+  lengths_ = wt.edgeLengths();
+  areas_ = vertexAreaShares(plan);
+  l0_ = wt.dualLengths(Eigen::VectorXd::Zero(nv));
+  for (int v = 0; v < nv; ++v)
+    if (!support[v]) free_.push_back(v);
+  std::vector<Eigen::Triplet<double>> p;
+  p.reserve(free_.size());
+  for (int r = 0; r < numFree(); ++r) p.emplace_back(free_[r], r, 1.0);
+  Eigen::SparseMatrix<double> P(nv, numFree());
+  P.setFromTriplets(p.begin(), p.end());
+  J_free_ = wt.dualLengthJacobian() * P;
+  lifter_ = std::make_unique<HeightLifter>(edges_, support_);
+}
+
+Eigen::VectorXd FitDeviation::scatter(const Eigen::VectorXd& w_free) const {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(support_.size()));
+  for (int r = 0; r < numFree(); ++r) w[free_[r]] = w_free[r];
+  return w;
+}
+
+Eigen::VectorXd FitDeviation::gather(const Eigen::VectorXd& w) const {
+  Eigen::VectorXd wf(numFree());
+  for (int r = 0; r < numFree(); ++r) wf[r] = w[free_[r]];
+  return wf;
+}
+
+Eigen::VectorXd FitDeviation::dualLengths(const Eigen::VectorXd& w_free) const { return l0_ + J_free_ * w_free; }
+
+double FitDeviation::evaluate(const Eigen::VectorXd& w_free, double t) {
+  if (w_free.size() != numFree()) throw Error("fit: " + std::to_string(w_free.size()) + " free weights for " +
+                                              std::to_string(numFree()) + " free vertices");
+  const Eigen::VectorXd stars = dualLengths(w_free).cwiseQuotient(lengths_);
+  lifter_->factorize(stars);
+  z_ = lifter_->solve(t * loads_, support_height_);
+  evaluated_ = true;
+  double f = 0;
+  for (int v : free_) f += areas_[v] * (z_[v] - target_[v]) * (z_[v] - target_[v]);
+  return 0.5 * f;
+}
+
+void FitDeviation::gradient(Eigen::VectorXd& g_w, double& g_t) const {
+  if (!evaluated_) throw Error("fit: the deviation's gradient needs an evaluation first");
+  const int nv = static_cast<int>(support_.size());
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(nv);
+  for (int v : free_) r[v] = areas_[v] * (z_[v] - target_[v]);
+  // lambda = L_FF^{-1} r_F (supports at 0: they add nothing to the right-hand side).
+  const Eigen::VectorXd lambda = lifter_->solve(r, Eigen::VectorXd::Zero(nv));
+  g_t = 0;
+  for (int v : free_) g_t += loads_[v] * lambda[v];
+  Eigen::VectorXd edge_term(edges_.rows());
+  for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
+    const int i = edges_(e, 0), j = edges_(e, 1);
+    edge_term[e] = (lambda[i] - lambda[j]) * (z_[i] - z_[j]) / lengths_[e];
+  }
+  g_w = -(J_free_.transpose() * edge_term);
+}
+
+}  // namespace ff

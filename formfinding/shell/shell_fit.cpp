@@ -1,0 +1,308 @@
+#include "formfinding/shell/shell_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "formfinding/base/error.h"
+#include "formfinding/base/format_number.h"
+#include "formfinding/base/stopwatch.h"
+#include "formfinding/shell/fit_deviation.h"
+#include "formfinding/shell/self_weight.h"
+#include "formfinding/shell/fit_first_step.h"
+#include "formfinding/shell/shell_equilibrium_weights.h"
+#include "formfinding/weights/tension_rule.h"
+#include "solver/ipopt_limited_memory.h"
+
+namespace ff {
+
+void FitOptions::validate() const {
+  if (max_refine_iterations < 1) throw Error("fit: max_refine_iterations must be at least 1");
+  if (!(refine_tolerance > 0)) throw Error("fit: refine_tolerance must be positive");
+  if (!(equilibrium_tolerance > 0)) throw Error("fit: equilibrium_tolerance must be positive");
+  if (!(target_tolerance > 0)) throw Error("fit: target_tolerance must be positive");
+  if (!(self_weight_tolerance > 0)) throw Error("fit: self_weight_tolerance must be positive");
+  if (max_self_weight_iterations < 1) throw Error("fit: max_self_weight_iterations must be at least 1");
+}
+
+double planDiameter(const TriMesh& plan) {
+  std::vector<Eigen::Vector2d> b;
+  for (auto v : plan.vertices())
+    if (plan.is_boundary(v)) b.emplace_back(plan.point(v)[0], plan.point(v)[1]);
+  double d2 = 0;
+  for (size_t i = 0; i < b.size(); ++i)
+    for (size_t j = i + 1; j < b.size(); ++j) d2 = std::max(d2, (b[i] - b[j]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+namespace {
+
+// One lifted candidate: free weights, t = 1/s, heights and the objective f.
+struct Candidate {
+  Eigen::VectorXd w_free;
+  double t = 1;
+  Eigen::VectorXd z;
+  double f = std::numeric_limits<double>::infinity();
+};
+
+void checkFitProblem(const FitProblem& problem) {
+  checkShellProblem(problem.shell);
+  const TriMesh& plan = problem.shell.plan;
+  const int nv = static_cast<int>(plan.n_vertices());
+  if (problem.target.size() != nv)
+    throw Error("fit: " + std::to_string(problem.target.size()) + " target heights for " + std::to_string(nv) +
+                " plan vertices");
+  for (int v = 0; v < nv; ++v)
+    if (!std::isfinite(problem.target[v]))
+      throw Error("fit: the target height of vertex " + std::to_string(v) + " is not a number; fix the target");
+  for (auto v : plan.vertices())
+    if (plan.is_boundary(v) && !problem.shell.support[v.idx()])
+      throw Error("fit: boundary vertex " + std::to_string(v.idx()) +
+                  " is not a support; free edges are not supported by fit yet: support the whole boundary");
+}
+
+// The heights the first step balances: the target at free vertices, the fixed support heights.
+Eigen::VectorXd balancedHeights(const FitProblem& problem) {
+  Eigen::VectorXd z = problem.target;
+  for (Eigen::Index v = 0; v < z.size(); ++v)
+    if (problem.shell.support[v]) z[v] = problem.shell.support_height[v];
+  return z;
+}
+
+TriMesh withHeights(const TriMesh& plan, const Eigen::VectorXd& z) {
+  TriMesh m = plan;
+  for (auto v : m.vertices()) {
+    auto p = m.point(v);
+    p[2] = z[v.idx()];
+    m.set_point(v, p);
+  }
+  return m;
+}
+
+// t of the w = 0 shell with the target's rise over the lowest support (a start and a scale for t).
+double startingT(FitDeviation& dev, const FitProblem& problem, const Eigen::VectorXd& zbar) {
+  double low = std::numeric_limits<double>::infinity();
+  for (Eigen::Index v = 0; v < zbar.size(); ++v)
+    if (problem.shell.support[v]) low = std::min(low, zbar[v]);
+  double rise = 0;
+  for (int v : dev.freeVertices()) rise = std::max(rise, zbar[v] - low);
+  if (!(rise > 0))
+    throw Error("fit: the target does not rise above the lowest support (rise " + formatNumber(rise) +
+                "); a compression shell under downward loads must");
+  const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(dev.numFree());
+  dev.evaluate(w0, 0.0);
+  const Eigen::VectorXd z_supports = dev.heights();
+  dev.evaluate(w0, 1.0);
+  const double unit_rise = (dev.heights() - z_supports).maxCoeff();
+  return unit_rise > 0 ? rise / unit_rise : 1.0;
+}
+
+Candidate lifted(FitDeviation& dev, const Eigen::VectorXd& w_free, double t) {
+  Candidate c;
+  c.w_free = w_free;
+  c.t = t;
+  c.f = dev.evaluate(w_free, t);
+  c.z = dev.heights();
+  return c;
+}
+
+// min f(w, t) / f_start over x = (w_F / ell^2, t / t_scale), the gradient by the adjoint.
+class RefineObjective : public IpoptGradientObjective {
+ public:
+  RefineObjective(FitDeviation& dev, double ell2, double t_scale, double f_scale)
+      : dev_(dev), ell2_(ell2), t_scale_(t_scale), f_scale_(f_scale) {}
+  double value(const Eigen::VectorXd& x) override {
+    if (!load(x)) return std::numeric_limits<double>::quiet_NaN();
+    return f_ / f_scale_;
+  }
+  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
+    g.setConstant(x.size(), std::numeric_limits<double>::quiet_NaN());
+    if (!load(x)) return;
+    Eigen::VectorXd gw;
+    double gt = 0;
+    dev_.gradient(gw, gt);
+    g.head(gw.size()) = gw * (ell2_ / f_scale_);
+    g[gw.size()] = gt * t_scale_ / f_scale_;
+  }
+
+ private:
+  bool load(const Eigen::VectorXd& x) {
+    if (ok_ && x.size() == x_.size() && x == x_) return true;
+    x_ = x;
+    try {
+      f_ = dev_.evaluate(x.head(x.size() - 1) * ell2_, x[x.size() - 1] * t_scale_);
+      ok_ = std::isfinite(f_);
+    } catch (const Error&) {
+      ok_ = false;  // a singular L_FF: Ipopt backs off
+    }
+    return ok_;
+  }
+  FitDeviation& dev_;
+  double ell2_, t_scale_, f_scale_;
+  Eigen::VectorXd x_;
+  double f_ = 0;
+  bool ok_ = false;
+};
+
+// Step 2 from `start`; returns the lifted last iterate (f = inf when it cannot be lifted).
+Candidate refine(FitDeviation& dev, const Candidate& start, const FitOptions& options, IpoptResult& ir) {
+  const int nf = dev.numFree();
+  const double ell = dev.planEdgeLengths().mean();
+  const double ell2 = ell * ell, t_scale = start.t;
+  RefineObjective objective(dev, ell2, t_scale, start.f);
+  // l*_e = l0_e + J_F w >= 0 on every edge with a free endpoint: rows of ell^2 J_F.
+  std::vector<int> rows;
+  const Eigen::MatrixX2i& E = dev.edges();
+  std::vector<bool> is_free(static_cast<size_t>(dev.numVertices()), false);
+  for (int v : dev.freeVertices()) is_free[v] = true;
+  std::vector<int> row_of(E.rows(), -1);
+  for (Eigen::Index e = 0; e < E.rows(); ++e)
+    if (is_free[E(e, 0)] || is_free[E(e, 1)]) {
+      row_of[e] = static_cast<int>(rows.size());
+      rows.push_back(static_cast<int>(e));
+    }
+  const Eigen::SparseMatrix<double>& J = dev.dualLengthJacobianFree();
+  std::vector<Eigen::Triplet<double>> tr;
+  for (int k = 0; k < J.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(J, k); it; ++it)
+      if (row_of[it.row()] >= 0) tr.emplace_back(row_of[it.row()], it.col(), it.value() * ell2);
+  LinearConstraints lc;
+  lc.A.resize(static_cast<Eigen::Index>(rows.size()), nf + 1);
+  lc.A.setFromTriplets(tr.begin(), tr.end());
+  lc.lower.resize(static_cast<Eigen::Index>(rows.size()));
+  lc.upper = Eigen::VectorXd::Constant(lc.lower.size(), std::numeric_limits<double>::infinity());
+  for (size_t k = 0; k < rows.size(); ++k) lc.lower[static_cast<Eigen::Index>(k)] = -dev.dualLengthsAtZero()[rows[k]];
+  Eigen::VectorXd x0(nf + 1);
+  x0.head(nf) = start.w_free / ell2;
+  x0[nf] = 1.0;
+  Eigen::VectorXd xl = Eigen::VectorXd::Constant(nf + 1, -std::numeric_limits<double>::infinity());
+  Eigen::VectorXd xu = Eigen::VectorXd::Constant(nf + 1, std::numeric_limits<double>::infinity());
+  xl[nf] = 1e-8;
+  IpoptOptions io;
+  io.tolerance = options.refine_tolerance;
+  io.dual_infeasibility = 1e-6;
+  io.max_iterations = options.max_refine_iterations;
+  ir = solveWithIpoptLimitedMemory(objective, lc, x0, xl, xu, io);
+  if (ir.x.size() != nf + 1 || !ir.x.allFinite()) return {};
+  try {
+    return lifted(dev, ir.x.head(nf) * ell2, ir.x[nf] * t_scale);
+  } catch (const Error&) {
+    return {};
+  }
+}
+
+int tensionCount(const FitDeviation& dev, const Candidate& c, const std::vector<bool>& support) {
+  return static_cast<int>(
+      findTensionEdges(dev.edges(), dev.dualLengths(c.w_free), support, dev.planEdgeLengths().mean()).edges.size());
+}
+
+void deviationFigures(const FitDeviation& dev, const Candidate& c, const Eigen::VectorXd& zbar,
+                      const std::vector<bool>& support, FitDeviationFigures& fig) {
+  const Eigen::VectorXd d = c.z - zbar;
+  const Eigen::VectorXd& a = dev.vertexAreas();
+  fig.max_abs = d.cwiseAbs().maxCoeff();
+  fig.rms = std::sqrt(a.dot(d.cwiseProduct(d)) / a.sum());
+  fig.objective = c.f;
+  fig.tension_edges = tensionCount(dev, c, support);
+}
+
+// Steps 1 and 2 for fixed loads; fills the figures of `R` that do not need the final shell.
+Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const FitOptions& options, FitResult& R) {
+  const ShellProblem& sp = problem.shell;
+  const Eigen::VectorXd zbar = balancedHeights(problem);
+  FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target);
+  const double t0 = startingT(dev, problem, problem.target);
+
+  const FitFirstStep step = fitFirstStep(withHeights(sp.plan, zbar), sp.support, loads, 1.0 / t0, options.target_tolerance);
+  R.target_self_supporting = step.target_self_supporting;
+  R.target_residual = step.target_residual;
+  R.target_tension_edges = step.exact_tension_edges;
+  const Stopwatch lift_watch;
+  const Candidate first = lifted(dev, dev.gather(step.weights), 1.0 / step.stress_scale);
+  R.first_step = {};
+  R.first_step.iterations = step.iterations;
+  R.first_step.seconds = step.seconds + lift_watch.seconds();
+  deviationFigures(dev, first, problem.target, sp.support, R.first_step);
+  R.refined = {};
+  R.refined_kept = false;
+  R.refine_status.reset();
+  R.message = step.success ? "" : std::string("first step: Ipopt ended with ") + toString(*step.status) + "; ";
+  if (!options.refine || !(first.f > 0)) return first;
+
+  const Stopwatch refine_watch;
+  IpoptResult ir;
+  const Candidate second = refine(dev, first, options, ir);
+  R.refine_status = ir.status;
+  R.refined.iterations = ir.iterations;
+  R.refined.seconds = refine_watch.seconds();
+  if (!std::isfinite(second.f)) {
+    R.message += std::string("refinement (Ipopt ") + toString(ir.status) + ") gave no liftable weights; first step kept; ";
+    return first;
+  }
+  deviationFigures(dev, second, problem.target, sp.support, R.refined);
+  if (!ir.success) R.message += std::string("refinement ended with Ipopt ") + toString(ir.status) + "; ";
+  R.refined_kept = second.f < first.f && R.refined.tension_edges <= R.first_step.tension_edges;
+  return R.refined_kept ? second : first;
+}
+
+}  // namespace
+
+FitResult fitShell(const FitProblem& problem, const FitOptions& options) {
+  options.validate();
+  checkFitProblem(problem);
+  const Stopwatch watch;
+  const ShellProblem& sp = problem.shell;
+  FitResult R;
+  R.target = problem.target;
+  R.diameter = planDiameter(sp.plan);
+  const bool self_weight = sp.self_weight.enabled();
+  double lowest_support = std::numeric_limits<double>::infinity();
+  for (size_t v = 0; v < sp.support.size(); ++v)
+    if (sp.support[v]) lowest_support = std::min(lowest_support, sp.support_height[static_cast<Eigen::Index>(v)]);
+  const Eigen::MatrixX3i F = faceMatrix(sp.plan);
+  Eigen::VectorXd loads = sp.loads, z_prev;
+  Candidate best;
+  bool settled = !self_weight;
+  const int max_outer = self_weight ? options.max_self_weight_iterations : 1;
+  for (int outer = 1; outer <= max_outer; ++outer) {
+    best = fitOnce(problem, loads, options, R);
+    if (!self_weight) break;
+    R.self_weight_iterations = outer;
+    if (z_prev.size() && heightChange(best.z, z_prev, lowest_support).settled(options.self_weight_tolerance)) {
+      settled = true;
+      break;
+    }
+    z_prev = best.z;
+    Eigen::MatrixX3d X = vertexMatrix(sp.plan);
+    X.col(2) = best.z;
+    loads = sp.loads + selfWeightLoads(X, F, sp.self_weight);
+  }
+
+  FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target);
+  const Eigen::VectorXd weights = dev.scatter(best.w_free);
+  SelfSupportingOptions so;
+  so.equilibrium_tolerance = options.equilibrium_tolerance;
+  R.shell = shellResultFromWeights(withHeights(sp.plan, best.z), sp.support, weights, loads, 1.0 / best.t, 0.0,
+                                   CompressionMethod::Ipopt, so, true);
+  R.shell.iterations = R.first_step.iterations + R.refined.iterations;
+  R.shell.self_weight_iterations = R.self_weight_iterations;
+  R.deviation = best.z - problem.target;
+  R.max_deviation = R.deviation.cwiseAbs().maxCoeff();
+  const Eigen::VectorXd& a = dev.vertexAreas();
+  R.rms_deviation = std::sqrt(a.dot(R.deviation.cwiseProduct(R.deviation)) / a.sum());
+  R.converged = R.shell.converged && settled;
+  char line[300];
+  std::snprintf(line, sizeof line, "deviation max %.3e, RMS %.3e (%.3e of the diameter), %s step kept; %s",
+                R.max_deviation, R.rms_deviation, R.rms_deviation / R.diameter, R.refined_kept ? "refined" : "first",
+                R.shell.message.c_str());
+  R.message += line;
+  if (!settled) R.message += "; the self weight did not settle in " + std::to_string(max_outer) + " iterations";
+  R.shell.message = R.message;
+  R.seconds = watch.seconds();
+  R.shell.seconds_total = R.seconds;
+  return R;
+}
+
+}  // namespace ff

@@ -1,0 +1,94 @@
+#pragma once
+// The self-supporting shell nearest to a target surface (issue 15; Vouga et al. 2012's problem,
+// solved in weighted triangulations, de Goes et al. 2014 §6.1): the unknowns are the free vertices'
+// weights w and the stress scale s (q = s star); the heights are ALWAYS the exact lift
+// Delta^w z = rho / s at free vertices, z_b = the project's support height at supports (Eq. 25),
+// never the target's. Two steps:
+//
+//   1. first step (convex): for the target heights zbar, Delta^w zbar is affine in w, so
+//        min over (w, t = 1/s) of |Delta^w zbar - t rho|^2 on the free vertices  s.t.  l*_e(w) >= 0
+//      (every edge with a free endpoint) is a convex QP: shell_equilibrium_weights.h's
+//      solveShellEquilibriumWeights with a free stress scale (the square system A w = t rho - g0
+//      exactly when its weights are compression-only for some t, else the QP by Ipopt). Then the
+//      exact lift of those weights.
+//   2. refinement: min f(w, t) = 1/2 sum_i a_i (z_i(w, t) - zbar_i)^2 (fit_deviation.h: the true
+//      deviation of the lifted shell, adjoint gradient) s.t. l*_e(w) >= 0, t > 0, by Ipopt with its
+//      limited-memory Hessian, started from step 1.
+// The result is the better of the two lifted shells by f (FitResult::refined_kept says which).
+// With self weight the loads follow the fitted shell: loads = given + self weight of the fitted
+// surface, fitted again until the heights settle (self_weight.h's heightChange).
+//
+// Deviation figures: d_i = z_i - zbar_i at every vertex; max |d|, and RMS = sqrt(sum a_i d_i^2 /
+// sum a_i) (a_i: vertexAreaShares); relative figures divide by the plan's diameter (the largest
+// distance between two plan vertices). target_self_supporting: the target itself is balanced by
+// compression-only weights (step 1's figures: equilibrium residual of the target under those
+// weights <= options.target_tolerance, no tension edge).
+//
+// Scope: supports "fixed" (heights as the project gives them). Plans with free boundary vertices
+// (free edges) are refused: ff::Error "fit: ... free edges are not supported by fit yet".
+// Units: as the solve (shell_problem.h): lengths, loads force, s force/length.
+// Failure behaviour: bad input (sizes, a target height that is not finite, no free vertex, free
+// boundary vertices, bad loads) throws ff::Error (one line). A refinement Ipopt that ends with a
+// failing status keeps the better of its last iterate and step 1 and says so in `message`; the
+// result is judged by `converged` (residual <= equilibrium_tolerance, no tension edge, self weight
+// settled), never thrown.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/shell_problem.h"
+#include "solver/ipopt_problem.h"
+
+namespace ff {
+
+struct FitProblem {
+  ShellProblem shell;       // plan, loads, supports, support heights, self weight (H, rise, method unused)
+  Eigen::VectorXd target;   // #V target heights zbar (finite)
+};
+
+struct FitOptions {
+  bool refine = true;                   // run step 2
+  int max_refine_iterations = 300;      // Ipopt iterations of step 2
+  double refine_tolerance = 1e-9;       // Ipopt "tol" of step 2 (objective scaled to 1 at its start)
+  double equilibrium_tolerance = 1e-12; // converged needs the result's equilibrium residual <= this
+  double target_tolerance = 1e-10;      // target_self_supporting: its residual under step 1's weights
+  double self_weight_tolerance = 1e-10; // heights settled: max |dz| <= tol * max |z - z_min|
+  int max_self_weight_iterations = 50;
+  void validate() const;                // throws ff::Error naming the bad option
+};
+
+// Deviation of one lifted shell from the target.
+struct FitDeviationFigures {
+  double max_abs = 0, rms = 0;          // length
+  double objective = 0;                 // f = 1/2 sum a_i d_i^2
+  int iterations = 0;                   // Ipopt iterations of the step
+  double seconds = 0;
+  int tension_edges = 0;
+};
+
+struct FitResult {
+  SelfSupportingResult shell;           // the fitted shell's figures (method "ipopt", H = 0)
+  Eigen::VectorXd target;               // #V zbar
+  Eigen::VectorXd deviation;            // #V z - zbar
+  double diameter = 0;                  // of the plan
+  double max_deviation = 0, rms_deviation = 0;  // of the result (length)
+  FitDeviationFigures first_step, refined;      // refined: all zero when not run
+  bool refined_kept = false;            // the result is step 2's
+  std::optional<IpoptStatus> refine_status;
+  bool target_self_supporting = false;
+  double target_residual = 0;           // step 1's residual of the target (equilibrium_residual measure)
+  int target_tension_edges = 0;         // tension edges of the target's exact (LU) weights
+  int self_weight_iterations = 0;       // 0 without self weight
+  bool converged = false;
+  std::string message;                  // one line: summary, or why not converged
+  double seconds = 0;
+};
+
+// The plan's diameter: the largest distance between two boundary vertices (the hull's vertices are
+// boundary vertices, so this is the largest distance between any two vertices).
+double planDiameter(const TriMesh& plan);
+
+FitResult fitShell(const FitProblem& problem, const FitOptions& options = {});
+
+}  // namespace ff

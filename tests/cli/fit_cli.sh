@@ -1,0 +1,134 @@
+#!/usr/bin/env bash
+# formfind fit (issue 15), end to end:
+#   1. a shell made by `formfind solve` (method ipopt, H auto, rise 2) is the target, as its
+#      shell.obj and as a CSV of its heights: both are recovered to 1e-8 of the diameter, exactly
+#      balanced and compression-only, and the target is reported self-supporting;
+#   2. projects/fit_dome: converged, equilibrium recomputed here from vertices.csv and edges.csv
+#      (3D, relative to the largest load) <= 1e-12, every edge with a free end in compression, the
+#      vertices.csv columns target_z and deviation agree with z, report.json's fit figures;
+#   3. refusals, exit 1 with one line on stderr and the output folder bit-for-bit untouched: no
+#      target, a target that does not cover the plan, a fold, NaN heights (mesh and CSV), an image
+#      target without min/max, a CSV with the wrong vertex count, "plan": "free".
+# Usage: bash fit_cli.sh /path/to/formfind /path/to/source
+set -uo pipefail
+FF=$(realpath "$1")
+SRC=$(realpath "$2")
+PY=/usr/bin/python3
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+ok() { echo "ok: $*"; }
+cd "$WORK"
+
+# --- 1. recovery of a solved shell ---
+cp "$SRC/projects/dome/outline.json" .
+cat > solve.json <<'JSON'
+{"plan": {"outline": "outline.json", "max_edge": 1.0}, "loads": {"uniform": 1.5}, "method": "ipopt", "rise": 2.0}
+JSON
+"$FF" solve solve.json -o solved -q > /dev/null || fail "the solve of the target did not converge"
+"$PY" - <<'PY' || fail "could not write the CSV target"
+import csv
+rows = list(csv.DictReader(open("solved/vertices.csv")))
+with open("heights.csv", "w") as f:
+    f.write("id,z\n")
+    for r in rows:
+        f.write("%s,%s\n" % (r["id"], r["z"]))
+PY
+for kind in mesh csv; do
+  if [ $kind = mesh ]; then t='{"mesh": "solved/shell.obj"}'; else t='{"csv": "heights.csv"}'; fi
+  cat > fit_$kind.json <<JSON
+{"plan": {"outline": "outline.json", "max_edge": 1.0}, "loads": {"uniform": 1.5}, "target": $t}
+JSON
+  "$FF" fit fit_$kind.json -o fit_$kind > fit_$kind.log 2>&1 || { cat fit_$kind.log; fail "fit of the solved shell ($kind) exit $?"; }
+  "$PY" - fit_$kind <<'PY' || fail "recovery ($kind)"
+import json, sys
+r = json.load(open(sys.argv[1] + "/report.json"))
+f = r["fit"]
+assert r["converged"] and f["converged"], r["message"]
+assert f["deviation"]["max_relative"] <= 1e-8, f["deviation"]
+assert f["target_self_supporting"], f
+assert r["equilibrium_residual"] <= 1e-12 and r["tension_edges"] == 0, r
+print("recovered: max deviation %.3e of the diameter" % f["deviation"]["max_relative"])
+PY
+  ok "a solved shell is recovered from a $kind target"
+done
+
+# --- 2. the bundled project ---
+"$FF" fit "$SRC/projects/fit_dome/project.json" -o dome > dome.log 2>&1 || { cat dome.log; fail "projects/fit_dome exit $?"; }
+"$PY" - dome <<'PY' || fail "projects/fit_dome's result"
+import csv, json, math, sys
+d = sys.argv[1]
+r = json.load(open(d + "/report.json"))
+f = r["fit"]
+assert r["converged"] and f["converged"], r["message"]
+assert r["tension_edges"] == 0 and r["equilibrium_residual"] <= 1e-12, r
+assert f["target"] == "mesh" and f["supports"] == "fixed" and f["plan"] == "fixed", f
+assert not f["target_self_supporting"], f
+dev = f["deviation"]
+assert 0 < dev["rms"] <= dev["max"] and abs(dev["rms_relative"] * f["diameter"] - dev["rms"]) <= 1e-15 * dev["rms"] * 10, dev
+V = list(csv.DictReader(open(d + "/vertices.csv")))
+E = list(csv.DictReader(open(d + "/edges.csv")))
+X = [(float(v["x"]), float(v["y"]), float(v["z"])) for v in V]
+worst_dev = max(abs(float(v["z"]) - float(v["target_z"]) - float(v["deviation"])) for v in V)
+assert worst_dev <= 1e-12, worst_dev
+assert max(abs(float(v["deviation"])) for v in V) == dev["max"], "max deviation"
+net = [[[], [], []] for _ in V]
+for e in E:
+    i, j, q = int(e["i"]), int(e["j"]), float(e["force_density"])
+    if V[i]["support"] == "0" or V[j]["support"] == "0":
+        assert q >= 0, e
+    for a, b in ((i, j), (j, i)):
+        for k in range(3):
+            net[a][k].append(q * (X[a][k] - X[b][k]))
+loads = [float(v["load"]) for v in V]
+worst = 0
+for v, row in enumerate(V):
+    if row["support"] == "1":
+        continue
+    g = [math.fsum(net[v][k]) for k in range(3)]
+    worst = max(worst, math.hypot(g[0], g[1], g[2] - loads[v]))
+worst /= max(loads)
+assert worst <= 1e-12, worst
+print("fit_dome: %d vertices, deviation RMS %.3e (%.3e of the diameter), max %.3e, residual %.3e, %d iterations"
+      % (len(V), dev["rms"], dev["rms_relative"], dev["max"], worst, f["iterations"]))
+PY
+ok "projects/fit_dome fits in exact compression-only equilibrium"
+
+# --- 3. refusals ---
+cp -r fit_mesh earlier
+before=$(cd earlier && sha256sum * | sha256sum)
+refuse() {  # name target-json words...
+  local name=$1 target=$2
+  shift 2
+  cat > bad_$name.json <<JSON
+{"plan": {"outline": "outline.json", "max_edge": 1.0}, "loads": {"uniform": 1.5}$target}
+JSON
+  "$FF" fit bad_$name.json -o earlier > /dev/null 2> err_$name.txt
+  local code=$?
+  [ $code -eq 1 ] || fail "$name: exit $code, expected 1"
+  [ "$(wc -l < err_$name.txt)" -eq 1 ] || fail "$name: stderr is not one line: $(cat err_$name.txt)"
+  for w in "$@"; do grep -qF -- "$w" err_$name.txt || fail "$name: '$w' not in: $(cat err_$name.txt)"; done
+  [ "$(cd earlier && sha256sum * | sha256sum)" = "$before" ] || fail "$name: the output folder changed"
+  [ -z "$(ls -A earlier | grep -v -e '^shell.obj$' -e '^vertices.csv$' -e '^edges.csv$' -e '^report.json$')" ] ||
+    fail "$name: a stray file in the output folder: $(ls -A earlier)"
+  ok "$name refused: $(cat err_$name.txt)"
+}
+printf 'v -1 -1 1\nv 1 -1 1\nv 0 1 1\nf 1 2 3\n' > small.obj
+printf 'v -9 -9 1\nv 9 -9 1\nv 0 9 1\nv -9 -9 2\nv 9 -9 2\nv 0 9 2\nf 1 2 3\nf 4 6 5\n' > fold.obj
+printf 'v -9 -9 1\nv 9 -9 nan\nv 0 9 1\nf 1 2 3\n' > nan.obj
+"$PY" -c "
+import csv
+rows = list(csv.DictReader(open('solved/vertices.csv')))
+open('nan.csv', 'w').write('id,z\n' + ''.join('%s,%s\n' % (r['id'], 'nan' if r['id'] == '5' else r['z']) for r in rows))
+open('short.csv', 'w').write('id,z\n' + ''.join('%s,%s\n' % (r['id'], r['z']) for r in rows[:-1]))
+"
+printf '\x89PNG' > h.png
+refuse no_target '' 'no "target"'
+refuse not_covering ', "target": {"mesh": "small.obj"}' 'does not cover the plan' 'vertices'
+refuse fold ', "target": {"mesh": "fold.obj"}' 'not a height field' 'plan vertex 0'
+refuse nan_mesh ', "target": {"mesh": "nan.obj"}' 'nan.obj' 'non-finite'
+refuse nan_csv ', "target": {"csv": "nan.csv"}' 'nan.csv'
+refuse image_without_range ', "target": {"image": "h.png"}' 'target.image needs "min" and "max"'
+refuse wrong_count ', "target": {"csv": "short.csv"}' 'short.csv' 'rows but the mesh has'
+refuse plan_free ', "target": {"csv": "heights.csv"}, "fit": {"plan": "free"}' 'fit.plan = "free"' 'not supported yet'
+echo "all fit CLI checks passed"

@@ -1,0 +1,179 @@
+// The fit to a target surface (shell_fit.h, fit_deviation.h): the adjoint gradient against finite
+// differences, recovery of a solved shell, hemisphere and paraboloid targets against the best solve
+// over H with the same rise, and invariance under scaling the plan and the target.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "formfinding/base/error.h"
+#include "formfinding/shell/fit_deviation.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/shell_fit.h"
+#include "support/disk_dome.h"
+#include "support/test_files.h"
+
+namespace {
+
+using ff::FitProblem;
+using ff::FitResult;
+
+Eigen::VectorXd hemisphere(const ff::TriMesh& plan, double radius) {
+  Eigen::VectorXd z(plan.n_vertices());
+  for (auto v : plan.vertices()) {
+    const auto& p = plan.point(v);
+    z[v.idx()] = std::sqrt(std::max(0.0, radius * radius - p[0] * p[0] - p[1] * p[1]));
+  }
+  return z;
+}
+
+Eigen::VectorXd paraboloid(const ff::TriMesh& plan, double radius, double rise) {
+  Eigen::VectorXd z(plan.n_vertices());
+  for (auto v : plan.vertices()) {
+    const auto& p = plan.point(v);
+    z[v.idx()] = rise * std::max(0.0, 1 - (p[0] * p[0] + p[1] * p[1]) / (radius * radius));
+  }
+  return z;
+}
+
+double rmsDeviation(const ff::TriMesh& plan, const Eigen::VectorXd& z, const Eigen::VectorXd& target) {
+  const Eigen::VectorXd a = ff::vertexAreaShares(plan);
+  const Eigen::VectorXd d = z - target;
+  return std::sqrt(a.dot(d.cwiseProduct(d)) / a.sum());
+}
+
+// The smallest RMS deviation from `target` of the ipopt solves at H = factor * auto with the
+// target's rise, over a range of factors (the best a designer steering H and the rise can do).
+double bestSolveRms(const ff::ShellProblem& base, const Eigen::VectorXd& target) {
+  double rise = 0;
+  for (Eigen::Index v = 0; v < target.size(); ++v) rise = std::max(rise, target[v]);
+  const double H_auto = ff::automaticH(base.plan, base.loads, base.support);
+  double best = INFINITY;
+  for (double factor : {0.5, 0.8, 0.9, 0.95, 1.0, 1.002, 1.005, 1.01, 1.02, 1.05}) {
+    ff::ShellProblem p = base;
+    p.method = ff::CompressionMethod::Ipopt;
+    p.H = factor * H_auto;
+    p.rise = rise;
+    try {
+      const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
+      if (r.converged) best = std::min(best, rmsDeviation(p.plan, r.heights, target));
+    } catch (const ff::Error&) {
+      // an infeasible H: not a candidate
+    }
+  }
+  return best;
+}
+
+void expectExactCompression(const FitResult& r) {
+  EXPECT_LE(r.shell.equilibrium_residual, 1e-12);
+  EXPECT_EQ(r.shell.tension_edges, 0);
+  EXPECT_TRUE(r.converged) << r.message;
+}
+
+TEST(FitDeviation, AdjointGradientMatchesFiniteDifferences) {
+  const ff::ShellProblem p = fftest::diskDome(1.5);
+  const Eigen::VectorXd target = paraboloid(p.plan, 5, 2.0);
+  ff::FitDeviation dev(p.plan, p.support, p.loads, p.support_height, target);
+  // Weights with every dual length positive: small, smooth ones around w = 0 (a Delaunay plan).
+  Eigen::VectorXd w(dev.numFree());
+  for (int r = 0; r < dev.numFree(); ++r) w[r] = 0.01 * std::sin(1.7 * r);
+  ASSERT_GT(dev.dualLengths(w).minCoeff(), 0);
+  const double t = 0.3;
+  dev.evaluate(w, t);
+  Eigen::VectorXd gw;
+  double gt = 0;
+  dev.gradient(gw, gt);
+  const double h = 1e-6;
+  for (int r : {0, dev.numFree() / 3, dev.numFree() - 1}) {
+    Eigen::VectorXd wp = w, wm = w;
+    wp[r] += h;
+    wm[r] -= h;
+    const double fd = (dev.evaluate(wp, t) - dev.evaluate(wm, t)) / (2 * h);
+    EXPECT_NEAR(gw[r], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "weight of free vertex " << r;
+  }
+  const double fdt = (dev.evaluate(w, t + h) - dev.evaluate(w, t - h)) / (2 * h);
+  EXPECT_NEAR(gt, fdt, 1e-6 * std::max(1.0, std::abs(fdt)));
+  EXPECT_GT(std::abs(gt), 1e-3);  // the check is not vacuous
+  EXPECT_GT(gw.cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(ShellFit, RecoversASolvedShell) {
+  ff::ShellProblem p = fftest::diskDome(1.0, ff::CompressionMethod::Ipopt);
+  p.H = 1.01 * ff::automaticH(p.plan, p.loads, p.support);
+  p.loads += ff::uniformVertexLoads(p.plan, 0.5);  // more load than the default
+  p.rise = 2.5;
+  const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(solved.converged) << solved.message;
+  FitProblem fp{p, solved.heights};
+  const FitResult r = ff::fitShell(fp);
+  expectExactCompression(r);
+  EXPECT_TRUE(r.target_self_supporting);
+  EXPECT_LE(r.max_deviation, 1e-8 * r.diameter);
+  std::printf("recovery: %zu vertices, max deviation %.3e (%.3e of the diameter), residual %.3e, %d+%d iterations\n",
+              p.plan.n_vertices(), r.max_deviation, r.max_deviation / r.diameter, r.shell.equilibrium_residual,
+              r.first_step.iterations, r.refined.iterations);
+}
+
+struct TargetCase {
+  const char* name;
+  Eigen::VectorXd (*make)(const ff::TriMesh&);
+};
+
+class ShellFitTarget : public testing::TestWithParam<TargetCase> {};
+
+TEST_P(ShellFitTarget, IsExactCompressionAndBeatsEverySolveOverH) {
+  const ff::ShellProblem p = fftest::diskDome(0.6);
+  const Eigen::VectorXd target = GetParam().make(p.plan);
+  const FitResult r = ff::fitShell(FitProblem{p, target});
+  expectExactCompression(r);
+  EXPECT_FALSE(r.target_self_supporting);
+  const double best_solve = bestSolveRms(p, target);
+  EXPECT_LT(r.rms_deviation, best_solve);
+  std::printf("%s: %zu vertices, first step RMS %.3e max %.3e (%d it, %.3f s, %d tension), refined RMS %.3e max "
+              "%.3e (%d it, %.3f s), kept %s; best solve RMS %.3e; residual %.3e, diameter %.3g\n",
+              GetParam().name, p.plan.n_vertices(), r.first_step.rms, r.first_step.max_abs, r.first_step.iterations,
+              r.first_step.seconds, r.first_step.tension_edges, r.refined.rms, r.refined.max_abs, r.refined.iterations,
+              r.refined.seconds, r.refined_kept ? "refined" : "first", best_solve, r.shell.equilibrium_residual,
+              r.diameter);
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, ShellFitTarget,
+                         testing::Values(TargetCase{"hemisphere", [](const ff::TriMesh& m) { return hemisphere(m, 5); }},
+                                         TargetCase{"paraboloid", [](const ff::TriMesh& m) { return paraboloid(m, 5, 3); }}),
+                         [](const testing::TestParamInfo<TargetCase>& info) { return std::string(info.param.name); });
+
+TEST(ShellFit, IsInvariantUnderScalingPlanAndTarget) {
+  const ff::ShellProblem p = fftest::diskDome(1.0);
+  const Eigen::VectorXd target = hemisphere(p.plan, 5);
+  const FitResult r1 = ff::fitShell(FitProblem{p, target});
+  const double k = 7.5;
+  ff::ShellProblem q = p;
+  for (auto v : q.plan.vertices()) q.plan.set_point(v, q.plan.point(v) * k);
+  q.loads = ff::uniformVertexLoads(q.plan, 1.0);
+  const FitResult r2 = ff::fitShell(FitProblem{q, k * target});
+  expectExactCompression(r1);
+  expectExactCompression(r2);
+  EXPECT_NEAR(r2.rms_deviation / r2.diameter, r1.rms_deviation / r1.diameter, 1e-6 * r1.rms_deviation / r1.diameter);
+  EXPECT_NEAR(r2.max_deviation / r2.diameter, r1.max_deviation / r1.diameter, 1e-6 * r1.max_deviation / r1.diameter);
+  EXPECT_NEAR(r2.diameter, k * r1.diameter, 1e-12 * r2.diameter);
+}
+
+TEST(ShellFit, RefusesBadProblems) {
+  const ff::ShellProblem p = fftest::diskDome(1.5);
+  Eigen::VectorXd target = paraboloid(p.plan, 5, 2);
+  fftest::expectError([&] { ff::fitShell(FitProblem{p, target.head(3)}); }, {"3 target heights", "plan vertices"});
+  Eigen::VectorXd nan_target = target;
+  nan_target[4] = NAN;
+  fftest::expectError([&] { ff::fitShell(FitProblem{p, nan_target}); }, {"vertex 4", "not a number"});
+  fftest::expectError([&] { ff::fitShell(FitProblem{p, -target}); }, {"does not rise above the lowest support"});
+  ff::ShellProblem free_edges = p;
+  int first_boundary = -1;
+  for (auto v : p.plan.vertices())
+    if (p.plan.is_boundary(v) && first_boundary < 0) first_boundary = v.idx();
+  free_edges.support[first_boundary] = false;
+  fftest::expectError([&] { ff::fitShell(FitProblem{free_edges, target}); },
+                      {"boundary vertex " + std::to_string(first_boundary), "not supported by fit yet"});
+}
+
+}  // namespace

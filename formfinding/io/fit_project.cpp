@@ -65,6 +65,7 @@ nlohmann::json fitReport(const FitResult& r, const Project& project) {
   j["first_step"] = stepJson(r.first_step);
   j["refined"] = stepJson(r.refined);
   j["refined_kept"] = r.refined_kept;
+  j["refine_from_zero_weights"] = r.refine_from_zero_weights;
   if (r.refine_status) j["refine_status"] = toString(*r.refine_status);
   else j["refine_status"] = nullptr;
   j["iterations"] = r.first_step.iterations + r.refined.iterations;

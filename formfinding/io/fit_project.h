@@ -9,6 +9,7 @@
 // {max, rms, max_relative, rms_relative} (relative: divided by the plan's diameter), diameter,
 // target_self_supporting, target_residual, target_tension_edges, first_step and refined
 // {max_deviation, rms_deviation, objective, iterations, seconds, tension_edges}, refined_kept,
+// refine_from_zero_weights,
 // refine_status, iterations (Ipopt iterations of both steps), self_weight_iterations, seconds}.
 //
 // Failure behaviour: ff::Error (one line) for a project without "target", "fit": {"plan": "free"}

@@ -152,7 +152,7 @@ Candidate refine(FitDeviation& dev, const Candidate& start, const FitOptions& op
   const double ell = dev.planEdgeLengths().mean();
   const double ell2 = ell * ell, t_scale = start.t;
   RefineObjective objective(dev, ell2, t_scale, start.f);
-  // l*_e = l0_e + J_F w >= 0 on every edge with a free endpoint: rows of ell^2 J_F.
+  // l*_e / ell = (l0_e + J_F w) / ell >= 0 on every edge with a free endpoint: rows of ell J_F.
   std::vector<int> rows;
   const Eigen::MatrixX2i& E = dev.edges();
   std::vector<bool> is_free(static_cast<size_t>(dev.numVertices()), false);
@@ -167,13 +167,13 @@ Candidate refine(FitDeviation& dev, const Candidate& start, const FitOptions& op
   std::vector<Eigen::Triplet<double>> tr;
   for (int k = 0; k < J.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(J, k); it; ++it)
-      if (row_of[it.row()] >= 0) tr.emplace_back(row_of[it.row()], it.col(), it.value() * ell2);
+      if (row_of[it.row()] >= 0) tr.emplace_back(row_of[it.row()], it.col(), it.value() * ell);
   LinearConstraints lc;
   lc.A.resize(static_cast<Eigen::Index>(rows.size()), nf + 1);
   lc.A.setFromTriplets(tr.begin(), tr.end());
   lc.lower.resize(static_cast<Eigen::Index>(rows.size()));
   lc.upper = Eigen::VectorXd::Constant(lc.lower.size(), std::numeric_limits<double>::infinity());
-  for (size_t k = 0; k < rows.size(); ++k) lc.lower[static_cast<Eigen::Index>(k)] = -dev.dualLengthsAtZero()[rows[k]];
+  for (size_t k = 0; k < rows.size(); ++k) lc.lower[static_cast<Eigen::Index>(k)] = -dev.dualLengthsAtZero()[rows[k]] / ell;
   Eigen::VectorXd x0(nf + 1);
   x0.head(nf) = start.w_free / ell2;
   x0[nf] = 1.0;
@@ -227,13 +227,18 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   deviationFigures(dev, first, problem.target, sp.support, R.first_step);
   R.refined = {};
   R.refined_kept = false;
+  R.refine_from_zero_weights = false;
   R.refine_status.reset();
   R.message = step.success ? "" : std::string("first step: Ipopt ended with ") + toString(*step.status) + "; ";
   if (!options.refine || !(first.f > 0)) return first;
 
+  // The refinement starts from the first step or, when that lifts farther from the target, from the
+  // w = 0 shell with the target's rise (when it is compression-only: a Delaunay plan).
   const Stopwatch refine_watch;
+  const Candidate zero = lifted(dev, Eigen::VectorXd::Zero(dev.numFree()), t0);
+  R.refine_from_zero_weights = zero.f < first.f && tensionCount(dev, zero, sp.support) == 0;
   IpoptResult ir;
-  const Candidate second = refine(dev, first, options, ir);
+  const Candidate second = refine(dev, R.refine_from_zero_weights ? zero : first, options, ir);
   R.refine_status = ir.status;
   R.refined.iterations = ir.iterations;
   R.refined.seconds = refine_watch.seconds();

@@ -13,7 +13,8 @@
 //      exact lift of those weights.
 //   2. refinement: min f(w, t) = 1/2 sum_i a_i (z_i(w, t) - zbar_i)^2 (fit_deviation.h: the true
 //      deviation of the lifted shell, adjoint gradient) s.t. l*_e(w) >= 0, t > 0, by Ipopt with its
-//      limited-memory Hessian, started from step 1.
+//      limited-memory Hessian, started from step 1, or from the w = 0 shell with the target's rise
+//      when that one is compression-only and nearer the target (f smaller).
 // The result is the better of the two lifted shells by f (FitResult::refined_kept says which).
 // With self weight the loads follow the fitted shell: loads = given + self weight of the fitted
 // surface, fitted again until the heights settle (self_weight.h's heightChange).
@@ -75,6 +76,8 @@ struct FitResult {
   double max_deviation = 0, rms_deviation = 0;  // of the result (length)
   FitDeviationFigures first_step, refined;      // refined: all zero when not run
   bool refined_kept = false;            // the result is step 2's
+  bool refine_from_zero_weights = false;  // step 2 started from the w = 0 shell with the target's rise
+                                        // (it lifted nearer the target than step 1, compression-only)
   std::optional<IpoptStatus> refine_status;
   bool target_self_supporting = false;
   double target_residual = 0;           // step 1's residual of the target (equilibrium_residual measure)

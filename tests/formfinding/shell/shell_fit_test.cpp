@@ -3,6 +3,7 @@
 // over H with the same rise, and invariance under scaling the plan and the target.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -100,8 +101,8 @@ TEST(FitDeviation, AdjointGradientMatchesFiniteDifferences) {
 
 TEST(ShellFit, RecoversASolvedShell) {
   ff::ShellProblem p = fftest::diskDome(1.0, ff::CompressionMethod::Ipopt);
-  p.H = 1.01 * ff::automaticH(p.plan, p.loads, p.support);
   p.loads += ff::uniformVertexLoads(p.plan, 0.5);  // more load than the default
+  p.H = 1.01 * ff::automaticH(p.plan, p.loads, p.support);
   p.rise = 2.5;
   const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
   ASSERT_TRUE(solved.converged) << solved.message;
@@ -113,6 +114,23 @@ TEST(ShellFit, RecoversASolvedShell) {
   std::printf("recovery: %zu vertices, max deviation %.3e (%.3e of the diameter), residual %.3e, %d+%d iterations\n",
               p.plan.n_vertices(), r.max_deviation, r.max_deviation / r.diameter, r.shell.equilibrium_residual,
               r.first_step.iterations, r.refined.iterations);
+}
+
+TEST(ShellFit, RecoversASolvedShellUnderItsSelfWeight) {
+  // The self weight follows the fitted surface: fitted again until the heights settle, it is the
+  // solve's own self weight once the shell is recovered.
+  ff::ShellProblem p = fftest::diskDome(1.0, ff::CompressionMethod::Ipopt);
+  p.self_weight = {24.0, 0.1};
+  p.rise = 2.0;
+  const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(solved.converged) << solved.message;
+  const FitResult r = ff::fitShell(FitProblem{p, solved.heights});
+  expectExactCompression(r);
+  EXPECT_GE(r.self_weight_iterations, 2);
+  EXPECT_LE(r.max_deviation, 1e-8 * r.diameter);
+  EXPECT_LE((r.shell.loads - solved.loads).cwiseAbs().maxCoeff(), 1e-8 * solved.loads.maxCoeff());
+  std::printf("self weight recovery: max deviation %.3e of the diameter, %d self-weight iterations\n",
+              r.max_deviation / r.diameter, r.self_weight_iterations);
 }
 
 struct TargetCase {
@@ -130,12 +148,12 @@ TEST_P(ShellFitTarget, IsExactCompressionAndBeatsEverySolveOverH) {
   EXPECT_FALSE(r.target_self_supporting);
   const double best_solve = bestSolveRms(p, target);
   EXPECT_LT(r.rms_deviation, best_solve);
-  std::printf("%s: %zu vertices, first step RMS %.3e max %.3e (%d it, %.3f s, %d tension), refined RMS %.3e max "
-              "%.3e (%d it, %.3f s), kept %s; best solve RMS %.3e; residual %.3e, diameter %.3g\n",
+  std::printf("%s: %zu vertices, first step RMS %.3e max %.3e (%d it, %.3f s, %d tension), refined from %s RMS %.3e "
+              "max %.3e (%d it, %.3f s), kept %s; best solve RMS %.3e; residual %.3e, diameter %.3g\n",
               GetParam().name, p.plan.n_vertices(), r.first_step.rms, r.first_step.max_abs, r.first_step.iterations,
-              r.first_step.seconds, r.first_step.tension_edges, r.refined.rms, r.refined.max_abs, r.refined.iterations,
-              r.refined.seconds, r.refined_kept ? "refined" : "first", best_solve, r.shell.equilibrium_residual,
-              r.diameter);
+              r.first_step.seconds, r.first_step.tension_edges, r.refine_from_zero_weights ? "w = 0" : "step 1",
+              r.refined.rms, r.refined.max_abs, r.refined.iterations, r.refined.seconds,
+              r.refined_kept ? "refined" : "first", best_solve, r.shell.equilibrium_residual, r.diameter);
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, ShellFitTarget,
@@ -154,9 +172,17 @@ TEST(ShellFit, IsInvariantUnderScalingPlanAndTarget) {
   const FitResult r2 = ff::fitShell(FitProblem{q, k * target});
   expectExactCompression(r1);
   expectExactCompression(r2);
-  EXPECT_NEAR(r2.rms_deviation / r2.diameter, r1.rms_deviation / r1.diameter, 1e-6 * r1.rms_deviation / r1.diameter);
-  EXPECT_NEAR(r2.max_deviation / r2.diameter, r1.max_deviation / r1.diameter, 1e-6 * r1.max_deviation / r1.diameter);
   EXPECT_NEAR(r2.diameter, k * r1.diameter, 1e-12 * r2.diameter);
+  // The convex first step is the same problem in scaled coordinates: equal to round-off and the
+  // QP's tolerance.
+  auto relative = [](const ff::FitDeviationFigures& f, double d) { return std::array<double, 2>{f.rms / d, f.max_abs / d}; };
+  const auto f1 = relative(r1.first_step, r1.diameter), f2 = relative(r2.first_step, r2.diameter);
+  for (int k2 = 0; k2 < 2; ++k2) EXPECT_NEAR(f2[k2], f1[k2], 1e-6 * f1[k2]);
+  EXPECT_EQ(r2.target_self_supporting, r1.target_self_supporting);
+  // The refinement (non-convex, limited-memory) follows round-off-different paths and stops at its
+  // tolerance or iteration limit: the same fit to 1% in the RMS deviation.
+  EXPECT_EQ(r2.refine_from_zero_weights, r1.refine_from_zero_weights);
+  EXPECT_NEAR(r2.rms_deviation / r2.diameter, r1.rms_deviation / r1.diameter, 1e-2 * r1.rms_deviation / r1.diameter);
 }
 
 TEST(ShellFit, RefusesBadProblems) {

@@ -114,7 +114,7 @@ JSON
   ok "$name refused: $(cat err_$name.txt)"
 }
 printf 'v -1 -1 1\nv 1 -1 1\nv 0 1 1\nf 1 2 3\n' > small.obj
-printf 'v -9 -9 1\nv 9 -9 1\nv 0 9 1\nv -9 -9 2\nv 9 -9 2\nv 0 9 2\nf 1 2 3\nf 4 6 5\n' > fold.obj
+printf 'v -20 -20 1\nv 20 -20 1\nv 0 20 1\nv -20 -20 2\nv 20 -20 2\nv 0 20 2\nf 1 2 3\nf 4 6 5\n' > fold.obj
 printf 'v -9 -9 1\nv 9 -9 nan\nv 0 9 1\nf 1 2 3\n' > nan.obj
 "$PY" -c "
 import csv

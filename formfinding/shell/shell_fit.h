@@ -5,12 +5,11 @@
 // Delta^w z = rho / s at free vertices, z_b = the project's support height at supports (Eq. 25),
 // never the target's. Two steps:
 //
-//   1. first step (convex): for the target heights zbar, Delta^w zbar is affine in w, so
-//        min over (w, t = 1/s) of |Delta^w zbar - t rho|^2 on the free vertices  s.t.  l*_e(w) >= 0
-//      (every edge with a free endpoint) is a convex QP: shell_equilibrium_weights.h's
-//      solveShellEquilibriumWeights with a free stress scale (the square system A w = t rho - g0
-//      exactly when its weights are compression-only for some t, else the QP by Ipopt). Then the
-//      exact lift of those weights.
+//   1. first step (convex, fit_first_step.h): for the target heights zbar, Delta^w zbar is affine
+//      in w, so the weights and s that best balance zbar, min |s Delta^w zbar - rho|^2 on the free
+//      vertices s.t. l*_e(w) >= 0 (every edge with a free endpoint), are a convex QP in (u = s w, s)
+//      (exact weights when the target itself is self-supporting). Then the exact lift of those
+//      weights.
 //   2. refinement: min f(w, t) = 1/2 sum_i a_i (z_i(w, t) - zbar_i)^2 (fit_deviation.h: the true
 //      deviation of the lifted shell, adjoint gradient) s.t. l*_e(w) >= 0, t > 0, by Ipopt with its
 //      limited-memory Hessian, started from step 1, or from the w = 0 shell with the target's rise

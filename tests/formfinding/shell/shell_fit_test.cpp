@@ -141,7 +141,7 @@ struct TargetCase {
 class ShellFitTarget : public testing::TestWithParam<TargetCase> {};
 
 TEST_P(ShellFitTarget, IsExactCompressionAndBeatsEverySolveOverH) {
-  const ff::ShellProblem p = fftest::diskDome(0.6);
+  const ff::ShellProblem p = fftest::diskDome(0.8);
   const Eigen::VectorXd target = GetParam().make(p.plan);
   const FitResult r = ff::fitShell(FitProblem{p, target});
   expectExactCompression(r);

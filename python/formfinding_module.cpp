@@ -4,6 +4,9 @@
 //   r = formfinding.solve(p, overrides={"loads": {"uniform": 2}})  -> dict of numpy arrays + "report"
 //       (project may also be a path or a project dict; base_dir resolves a dict's relative paths;
 //        output_dir writes the result folder there, for export / pack on disk)
+//   f = formfinding.fit(p, overrides=None, output_dir=None, refine=True)  the self-supporting shell
+//       nearest to the project's "target" (shell_fit.h): solve's arrays plus "target" and
+//       "deviation" (#V, z - zbar); report has the "fit" section of formfind fit's report.json
 //   k = formfinding.pack(r, {"method": "degoes", "iterations": 30})   sphere packing (packing_spec.h keys)
 //   formfinding.export("out/dome", "step", "out/dome/shell.step", thickness=0.1)
 //   t = formfinding.study("projects/study/study.json", "out/study", client=None)   study_bindings.cpp
@@ -23,13 +26,16 @@
 
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/error.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/export/export.h"
+#include "formfinding/io/fit_project.h"
 #include "formfinding/mesh/mesh.h"
 #include "formfinding/io/packing_files.h"
 #include "formfinding/io/packing_spec.h"
 #include "formfinding/io/project.h"
 #include "formfinding/io/result_folder.h"
 #include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/shell_fit.h"
 #include "formfinding/packing/sphere_packing.h"
 #include "py_json.h"
 #include "study_bindings.h"
@@ -184,6 +190,45 @@ PYBIND11_MODULE(formfinding, m) {
       "Returns numpy arrays and the report dict; a weight solver that fails (iteration limit, Ipopt status) "
       "returns its best iterate with report['converged'] False and report['failure'/'message']; raises "
       "RuntimeError on bad input (nothing written).");
+
+  m.def(
+      "fit",
+      [](const py::object& project, const py::object& overrides, const py::object& output_dir,
+         const py::object& base_dir, bool refine) {
+        const ff::Project p = resolveProject(project, overrides, base_dir);
+        std::string out;
+        if (!output_dir.is_none()) {
+          out = py::str(output_dir).cast<std::string>();
+          ff::prepareOutputFolder(out);
+        }
+        ff::FitResult r;
+        {
+          py::gil_scoped_release release;
+          const ff::FitProblem problem = ff::buildFitProblem(p);
+          ff::FitOptions options;
+          options.refine = refine;
+          r = ff::fitShell(problem, options);
+          if (!out.empty()) {
+            ff::AtomicFileSet files;
+            ff::writeFitFolder(files, out, r, p);
+            files.commit();
+          }
+        }
+        py::dict d = resultDict(r.shell);
+        d["target"] = r.target;
+        d["deviation"] = r.deviation;
+        json report = ff::solveReport(r.shell);
+        report["fit"] = ff::fitReport(r, p);  // as formfind fit's report.json
+        d["report"] = toPython(report);
+        if (!out.empty()) d["output_dir"] = out;
+        return d;
+      },
+      py::arg("project"), py::arg("overrides") = py::none(), py::arg("output_dir") = py::none(),
+      py::arg("base_dir") = py::none(), py::arg("refine") = true,
+      "The self-supporting shell nearest to the project's \"target\" (formfind fit): solve's arrays plus "
+      "target and deviation (#V); report = formfind fit's report.json (with its \"fit\" section). The heights "
+      "are the exact lift of the fitted weights, never the target's. refine=False: only the convex first "
+      "step. Raises RuntimeError on bad input or target (nothing written).");
 
   m.def(
       "pack",

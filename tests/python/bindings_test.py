@@ -84,6 +84,26 @@ formfinding.export(folder, "obj", os.path.join(out, "dome.obj"))
 V = np.array([[float(t) for t in l.split()[1:4]] for l in open(os.path.join(out, "dome.obj")) if l.startswith("v ")])
 check(np.abs(V - r["positions"]).max() < 1e-12, "exported OBJ vertices equal the positions")
 
+# Fit: the shell nearest to a target, in exact equilibrium; the target is not the result.
+fit_project = os.path.join(src, "projects", "fit_dome", "project.json")
+coarse_fit = {"plan": {"outline": "outline.json", "max_edge": 1.0}}
+f = formfinding.fit(fit_project, overrides=coarse_fit)
+rep = f["report"]
+check(rep["fit"]["converged"] and rep["equilibrium_residual"] <= 1e-12, "fit: converged, residual <= 1e-12")
+check(np.allclose(f["deviation"], f["heights"] - f["target"], rtol=0, atol=1e-12), "fit: deviation = heights - target")
+check(abs(np.abs(f["deviation"]).max() - rep["fit"]["deviation"]["max"]) <= 1e-12, "fit: max deviation as reported")
+check((f["dual_lengths"][~(f["support"][f["edges"][:, 0]] & f["support"][f["edges"][:, 1]])] >= -1e-12).all(),
+      "fit: compression-only (every dual length with a free endpoint >= 0)")
+fit_dir = os.path.join(out, "fit")
+g = formfinding.fit(fit_project, overrides=coarse_fit, output_dir=fit_dir, refine=False)
+check(os.path.exists(os.path.join(fit_dir, "report.json")) and g["output_dir"] == fit_dir, "fit(output_dir=...) writes the folder")
+check(g["report"]["fit"]["refined"]["iterations"] == 0, "fit(refine=False) runs only the first step")
+try:
+    formfinding.fit(dome, overrides=coarse)
+    check(False, "fit of a project without a target raises")
+except RuntimeError as e:
+    check("target" in str(e), f"fit without a target raises RuntimeError naming it ({e})")
+
 # Packing of the shell on itself: tangency improves, vertices stay on the shell.
 k = formfinding.pack(r, {"method": "degoes", "iterations": 5, "max_seconds": 60})
 check(k["positions"].shape == r["positions"].shape and k["radii"].shape == (nv,) and (k["radii"] > 0).all(),

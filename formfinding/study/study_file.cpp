@@ -70,6 +70,15 @@ void parseStudyHeader(const ojson& j, const std::string& base_dir, Study& s) {
       throw Error("jobs must be a positive integer (at most 4096)");
     s.jobs = j["jobs"].get<int>();
   }
+  if (j.contains("command")) {
+    const ojson& c = j["command"];
+    if (c == "solve")
+      s.command = StudyCommand::Solve;
+    else if (c == "fit")
+      s.command = StudyCommand::Fit;
+    else
+      throw Error("command must be \"solve\" or \"fit\", not " + c.dump());
+  }
 }
 
 void parseExplicitCases(const ojson& cases, CaseList& list) {
@@ -168,15 +177,18 @@ std::optional<json> getDotted(const json& object, const std::string& dotted) {
   }
 }
 
+const char* toString(StudyCommand c) { return c == StudyCommand::Fit ? "fit" : "solve"; }
+
 json plainJson(const ojson& ordered) { return json::parse(ordered.dump()); }
 
 Study parseStudy(const ojson& j, const std::string& base_dir) {
   if (!j.is_object()) throw Error("a study must be a JSON object with \"base\" and \"cases\" and/or \"sweep\"");
-  static const std::set<std::string> known = {"name", "description", "base", "overrides", "cases", "sweep", "jobs"};
+  static const std::set<std::string> known = {"name",  "description", "base", "overrides",
+                                              "cases", "sweep",       "jobs", "command"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.count(it.key()))
       throw Error("unknown key \"" + it.key() + "\" in the study; known keys: name, description, base, overrides, cases, "
-                  "sweep, jobs");
+                  "sweep, jobs, command");
   Study s;
   parseStudyHeader(j, base_dir, s);
   CaseList list(s.cases);

@@ -8,7 +8,10 @@
 //     "overrides": {project keys},                        optional, applied to every case first
 //     "cases": [{"name": "heavy", "overrides": {...}}],   explicit cases, each applied to the base alone
 //     "sweep": {"rise": [1, 2, 3], "loads.uniform": [1, 2]},   cartesian product
-//     "jobs": 4                                           optional default for --jobs
+//     "jobs": 4,                                          optional default for --jobs
+//     "command": "solve"                                  optional: "solve" (default) or "fit": each
+//                                                          case is fitted to its project's "target"
+//                                                          (formfind fit, io/fit_project.h)
 //   }
 // Overrides use project.h's applyOverrides (RFC 7386 merge patch; setting loads.uniform/image/csv
 // replaces the other load sources). A sweep key is a project key or a dotted path into nested
@@ -34,6 +37,9 @@ struct StudyCase {
   nlohmann::ordered_json parameters;  // swept key -> value (sweep cases only; object)
 };
 
+enum class StudyCommand { Solve, Fit };
+const char* toString(StudyCommand c);
+
 struct Study {
   std::string path;           // the study file (empty when parsed from memory)
   std::string name, description;
@@ -42,6 +48,7 @@ struct Study {
   std::vector<std::string> sweep_keys;  // in file order
   std::vector<StudyCase> cases;         // explicit, then sweep
   std::optional<int> jobs;
+  StudyCommand command = StudyCommand::Solve;
 };
 
 // Parses a study; relative "base" is resolved against base_dir. Throws ff::Error naming the key

@@ -15,13 +15,16 @@
 #include <thread>
 
 #include "formfinding/base/atomic_file.h"
+#include "formfinding/base/atomic_file_set.h"
 #include "formfinding/base/error.h"
 #include "formfinding/base/json_file.h"
 #include "formfinding/base/stopwatch.h"
+#include "formfinding/io/fit_project.h"
 #include "formfinding/io/project.h"
 #include "formfinding/io/result_folder.h"
 #include "formfinding/io/result_folder_reader.h"
 #include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/shell_fit.h"
 #include "formfinding/study/case_process.h"
 #include "formfinding/study/study_summary.h"
 
@@ -63,12 +66,15 @@ struct Fnv {
   }
 };
 
-std::string inputHash(const json& merged, const Project& p) {
+std::string inputHash(const json& merged, const Project& p, StudyCommand command) {
   Fnv f;
   f.add("formfind study case v1");
+  if (command == StudyCommand::Fit) f.add("fit");  // solve studies keep their hashes
   f.add(merged.dump());
   f.add(fs::absolute(p.base_dir).lexically_normal().string());
-  for (const std::string* path : {&p.plan.mesh_path, &p.plan.outline_path, &p.loads.image_path, &p.loads.csv_path}) {
+  const std::string target = command == StudyCommand::Fit ? projectTarget(p).path : std::string();
+  for (const std::string* path :
+       {&p.plan.mesh_path, &p.plan.outline_path, &p.loads.image_path, &p.loads.csv_path, &target}) {
     if (path->empty()) continue;
     f.add(*path);
     f.add(readFileBytes(*path));
@@ -162,22 +168,8 @@ bool reuseEarlierRun(CaseRun& run) {
   }
 }
 
-// Solves the case's project into its folder and fills the row from the result.
-void solveCase(CaseRun& run, const Project& project) {
-  fs::create_directories(run.dir);
-  {
-    json meta = {{"status", "running"}};
-    run.describe(meta);
-    meta["input_hash"] = nullptr;  // a half-written folder must never look complete
-    writeJsonFile(run.case_json, meta);
-  }
-  saveProject(project, (run.dir / "project.json").string());
-  run.project_written = true;
-  ShellProblem problem = buildShellProblem(project);
-  const SelfSupportingResult r = solveSelfSupporting(problem);  // Ipopt serialises itself (solver/ipopt_problem.h)
-  writeResultFolder(run.dir.string(), r);
-
-  json& row = run.out.row;
+// The row's columns of a solved (or fitted) shell.
+void fillResultRow(json& row, const SelfSupportingResult& r) {
   row["method"] = toString(r.method);
   row["H"] = number(r.H);
   row["converged"] = r.converged;
@@ -187,6 +179,47 @@ void solveCase(CaseRun& run, const Project& project) {
   row["total_load"] = number(r.total_load);
   row["total_reaction"] = number(r.total_reaction);
   row["max_axial_force"] = number(r.axial_forces.size() ? r.axial_forces.maxCoeff() : 0.0);
+}
+
+// Fits the case's project to its target (formfind fit) into its folder: the solve's row plus the
+// deviation columns.
+void fitCase(CaseRun& run, const Project& project) {
+  const FitResult r = fitShell(buildFitProblem(project));
+  AtomicFileSet files;
+  writeFitFolder(files, run.dir.string(), r, project);
+  files.commit();
+  json& row = run.out.row;
+  fillResultRow(row, r.shell);
+  row["converged"] = r.converged;
+  row["max_deviation"] = number(r.max_deviation);
+  row["rms_deviation"] = number(r.rms_deviation);
+  row["rms_deviation_relative"] = number(r.rms_deviation / r.diameter);
+  row["error"] = r.converged ? json(nullptr) : json(r.message);
+  run.out.status = r.converged ? CaseStatus::Converged : CaseStatus::NotConverged;
+  run.out.error = r.converged ? "" : r.message;
+}
+
+// Solves (or fits, StudyCommand::Fit) the case's project into its folder and fills the row.
+void solveCase(CaseRun& run, const Project& project, StudyCommand command) {
+  fs::create_directories(run.dir);
+  {
+    json meta = {{"status", "running"}};
+    run.describe(meta);
+    meta["input_hash"] = nullptr;  // a half-written folder must never look complete
+    writeJsonFile(run.case_json, meta);
+  }
+  saveProject(project, (run.dir / "project.json").string());
+  run.project_written = true;
+  if (command == StudyCommand::Fit) {
+    fitCase(run, project);
+    return;
+  }
+  ShellProblem problem = buildShellProblem(project);
+  const SelfSupportingResult r = solveSelfSupporting(problem);  // Ipopt serialises itself (solver/ipopt_problem.h)
+  writeResultFolder(run.dir.string(), r);
+
+  json& row = run.out.row;
+  fillResultRow(row, r);
   row["error"] = r.converged ? json(nullptr) : json(r.message);
   run.out.status = r.converged ? CaseStatus::Converged : CaseStatus::NotConverged;
   run.out.error = r.converged ? "" : r.message;
@@ -209,7 +242,7 @@ Project prepareCase(CaseRun& run, const Study& study) {
     throw Error(std::string("case project: ") + e.what());
   }
   row["method"] = toString(project.method);
-  run.hash = inputHash(merged, project);
+  run.hash = inputHash(merged, project, study.command);
   return project;
 }
 
@@ -218,7 +251,7 @@ Project prepareCase(CaseRun& run, const Study& study) {
 bool prepareAndSolve(CaseRun& run, const Study& study, bool resume) {
   const Project project = prepareCase(run, study);
   if (resume && reuseEarlierRun(run)) return true;
-  solveCase(run, project);
+  solveCase(run, project, study.command);
   return false;
 }
 
@@ -369,7 +402,7 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
   prepareOutputFolder((fs::path(out_dir) / "cases").string());
   if (!options.summary_dir.empty()) prepareOutputFolder(options.summary_dir);
   const Stopwatch stopwatch;
-  const std::vector<std::string> columns = summaryColumns(study.sweep_keys);
+  const std::vector<std::string> columns = summaryColumns(study.sweep_keys, study.command);
 
   std::vector<const StudyCase*> mine;
   for (const auto& c : study.cases)
@@ -399,11 +432,11 @@ StudyRunResult runStudy(const Study& study, const std::string& out_dir, const St
 }
 
 CaseOutcome runStudyCase(const Study& study, const StudyCase& c, const std::string& out_dir, bool resume) {
-  return runCase(study, c, out_dir, summaryColumns(study.sweep_keys), resume);
+  return runCase(study, c, out_dir, summaryColumns(study.sweep_keys, study.command), resume);
 }
 
 std::optional<CaseOutcome> completedStudyCase(const Study& study, const StudyCase& c, const std::string& out_dir) {
-  CaseRun run = startCaseRun(c, out_dir, summaryColumns(study.sweep_keys));
+  CaseRun run = startCaseRun(c, out_dir, summaryColumns(study.sweep_keys, study.command));
   try {
     prepareCase(run, study);
     if (reuseEarlierRun(run)) return run.out;
@@ -414,7 +447,7 @@ std::optional<CaseOutcome> completedStudyCase(const Study& study, const StudyCas
 
 CaseOutcome recordFailedStudyCase(const Study& study, const StudyCase& c, const std::string& out_dir,
                                   const std::string& error, double seconds) {
-  CaseRun run = startCaseRun(c, out_dir, summaryColumns(study.sweep_keys));
+  CaseRun run = startCaseRun(c, out_dir, summaryColumns(study.sweep_keys, study.command));
   try {
     const Project project = prepareCase(run, study);
     fs::create_directories(run.dir);
@@ -441,7 +474,7 @@ StudyRunResult finishStudy(const Study& study, const std::string& out_dir, std::
             [](const CaseOutcome& a, const CaseOutcome& b) { return a.index < b.index; });
   for (const auto& o : result.outcomes) countOutcome(o, result);
   const std::string summary_dir = options.summary_dir.empty() ? out_dir : options.summary_dir;
-  writeStudySummary(summary_dir, studyInfo(study, options), summaryColumns(study.sweep_keys),
+  writeStudySummary(summary_dir, studyInfo(study, options), summaryColumns(study.sweep_keys, study.command),
                     summaryRows(study, result.outcomes, out_dir));
   return result;
 }

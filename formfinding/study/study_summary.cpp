@@ -51,8 +51,9 @@ const std::vector<std::string>& fixedSummaryColumns() {
   return columns;
 }
 
-std::vector<std::string> summaryColumns(const std::vector<std::string>& sweep_keys) {
+std::vector<std::string> summaryColumns(const std::vector<std::string>& sweep_keys, StudyCommand command) {
   std::vector<std::string> cols = fixedSummaryColumns();
+  if (command == StudyCommand::Fit) cols.insert(cols.end(), {"max_deviation", "rms_deviation", "rms_deviation_relative"});
   for (const auto& k : sweep_keys)
     if (std::find(cols.begin(), cols.end(), k) == cols.end()) cols.push_back(k);
   return cols;

@@ -10,13 +10,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formfinding/study/study_file.h"
+
 namespace ff {
 
 // "case,method,H,rise,converged,max_height,min_dual_length,equilibrium_residual,total_load,
 // total_reaction,max_axial_force,seconds,error": every study's first columns.
 const std::vector<std::string>& fixedSummaryColumns();
-// fixedSummaryColumns() then the swept keys not already among them.
-std::vector<std::string> summaryColumns(const std::vector<std::string>& sweep_keys);
+// fixedSummaryColumns(), then for a fit study (study_file.h "command": "fit") max_deviation,
+// rms_deviation, rms_deviation_relative (lengths; relative: / the plan's diameter), then the swept
+// keys not already among them.
+std::vector<std::string> summaryColumns(const std::vector<std::string>& sweep_keys,
+                                        StudyCommand command = StudyCommand::Solve);
 
 // Writes summary.csv, summary.json and summary.svg for rows (index order) into out_dir.
 // study_info is the "study" object of summary.json ("name" titles the plot, "sweep_keys" sets

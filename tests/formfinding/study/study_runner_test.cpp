@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "formfinding/base/atomic_file.h"
+#include "formfinding/base/error.h"
 #include "formfinding/base/json_file.h"
 #include "formfinding/study/study_file.h"
 #include "support/small_study.h"
@@ -144,6 +145,52 @@ TEST(StudyRunner, FinishStudyCountsOutcomesInAnyOrderAndWritesTheSummary) {
     json x = withoutSeconds(a["cases"][k]), y = withoutSeconds(b["cases"][k]);
     EXPECT_EQ(x, y) << k;
   }
+  fs::remove_all(dir);
+}
+
+TEST(StudyRunner, AFitStudyFitsEveryCaseToItsTargetAndAddsTheDeviationColumns) {
+  const std::string dir = fftest::freshTestDir("study_fit");
+  const std::string base = std::string(FF_SOURCE_DIR) + "/projects/fit_dome/project.json";
+  const std::string file = fftest::writeTestFile(
+      dir, "fit.json",
+      json{{"base", base},
+           {"command", "fit"},
+           {"overrides", {{"plan", {{"outline", "outline.json"}, {"max_edge", 1.2}}}}},
+           {"sweep", {{"loads.uniform", {1, 3}}}}}
+          .dump());
+  const ff::Study s = ff::loadStudy(file);
+  EXPECT_EQ(s.command, ff::StudyCommand::Fit);
+  ff::StudyOptions o;
+  o.jobs = 1;
+  const ff::StudyRunResult r = ff::runStudy(s, dir + "/out", o);
+  ASSERT_EQ(r.outcomes.size(), 2u);
+  for (const auto& c : r.outcomes) {
+    ASSERT_EQ(c.status, ff::CaseStatus::Converged) << c.error;
+    EXPECT_LE(c.row["equilibrium_residual"].get<double>(), 1e-12);
+    EXPECT_GT(c.row["rms_deviation"].get<double>(), 0);
+    EXPECT_NEAR(c.row["rms_deviation_relative"].get<double>() * 10, c.row["rms_deviation"].get<double>(),
+                1e-9 * c.row["rms_deviation"].get<double>());  // the dome's plan: diameter 10 m
+    // The case folder is formfind fit's: vertices.csv ends with target_z, deviation.
+    const std::string header = fileBytes(dir + "/out/cases/" + c.name + "/vertices.csv").substr(0, 200);
+    EXPECT_NE(header.find("target_z,deviation"), std::string::npos) << header;
+  }
+  // A uniform load scales the forces, not the fitted shape (up to the refinement's tolerance:
+  // 1.8e-5 relative measured).
+  const double d0 = r.outcomes[0].row["max_deviation"].get<double>();
+  EXPECT_NEAR(d0, r.outcomes[1].row["max_deviation"].get<double>(), 1e-4 * d0);
+  for (const auto& c : r.outcomes)
+    EXPECT_NEAR(c.row["total_reaction"].get<double>(), c.row["total_load"].get<double>(),
+                1e-12 * c.row["total_load"].get<double>());
+  const std::string csv = fileBytes(dir + "/out/summary.csv");
+  EXPECT_NE(csv.find("max_deviation,rms_deviation,rms_deviation_relative,loads.uniform"), std::string::npos);
+  // A solve study of the same cases has other input hashes: a fit's results are never taken for its.
+  ff::Study solve = s;
+  solve.command = ff::StudyCommand::Solve;
+  EXPECT_TRUE(ff::completedStudyCase(s, s.cases[0], dir + "/out").has_value());
+  EXPECT_FALSE(ff::completedStudyCase(solve, solve.cases[0], dir + "/out").has_value());
+  EXPECT_THROW(ff::parseStudy(nlohmann::ordered_json{{"base", base}, {"command", "pack"}, {"cases", {{{"name", "a"}}}}},
+                              dir),
+               ff::Error);
   fs::remove_all(dir);
 }
 

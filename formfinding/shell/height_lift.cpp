@@ -4,6 +4,7 @@
 #include <Eigen/SparseLU>
 #include <string>
 
+#include "formfinding/base/compensated_sum.h"
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/laplacian.h"
 #include "solver/sparse_cholesky.h"
@@ -84,6 +85,51 @@ void HeightLifter::factorize(const Eigen::VectorXd& stars) {
   factored_ = true;
 }
 
+Eigen::VectorXd HeightLifter::solveFactored(const Eigen::VectorXd& b) const {
+  switch (factor_->kind) {
+    case Factor::Kind::Cholesky: return factor_->cholesky.solve(b);
+    case Factor::Kind::LDLT: return factor_->ldlt->solve(b);
+    case Factor::Kind::LU: return factor_->lu->solve(b);
+  }
+  return {};
+}
+
+Eigen::VectorXd HeightLifter::freeResidual(const Eigen::VectorXd& loads, const Eigen::VectorXd& z) const {
+  std::vector<CompensatedSum> sums(free_vertices_.size());
+  for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
+    const int i = edges_(e, 0), j = edges_(e, 1);
+    if (free_index_[i] >= 0) sums[free_index_[i]].addProductOfDifference(stars_[e], z[i], z[j]);
+    if (free_index_[j] >= 0) sums[free_index_[j]].addProductOfDifference(stars_[e], z[j], z[i]);
+  }
+  Eigen::VectorXd r(numFree());
+  for (int k = 0; k < numFree(); ++k) {
+    sums[k].add(-loads[free_vertices_[k]]);
+    r[k] = -sums[k].value();
+  }
+  return r;
+}
+
+void HeightLifter::refine(const Eigen::VectorXd& loads, Eigen::VectorXd& z) const {
+  if (!factored_) throw Error("height lift: refine() called before factorize()");
+  if (loads.size() != num_vertices_ || z.size() != num_vertices_)
+    throw Error("height lift: loads and heights need one entry per vertex (" + std::to_string(num_vertices_) + ")");
+  if (free_vertices_.empty()) return;
+  Eigen::VectorXd r = freeResidual(loads, z);
+  double size = r.cwiseAbs().maxCoeff();
+  for (int step = 0; step < 3 && size > 0; ++step) {
+    const Eigen::VectorXd correction = solveFactored(r);
+    if (!correction.allFinite()) return;
+    Eigen::VectorXd trial = z;
+    for (int k = 0; k < numFree(); ++k) trial[free_vertices_[k]] += correction[k];
+    const Eigen::VectorXd r_trial = freeResidual(loads, trial);
+    const double size_trial = r_trial.cwiseAbs().maxCoeff();
+    if (!(size_trial < size)) return;
+    z.swap(trial);
+    r = r_trial;
+    size = size_trial;
+  }
+}
+
 Eigen::VectorXd HeightLifter::solve(const Eigen::VectorXd& loads, const Eigen::VectorXd& support_height) const {
   if (!factored_) throw Error("height lift: solve() called before factorize()");
   if (loads.size() != num_vertices_ || support_height.size() != num_vertices_)
@@ -95,14 +141,6 @@ Eigen::VectorXd HeightLifter::solve(const Eigen::VectorXd& loads, const Eigen::V
   Eigen::VectorXd rhs(n);
   for (int r = 0; r < n; ++r) rhs[r] = loads[free_vertices_[r]];
   factor_->assembler.addFixedCoupling(stars_, support_height, rhs);
-  auto solveFactored = [&](const Eigen::VectorXd& b) -> Eigen::VectorXd {
-    switch (factor_->kind) {
-      case Factor::Kind::Cholesky: return factor_->cholesky.solve(b);
-      case Factor::Kind::LDLT: return factor_->ldlt->solve(b);
-      case Factor::Kind::LU: return factor_->lu->solve(b);
-    }
-    return {};
-  };
   Eigen::VectorXd zf = solveFactored(rhs);
   if (!zf.allFinite()) throw Error("height lift: the solve produced non-finite heights (singular system)");
   // One step of iterative refinement with the same factor: the residual of Eq. 25 drops from a
@@ -110,6 +148,7 @@ Eigen::VectorXd HeightLifter::solve(const Eigen::VectorXd& loads, const Eigen::V
   const Eigen::VectorXd correction = solveFactored(rhs - L_ * zf);
   if (correction.allFinite()) zf += correction;
   for (int r = 0; r < n; ++r) z[free_vertices_[r]] = zf[r];
+  refine(loads, z);
   return z;
 }
 

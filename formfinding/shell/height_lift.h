@@ -35,13 +35,24 @@ class HeightLifter {
   void factorize(const Eigen::VectorXd& stars);
   // #V heights: z_i solves Eq. 25 at free vertices, z_b = support_height_b at supports
   // (support_height has size #V; entries at free vertices are ignored), with one step of
-  // iterative refinement (same factor). Needs factorize().
+  // iterative refinement (same factor), then up to three more against the residual of Eq. 25 in
+  // its difference form sum_j star_ij (z_i - z_j) - rho_i evaluated in compensated arithmetic
+  // (compensated_sum.h), each kept only if it shrinks that residual's largest entry: the residual
+  // ends near the round-off of the heights themselves even where members carry 100x the load (free
+  // chains). Needs factorize().
   Eigen::VectorXd solve(const Eigen::VectorXd& loads, const Eigen::VectorXd& support_height) const;
+  // The refinement steps of solve() on given heights z (#V; supports are kept): for heights
+  // combined from several solves (the rise: z0 + t z1) against loads (#V). Needs factorize().
+  void refine(const Eigen::VectorXd& loads, Eigen::VectorXd& z) const;
   // True when the last factorisation was a Cholesky one (L_FF positive definite).
   bool positiveDefinite() const { return positive_definite_; }
 
  private:
   struct Factor;
+  Eigen::VectorXd solveFactored(const Eigen::VectorXd& b) const;  // L_FF^-1 b
+  // rho_i - sum_j star_ij (z_i - z_j) at the free vertices (#free), in compensated arithmetic.
+  Eigen::VectorXd freeResidual(const Eigen::VectorXd& loads, const Eigen::VectorXd& z) const;
+
   int num_vertices_ = 0;
   std::vector<int> free_index_, free_vertices_;
   Eigen::MatrixX2i edges_;

@@ -27,6 +27,9 @@ RiseLift liftToRise(const HeightLifter& lifter, const Eigen::VectorXd& loads, co
   if (!(t > 0)) throw Error("the rise cannot be reached with a positive stress scale");
   RiseLift out;
   out.heights = z0 + t * z1;
+  // The rounding of z0 + t z1 is a residual of eps |z| times the force densities, which free
+  // chains' members (100x the interior ones) make visible: refine against the loads in star units.
+  lifter.refine(t * loads, out.heights);
   out.stress_scale = 1 / t;
   return out;
 }

@@ -5,7 +5,9 @@
 // lift with zero loads and the support heights, and z1 the lift with the loads and zero support
 // heights. The rise is the maximum height above the lowest support; t is chosen so that
 // max_i (z0_i + t z1_i) = lowest support + rise exactly (Newton on that convex piecewise-linear
-// function of t, which ends in a few steps).
+// function of t, which ends in a few steps). The heights z0 + t z1 then get the lifter's refinement
+// (HeightLifter::refine, against the loads times t), which moves them by a few ulps: the rise holds
+// to round-off, and the equilibrium residual drops to the round-off of the heights themselves.
 // Sizes: loads and support heights #V (support heights are read at supports only). Units: rise in
 // length, s in force / length. Throws ff::Error (one line, with the fix) when the rise is below
 // the highest support, when the loads do not lift the shell, or when no positive s reaches it;

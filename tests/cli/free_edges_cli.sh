@@ -47,9 +47,9 @@ for v, row in enumerate(V):
     worst = max(worst, math.hypot(f[0], f[1], f[2] - loads[v]))
     assert float(row["reaction_x"]) == float(row["reaction_y"]) == float(row["reaction_z"]) == 0, row
 worst /= max(loads)
-# Members carry about 300 times a vertex load here: round-off in them is ~1e-14 of a member force.
-assert worst < 1e-11, worst
-assert abs(worst - r["equilibrium_residual"]) < 1e-11, (worst, r["equilibrium_residual"])
+# Members carry about 300 times a vertex load here; the standard: <= 1e-12 of the largest load.
+assert worst <= 1e-12, worst
+assert abs(worst - r["equilibrium_residual"]) < 1e-13, (worst, r["equilibrium_residual"])
 for c in r["free_edges"]:
     assert c["closed"] == closed and c["min_axial_force"] > 0, c
     assert closed or len(c["supports"]) == 2, c

@@ -4,12 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
+#include "formfinding/base/compensated_sum.h"
 #include "formfinding/io/project.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/plan/outline.h"
+#include "formfinding/shell/self_supporting.h"
 #include "formfinding/weights/free_chains.h"
 #include "support/test_files.h"
 
@@ -125,5 +130,56 @@ TEST(FreeEdgesProject, BadKeysAreOneLine) {
   fftest::expectError([&] { build({{"supports", {{"segments", {4}}}}}); }, {"supports.segments[0] = 4", "has 4 segments"});
   fftest::expectError([&] { build({{"supports", {{"boundary", "inner"}}}}); }, {"supports.boundary must be true"});
 }
+
+// The bundled free-edge projects with every method: equilibrium <= 1e-12 of the largest load at
+// every vertex that is not a support (3D and horizontal, as reported and recomputed here in
+// compensated arithmetic from the result's heights and force densities), reactions exactly 0 at
+// free vertices, total reaction = total load; ipopt and flips compression-only.
+class FreeEdgeProjectSolve : public ::testing::TestWithParam<std::tuple<std::string, ff::CompressionMethod>> {};
+
+TEST_P(FreeEdgeProjectSolve, IsInEquilibriumToOneInATrillionOfTheLargestLoad) {
+  const auto& [name, method] = GetParam();
+  ff::ShellProblem problem = ff::buildShellProblem(ff::loadProject(std::string(FF_SOURCE_DIR) + "/projects/" + name + "/project.json"));
+  problem.method = method;
+  const ff::SelfSupportingResult r = ff::solveSelfSupporting(problem);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_FALSE(r.free_edges.empty());
+  EXPECT_LE(r.equilibrium_residual, 1e-12);
+  EXPECT_LE(r.horizontal_residual, 1e-12);
+  const int nv = static_cast<int>(r.support.size());
+  std::vector<std::array<ff::CompensatedSum, 3>> net(nv);
+  for (Eigen::Index e = 0; e < r.edges.rows(); ++e) {
+    const int i = r.edges(e, 0), j = r.edges(e, 1);
+    for (int k = 0; k < 3; ++k) {
+      const double xi = k < 2 ? r.shell.point(ff::TriMesh::VertexHandle(i))[k] : r.heights[i];
+      const double xj = k < 2 ? r.shell.point(ff::TriMesh::VertexHandle(j))[k] : r.heights[j];
+      net[i][k].addProductOfDifference(r.force_densities[e], xi, xj);
+      net[j][k].addProductOfDifference(r.force_densities[e], xj, xi);
+    }
+  }
+  double max_load = 0, worst = 0;
+  for (int v = 0; v < nv; ++v)
+    if (!r.support[v]) max_load = std::max(max_load, r.loads[v]);
+  for (int v = 0; v < nv; ++v) {
+    if (r.support[v]) continue;
+    net[v][2].add(-r.loads[v]);
+    worst = std::max(worst, std::hypot(net[v][0].value(), net[v][1].value(), net[v][2].value()));
+    EXPECT_EQ(r.reactions.row(v).cwiseAbs().maxCoeff(), 0.0) << v;
+  }
+  EXPECT_LE(worst / max_load, 1e-12);
+  EXPECT_NEAR(r.total_reaction, r.total_load, 1e-12 * r.total_load);
+  if (method != ff::CompressionMethod::Newton) EXPECT_EQ(r.tension_edges, 0);
+  std::printf("%s %s: residual %.2e (horizontal %.2e, recomputed %.2e), %d tension edges\n", name.c_str(),
+              ff::toString(method), r.equilibrium_residual, r.horizontal_residual, worst / max_load, r.tension_edges);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Projects, FreeEdgeProjectSolve,
+    ::testing::Combine(::testing::Values("cross_vault", "oculus", "arcade"),
+                       ::testing::Values(ff::CompressionMethod::Newton, ff::CompressionMethod::Ipopt,
+                                         ff::CompressionMethod::Flips)),
+    [](const auto& info) {
+      return std::get<0>(info.param) + "_" + ff::toString(std::get<1>(info.param));
+    });
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "formfinding/base/compensated_sum.h"
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "support/fixtures.h"
@@ -103,6 +104,57 @@ TEST(HeightLift, FreeComponentWithoutSupportIsSingular) {
     if (wt.edges()(e, 0) == 0 || wt.edges()(e, 1) == 0) stars[e] = 0;
   ff::HeightLifter lifter(wt.edges(), boundaryFlags(wt));
   EXPECT_THROW(lifter.factorize(stars), ff::Error);
+}
+
+// Members carrying ~100x the load (free chains): the plain solve leaves a residual of eps times the
+// member forces; the compensated refinement brings every free vertex's residual to the round-off
+// of its own height, sum_j |star_ij| ulp(z_i), and refine() on rounded heights does the same.
+TEST(HeightLift, HeavyMembersLeaveOnlyTheRoundOffOfTheHeights) {
+  const ff::WeightedTriangulation wt(fftest::delaunayDisk(12));
+  Eigen::VectorXd stars = wt.stars(Eigen::VectorXd::Zero(wt.numVertices()));
+  for (int e = 0; e < wt.numEdges(); e += 3) stars[e] *= 150;
+  const auto support = boundaryFlags(wt);
+  const int nv = wt.numVertices();
+  const Eigen::VectorXd rho = Eigen::VectorXd::Constant(nv, 1e-3);
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(nv);
+  for (int v = 0; v < nv; ++v)
+    if (support[v]) h[v] = 0.4 + 0.1 * wt.positions()(v, 0);
+  ff::HeightLifter lifter(wt.edges(), support);
+  lifter.factorize(stars);
+  auto worstOverRoundOff = [&](const Eigen::VectorXd& z, const Eigen::VectorXd& loads) {
+    Eigen::VectorXd weight = Eigen::VectorXd::Zero(nv);
+    std::vector<ff::CompensatedSum> net(nv);
+    for (int e = 0; e < wt.numEdges(); ++e) {
+      const int i = wt.edges()(e, 0), j = wt.edges()(e, 1);
+      net[i].addProductOfDifference(stars[e], z[i], z[j]);
+      net[j].addProductOfDifference(stars[e], z[j], z[i]);
+      weight[i] += std::abs(stars[e]);
+      weight[j] += std::abs(stars[e]);
+    }
+    double worst = 0;
+    for (int v = 0; v < nv; ++v)
+      if (!support[v]) {
+        net[v].add(-loads[v]);
+        worst = std::max(worst, std::abs(net[v].value()) / (weight[v] * (std::nextafter(std::abs(z[v]), 1e300) - std::abs(z[v]))));
+      }
+    return worst;
+  };
+  const Eigen::VectorXd z = lifter.solve(rho, h);
+  EXPECT_LT(worstOverRoundOff(z, rho), 2.0);
+  // Heights combined as the rise does (z / s) and off by ~50 ulps, refined against the loads / s.
+  const double t = 1.0 / 3.7;
+  const Eigen::VectorXd rho_t = t * rho;
+  Eigen::VectorXd zt = t * z;
+  const Eigen::VectorXd zt_before = zt;
+  for (int v = 0; v < nv; ++v)
+    if (!support[v]) zt[v] *= 1 + 1e-14 * std::sin(v);
+  EXPECT_GT(worstOverRoundOff(zt, rho_t), 10.0);
+  lifter.refine(rho_t, zt);
+  std::printf("heavy members: residual / round-off of the heights %.2f after the solve, %.2f after refine\n",
+              worstOverRoundOff(z, rho), worstOverRoundOff(zt, rho_t));
+  EXPECT_LT(worstOverRoundOff(zt, rho_t), 2.0);
+  for (int v = 0; v < nv; ++v)
+    if (support[v]) EXPECT_EQ(zt[v], zt_before[v]);
 }
 
 }  // namespace

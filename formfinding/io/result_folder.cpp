@@ -48,6 +48,7 @@ nlohmann::json solveReport(const SelfSupportingResult& r) {
                         {"dual_point", {f.dual_point.x(), f.dual_point.y()}},
                         {"min_axial_force", f.min_axial_force}, {"max_axial_force", f.max_axial_force}};
     if (!f.closed) c["supports"] = {f.vertices.front(), f.vertices.back()};
+    if (f.sag) c["sag"] = *f.sag;
     free_edges.push_back(std::move(c));
   }
   j["free_edges"] = std::move(free_edges);

@@ -11,7 +11,8 @@
 //                     self_weight_iterations, flip_rounds, vertices, faces, edges,
 //                     horizontal_residual, free_edges: one object per free chain (self_supporting.h's
 //                     FreeEdgeFigures: vertices (count), closed, supports [first, last] when open,
-//                     dual_point [x, y], min_axial_force, max_axial_force); [] when every boundary
+//                     dual_point [x, y], min_axial_force, max_axial_force, sag between two
+//                     distinct supports: > 0 inward, a fraction of the chord); [] when every boundary
 //                     vertex is a support.
 // A result with converged = false (a weight solver's best iterate) is written the same way.
 // Numbers are written with %.17g (round-trip exact). The four files are written all or nothing

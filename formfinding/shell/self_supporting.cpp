@@ -58,7 +58,26 @@ double automaticH(const TriMesh& plan, const Eigen::VectorXd& loads, const std::
 
 namespace {
 
-// The free edges' figures: each chain's dual point and the range of its edges' axial forces.
+// FreeEdgeFigures::sag of an open chain between two distinct supports. The plan lies on the right
+// of the chain's boundary order.
+std::optional<double> chainSag(const TriMesh& plan, const FreeChain& chain) {
+  if (chain.closed || chain.vertices.front() == chain.vertices.back()) return std::nullopt;
+  auto xy = [&](int v) {
+    const auto& p = plan.point(TriMesh::VertexHandle(v));
+    return Eigen::Vector2d(p[0], p[1]);
+  };
+  const Eigen::Vector2d a = xy(chain.vertices.front()), chord = xy(chain.vertices.back()) - a;
+  const double length = chord.norm();
+  const Eigen::Vector2d inward = Eigen::Vector2d(chord.y(), -chord.x()) / length;
+  double sag = 0;
+  for (int v : chain.vertices) {
+    const double d = (xy(v) - a).dot(inward);
+    if (std::abs(d) > std::abs(sag)) sag = d;
+  }
+  return sag / length;
+}
+
+// The free edges' figures: each chain's dual point, sag and the range of its edges' axial forces.
 std::vector<FreeEdgeFigures> freeEdgeFigures(const TriMesh& plan, const ChainClosure& closure,
                                              const Eigen::VectorXd& weights, const Eigen::VectorXd& axial_forces) {
   const Eigen::VectorXd u = closure.space.coordinates(weights);
@@ -69,6 +88,7 @@ std::vector<FreeEdgeFigures> freeEdgeFigures(const TriMesh& plan, const ChainClo
     f.vertices = chain.vertices;
     f.closed = chain.closed;
     f.dual_point = closure.dualPoint(static_cast<int>(c), u);
+    f.sag = chainSag(plan, chain);
     f.min_axial_force = std::numeric_limits<double>::infinity();
     f.max_axial_force = -f.min_axial_force;
     const size_t n = chain.vertices.size(), sides = chain.closed ? n : n - 1;
@@ -306,7 +326,8 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   const Stopwatch total_watch;
   options.validate();
   checkShellProblem(problem);
-  const ChainClosure closure = closeFreeChains(problem.plan, problem.support);  // ChainError: cannot close
+  // ChainError: a chain that cannot be closed (plain Newton closes an outward one, with tension).
+  const ChainClosure closure = closeFreeChains(problem.plan, problem.support, problem.method == CompressionMethod::Newton);
   // The project's "max_iterations" (0: not given) overrides both weight solvers' limits.
   WeightOptions weight_options;
   weight_options.capacity = options.capacity;

@@ -17,8 +17,9 @@
 // vertical equilibrium with no reaction: the weights stay in the chains' closure space, the stars
 // of the chain edges get the closure's dual length (closure_lengths), and C is minimised there
 // (weight_step.h; every method: ipopt keeps every closed dual length >= 0, flips never flip a chain
-// edge). A chain that is straight, bulges outward or crosses itself cannot be closed:
-// ff::ChainError (an ff::Error) names it and the fix.
+// edge). A chain that is straight or crosses itself cannot be closed: ff::ChainError (an ff::Error)
+// names it and the fix; so is one that bulges outward for ipopt and flips, while newton closes it
+// with its edges in tension (counted in tension_edges, the free edge's sag < 0).
 //
 // Results: exact equilibrium at free vertices, sum_j q_ij (z_i - z_j) = rho_i. Reactions are the
 // forces the supports exert on the shell, R_b = rho_b e_z - sum_j q_bj (X_b - X_j) (3D), so
@@ -73,6 +74,10 @@ struct FreeEdgeFigures {
   bool closed = false;             // an opening without support
   Eigen::Vector2d dual_point = Eigen::Vector2d::Zero();  // p_c in the force diagram (plan coordinates)
   double min_axial_force = 0, max_axial_force = 0;        // over the chain's edges (> 0: compression)
+  // Between two distinct supports: the chain's largest distance in plan from the chord between
+  // them, over the chord length (as "free_edges": {"sag": s}), > 0 inward (towards the plan),
+  // < 0 for a chain that bulges outward. Empty for a closed chain or a loop with one support.
+  std::optional<double> sag;
 };
 
 struct SelfSupportingResult {

@@ -233,13 +233,13 @@ Eigen::VectorXd ChainClosure::consistentWeights(const TriMesh& plan, const Eigen
   return out;
 }
 
-ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support) {
+ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support, bool close_outward) {
   ChainClosure out;
   out.chains = findFreeChains(plan, support);
   const int nv = static_cast<int>(plan.n_vertices()), ne = static_cast<int>(plan.n_edges());
   for (size_t c = 0; c < out.chains.size(); ++c) {
     const ChainShape shape = chainShape(plan, out.chains[c]);
-    if (shape != ChainShape::Inward)
+    if (shape != ChainShape::Inward && !(close_outward && shape == ChainShape::Outward))
       throw ChainError(describeChainProblem(plan, out.chains[c], shape), shape, static_cast<int>(c));
   }
   std::vector<bool> in_chain(nv, false);

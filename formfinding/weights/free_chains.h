@@ -97,8 +97,10 @@ struct ChainClosure {
 };
 
 // Closes every free chain of the plan. A plan without free boundary vertices gives no chain,
-// a zero ghost term and WeightSpace::allBut(support). Throws ChainError for a straight, outward or
-// crossing chain (the first one found), ff::Error for bad arguments.
-ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support);
+// a zero ghost term and WeightSpace::allBut(support). Throws ChainError for a straight or crossing
+// chain, and for an outward one unless close_outward (the first one found); ff::Error for bad
+// arguments. An outward chain's closure is the same affine term: its dual point lies on the plan's
+// side, so the chain's edges get negative closed dual lengths (tension members, plain Newton only).
+ChainClosure closeFreeChains(const TriMesh& plan, const std::vector<bool>& support, bool close_outward = false);
 
 }  // namespace ff

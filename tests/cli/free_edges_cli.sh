@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # formfind solve with free edges (issue 14), end to end on the bundled projects:
 #   1. projects/cross_vault (a square on its four corners, free edges arched by 0.1): converged,
-#      4 free chains in report.json, every free vertex in equilibrium (recomputed here from
+#      4 free chains in report.json (each with its sag), every free vertex in equilibrium (recomputed here from
 #      edges.csv and vertices.csv, 3D, relative to the largest load), no reaction at a free vertex,
 #      every free edge in compression, the rise met;
 #   2. projects/oculus: one closed chain around the opening, in compression; projects/arcade (method
@@ -53,6 +53,9 @@ assert abs(worst - r["equilibrium_residual"]) < 1e-13, (worst, r["equilibrium_re
 for c in r["free_edges"]:
     assert c["closed"] == closed and c["min_axial_force"] > 0, c
     assert closed or len(c["supports"]) == 2, c
+    # The arched chains' sag as built ("free_edges": {"sag": 0.1}), to the mesh's discretisation.
+    assert ("sag" in c) == (not closed), c
+    assert closed or abs(c["sag"] - 0.1) < 1e-3, c
 if rise != "-":
     assert abs(r["max_height"] - float(rise)) < 1e-9, r["max_height"]
 if compression:

@@ -3,6 +3,8 @@
 // power distance from its dual point, and the chains that cannot close refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -52,6 +54,8 @@ void expectClosedEquilibrium(const ff::ShellProblem& p, const ff::SelfSupporting
       }
     }
     EXPECT_GT(f.min_axial_force, 0) << "a free edge arch is in compression";
+    EXPECT_EQ(f.sag.has_value(), !f.closed && f.vertices.front() != f.vertices.back());
+    if (f.sag) EXPECT_GT(*f.sag, 0) << "an inward arch";
     EXPECT_GE(f.max_axial_force, f.min_axial_force);
   }
 }
@@ -90,12 +94,11 @@ TEST(FreeEdgesSolve, AnOculusIsOneClosedChainInCompression) {
   EXPECT_LT(r.free_edges[0].dual_point.norm(), 0.02);
 }
 
-TEST(FreeEdgesSolve, StraightAndOutwardChainsAreRefusedInOneLineForEveryMethod) {
+TEST(FreeEdgesSolve, StraightChainsAreRefusedForEveryMethodAndOutwardOnesForIpoptAndFlips) {
   const ff::TriMesh straight = fftest::archedSquare(10, 0, 0.8);
   fftest::expectError([&] { ff::solveSelfSupporting(problemOn(straight, corners(straight, 10))); },
                       {"is straight in plan", "\"free_edges\": {\"sag\": 0.1}"});
   const ff::TriMesh outward = fftest::archedSquare(10, -0.1, 0.8);
-  fftest::expectError([&] { ff::solveSelfSupporting(problemOn(outward, corners(outward, 10))); }, {"bulges outward"});
   for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
     ff::ShellProblem p = problemOn(outward, corners(outward, 10));
     p.method = method;
@@ -104,6 +107,35 @@ TEST(FreeEdgesSolve, StraightAndOutwardChainsAreRefusedInOneLineForEveryMethod) 
     p.method = method;
     fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"is straight in plan", "between supports"});
   }
+}
+
+// Plain Newton closes a chain that bulges outward: the same exact equilibrium with no reaction at
+// its free vertices, every edge of the chain in tension (negative closed dual length, counted among
+// the tension edges), its sag reported < 0.
+TEST(FreeEdgesSolve, NewtonClosesAnOutwardChainWithItsEdgesInTension) {
+  const ff::TriMesh plan = fftest::archedSquare(10, -0.1, 0.8);
+  const ff::ShellProblem p = problemOn(plan, corners(plan, 10));
+  const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LE(r.equilibrium_residual, 1e-12);
+  EXPECT_LE(r.horizontal_residual, 1e-12);
+  EXPECT_NEAR(r.total_reaction, r.total_load, 1e-10 * r.total_load);
+  ASSERT_EQ(r.free_edges.size(), 4u);
+  int chain_edges = 0;
+  for (const ff::FreeEdgeFigures& f : r.free_edges) {
+    ASSERT_TRUE(f.sag.has_value());
+    EXPECT_NEAR(*f.sag, -0.1, 1e-3);
+    EXPECT_LT(f.max_axial_force, 0) << "an outward free edge is in tension";
+    for (size_t k = 0; k + 1 < f.vertices.size(); ++k) {
+      if (k > 0) EXPECT_EQ(r.reactions.row(f.vertices[k]).norm(), 0.0);
+      const std::array<int, 2> edge = {std::min(f.vertices[k], f.vertices[k + 1]), std::max(f.vertices[k], f.vertices[k + 1])};
+      EXPECT_NE(std::find(r.negative_edges.begin(), r.negative_edges.end(), edge), r.negative_edges.end());
+      ++chain_edges;
+    }
+  }
+  EXPECT_GE(r.tension_edges, chain_edges);
+  std::printf("outward chains, newton: %d tension edges (%d on the chains), residual %.2e\n", r.tension_edges,
+              chain_edges, r.equilibrium_residual);
 }
 
 // Ipopt and flips deliver compression-only shells with the chains closed: every closed dual length

@@ -225,8 +225,8 @@ TEST(SelfSupporting, SelfWeightSettlesAndAddsTheLiftedArea) {
   EXPECT_NEAR(r.max_height, 0.5, 1e-12);
 }
 
-TEST(SelfSupporting, AFreeVertexOnAConvexRimIsRefusedAsAnOutwardChain) {
-  ff::ShellProblem p = uniformProblem(fftest::delaunayDisk(4), 1.0, ff::CompressionMethod::Newton);
+TEST(SelfSupporting, AFreeVertexOnAConvexRimIsRefusedAsAnOutwardChainByIpopt) {
+  ff::ShellProblem p = uniformProblem(fftest::delaunayDisk(4), 1.0, ff::CompressionMethod::Ipopt);
   for (int v = 0; v < p.loads.size(); ++v)
     if (p.support[v]) {
       p.support[v] = false;

@@ -295,10 +295,10 @@ ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const Self
                                          const RoundProgress& progress) {
   options.validate();
   if (!loads_on_plan) throw Error("packAndReequilibrate: no load function given (loads must be recomputed on the packed plan)");
-  if (!initial.free_edges.empty())
-    throw Error("re-equilibrating a packed shell with free edges is not supported yet (" +
-                std::to_string(initial.free_edges.size()) + " free chain(s)): pack it once without \"reequilibrate\", "
-                "or support every boundary vertex");
+  if (!initial.free_edges.empty() && options.method == ReequilibrateMethod::EquilibriumWeights)
+    throw Error("re-equilibration method equilibrium-weights does not close free chains (" +
+                std::to_string(initial.free_edges.size()) + " free chain(s)): use method capacity (the default), "
+                "which re-solves them on the packed plan, or support every boundary vertex");
   const Stopwatch watch;
   ReequilibrateResult out;
   out.shell = initial;

@@ -116,7 +116,9 @@ struct ReequilibrateResult {
 using RoundProgress = std::function<void(const ReequilibrateRound&)>;
 
 // `initial`: the solved shell of `problem` (solveSelfSupporting(problem, options.solve)).
-// Throws ff::Error for a shell with free edges (initial.free_edges not empty): not supported yet.
+// Free edges: method capacity re-solves them like the first solve (the packing slides their vertices
+// along the shell's boundary, so each chain keeps its arc and its closure); method
+// equilibrium-weights throws ff::Error for a shell with free edges (initial.free_edges not empty).
 ReequilibrateResult packAndReequilibrate(const ShellProblem& problem, const SelfSupportingResult& initial,
                                          const LoadsOnPlan& loads_on_plan, const ReequilibrateOptions& options,
                                          const RoundProgress& progress = {});

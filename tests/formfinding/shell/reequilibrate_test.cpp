@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "formfinding/base/error.h"
 #include "formfinding/shell/load_map.h"
@@ -15,6 +17,7 @@
 #include "formfinding/shell/supports.h"
 #include "formfinding/packing/tangency.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "support/arched_plans.h"
 #include "support/disk_dome.h"
 
 namespace {
@@ -352,6 +355,59 @@ TEST(PackingSpec, ParsesAndRejectsBadKeys) {
   EXPECT_NE(message(R"({"reequilibrate": "yes"})").find("packing.reequilibrate"), std::string::npos);
   EXPECT_NE(message(R"({"rounds": -2})").find("packing.rounds"), std::string::npos);
   EXPECT_NE(message(R"([1, 2])").find("packing"), std::string::npos);
+}
+
+// A packed vault on its four corners with free edges (issue 14): method capacity re-solves the
+// packed plan with its chains closed again, every re-solved shell in equilibrium to 1e-12 of the
+// largest load with no reaction at a free vertex; method equilibrium-weights refuses in one line.
+TEST(PackAndReequilibrate, FreeEdgesAreClosedAgainOnThePackedPlan) {
+  ff::ShellProblem p;
+  p.plan = fftest::archedSquare(10, 0.1, 0.8);
+  const int nv = static_cast<int>(p.plan.n_vertices());
+  p.support.assign(nv, false);
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, {10.0, 0.0}, {10.0, 10.0}, {0.0, 10.0}}) p.support[ff::nearestVertex(p.plan, x, y)] = true;
+  p.support_height = Eigen::VectorXd::Zero(nv);
+  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
+  p.rise = 3.0;
+  const ff::SelfSupportingResult initial = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(initial.converged) << initial.message;
+  ASSERT_EQ(initial.free_edges.size(), 4u);
+  const auto loads = [](const ff::TriMesh& plan) { return ff::uniformVertexLoads(plan, 1.0); };
+  ff::ReequilibrateOptions o;
+  o.rounds = 3;
+  const ff::ReequilibrateResult r = ff::packAndReequilibrate(p, initial, loads, o);
+  ASSERT_FALSE(r.rounds.empty());
+  for (const ff::ReequilibrateRound& round : r.rounds) {
+    EXPECT_TRUE(round.solved && round.solve_converged) << round.round;
+    EXPECT_LE(round.equilibrium_residual, 1e-12) << round.round;
+    EXPECT_NEAR(round.max_height, 3.0, 1e-12) << round.round;
+  }
+  EXPECT_LT(r.tangency_max, 0.1 * r.initial_tangency_max);
+  EXPECT_EQ(r.folded_faces, 0);
+  const ff::SelfSupportingResult& s = r.shell;
+  EXPECT_TRUE(s.converged) << s.message;
+  ASSERT_EQ(s.free_edges.size(), 4u);
+  EXPECT_LE(s.equilibrium_residual, 1e-12);
+  EXPECT_LE(s.horizontal_residual, 1e-12);
+  EXPECT_NEAR(s.total_reaction, s.total_load, 1e-12 * s.total_load);
+  EXPECT_EQ(s.support, p.support);
+  for (int v = 0; v < nv; ++v)
+    if (!s.support[v]) EXPECT_EQ(s.reactions.row(v).cwiseAbs().maxCoeff(), 0.0) << v;
+  for (const ff::FreeEdgeFigures& f : s.free_edges) {
+    EXPECT_GT(f.min_axial_force, 0) << "the packed free edge is still an arch in compression";
+    ASSERT_TRUE(f.sag.has_value());
+    EXPECT_NEAR(*f.sag, 0.1, 2e-3);
+  }
+  std::printf("packed free-edge vault: %zu rounds, tangency %.3e -> %.3e, residual %.2e\n", r.rounds.size(),
+              r.initial_tangency_max, r.tangency_max, s.equilibrium_residual);
+  o.method = ff::ReequilibrateMethod::EquilibriumWeights;
+  try {
+    ff::packAndReequilibrate(p, initial, loads, o);
+    FAIL() << "equilibrium-weights accepted free chains";
+  } catch (const ff::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not close free chains (4 free chain(s)): use method capacity"),
+              std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -214,6 +214,22 @@ json caseProjectJson(const Study& study, const StudyCase& c) {
   if (!merged.is_object()) throw Error(study.base_path + " is not a project (a JSON object)");
   applyOverrides(merged, plainJson(study.common_overrides));
   applyOverrides(merged, plainJson(c.overrides));
+  // A swept value is the whole value at its key: an object is not merged into the base's (sweeping
+  // "supports" over {"corners": true} and {"segments": [0, 2]} gives exactly those two).
+  for (auto it = c.parameters.begin(); it != c.parameters.end(); ++it) {
+    if (it.value().is_null()) continue;  // the merge patch removed the key
+    std::string pointer;
+    for (size_t start = 0;;) {
+      const size_t dot = it.key().find('.', start);
+      std::string part = it.key().substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      for (size_t k = 0; (k = part.find_first_of("~/", k)) != std::string::npos; k += 2)
+        part.replace(k, 1, part[k] == '~' ? "~0" : "~1");
+      pointer += "/" + part;
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    merged[json::json_pointer(pointer)] = plainJson(it.value());
+  }
   return merged;
 }
 

@@ -16,7 +16,10 @@
 // Overrides use project.h's applyOverrides (RFC 7386 merge patch; setting loads.uniform/image/csv
 // replaces the other load sources). A sweep key is a project key or a dotted path into nested
 // objects: "loads.uniform": 2 is the override {"loads": {"uniform": 2}}. Relative paths inside
-// overrides are resolved against the BASE PROJECT's folder (they are merged into its JSON).
+// overrides are resolved against the BASE PROJECT's folder (they are merged into its JSON). A swept
+// value replaces the whole value at its key (an object is not merged into the base's), so
+// "supports": [{"corners": true}, {"segments": [0, 2]}] sweeps two support sets and
+// "free_edges.sag": [0.08, 0.15] two sags.
 // Cases: the explicit ones in file order, then the sweep's in odometer order (first key slowest,
 // last fastest), indexed 0..n-1. A sweep case is named "key-value_key-value" (e.g.
 // "rise-1.5_loads.uniform-2"), every character outside [A-Za-z0-9.+-] replaced by '-'. Case

@@ -370,4 +370,33 @@ TEST(Study, PlotIsWellFormedForCategoricalAndUnsweptStudies) {
   EXPECT_NE(empty.find("no values"), std::string::npos);
 }
 
+// The free-edge keys sweep (issue 14): a swept "supports" value is the case's whole support set
+// (not merged into the base's {"corners": true}), "free_edges.sag" a dotted key; every case solves
+// with its own chains, sags and no reaction at a free vertex.
+TEST(Study, SweepsSupportSetsAndFreeEdgeSags) {
+  const ff::Study s = ff::parseStudy(ojson::parse(R"({"base": "../cross_vault/project.json",
+      "overrides": {"plan": {"max_edge": 0.8}},
+      "sweep": {"supports": [{"corners": true}, {"segments": [0, 2]}], "free_edges.sag": [0.08, 0.15]}})"),
+                                     kSource + "/projects/study");
+  ASSERT_EQ(s.cases.size(), 4u);
+  for (const ff::StudyCase& c : s.cases) {
+    const json j = ff::caseProjectJson(s, c);
+    EXPECT_EQ(j["supports"], ff::plainJson(c.parameters["supports"])) << c.name;
+    EXPECT_EQ(j["free_edges"]["sag"], c.parameters["free_edges.sag"].get<double>()) << c.name;
+    EXPECT_EQ(j["plan"]["outline"], "outline.json") << c.name;  // the base's plan, merged with the override
+    EXPECT_EQ(j["plan"]["max_edge"], 0.8) << c.name;
+    ff::Project project = ff::parseProject(j, kSource + "/projects/cross_vault");
+    const ff::SelfSupportingResult r = ff::solveSelfSupporting(ff::buildShellProblem(project));
+    EXPECT_TRUE(r.converged) << c.name << ": " << r.message;
+    const bool corners = c.parameters["supports"].contains("corners");
+    ASSERT_EQ(r.free_edges.size(), corners ? 4u : 2u) << c.name;
+    for (const ff::FreeEdgeFigures& f : r.free_edges) {
+      ASSERT_TRUE(f.sag.has_value()) << c.name;
+      EXPECT_NEAR(*f.sag, c.parameters["free_edges.sag"].get<double>(), 0.01) << c.name;
+      for (size_t k = 1; k + 1 < f.vertices.size(); ++k) EXPECT_EQ(r.reactions.row(f.vertices[k]).norm(), 0.0) << c.name;
+    }
+    EXPECT_LE(r.equilibrium_residual, 1e-12) << c.name;
+  }
+}
+
 }  // namespace

@@ -75,6 +75,16 @@ def main():
                     glob.glob(os.path.join(SRC, "projects", "study", "*.json")) +
                     glob.glob(os.path.join(CAT, "*", "project.json"))):
         put(d, os.path.basename(os.path.dirname(p)) + "_" + os.path.basename(p), read(p))
+    # The free-edge keys (issue 14): the catalogue's refusals, and the support forms side by side.
+    for p in sorted(glob.glob(os.path.join(CAT, "free_edges", "*.json"))):
+        if os.path.basename(p) not in ("outline.json", "octagon.json"):
+            put(d, "free_edges_" + os.path.basename(p), read(p))
+    put(d, "free_edges_support_forms.json",
+        b'{"plan": {"outline": "outline.json", "max_edge": 1}, "supports": {"boundary": "outer", '
+        b'"corners": true, "segments": [0, 2], "holes": [0], "points": [[5, 0], [2, 2, 0.5]], '
+        b'"vertices": [3], "heights": {"3": 0.25}}, "free_edges": {"sag": 0.12}, "method": "flips"}\n')
+    put(d, "free_edges_mesh_plan.json",
+        b'{"plan": "plan.obj", "supports": {"corners": true}, "free_edges": {"sag": 1e-300}, "rise": 2}\n')
 
     d = out_dir("outline_fuzzer")
     for p in sorted(glob.glob(os.path.join(SRC, "projects", "*", "outline.json")) +

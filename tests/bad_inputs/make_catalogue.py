@@ -251,6 +251,44 @@ def main():
                               {"format": "dxf", "file": "no_such_folder/shell.dxf"}]}, f, indent=1)
         f.write("\n")
 
+    # Free edges (issue 14): a 10 m square outline (and a 5 x 5 grid of it, an octagon) with one
+    # project per refusal: sag outside (0, 0.5) or not a number, a sag that folds a triangle of a
+    # mesh plan, a support on a hole the outline lacks, a straight free edge, an outward one under
+    # ipopt, no support at all.
+    d = case("free_edges")
+    with open(os.path.join(d, "outline.json"), "w") as f:
+        json.dump({"outer": [[0, 0], [10, 0], [10, 10], [0, 10]]}, f)
+        f.write("\n")
+    with open(os.path.join(d, "octagon.json"), "w") as f:
+        json.dump({"outer": [[round(5 + 5 * math.cos(math.pi * k / 4), 12), round(5 + 5 * math.sin(math.pi * k / 4), 12)]
+                             for k in range(8)]}, f)
+        f.write("\n")
+    n, h = 5, 2.5
+    Vg = [(x * h, y * h, 0.0) for y in range(n) for x in range(n)]
+    Fg = []
+    for y in range(n - 1):
+        for x in range(n - 1):
+            a = y * n + x
+            Fg += [(a, a + 1, a + n + 1), (a, a + n + 1, a + n)] if (x + y) % 2 == 0 else [(a, a + 1, a + n), (a + 1, a + n + 1, a + n)]
+    write_obj(os.path.join(d, "grid.obj"), Vg, Fg, "10 m square, 5 x 5 grid")
+    outline = {"outline": "outline.json", "max_edge": 2}
+    corners = {"corners": True}
+    for name, keys in [
+            ("sag_zero", {"plan": outline, "supports": corners, "free_edges": {"sag": 0}}),
+            ("sag_half", {"plan": outline, "supports": corners, "free_edges": {"sag": 0.5}}),
+            ("sag_string", {"plan": outline, "supports": corners, "free_edges": {"sag": "0.1"}}),
+            ("sag_folds", {"plan": "grid.obj", "supports": corners, "free_edges": {"sag": 0.3}}),
+            ("missing_hole", {"plan": outline, "supports": {"holes": [0]}}),
+            ("straight", {"plan": outline, "supports": corners}),
+            ("outward_ipopt", {"plan": {"outline": "octagon.json", "max_edge": 2},
+                               "supports": {"boundary": False, "points": [[10, 5], [0, 5]]}, "method": "ipopt"}),
+            ("no_support", {"plan": outline, "supports": {"boundary": False}})]:
+        p = {"loads": {"uniform": 1.0}, "method": "newton"}
+        p.update(keys)
+        with open(os.path.join(d, name + ".json"), "w") as f:
+            json.dump(p, f, indent=1)
+            f.write("\n")
+
 
 if __name__ == "__main__":
     main()

@@ -1,5 +1,7 @@
 // Benchmark of `formfind solve` (issue 3): disk plans of 1e3 .. 1e6 vertices (CGAL Delaunay
-// refinement of a 256-gon of radius 10, supported on its boundary, uniform load 1, H auto).
+// refinement of a 256-gon of radius 10, supported on its boundary, uniform load 1, H auto), or with
+// --vault PROJECT the plan of that project (projects/cross_vault: free edges, issue 14) meshed at
+// each size (its max_edge scaled), with its own supports, loads, H and rise.
 // Per method: weights, heights and total seconds, iterations, flips, peak memory, and the ratio
 // to one CHOLMOD analyse+factorise+solve of the same mesh's cotan Laplacian with a fixed boundary
 // (the unit of cost). Every measurement runs in a forked child, so its peak RSS (getrusage) is
@@ -7,6 +9,7 @@
 //   solve_bench                  sizes 1e3 1e4 1e5, all methods
 //   solve_bench 1000000 newton   one size, some methods
 //   solve_bench random 100000    the random-point Delaunay plan (ffbench::randomPointDisk, seed 1)
+//   solve_bench --vault projects/cross_vault/project.json 10000 100000
 // and copy the printed table into bench/README.md.
 
 #include <chrono>
@@ -14,10 +17,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bench/bench_support.h"
+#include "formfinding/io/project.h"
 #include "formfinding/mesh/laplacian.h"
 #include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/self_supporting.h"
@@ -40,16 +45,32 @@ Row forked(F f) {
   return ffbench::forkedRow<Row>(f);
 }
 
+// The project's problem with its outline meshed for about target_vertices vertices (benchDisk's
+// calibration: ~2.2 * area / h^2 vertices for the size bound h; the area from the project's own mesh).
+ff::ShellProblem vaultProblem(const std::string& project_path, long target_vertices, double* mesh_seconds) {
+  ff::Project project = ff::loadProject(project_path);
+  if (!project.plan.isOutline()) throw std::runtime_error("--vault needs a project with an outline plan");
+  const double area = ff::meshArea(ff::buildShellProblem(project).plan);
+  project.plan.max_edge = std::sqrt(2.2 * area / static_cast<double>(target_vertices));
+  const auto t = Clock::now();
+  ff::ShellProblem p = ff::buildShellProblem(project);
+  if (mesh_seconds) *mesh_seconds = since(t);
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<long> sizes;
   std::vector<ff::CompressionMethod> methods;
   bool random_points = false;
+  std::string vault;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "random")
       random_points = true;
+    else if (s == "--vault" && a + 1 < argc)
+      vault = argv[++a];
     else if (s == "newton" || s == "ipopt" || s == "flips")
       methods.push_back(ff::parseCompressionMethod(s));
     else
@@ -61,21 +82,25 @@ int main(int argc, char** argv) {
   std::printf("| plan | vertices | method | weights s | heights s | total s | iterations | flips | peak MB | "
               "reference s | total / reference | residual | min l* | tension | load | status |\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
-  const char* plan_name = random_points ? "random" : "quality";
+  const char* plan_name = !vault.empty() ? "vault" : random_points ? "random" : "quality";
   std::fflush(stdout);
   for (long n : sizes) {
     const auto t_mesh = Clock::now();
-    const ff::TriMesh plan = random_points ? ffbench::randomPointDisk(n, 1) : ffbench::benchDisk(n);
-    const double mesh_s = since(t_mesh);
-    const ff::ShellProblem problem = ffbench::uniformProblem(plan);
-    // Reference: one CHOLMOD analyse + factorise + solve of the cotan Laplacian, boundary fixed.
+    double mesh_s = 0;
+    const ff::ShellProblem problem =
+        !vault.empty() ? vaultProblem(vault, n, &mesh_s)
+                       : ffbench::uniformProblem(random_points ? ffbench::randomPointDisk(n, 1) : ffbench::benchDisk(n));
+    if (vault.empty()) mesh_s = since(t_mesh);
+    const ff::TriMesh& plan = problem.plan;
+    // Reference: one CHOLMOD analyse + factorise + solve of the cotan Laplacian, supports fixed
+    // (the disks': their boundary).
     const Row ref = forked([&] {
       const ff::WeightedTriangulation wt(plan);
       const Eigen::VectorXd stars = wt.stars(Eigen::VectorXd::Zero(wt.numVertices()));
       std::vector<int> unknown(wt.numVertices(), -1);
       int k = 0;
       for (int v = 0; v < wt.numVertices(); ++v)
-        if (!wt.isBoundaryVertex()[v]) unknown[v] = k++;
+        if (!problem.support[v]) unknown[v] = k++;
       ff::LaplacianAssembler assembler(wt.edges(), unknown);
       Eigen::SparseMatrix<double> L;
       assembler.assemble(stars, L);

@@ -17,6 +17,7 @@
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
 #include "formfinding/base/format_number.h"
+#include "formfinding/io/project_json.h"
 #include "formfinding/mesh/mesh_io.h"
 #include "formfinding/shell/load_map.h"
 
@@ -57,41 +58,7 @@ std::vector<double> lineHeights(const Tree& tree, double x, double y) {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// The project reader's rules (project.cpp): unknown keys, strings, finite numbers, resolved paths.
-void checkKeys(const json& j, const std::string& path, std::initializer_list<const char*> known) {
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (std::any_of(known.begin(), known.end(), [&](const char* k) { return it.key() == k; })) continue;
-    std::string list;
-    for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-    throw Error("unknown key \"" + path + "." + it.key() + "\"; known keys of " + path + ": " + list);
-  }
-}
-
-std::string string(const json& j, const std::string& path) {
-  if (!j.is_string()) throw Error(path + " must be a string");
-  return j.get<std::string>();
-}
-
-double number(const json& j, const std::string& path) {
-  if (!j.is_number()) throw Error(path + " must be a number");
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) throw Error(path + " must be a finite number");
-  return v;
-}
-
-std::string resolve(const std::string& p, const std::string& base_dir, const std::string& path) {
-  if (p.empty()) throw Error(path + " is an empty path");
-  fs::path file(p);
-  if (file.is_relative()) file = fs::path(base_dir.empty() ? "." : base_dir) / file;
-  return fs::absolute(file).lexically_normal().string();
-}
-
-std::string relativeTo(const std::string& p, const std::string& base_dir) {
-  const fs::path abs = fs::absolute(p).lexically_normal();
-  const fs::path base = fs::absolute(base_dir.empty() ? "." : base_dir).lexically_normal();
-  const fs::path rel = abs.lexically_relative(base);
-  return rel.empty() ? abs.string() : rel.generic_string();
-}
+using namespace project_json;  // the project reader's rules (project_json.h)
 
 std::string vertexList(const std::vector<int>& ids) {
   std::string s;

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -25,10 +26,12 @@
 #include <utility>
 #include <vector>
 
+#include "formfinding/mesh/laplacian.h"
 #include "formfinding/mesh/mesh.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/shell_problem.h"
+#include "solver/sparse_cholesky.h"
 
 namespace ffbench {
 
@@ -134,6 +137,34 @@ inline ff::TriMesh randomPointDisk(long vertices, unsigned seed) {
   for (auto it = dt.finite_faces_begin(); it != dt.finite_faces_end(); ++it, ++f)
     for (int c = 0; c < 3; ++c) F(f, c) = it->vertex(c)->info();
   return ff::buildMesh(V, F);
+}
+
+// The unit of cost of the bench tables: one CHOLMOD analyse + factorise + solve of the plan's cotan
+// Laplacian with the `fixed` vertices (#V flags) held, right-hand side 1. seconds: those three
+// steps only; residual: |L x - 1|_inf. Throws std::runtime_error if L is not SPD.
+struct ReferenceSolve {
+  double seconds = 0, residual = 0;
+};
+inline ReferenceSolve referenceSolve(const ff::TriMesh& plan, const std::vector<bool>& fixed) {
+  const ff::WeightedTriangulation wt(plan);
+  const Eigen::VectorXd stars = wt.stars(Eigen::VectorXd::Zero(wt.numVertices()));
+  std::vector<int> unknown(wt.numVertices(), -1);
+  int k = 0;
+  for (int v = 0; v < wt.numVertices(); ++v)
+    if (!fixed[v]) unknown[v] = k++;
+  ff::LaplacianAssembler assembler(wt.edges(), unknown);
+  Eigen::SparseMatrix<double> L;
+  assembler.assemble(stars, L);
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(k);
+  const auto t = Clock::now();
+  ff::SparseCholesky chol;
+  chol.analyze(L);
+  if (!chol.factorize(L)) throw std::runtime_error("reference Laplacian not SPD");
+  const Eigen::VectorXd x = chol.solve(b);
+  ReferenceSolve r;
+  r.seconds = since(t);
+  r.residual = (L * x - b).lpNorm<Eigen::Infinity>();
+  return r;
 }
 
 // The uniform problem on a plan: unit load per area, every boundary vertex a support at height 0.

@@ -16,11 +16,9 @@
 #include <vector>
 
 #include "bench/bench_support.h"
-#include "formfinding/mesh/laplacian.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/shell_fit.h"
-#include "solver/sparse_cholesky.h"
 
 namespace {
 
@@ -41,24 +39,10 @@ std::string loadAverage() {
 }
 
 Row reference(const ff::TriMesh& plan) {
-  const ff::WeightedTriangulation wt(plan);
-  const Eigen::VectorXd stars = wt.stars(Eigen::VectorXd::Zero(wt.numVertices()));
-  std::vector<int> unknown(wt.numVertices(), -1);
-  int k = 0;
-  for (int v = 0; v < wt.numVertices(); ++v)
-    if (!wt.isBoundaryVertex()[v]) unknown[v] = k++;
-  ff::LaplacianAssembler assembler(wt.edges(), unknown);
-  Eigen::SparseMatrix<double> L;
-  assembler.assemble(stars, L);
-  const Eigen::VectorXd b = Eigen::VectorXd::Ones(k);
-  const auto t = Clock::now();
-  ff::SparseCholesky chol;
-  chol.analyze(L);
-  if (!chol.factorize(L)) throw std::runtime_error("reference Laplacian not SPD");
-  const Eigen::VectorXd x = chol.solve(b);
+  const ffbench::ReferenceSolve s = ffbench::referenceSolve(plan, ff::WeightedTriangulation(plan).isBoundaryVertex());
   Row r;
-  r.total = since(t);
-  r.residual = (L * x - b).lpNorm<Eigen::Infinity>();
+  r.total = s.seconds;
+  r.residual = s.residual;
   return r;
 }
 

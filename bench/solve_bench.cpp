@@ -23,11 +23,9 @@
 
 #include "bench/bench_support.h"
 #include "formfinding/io/project.h"
-#include "formfinding/mesh/laplacian.h"
 #include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/mesh/weighted_triangulation.h"
-#include "solver/sparse_cholesky.h"
 
 namespace {
 
@@ -95,24 +93,10 @@ int main(int argc, char** argv) {
     // Reference: one CHOLMOD analyse + factorise + solve of the cotan Laplacian, supports fixed
     // (the disks': their boundary).
     const Row ref = forked([&] {
-      const ff::WeightedTriangulation wt(plan);
-      const Eigen::VectorXd stars = wt.stars(Eigen::VectorXd::Zero(wt.numVertices()));
-      std::vector<int> unknown(wt.numVertices(), -1);
-      int k = 0;
-      for (int v = 0; v < wt.numVertices(); ++v)
-        if (!problem.support[v]) unknown[v] = k++;
-      ff::LaplacianAssembler assembler(wt.edges(), unknown);
-      Eigen::SparseMatrix<double> L;
-      assembler.assemble(stars, L);
-      Eigen::VectorXd b = Eigen::VectorXd::Ones(k);
-      const auto t = Clock::now();
-      ff::SparseCholesky chol;
-      chol.analyze(L);
-      if (!chol.factorize(L)) throw std::runtime_error("reference Laplacian not SPD");
-      const Eigen::VectorXd x = chol.solve(b);
+      const ffbench::ReferenceSolve s = ffbench::referenceSolve(plan, problem.support);
       Row r;
-      r.total = since(t);
-      r.residual = (L * x - b).lpNorm<Eigen::Infinity>();
+      r.total = s.seconds;
+      r.residual = s.residual;
       return r;
     });
     std::fprintf(stderr, "n = %zu vertices (meshed in %.2f s), reference %.4f s, %.0f MB\n", plan.n_vertices(), mesh_s,

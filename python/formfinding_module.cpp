@@ -135,6 +135,48 @@ ff::PackingOptions packingOptions(const py::object& options) {
   return options.is_none() ? ff::PackingOptions() : ff::parsePackingOptions(toJson(options));
 }
 
+// formfinding.fit: the self-supporting shell nearest to the project's "target" (formfind fit).
+void defineFit(py::module_& m) {
+  m.def(
+      "fit",
+      [](const py::object& project, const py::object& overrides, const py::object& output_dir,
+         const py::object& base_dir, bool refine) {
+        const ff::Project p = resolveProject(project, overrides, base_dir);
+        std::string out;
+        if (!output_dir.is_none()) {
+          out = py::str(output_dir).cast<std::string>();
+          ff::prepareOutputFolder(out);
+        }
+        ff::FitResult r;
+        {
+          py::gil_scoped_release release;
+          const ff::FitProblem problem = ff::buildFitProblem(p);
+          ff::FitOptions options;
+          options.refine = refine;
+          r = ff::fitShell(problem, options);
+          if (!out.empty()) {
+            ff::AtomicFileSet files;
+            ff::writeFitFolder(files, out, r, p);
+            files.commit();
+          }
+        }
+        py::dict d = resultDict(r.shell);
+        d["target"] = r.target;
+        d["deviation"] = r.deviation;
+        json report = ff::solveReport(r.shell);
+        report["fit"] = ff::fitReport(r, p);  // as formfind fit's report.json
+        d["report"] = toPython(report);
+        if (!out.empty()) d["output_dir"] = out;
+        return d;
+      },
+      py::arg("project"), py::arg("overrides") = py::none(), py::arg("output_dir") = py::none(),
+      py::arg("base_dir") = py::none(), py::arg("refine") = true,
+      "The self-supporting shell nearest to the project's \"target\" (formfind fit): solve's arrays plus "
+      "target and deviation (#V); report = formfind fit's report.json (with its \"fit\" section). The heights "
+      "are the exact lift of the fitted weights, never the target's. refine=False: only the convex first "
+      "step. Raises RuntimeError on bad input or target (nothing written).");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(formfinding, m) {
@@ -191,44 +233,7 @@ PYBIND11_MODULE(formfinding, m) {
       "returns its best iterate with report['converged'] False and report['failure'/'message']; raises "
       "RuntimeError on bad input (nothing written).");
 
-  m.def(
-      "fit",
-      [](const py::object& project, const py::object& overrides, const py::object& output_dir,
-         const py::object& base_dir, bool refine) {
-        const ff::Project p = resolveProject(project, overrides, base_dir);
-        std::string out;
-        if (!output_dir.is_none()) {
-          out = py::str(output_dir).cast<std::string>();
-          ff::prepareOutputFolder(out);
-        }
-        ff::FitResult r;
-        {
-          py::gil_scoped_release release;
-          const ff::FitProblem problem = ff::buildFitProblem(p);
-          ff::FitOptions options;
-          options.refine = refine;
-          r = ff::fitShell(problem, options);
-          if (!out.empty()) {
-            ff::AtomicFileSet files;
-            ff::writeFitFolder(files, out, r, p);
-            files.commit();
-          }
-        }
-        py::dict d = resultDict(r.shell);
-        d["target"] = r.target;
-        d["deviation"] = r.deviation;
-        json report = ff::solveReport(r.shell);
-        report["fit"] = ff::fitReport(r, p);  // as formfind fit's report.json
-        d["report"] = toPython(report);
-        if (!out.empty()) d["output_dir"] = out;
-        return d;
-      },
-      py::arg("project"), py::arg("overrides") = py::none(), py::arg("output_dir") = py::none(),
-      py::arg("base_dir") = py::none(), py::arg("refine") = true,
-      "The self-supporting shell nearest to the project's \"target\" (formfind fit): solve's arrays plus "
-      "target and deviation (#V); report = formfind fit's report.json (with its \"fit\" section). The heights "
-      "are the exact lift of the fitted weights, never the target's. refine=False: only the convex first "
-      "step. Raises RuntimeError on bad input or target (nothing written).");
+  defineFit(m);  // formfinding.fit
 
   m.def(
       "pack",

@@ -55,9 +55,11 @@ done
 
 # --- 2. the bundled project ---
 "$FF" fit "$SRC/projects/fit_dome/project.json" -o dome > dome.log 2>&1 || { cat dome.log; fail "projects/fit_dome exit $?"; }
-"$PY" - dome <<'PY' || fail "projects/fit_dome's result"
-import csv, json, math, sys
+"$PY" - dome "$SRC" <<'PY' || fail "projects/fit_dome's result"
+import json, sys
 d = sys.argv[1]
+sys.path.insert(0, sys.argv[2] + "/tests/cli")
+import result_equilibrium
 r = json.load(open(d + "/report.json"))
 f = r["fit"]
 assert r["converged"] and f["converged"], r["message"]
@@ -66,28 +68,13 @@ assert f["target"] == "mesh" and f["supports"] == "fixed" and f["plan"] == "fixe
 assert not f["target_self_supporting"], f
 dev = f["deviation"]
 assert 0 < dev["rms"] <= dev["max"] and abs(dev["rms_relative"] * f["diameter"] - dev["rms"]) <= 1e-15 * dev["rms"] * 10, dev
-V = list(csv.DictReader(open(d + "/vertices.csv")))
-E = list(csv.DictReader(open(d + "/edges.csv")))
-X = [(float(v["x"]), float(v["y"]), float(v["z"])) for v in V]
+worst, V, E = result_equilibrium.residual(d)
 worst_dev = max(abs(float(v["z"]) - float(v["target_z"]) - float(v["deviation"])) for v in V)
 assert worst_dev <= 1e-12, worst_dev
 assert max(abs(float(v["deviation"])) for v in V) == dev["max"], "max deviation"
-net = [[[], [], []] for _ in V]
 for e in E:
-    i, j, q = int(e["i"]), int(e["j"]), float(e["force_density"])
-    if V[i]["support"] == "0" or V[j]["support"] == "0":
-        assert q >= 0, e
-    for a, b in ((i, j), (j, i)):
-        for k in range(3):
-            net[a][k].append(q * (X[a][k] - X[b][k]))
-loads = [float(v["load"]) for v in V]
-worst = 0
-for v, row in enumerate(V):
-    if row["support"] == "1":
-        continue
-    g = [math.fsum(net[v][k]) for k in range(3)]
-    worst = max(worst, math.hypot(g[0], g[1], g[2] - loads[v]))
-worst /= max(loads)
+    if V[int(e["i"])]["support"] == "0" or V[int(e["j"])]["support"] == "0":
+        assert float(e["force_density"]) >= 0, e
 assert worst <= 1e-12, worst
 print("fit_dome: %d vertices, deviation RMS %.3e (%.3e of the diameter), max %.3e, residual %.3e, %d iterations"
       % (len(V), dev["rms"], dev["rms_relative"], dev["max"], worst, f["iterations"]))

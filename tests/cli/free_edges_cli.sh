@@ -22,31 +22,19 @@ ok() { echo "ok: $*"; }
 
 # Recomputes equilibrium from the written files; prints the worst residual and checks the report.
 check() {  # dir chains closed rise [compression]
-  "$PY" - "$@" <<'PY' || exit 1
-import csv, json, math, sys
+  "$PY" - "$SRC" "$@" <<'PY' || exit 1
+import json, sys
+sys.path.insert(0, sys.argv.pop(1) + "/tests/cli")
+import result_equilibrium
 d, chains, closed, rise = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "closed", sys.argv[4]
 compression = len(sys.argv) > 5
 r = json.load(open(d + "/report.json"))
 assert r["converged"], r["message"]
 assert len(r["free_edges"]) == chains, r["free_edges"]
-V = list(csv.DictReader(open(d + "/vertices.csv")))
-E = list(csv.DictReader(open(d + "/edges.csv")))
-X = [(float(v["x"]), float(v["y"]), float(v["z"])) for v in V]
-net = [[[], [], []] for _ in V]
-for e in E:
-    i, j, q = int(e["i"]), int(e["j"]), float(e["force_density"])
-    for a, b in ((i, j), (j, i)):
-        for k in range(3):
-            net[a][k].append(q * (X[a][k] - X[b][k]))
-loads = [float(v["load"]) for v in V]
-worst = 0
-for v, row in enumerate(V):
-    if row["support"] == "1":
-        continue
-    f = [math.fsum(net[v][k]) for k in range(3)]
-    worst = max(worst, math.hypot(f[0], f[1], f[2] - loads[v]))
-    assert float(row["reaction_x"]) == float(row["reaction_y"]) == float(row["reaction_z"]) == 0, row
-worst /= max(loads)
+worst, V, E = result_equilibrium.residual(d)
+for row in V:
+    if row["support"] == "0":
+        assert float(row["reaction_x"]) == float(row["reaction_y"]) == float(row["reaction_z"]) == 0, row
 # Members carry about 300 times a vertex load here; the standard: <= 1e-12 of the largest load.
 assert worst <= 1e-12, worst
 assert abs(worst - r["equilibrium_residual"]) < 1e-13, (worst, r["equilibrium_residual"])

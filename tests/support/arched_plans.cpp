@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "formfinding/plan/plan_mesher.h"
+#include "formfinding/shell/load_map.h"
 
 namespace fftest {
 
@@ -70,6 +71,15 @@ ff::TriMesh diskWithOculus(double r, double r_hole, double max_edge) {
     mesh.set_point(v, p);
   }
   return mesh;
+}
+
+ff::ShellProblem uniformProblemOn(const ff::TriMesh& plan, const std::vector<bool>& support) {
+  ff::ShellProblem p;
+  p.plan = plan;
+  p.support = support;
+  p.support_height = Eigen::VectorXd::Zero(plan.n_vertices());
+  p.loads = ff::uniformVertexLoads(plan, 1.0);
+  return p;
 }
 
 }  // namespace fftest

@@ -2,6 +2,9 @@
 // Plans with free edges for the free-chain tests (issue 14), meshed from outlines in code.
 #include "formfinding/mesh/mesh.h"
 #include "formfinding/plan/outline.h"
+#include "formfinding/shell/shell_problem.h"
+
+#include <vector>
 
 namespace fftest {
 
@@ -17,5 +20,9 @@ ff::TriMesh archedSquare(double side, double sag_fraction, double max_edge);
 // outline points on each circle, meshed with edges <= max_edge, every boundary vertex exactly on
 // its circle. Outer circle first in vertex order.
 ff::TriMesh diskWithOculus(double r, double r_hole, double max_edge);
+
+// The free-edge tests' problem: the plan, the given supports at height 0, uniform load 1 per area
+// (ff::uniformVertexLoads), the ShellProblem defaults otherwise (newton, H auto).
+ff::ShellProblem uniformProblemOn(const ff::TriMesh& plan, const std::vector<bool>& support);
 
 }  // namespace fftest

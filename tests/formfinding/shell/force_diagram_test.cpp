@@ -14,12 +14,7 @@
 namespace {
 
 ff::SelfSupportingResult solved(const ff::TriMesh& plan, const std::vector<bool>& support) {
-  ff::ShellProblem p;
-  p.plan = plan;
-  p.support = support;
-  p.support_height = Eigen::VectorXd::Zero(plan.n_vertices());
-  p.loads = ff::uniformVertexLoads(plan, 1.0);
-  return ff::solveSelfSupporting(p);
+  return ff::solveSelfSupporting(fftest::uniformProblemOn(plan, support));
 }
 
 // The invariants of the closed diagram against the solve's own figures.

@@ -17,14 +17,7 @@
 
 namespace {
 
-ff::ShellProblem problemOn(const ff::TriMesh& plan, const std::vector<bool>& support) {
-  ff::ShellProblem p;
-  p.plan = plan;
-  p.support = support;
-  p.support_height = Eigen::VectorXd::Zero(plan.n_vertices());
-  p.loads = ff::uniformVertexLoads(plan, 1.0);
-  return p;
-}
+using fftest::uniformProblemOn;
 
 // The four corners of an archedSquare of the given side.
 std::vector<bool> corners(const ff::TriMesh& plan, double side) {
@@ -62,7 +55,7 @@ void expectClosedEquilibrium(const ff::ShellProblem& p, const ff::SelfSupporting
 
 TEST(FreeEdgesSolve, AnArchedSquareOnItsCornersStandsInExactEquilibrium) {
   const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.5);
-  const ff::ShellProblem p = problemOn(plan, corners(plan, 10));
+  const ff::ShellProblem p = uniformProblemOn(plan, corners(plan, 10));
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
   expectClosedEquilibrium(p, r, 4);
   EXPECT_EQ(r.closure_lengths.size(), r.edges.rows());
@@ -72,7 +65,7 @@ TEST(FreeEdgesSolve, AnArchedSquareOnItsCornersStandsInExactEquilibrium) {
 
 TEST(FreeEdgesSolve, ARiseAndSelfWeightKeepTheChainsClosed) {
   const ff::TriMesh plan = fftest::archedSquare(8, 0.12, 0.5);
-  ff::ShellProblem p = problemOn(plan, corners(plan, 8));
+  ff::ShellProblem p = uniformProblemOn(plan, corners(plan, 8));
   p.rise = 2.5;
   p.self_weight = {24, 0.1};
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
@@ -86,7 +79,7 @@ TEST(FreeEdgesSolve, AnOculusIsOneClosedChainInCompression) {
   std::vector<bool> support(plan.n_vertices(), false);
   for (auto v : plan.vertices())
     if (plan.is_boundary(v) && plan.point(v).norm() > 3) support[v.idx()] = true;
-  const ff::ShellProblem p = problemOn(plan, support);
+  const ff::ShellProblem p = uniformProblemOn(plan, support);
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
   expectClosedEquilibrium(p, r, 1);
   EXPECT_TRUE(r.free_edges[0].closed);
@@ -96,14 +89,14 @@ TEST(FreeEdgesSolve, AnOculusIsOneClosedChainInCompression) {
 
 TEST(FreeEdgesSolve, StraightChainsAreRefusedForEveryMethodAndOutwardOnesForIpoptAndFlips) {
   const ff::TriMesh straight = fftest::archedSquare(10, 0, 0.8);
-  fftest::expectError([&] { ff::solveSelfSupporting(problemOn(straight, corners(straight, 10))); },
+  fftest::expectError([&] { ff::solveSelfSupporting(uniformProblemOn(straight, corners(straight, 10))); },
                       {"is straight in plan", "\"free_edges\": {\"sag\": 0.1}"});
   const ff::TriMesh outward = fftest::archedSquare(10, -0.1, 0.8);
   for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
-    ff::ShellProblem p = problemOn(outward, corners(outward, 10));
+    ff::ShellProblem p = uniformProblemOn(outward, corners(outward, 10));
     p.method = method;
     fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"bulges outward", "between supports", "or support it"});
-    p = problemOn(straight, corners(straight, 10));
+    p = uniformProblemOn(straight, corners(straight, 10));
     p.method = method;
     fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"is straight in plan", "between supports"});
   }
@@ -114,7 +107,7 @@ TEST(FreeEdgesSolve, StraightChainsAreRefusedForEveryMethodAndOutwardOnesForIpop
 // the tension edges), its sag reported < 0.
 TEST(FreeEdgesSolve, NewtonClosesAnOutwardChainWithItsEdgesInTension) {
   const ff::TriMesh plan = fftest::archedSquare(10, -0.1, 0.8);
-  const ff::ShellProblem p = problemOn(plan, corners(plan, 10));
+  const ff::ShellProblem p = uniformProblemOn(plan, corners(plan, 10));
   const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.equilibrium_residual, 1e-12);
@@ -155,7 +148,7 @@ void expectCompressionOnly(const ff::ShellProblem& p, const ff::SelfSupportingRe
 
 TEST(FreeEdgesSolve, IpoptAndFlipsAreCompressionOnlyOnAnArchedSquare) {
   const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.5);
-  ff::ShellProblem p = problemOn(plan, corners(plan, 10));
+  ff::ShellProblem p = uniformProblemOn(plan, corners(plan, 10));
   p.rise = 3;
   const ff::SelfSupportingResult newton = ff::solveSelfSupporting(p);
   for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
@@ -176,7 +169,7 @@ TEST(FreeEdgesSolve, IpoptAndFlipsCloseAnOculusInCompression) {
   for (auto v : plan.vertices())
     if (plan.is_boundary(v) && plan.point(v).norm() > 3) support[v.idx()] = true;
   for (const auto method : {ff::CompressionMethod::Ipopt, ff::CompressionMethod::Flips}) {
-    ff::ShellProblem p = problemOn(plan, support);
+    ff::ShellProblem p = uniformProblemOn(plan, support);
     p.method = method;
     const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
     SCOPED_TRACE(ff::toString(method));
@@ -188,7 +181,7 @@ TEST(FreeEdgesSolve, IpoptAndFlipsCloseAnOculusInCompression) {
 TEST(FreeEdgesSolve, APartOfThePlanWithoutSupportIsRefused) {
   const ff::TriMesh plan = fftest::archedSquare(10, 0.1, 0.8);
   std::vector<bool> support = corners(plan, 10);
-  ff::ShellProblem p = problemOn(plan, support);
+  ff::ShellProblem p = uniformProblemOn(plan, support);
   // A second copy of the square, shifted, with no support: its heights are undetermined.
   Eigen::MatrixX3d V = ff::vertexMatrix(plan);
   Eigen::MatrixX3i F = ff::faceMatrix(plan);
@@ -198,7 +191,7 @@ TEST(FreeEdgesSolve, APartOfThePlanWithoutSupportIsRefused) {
   Eigen::MatrixX3i F2(2 * F.rows(), 3);
   F2 << F, F.array() + nv;
   support.resize(2 * nv, false);
-  p = problemOn(ff::buildMesh(V2, F2), support);
+  p = uniformProblemOn(ff::buildMesh(V2, F2), support);
   fftest::expectError([&] { ff::solveSelfSupporting(p); }, {"has no support", "every separate part"});
 }
 

@@ -1,4 +1,4 @@
-// formfind export DIR --format step|iges|dxf|obj|ply|stl|csv [--thickness T] [--spheres] [--members]
+// formfind export DIR --format step|iges|dxf|obj|ply|stl|csv [--thickness T] [--spheres] [--members] [--force-diagram]
 //                     [--unit m] -o FILE: a result folder to CAD and mesh formats (export.h).
 #include <chrono>
 #include <cstdio>
@@ -29,7 +29,7 @@ void warnIfNotConverged(const std::string& dir) {
 struct ExportArgs {
   std::string dir, format, out, unit = "m";
   double thickness = 0;
-  bool spheres = false, members = false;
+  bool spheres = false, members = false, force_diagram = false;
 };
 
 ff::cli::CommandRegistrar registrar(
@@ -46,6 +46,8 @@ ff::cli::CommandRegistrar registrar(
                      "step/iges: a closed solid this thick (result units), the shell as its middle surface");
       sub.add_flag("--spheres", args->spheres, "step/iges/dxf: add the packing's spheres (spheres.csv)");
       sub.add_flag("--members", args->members, "dxf: one LINE per member on layer MEMBERS");
+      sub.add_flag("--force-diagram", args->force_diagram,
+                   "dxf: the force diagram (z = 0) on FORCE_* layers, with the free edges' dual points p_c");
       sub.add_option("--unit", args->unit, "length unit stated in the file: m, mm, cm, ft, in (default m)");
       return [args]() {
         const auto start = std::chrono::steady_clock::now();
@@ -55,6 +57,7 @@ ff::cli::CommandRegistrar registrar(
         options.thickness = args->thickness;
         options.spheres = args->spheres;
         options.members = args->members;
+        options.force_diagram = args->force_diagram;
         options.unit = args->unit;
         options.validate();
         ff::exportResult(args->dir, options, args->out);
@@ -65,9 +68,10 @@ ff::cli::CommandRegistrar registrar(
           const auto [m, s] = ff::membersCsvPaths(args->out);
           written = m + " and " + s;
         }
-        std::printf("export: %s%s%s%s -> %s (%.2f s)\n", ff::exportFormatName(options.format).c_str(),
+        std::printf("export: %s%s%s%s%s -> %s (%.2f s)\n", ff::exportFormatName(options.format).c_str(),
                     options.thickness > 0 ? (", solid of thickness " + ff::formatNumber(options.thickness)).c_str() : "",
-                    options.spheres ? ", spheres" : "", options.members ? ", members" : "", written.c_str(), seconds);
+                    options.spheres ? ", spheres" : "", options.members ? ", members" : "",
+                    options.force_diagram ? ", force diagram" : "", written.c_str(), seconds);
         return 0;
       };
     });

@@ -98,6 +98,8 @@ void ExportOptions::validate() const {
   if (members && format != ExportFormat::Dxf)
     throw Error(std::string("members apply to dxf exports only") +
                 (format == ExportFormat::Csv ? " (csv always writes the members)" : ""));
+  if (force_diagram && format != ExportFormat::Dxf)
+    throw Error("the force diagram applies to dxf exports only, not " + exportFormatName(format));
   if (!knownUnit(unit)) throw Error("unknown length unit \"" + unit + "\": use m, mm, cm, ft or in");
 }
 
@@ -144,6 +146,7 @@ void writeExport(const ResultFolder& result, const ExportOptions& options, const
     case ExportFormat::Dxf: {
       DxfExportOptions dxf;
       dxf.members = options.members;
+      dxf.force_diagram = options.force_diagram;
       dxf.spheres = options.spheres;
       dxf.unit = options.unit;
       writeDxf(result, dxf, output_file);
@@ -202,12 +205,15 @@ std::vector<ExportRequest> parseExportList(const nlohmann::json& list, const std
       } else if (key == "members") {
         if (!v.is_boolean()) throw typeError("true or false");
         request.options.members = v.get<bool>();
+      } else if (key == "force_diagram") {
+        if (!v.is_boolean()) throw typeError("true or false");
+        request.options.force_diagram = v.get<bool>();
       } else if (key == "unit") {
         if (!v.is_string()) throw typeError("a string (m, mm, cm, ft, in)");
         request.options.unit = v.get<std::string>();
       } else {
         throw Error(where + " has an unknown key \"" + key +
-                    "\": use format, file, thickness, spheres, members, unit");
+                    "\": use format, file, thickness, spheres, members, force_diagram, unit");
       }
     }
     if (!has_format && request.file.empty()) throw Error(where + " needs \"format\" or \"file\"");

@@ -6,7 +6,7 @@
 //               or with thickness > 0 one closed solid; with spheres the packing's spheres as
 //               named solids in an assembly "spheres" beside it (step_export.h)
 //   dxf         3DFACEs on layer SHELL, members as LINEs on MEMBERS, spheres as CIRCLEs on
-//               SPHERES (dxf_export.h)
+//               SPHERES, the force diagram on FORCE_* layers (dxf_export.h)
 //   obj, ply, stl  the triangle mesh; PLY with per-vertex properties (mesh_export.h)
 //   csv         FILE_members.csv and FILE_supports.csv for -o FILE.csv (members_csv.h)
 //
@@ -43,10 +43,11 @@ struct ExportOptions {
   double thickness = 0;
   bool spheres = false;  // the packing's spheres (spheres.csv in the folder): step, iges, dxf
   bool members = false;  // one LINE per edge on layer MEMBERS: dxf (csv always has members)
+  bool force_diagram = false;  // the force diagram with the free chains' p_c on FORCE_* layers: dxf (dxf_export.h)
   std::string unit = "m";  // "m", "mm", "cm", "ft", "in": the length unit stated in the file
 
-  // Throws ff::Error naming the option: negative/non-finite thickness, thickness, spheres or
-  // members with a format that cannot carry them, an unknown unit.
+  // Throws ff::Error naming the option: negative/non-finite thickness, thickness, spheres,
+  // members or force_diagram with a format that cannot carry them, an unknown unit.
   void validate() const;
 };
 
@@ -58,7 +59,7 @@ void exportResult(const std::string& result_dir, const ExportOptions& options, c
 
 // One entry of a project's "export" list:
 //   {"format": "step", "file": "shell.step", "thickness": 0.12, "spheres": false,
-//    "members": false, "unit": "m"}
+//    "members": false, "force_diagram": false, "unit": "m"}
 // "format" or "file" is required (the other is derived: file = "shell.<format>", format from
 // the file's extension); "unit" defaults to the project's unit.
 struct ExportRequest {

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "formfinding/base/error.h"
+#include "formfinding/weights/free_chains.h"
 
 namespace ff {
 
@@ -36,6 +37,25 @@ ForceDiagramSegments forceDiagramSegments(const WeightedTriangulation& wt, const
       out.to.row(it->second) = free_edges[c].dual_point.transpose();
       out.chain[it->second] = static_cast<int>(c);
     }
+  }
+  return out;
+}
+
+std::vector<FreeEdgeFigures> chainDualPoints(const TriMesh& plan, const std::vector<bool>& support,
+                                             const Eigen::VectorXd& weights) {
+  if (weights.size() != static_cast<Eigen::Index>(plan.n_vertices()))
+    throw Error("force diagram: " + std::to_string(weights.size()) + " weights for " +
+                std::to_string(plan.n_vertices()) + " vertices");
+  const ChainClosure closure = closeFreeChains(plan, support, /*close_outward=*/true);
+  std::vector<FreeEdgeFigures> out;
+  if (!closure.hasChains()) return out;
+  const Eigen::VectorXd u = closure.space.coordinates(weights);
+  for (size_t c = 0; c < closure.chains.size(); ++c) {
+    FreeEdgeFigures f;
+    f.vertices = closure.chains[c].vertices;
+    f.closed = closure.chains[c].closed;
+    f.dual_point = closure.dualPoint(static_cast<int>(c), u);
+    out.push_back(std::move(f));
   }
   return out;
 }

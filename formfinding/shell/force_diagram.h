@@ -8,6 +8,14 @@
 // (SelfSupportingResult::dual_lengths, closure included).
 // Coordinates: the plan's x and y, in plan units.
 // Failure: ff::Error when weights is not #V, or a chain names a vertex pair that is no edge.
+//
+// chainDualPoints recovers the chains and their p_c from a plan, its supports and the solve's
+// weights alone (e.g. a result folder's vertices.csv, which has no chain list): the chains as
+// closeFreeChains finds them (outward ones included, as Newton closes them), p_c from the weights'
+// chain coordinates (WeightSpace::coordinates, least squares; exact for weights that close the
+// chains). FreeEdgeFigures' vertices, closed and dual_point are set; forces and sag are not.
+// Failure: ff::Error for sizes that disagree, ChainError for a straight or crossing chain (no
+// solve has such a result).
 #include <Eigen/Core>
 #include <vector>
 
@@ -23,5 +31,8 @@ struct ForceDiagramSegments {
 
 ForceDiagramSegments forceDiagramSegments(const WeightedTriangulation& wt, const Eigen::VectorXd& weights,
                                           const std::vector<FreeEdgeFigures>& free_edges);
+
+std::vector<FreeEdgeFigures> chainDualPoints(const TriMesh& plan, const std::vector<bool>& support,
+                                             const Eigen::VectorXd& weights);
 
 }  // namespace ff

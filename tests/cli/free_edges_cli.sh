@@ -8,7 +8,10 @@
 #      ipopt): 12 free arches (10 between the supports, 2 open ends), compression-only;
 #   3. methods ipopt and flips on both projects: compression-only (tension_edges
 #      0, every edge with a free end has force density >= 0), the same equilibrium checks;
-#   4. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
+#   4. the force diagram in DXF (formfind export --force-diagram) read back here without dxflib: one LINE
+#      per edge on the FORCE_* layers, one POINT per chain at report.json's dual_point, every closing line
+#      ending at one of them;
+#   5. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
 #      "free_edges", also with method ipopt and flips), a sag outside (0, 0.5), "segments" on a mesh plan.
 # Usage: bash free_edges_cli.sh /path/to/formfind /path/to/source
 set -uo pipefail
@@ -62,6 +65,34 @@ check "$WORK/vault" 4 open 3 && ok "cross vault on its corners: 4 closed free ed
 check "$WORK/oculus" 1 closed - && ok "oculus: one closed chain in compression"
 "$FF" solve "$SRC/projects/arcade/project.json" -o "$WORK/arcade" > "$WORK/arcade.log" 2>&1 || fail "arcade: $(tail -2 "$WORK/arcade.log")"
 check "$WORK/arcade" 12 open 2.5 compression && ok "arcade (ipopt): 12 free arches in compression, no tension member, rise 2.5"
+# The force diagram in DXF: the group codes read here, independently of the exporter's dxflib.
+"$FF" export "$WORK/vault" --force-diagram -o "$WORK/vault/force.dxf" > /dev/null 2>&1 || fail "export --force-diagram"
+"$PY" - "$WORK/vault" <<'PY' || fail "force diagram DXF"
+import json, sys
+d = sys.argv[1]
+r = json.load(open(d + "/report.json"))
+tokens = [t.strip() for t in open(d + "/force.dxf").read().split("\n")]
+pairs = list(zip(tokens[0::2], tokens[1::2]))
+entities, current = [], None
+for code, value in pairs:
+    if code == "0":
+        current = {"type": value}
+        entities.append(current)
+    elif current is not None:
+        current.setdefault(code, value)
+lines = [e for e in entities if e["type"] == "LINE" and e.get("8", "").startswith("FORCE_")]
+points = [e for e in entities if e["type"] == "POINT" and e.get("8") == "FORCE_POINTS"]
+assert len(lines) == r["edges"], (len(lines), r["edges"])
+assert len(points) == len(r["free_edges"]) == 4, points
+for p, c in zip(points, r["free_edges"]):
+    assert abs(float(p["10"]) - c["dual_point"][0]) < 1e-9 and abs(float(p["20"]) - c["dual_point"][1]) < 1e-9, (p, c)
+closing = [e for e in lines if e["8"] == "FORCE_CLOSING"]
+assert len(closing) == sum(c["vertices"] - 1 for c in r["free_edges"]), len(closing)
+for e in closing:
+    assert min(abs(float(e["11"]) - c["dual_point"][0]) + abs(float(e["21"]) - c["dual_point"][1]) for c in r["free_edges"]) < 1e-9, e
+assert sum(e["8"] == "FORCE_TENSION" for e in lines) == r["tension_edges"]
+PY
+ok "cross vault force diagram in DXF: one line per edge, the 4 dual points p_c, every closing line ends at one"
 for m in ipopt flips; do
   "$FF" solve "$SRC/projects/cross_vault/project.json" --method $m -o "$WORK/vault-$m" > "$WORK/vault-$m.log" 2>&1 || fail "cross_vault $m: $(tail -2 "$WORK/vault-$m.log")"
   check "$WORK/vault-$m" 4 open 3 compression && ok "cross vault, $m: compression-only"

@@ -28,6 +28,7 @@ void SelfSupportingOptions::validate() const {
   if (!(equilibrium_tolerance > 0)) throw Error("equilibrium_tolerance must be positive");
   if (!(self_weight_tolerance > 0)) throw Error("self_weight_tolerance must be positive");
   if (max_self_weight_iterations < 1) throw Error("max_self_weight_iterations must be at least 1");
+  if (!start_weights.allFinite()) throw Error("start_weights must be finite numbers");
 }
 
 namespace {
@@ -186,6 +187,20 @@ double passH(const ShellProblem& problem, const Eigen::VectorXd& loads, double p
   return H;
 }
 
+// The first pass's start weights (SelfSupportingOptions::start_weights): zeros, or the given ones with
+// w = 0 at supports, in the chains' closing space.
+Eigen::VectorXd startWeights(const Eigen::VectorXd& given, const ChainClosure& closure, const std::vector<bool>& support) {
+  const Eigen::Index nv = static_cast<Eigen::Index>(support.size());
+  if (given.size() == 0) return Eigen::VectorXd::Zero(nv);
+  if (given.size() != nv)
+    throw Error("start_weights: " + std::to_string(given.size()) + " weights for " + std::to_string(nv) + " plan vertices");
+  if (closure.hasChains()) return closure.space.weights(closure.space.coordinates(given));
+  Eigen::VectorXd w = given;
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (support[v]) w[v] = 0;
+  return w;
+}
+
 // The text of a failed step's message before its "; the ... iterate is written" part.
 std::string failureHead(const std::string& failure) { return failure.substr(0, failure.find("; the ")); }
 
@@ -242,7 +257,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
 
   LoopOutcome out;
   out.loads = problem.loads;
-  out.weights = Eigen::VectorXd::Zero(nv);
+  out.weights = startWeights(options.start_weights, closure, support);
   out.mesh = problem.plan;
   out.settled = !self_weight;
   PassLifter lifter;

@@ -65,6 +65,11 @@ struct SelfSupportingOptions {
   double equilibrium_tolerance = 1e-9;     // converged needs equilibrium_residual <= this
   double self_weight_tolerance = 1e-10;    // heights settled: max |dz| <= tol * max |z - z_min|
   int max_self_weight_iterations = 100;
+  // The weight solvers' start (#V; empty: w = 0). A warm start, e.g. the weights of the last solve
+  // of the same plan (shell_session.h): entries at supports are ignored (w = 0 there), and with free
+  // chains the start is projected onto the weights that close them (least squares). Not finite:
+  // ff::Error.
+  Eigen::VectorXd start_weights;
   void validate() const;                   // throws ff::Error naming the bad option
 };
 

@@ -7,8 +7,10 @@
 //   f = formfinding.fit(p, overrides=None, output_dir=None, refine=True)  the self-supporting shell
 //       nearest to the project's "target" (shell_fit.h): solve's arrays plus "target" and
 //       "deviation" (#V, z - zbar); report has the "fit" section of formfind fit's report.json
+//   s = formfinding.Session(); s.solve(p, overrides={"H": 1.2})   warm re-solves of one plan (shell_session.h):
+//       solve's dict plus "warm"; s.last_was_warm, s.reset()
 //   k = formfinding.pack(r, {"method": "degoes", "iterations": 30})   sphere packing (packing_spec.h keys)
-//   formfinding.export("out/dome", "step", "out/dome/shell.step", thickness=0.1)
+//   formfinding.export("out/dome", "step", "out/dome/shell.step", thickness=0.1)   (force_diagram=True: dxf)
 //   t = formfinding.study("projects/study/study.json", "out/study", client=None)   study_bindings.cpp
 //
 // Arrays (copies, float64 unless stated): positions #V x 3, weights/heights/loads #V,
@@ -36,6 +38,7 @@
 #include "formfinding/io/result_folder.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/shell_fit.h"
+#include "formfinding/shell/shell_session.h"
 #include "formfinding/packing/sphere_packing.h"
 #include "py_json.h"
 #include "study_bindings.h"
@@ -177,6 +180,34 @@ void defineFit(py::module_& m) {
       "step. Raises RuntimeError on bad input or target (nothing written).");
 }
 
+// formfinding.Session: warm re-solves of one plan (shell_session.h).
+void defineSession(py::module_& m) {
+  py::class_<ff::ShellSession>(m, "Session",
+                               "Repeated solves of one plan, each warm from the last weights when the plan and its "
+                               "supports are unchanged (formfinding/shell/shell_session.h)")
+      .def(py::init<>())
+      .def(
+          "solve",
+          [](ff::ShellSession& session, const py::object& project, const py::object& overrides,
+             const py::object& base_dir) {
+            const ff::Project p = resolveProject(project, overrides, base_dir);
+            const ff::SelfSupportingResult* r = nullptr;
+            {
+              py::gil_scoped_release release;
+              r = &session.solve(ff::buildShellProblem(p));
+            }
+            py::dict d = resultDict(*r);
+            d["warm"] = session.lastWasWarm();
+            return d;
+          },
+          py::arg("project"), py::arg("overrides") = py::none(), py::arg("base_dir") = py::none(),
+          "As formfinding.solve (without output_dir), warm from the last solve when the plan and supports are the "
+          "same; the dict's \"warm\" says whether it was. Raises RuntimeError on bad input (the session keeps its "
+          "last result).")
+      .def_property_readonly("last_was_warm", &ff::ShellSession::lastWasWarm)
+      .def("reset", &ff::ShellSession::reset, "Forget the last result: the next solve is cold");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(formfinding, m) {
@@ -233,7 +264,8 @@ PYBIND11_MODULE(formfinding, m) {
       "returns its best iterate with report['converged'] False and report['failure'/'message']; raises "
       "RuntimeError on bad input (nothing written).");
 
-  defineFit(m);  // formfinding.fit
+  defineFit(m);      // formfinding.fit
+  defineSession(m);  // formfinding.Session
 
   m.def(
       "pack",
@@ -265,19 +297,20 @@ PYBIND11_MODULE(formfinding, m) {
   m.def(
       "export",
       [](const std::string& result_dir, const std::string& format, const std::string& file, double thickness,
-         bool spheres, bool members, const std::string& unit) {
+         bool spheres, bool members, const std::string& unit, bool force_diagram) {
         ff::ExportOptions o;
         o.format = ff::parseExportFormat(format);
         o.thickness = thickness;
         o.spheres = spheres;
         o.members = members;
+        o.force_diagram = force_diagram;
         o.unit = unit;
         o.validate();
         py::gil_scoped_release release;
         ff::exportResult(result_dir, o, file);
       },
       py::arg("result_dir"), py::arg("format"), py::arg("file"), py::arg("thickness") = 0.0,
-      py::arg("spheres") = false, py::arg("members") = false, py::arg("unit") = "m",
+      py::arg("spheres") = false, py::arg("members") = false, py::arg("unit") = "m", py::arg("force_diagram") = false,
       "Exports a result folder (written by solve(..., output_dir=...) or formfind solve) to step, iges, dxf, obj, "
       "ply, stl or csv.");
 

@@ -142,5 +142,29 @@ for bad in ({"iterations": 1e300}, {"iterations": 2.5}, {"iterations": 10**20}, 
         key = next(iter(bad))
         check(f"packing.{key}" in str(e), f"pack option {bad} raises naming packing.{key}: {e}")
 
+# Session: warm re-solves of one plan give the cold shell; another plan starts cold.
+session = formfinding.Session()
+first = session.solve(p, overrides=coarse)
+check(not first["warm"] and not session.last_was_warm, "Session: the first solve is cold")
+H = first["report"]["H"]
+warm = session.solve(p, overrides=dict(coarse, H=1.05 * H))
+cold = formfinding.solve(p, overrides=dict(coarse, H=1.05 * H))
+dz = np.abs(warm["heights"] - cold["heights"]).max() / np.abs(cold["heights"]).max()
+check(warm["warm"] and warm["report"]["converged"] and dz < 1e-10,
+      f"Session: H + 5% warm ({warm['report']['iterations']} Newton steps, cold {cold['report']['iterations']}), "
+      f"heights as cold to {dz:.1e}")
+finer = session.solve(p, overrides=dict(coarse, plan={"outline": "outline.json", "max_edge": 0.7}))
+check(not finer["warm"], "Session: another mesh of the plan starts cold")
+session.reset()
+check(not session.solve(p, overrides=coarse)["warm"], "Session: reset() makes the next solve cold")
+
+# The force diagram of a vault with free edges in DXF, with its chains' dual points.
+vault_dir = os.path.join(out, "vault")
+formfinding.solve(os.path.join(src, "projects", "cross_vault", "project.json"), output_dir=vault_dir)
+formfinding.export(vault_dir, "dxf", os.path.join(vault_dir, "force.dxf"), force_diagram=True)
+dxf = open(os.path.join(vault_dir, "force.dxf")).read().split("\n")
+points = sum(1 for k in range(len(dxf) - 3) if dxf[k].strip() == "POINT" and "FORCE_POINTS" in dxf[k + 1:k + 8])
+check(points == 4, f"export(force_diagram=True): the 4 chains' dual points on FORCE_POINTS ({points})")
+
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)

@@ -1,5 +1,6 @@
 #include "formfinding/shell/weight_failure.h"
 
+#include <cmath>
 #include <string>
 
 #include "formfinding/base/format_number.h"
@@ -72,6 +73,8 @@ std::string ipoptFailureMessage(const WeightStep& step, const WeightFailureConte
     m += "; " + raiseLimitHint(c.options.ipopt.max_iterations);
   else if (plain && status == IpoptStatus::MaximumCpuTimeExceeded)
     m += "; give Ipopt more time (IpoptOptions::max_seconds, now " + formatNumber(c.options.ipopt.max_seconds) + " s)";
+  else if (std::abs(c.H - c.H_auto) <= 1e-12 * c.H_auto)
+    m += "; try method \"flips\"";  // H is "auto": no H nearer to it to suggest
   else
     m += "; try method \"flips\", or " + workingHHint(c);
   return m;

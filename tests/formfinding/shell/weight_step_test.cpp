@@ -117,3 +117,19 @@ TEST(WeightStep, CancelThrows) {
 }
 
 }  // namespace
+
+TEST(WeightStep, AnIpoptOptimumWithEmptyCellsAtHAutoSuggestsFlipsNotAnotherH) {
+  const Case c = uniformCase(fftest::delaunayDisk(4));
+  ff::WeightStep step;
+  step.weights = Eigen::VectorXd::Zero(c.loads.size());
+  step.ipopt_status = ff::IpoptStatus::SolveSucceeded;
+  step.failure.kind = ff::SolveFailure::Ipopt;
+  step.failure.ipopt_failure = ff::CompressionIpoptFailure::EmptyCells;
+  step.failure.ipopt_message = "Ipopt's optimum (Solve_Succeeded) leaves 3 loaded vertices with an empty dual cell";
+  const ff::ChainClosure closure = ff::closeFreeChains(c.plan, c.support);
+  const std::string at_auto = ff::describeWeightFailure(step, {c.plan, c.loads, c.support, closure, c.H, c.H, {}});
+  EXPECT_NE(at_auto.find("try method \"flips\""), std::string::npos) << at_auto;
+  EXPECT_EQ(at_auto.find("nearest"), std::string::npos) << at_auto;  // no "the H nearest to H that worked is H"
+  const std::string off_auto = ff::describeWeightFailure(step, {c.plan, c.loads, c.support, closure, 1.2 * c.H, c.H, {}});
+  EXPECT_NE(off_auto.find("the H nearest to"), std::string::npos) << off_auto;
+}

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solver/conjugate_gradient.h"
 #include "solver/sparse_cholesky.h"
 
 namespace ff {
@@ -18,6 +19,7 @@ void NewtonOptions::validate() const {
   if (max_shift_attempts < 0) throw std::invalid_argument("max_shift_attempts must be >= 0");
   if (max_boundary_crawl < 0) throw std::invalid_argument("max_boundary_crawl must be >= 0");
   if (!(runaway_growth == 0 || runaway_growth > 1)) throw std::invalid_argument("runaway_growth must be 0 or above 1");
+  if (max_cg_iterations < 1) throw std::invalid_argument("max_cg_iterations must be at least 1");
   if (!(roundoff_gradient == 0 || roundoff_gradient >= gradient_tolerance))
     throw std::invalid_argument("roundoff_gradient must be 0 or at least gradient_tolerance");
 }
@@ -70,22 +72,43 @@ LineSearch searchLine(NewtonProblem& problem, const Eigen::VectorXd& x, const Ei
 }
 
 // The Newton direction -H^-1 g (H shifted along its diagonal if it is not positive definite),
-// or -g where that fails or is not a descent direction.
+// or -g where that fails or is not a descent direction. With reuse_factor and a factor of H's
+// pattern at hand, CG preconditioned by it first, to the relative residual eta.
 void newtonDirection(NewtonProblem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                     const NewtonOptions& options, Eigen::SparseMatrix<double>& H, SparseCholesky& cholesky,
-                     Eigen::VectorXd& p, int& shifted_factorizations) {
+                     const NewtonOptions& options, double eta, Eigen::SparseMatrix<double>& H, SparseCholesky& cholesky,
+                     Eigen::VectorXd& p, NewtonResult& counts) {
   problem.hessian(x, H);
-  if (!cholesky.analyzed()) cholesky.analyze(H);
+  if (options.reuse_factor && cholesky.factored() && cholesky.samePattern(H)) {
+    const Eigen::VectorXd b = -g;
+    const ConjugateGradientResult cg = preconditionedConjugateGradient(H, cholesky, b, eta, options.max_cg_iterations, p);
+    counts.cg_iterations += cg.iterations;
+    if (cg.converged && p.allFinite() && p.dot(g) < 0) {
+      ++counts.cg_steps;
+      return;
+    }
+  }
+  ++counts.factorizations;
   bool ok = cholesky.factorize(H);
   if (!ok) {
     // Not positive definite: shift the diagonal, growing from a fraction of its mean.
     const double mean_diag = std::abs(H.diagonal().mean()) + 1e-300;
     double shift = 1e-8 * mean_diag;
-    for (int s = 0; s < options.max_shift_attempts && !ok; ++s, shift *= 100) ok = cholesky.factorize(H, shift);
-    ++shifted_factorizations;
+    for (int s = 0; s < options.max_shift_attempts && !ok; ++s, shift *= 100) {
+      ok = cholesky.factorize(H, shift);
+      ++counts.factorizations;
+    }
+    ++counts.shifted_factorizations;
   }
   if (ok) p = -cholesky.solve(g);
   if (!ok || !p.allFinite() || p.dot(g) >= 0) p = -g;  // steepest descent as the last resort
+}
+
+// Eisenstat-Walker choice 2 (see newton.h) for the step after one from |g| = previous to |g| = now.
+double forcingTerm(double now, double previous, double eta_before) {
+  double eta = previous > 0 ? 0.9 * (now / previous) * (now / previous) : 0.1;
+  const double safeguard = 0.9 * eta_before * eta_before;
+  if (safeguard > 0.1) eta = std::max(eta, safeguard);
+  return std::clamp(eta, 1e-12, 0.1);
 }
 
 }  // namespace
@@ -103,7 +126,9 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
   }
   Eigen::VectorXd g(n), g_trial(n), p(n), x_trial(n);
   Eigen::SparseMatrix<double> H;
-  SparseCholesky cholesky;
+  SparseCholesky own_factor;
+  SparseCholesky& cholesky = options.factor ? *options.factor : own_factor;
+  double eta = 0.1;
   double f = problem.value(x);
   problem.gradient(x, g);
   double gnorm = n ? g.lpNorm<Eigen::Infinity>() : 0.0;
@@ -117,7 +142,7 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
       result.at_roundoff = true;
       break;
     }
-    newtonDirection(problem, x, g, options, H, cholesky, p, result.shifted_factorizations);
+    newtonDirection(problem, x, g, options, eta, H, cholesky, p, result);
     const LineSearch ls = searchLine(problem, x, p, p.dot(g), f, gnorm, options, x_trial, g_trial);
     if (!ls.accepted) {
       result.status = NewtonStatus::LineSearchStalled;
@@ -132,6 +157,7 @@ NewtonResult minimizeNewton(NewtonProblem& problem, Eigen::VectorXd x, const New
     problem.gradient(x, g);
     const double previous = gnorm;
     gnorm = g.lpNorm<Eigen::Infinity>();
+    eta = forcingTerm(gnorm, previous, eta);
     stagnant = gnorm > 0.5 * previous ? stagnant + 1 : 0;
     crawl = ls.domain_cut && gnorm > 0.9 * previous ? crawl + 1 : 0;
     if (progress && !progress({it + 1, f, gnorm, ls.t})) {

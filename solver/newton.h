@@ -12,12 +12,24 @@
 // once as LineSearchStalled instead of creeping on to the iteration limit; so does one whose
 // gradient runs away (an energy unbounded below outside its convex domain). Failure is reported,
 // never thrown: the result holds the best iterate, its status and a one-line message.
+//
+// Factor reuse (reuse_factor; an inexact Newton): a step is first solved by conjugate gradients
+// preconditioned with the factor of an earlier Hessian of the same pattern (this solve's last one,
+// or that of `factor`, a caller-owned factor kept across solves, e.g. by a warm re-solve), to the
+// relative residual eta_k of Eisenstat and Walker (1996, choice 2: eta_k = 0.9 (|g_k| / |g_k-1|)^2,
+// safeguarded by 0.9 eta_k-1^2 when that exceeds 0.1, capped at 0.1 and floored at 1e-12; 0.1 for
+// the first step). Only when CG does not get there in max_cg_iterations (or H is not positive
+// definite) is H factorised, and that factor is kept for the next steps. The convergence test is
+// the exact gradient's, as without reuse, so the result meets the same tolerance; the iterates
+// differ from exact Newton's by the inexact steps.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <functional>
 #include <string>
 
 namespace ff {
+
+class SparseCholesky;
 
 class NewtonProblem {
  public:
@@ -45,6 +57,9 @@ struct NewtonOptions {
   // Round-off floor (0 = none; else >= gradient_tolerance): once |g|_inf <= roundoff_gradient,
   // two iterations in a row that do not halve it count as convergence (at_roundoff).
   double roundoff_gradient = 0;
+  bool reuse_factor = false;        // see "Factor reuse" above
+  int max_cg_iterations = 12;       // CG iterations tried before a factorisation (reuse_factor)
+  SparseCholesky* factor = nullptr;  // caller-owned factor kept across solves (nullptr: the solve's own)
   void validate() const;            // throws std::invalid_argument naming the bad option
 };
 
@@ -67,6 +82,9 @@ struct NewtonResult {
   double value = 0;
   double gradient_norm = 0;
   int shifted_factorizations = 0;
+  int factorizations = 0;    // numeric factorisations of H (shifted attempts included)
+  int cg_steps = 0;          // Newton steps solved by CG with an earlier factor (reuse_factor)
+  int cg_iterations = 0;     // their CG iterations, in all
   bool at_roundoff = false;  // converged by the round-off floor, not by gradient_tolerance
   bool crawled = false;      // stopped because it crawled along the domain's boundary
   std::string message;

@@ -7,6 +7,7 @@
 #include "formfinding/base/compensated_sum.h"
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/laplacian.h"
+#include "solver/conjugate_gradient.h"
 #include "solver/sparse_cholesky.h"
 
 namespace ff {
@@ -40,18 +41,32 @@ HeightLifter::HeightLifter(const Eigen::MatrixX2i& edges, const std::vector<bool
 
 HeightLifter::~HeightLifter() = default;
 
-void HeightLifter::factorize(const Eigen::VectorXd& stars) {
+void HeightLifter::factorize(const Eigen::VectorXd& stars, bool reuse) {
   if (stars.size() != edges_.rows())
     throw Error("height lift: expected one star per edge (" + std::to_string(edges_.rows()) + ")");
   if (!stars.allFinite()) throw Error("height lift: a star (dual length / length) is not finite");
+  const bool keep = reuse && factored_ && positive_definite_ && factor_->kind == Factor::Kind::Cholesky &&
+                    !free_vertices_.empty();
   stars_ = stars;
   factored_ = false;
+  kept_factor_ = false;
   if (free_vertices_.empty()) {
     factored_ = true;
     positive_definite_ = true;
     return;
   }
   factor_->assembler.assemble(stars, L_);
+  if (keep) {
+    kept_factor_ = true;
+    factored_ = true;
+    return;
+  }
+  factorNumeric();
+}
+
+void HeightLifter::factorNumeric() const {
+  ++factorizations_;
+  kept_factor_ = false;
   if (factor_->cholesky.factorize(L_)) {
     factor_->kind = Factor::Kind::Cholesky;
     positive_definite_ = true;
@@ -86,6 +101,13 @@ void HeightLifter::factorize(const Eigen::VectorXd& stars) {
 }
 
 Eigen::VectorXd HeightLifter::solveFactored(const Eigen::VectorXd& b) const {
+  if (kept_factor_) {
+    Eigen::VectorXd x;
+    const ConjugateGradientResult cg = preconditionedConjugateGradient(L_, factor_->cholesky, b, 1e-14, 40, x);
+    cg_iterations_ += cg.iterations;
+    if (cg.converged && x.allFinite()) return x;
+    factorNumeric();  // too far from the kept factor, or not positive definite: factorise L_ itself
+  }
   switch (factor_->kind) {
     case Factor::Kind::Cholesky: return factor_->cholesky.solve(b);
     case Factor::Kind::LDLT: return factor_->ldlt->solve(b);

@@ -32,7 +32,14 @@ class HeightLifter {
   int numFree() const { return static_cast<int>(free_vertices_.size()); }
 
   // Numeric factorisation of L_FF for per-edge stars (#E). Throws ff::Error when singular.
-  void factorize(const Eigen::VectorXd& stars);
+  // reuse (a warm re-solve with nearby stars, shell_session.h): when the last factorisation was a
+  // Cholesky one, L_FF is only assembled and that factor kept as the preconditioner of conjugate
+  // gradients; each solve with it runs CG to a relative residual of 1e-14 (at most 40 iterations)
+  // and factorises L_FF itself when CG does not get there (not positive definite, or too far).
+  // The refinement of solve() then works against the exact L_FF, as after a factorisation.
+  void factorize(const Eigen::VectorXd& stars, bool reuse = false);
+  int factorizations() const { return factorizations_; }  // numeric factorisations so far
+  int cgIterations() const { return cg_iterations_; }      // CG iterations with a kept factor so far
   // #V heights: z_i solves Eq. 25 at free vertices, z_b = support_height_b at supports
   // (support_height has size #V; entries at free vertices are ignored), with one step of
   // iterative refinement (same factor), then up to three more against the residual of Eq. 25 in
@@ -50,6 +57,7 @@ class HeightLifter {
  private:
   struct Factor;
   Eigen::VectorXd solveFactored(const Eigen::VectorXd& b) const;  // L_FF^-1 b
+  void factorNumeric() const;  // factorises L_ (Cholesky, else LDL^T, else LU); throws when singular
   // rho_i - sum_j star_ij (z_i - z_j) at the free vertices (#free), in compensated arithmetic.
   Eigen::VectorXd freeResidual(const Eigen::VectorXd& loads, const Eigen::VectorXd& z) const;
 
@@ -59,8 +67,11 @@ class HeightLifter {
   Eigen::VectorXd stars_;
   Eigen::SparseMatrix<double> L_;
   std::unique_ptr<Factor> factor_;
-  bool factored_ = false;
-  bool positive_definite_ = false;
+  // Mutable: a solve with a kept factor (reuse) that CG cannot finish factorises L_ itself.
+  mutable bool factored_ = false;
+  mutable bool positive_definite_ = false;
+  mutable bool kept_factor_ = false;  // factor_ is an earlier L_FF's Cholesky factor (reuse)
+  mutable int factorizations_ = 0, cg_iterations_ = 0;
 };
 
 // One-shot lift: factorise and solve once.

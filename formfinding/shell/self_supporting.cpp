@@ -18,6 +18,7 @@
 #include "formfinding/shell/weight_failure.h"
 #include "formfinding/shell/weight_step.h"
 #include "formfinding/weights/tension_rule.h"
+#include "formfinding/shell/solve_workspace.h"
 
 namespace ff {
 
@@ -206,26 +207,38 @@ std::string failureHead(const std::string& failure) { return failure.substr(0, f
 
 // The heights of the weights on wt (with the stress scale for the rise when asked). The lifter is
 // kept across self-weight iterations while the edges stay the same.
+// With a workspace (solve_workspace.h) the lifter is the workspace's, and its last factor
+// preconditions the next lift.
 class PassLifter {
  public:
+  explicit PassLifter(SolveWorkspace* workspace) : workspace_(workspace) {}
   // closure_lengths: #E or empty (WeightStep::closure_lengths).
   RiseLift lift(const ShellProblem& problem, const WeightedTriangulation& wt, const Eigen::VectorXd& weights,
                 const Eigen::VectorXd& closure_lengths, const Eigen::VectorXd& loads, double lowest_support) {
     Eigen::VectorXd ls = wt.dualLengths(weights);
     if (closure_lengths.size()) ls += closure_lengths;
     const Eigen::VectorXd stars = ls.cwiseQuotient(wt.edgeLengths());
-    if (!lifter_ || edges_.rows() != wt.edges().rows() || edges_ != wt.edges()) {
-      lifter_ = std::make_unique<HeightLifter>(wt.edges(), problem.support);
-      edges_ = wt.edges();
+    bool reuse = false;
+    HeightLifter* lifter = nullptr;
+    if (workspace_) {
+      lifter = &workspace_->lifterFor(wt.edges(), problem.support, reuse);
+      reuse = reuse && workspace_->precondition;
+    } else {
+      if (!lifter_ || edges_.rows() != wt.edges().rows() || edges_ != wt.edges()) {
+        lifter_ = std::make_unique<HeightLifter>(wt.edges(), problem.support);
+        edges_ = wt.edges();
+      }
+      lifter = lifter_.get();
     }
-    lifter_->factorize(stars);
-    if (problem.rise) return liftToRise(*lifter_, loads, problem.support_height, lowest_support, *problem.rise);
+    lifter->factorize(stars, reuse);
+    if (problem.rise) return liftToRise(*lifter, loads, problem.support_height, lowest_support, *problem.rise);
     RiseLift out;
-    out.heights = lifter_->solve(loads, problem.support_height);
+    out.heights = lifter->solve(loads, problem.support_height);
     return out;
   }
 
  private:
+  SolveWorkspace* workspace_;
   std::unique_ptr<HeightLifter> lifter_;
   Eigen::MatrixX2i edges_;
 };
@@ -260,7 +273,7 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
   out.weights = startWeights(options.start_weights, closure, support);
   out.mesh = problem.plan;
   out.settled = !self_weight;
-  PassLifter lifter;
+  PassLifter lifter(options.workspace);
   Eigen::VectorXd z_prev;
   for (int outer = 1; outer <= max_outer; ++outer) {
     const double H = passH(problem, out.loads, plan_area);
@@ -351,6 +364,10 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   weight_options.max_flip_rounds = options.max_flip_rounds;
   if (problem.max_iterations > 0)
     weight_options.capacity.max_iterations = weight_options.ipopt.max_iterations = problem.max_iterations;
+  if (options.workspace) {
+    weight_options.capacity.reuse_factor = options.workspace->precondition;
+    weight_options.capacity.factor = options.workspace->newton_factor.get();
+  }
 
   SelfSupportingResult R;
   R.method = problem.method;

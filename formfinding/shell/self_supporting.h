@@ -58,6 +58,8 @@
 
 namespace ff {
 
+struct SolveWorkspace;
+
 struct SelfSupportingOptions {
   CapacityOptions capacity;                // Newton on C (tolerance, iterations, Eq. 8 line search)
   IpoptOptions ipopt;                      // method ipopt
@@ -70,6 +72,9 @@ struct SelfSupportingOptions {
   // chains the start is projected onto the weights that close them (least squares). Not finite:
   // ff::Error.
   Eigen::VectorXd start_weights;
+  // Factors kept from earlier solves of the same plan (solve_workspace.h), used as preconditioners
+  // and updated; nullptr: every factor is the solve's own (the default, and what formfind solve does).
+  SolveWorkspace* workspace = nullptr;
   void validate() const;                   // throws ff::Error naming the bad option
 };
 

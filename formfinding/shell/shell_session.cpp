@@ -29,6 +29,7 @@ bool ShellSession::samePlan(const ShellProblem& problem) const {
 
 const SelfSupportingResult& ShellSession::solve(const ShellProblem& problem, const SolveCallback& progress) {
   bool warm = samePlan(problem);
+  int factorizations = warm ? -workspace_.factorizations() : 0;
   SelfSupportingOptions options = options_;
   options.start_weights = Eigen::VectorXd();
   std::optional<SelfSupportingResult> r;
@@ -36,15 +37,25 @@ const SelfSupportingResult& ShellSession::solve(const ShellProblem& problem, con
     SelfSupportingOptions warm_options = options;
     warm_options.start_weights = last_->weights;
     warm_options.capacity.enforce_dual_metric = false;
+    warm_options.workspace = &workspace_;
+    workspace_.precondition = true;
     r = solveSelfSupporting(problem, warm_options, progress);
+    factorizations += workspace_.factorizations();
     if (!r->converged) warm = false;  // too far from the last solve: cold, as a new session
   }
-  if (!warm) r = solveSelfSupporting(problem, options, progress);
+  if (!warm) {
+    workspace_.clear();
+    workspace_.precondition = false;  // a cold solve as without the session; its factors kept for the next
+    options.workspace = &workspace_;
+    r = solveSelfSupporting(problem, options, progress);
+    factorizations += workspace_.factorizations();
+  }
   faces_ = faceMatrix(problem.plan);
   xy_ = vertexMatrix(problem.plan).leftCols<2>();
   support_ = problem.support;
   last_ = std::move(*r);
   last_warm_ = warm;
+  last_factorizations_ = factorizations;
   return *last_;
 }
 

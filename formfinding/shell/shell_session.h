@@ -24,6 +24,7 @@
 
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/shell_problem.h"
+#include "formfinding/shell/solve_workspace.h"
 
 namespace ff {
 
@@ -37,6 +38,8 @@ class ShellSession {
   bool hasResult() const { return last_.has_value(); }
   const SelfSupportingResult& result() const;  // the last result; ff::Error before the first solve
   bool lastWasWarm() const { return last_warm_; }  // the last result came from the warm start
+  // CHOLMOD factorisations of the last solve (Newton's Hessians and the lift's; Ipopt's not counted).
+  int lastFactorizations() const { return last_factorizations_; }
   // The options of every solve (start_weights is the session's to set; a caller's value is ignored).
   SelfSupportingOptions& options() { return options_; }
   void reset();  // forget the last result: the next solve is cold
@@ -45,8 +48,10 @@ class ShellSession {
   bool samePlan(const ShellProblem& problem) const;
 
   SelfSupportingOptions options_;
+  SolveWorkspace workspace_;   // the factors of the last solve of this plan (cleared for another plan)
   std::optional<SelfSupportingResult> last_;
   bool last_warm_ = false;
+  int last_factorizations_ = 0;
   Eigen::MatrixX3i faces_;     // the plan's faces of the last solve (before any flips)
   Eigen::MatrixX2d xy_;        // its x, y
   std::vector<bool> support_;  // its supports

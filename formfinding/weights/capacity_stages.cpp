@@ -8,11 +8,14 @@ namespace {
 
 // b after a: iterations summed; the converged one, else the one with the smaller error.
 CapacityResult better(CapacityResult a, CapacityResult b) {
-  const int iterations = a.iterations + b.iterations;
+  const int iterations = a.iterations + b.iterations, factorizations = a.factorizations + b.factorizations,
+            cg_steps = a.cg_steps + b.cg_steps;
   CapacityResult& kept = b.converged || b.max_rel_area_error <= a.max_rel_area_error ? b : a;
   if (!b.converged) kept.message = a.message + "; outside Eq. 8: " + b.message;
   if (!b.converged && &kept == &a) kept.status = b.status;
   kept.iterations = iterations;
+  kept.factorizations = factorizations;
+  kept.cg_steps = cg_steps;
   return std::move(kept);
 }
 
@@ -36,6 +39,8 @@ StagedCapacity solveCapacityAcrossEq8(const WeightedTriangulation& wt, const Cap
     slow.max_boundary_crawl = 0;
     CapacityResult crawl = newton(first.weights, slow);
     crawl.iterations += first.iterations + second.iterations;
+    crawl.factorizations += first.factorizations + second.factorizations;
+    crawl.cg_steps += first.cg_steps + second.cg_steps;
     if (crawl.converged || crawl.status == NewtonStatus::Cancelled) {
       out.result = std::move(crawl);
       return out;

@@ -31,6 +31,11 @@ struct CapacityOptions {
   // (NewtonOptions::max_boundary_crawl; 0: crawl on until the line search stalls).
   int max_boundary_crawl = 2;
   int max_iterations = 100;
+  // Newton's factor reuse (newton.h, NewtonOptions::reuse_factor / factor): CG preconditioned by an
+  // earlier Hessian's factor before factorising; factor: a caller-owned factor kept across solves of
+  // the same plan (a ShellSession's), nullptr for the solve's own.
+  bool reuse_factor = false;
+  SparseCholesky* factor = nullptr;
   void validate() const;
 };
 
@@ -45,6 +50,8 @@ struct CapacityResult {
   double max_abs_area_error = 0;   // over free vertices
   double max_rel_area_error = 0;   // over free vertices, |a* - target| / |target|
   double seconds = 0;
+  int factorizations = 0;         // numeric factorisations of Newton's Hessian
+  int cg_steps = 0;               // Newton steps solved by CG with an earlier factor
   NewtonStatus status = NewtonStatus::MaxIterations;
   std::string message;
 };

@@ -79,6 +79,8 @@ CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Ei
   newton.gradient_tolerance = gradient_tolerance;
   newton.roundoff_gradient = options.roundoff_factor * gradient_tolerance;
   newton.max_boundary_crawl = options.max_boundary_crawl;
+  newton.reuse_factor = options.reuse_factor;
+  newton.factor = options.factor;
   // Progress and result report the tested quantity on the tolerance's scale: |grad|_inf / mean target.
   const double scale = gradient_tolerance / options.relative_tolerance;
   NewtonProgress relative;
@@ -97,6 +99,8 @@ CapacityResult minimizeCapacityInSpace(const WeightedTriangulation& wt, const Ei
       result.max_rel_area_error = std::max(result.max_rel_area_error, err / std::max(std::abs(targets[v]), 1e-300));
     }
   result.iterations = nr.iterations;
+  result.factorizations = nr.factorizations;
+  result.cg_steps = nr.cg_steps;
   result.error = nr.gradient_norm / scale;
   result.at_roundoff = nr.at_roundoff;
   result.crawled = nr.crawled;

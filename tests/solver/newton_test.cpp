@@ -219,10 +219,90 @@ TEST(Newton, SymbolicAnalysisIsReusedAcrossIterations) {
   EXPECT_FALSE(chol.factorize(A));
 }
 
+TEST(Newton, FactorReuseReachesTheSameMinimiserWithFewerFactorisations) {
+  Eigen::VectorXd b(60);
+  for (int i = 0; i < 60; ++i) b[i] = 1.5 + std::sin(0.3 * i);
+  ff::NewtonOptions opt;
+  opt.gradient_tolerance = 1e-13;
+  ExpChain exact_problem(b);
+  const ff::NewtonResult exact = ff::minimizeNewton(exact_problem, Eigen::VectorXd::Zero(60), opt);
+  ASSERT_TRUE(exact.converged()) << exact.message;
+  EXPECT_EQ(exact.factorizations, exact.iterations);
+  EXPECT_EQ(exact.cg_steps, 0);
+  // A warm re-solve: b moved a little, the factor of the last solve kept by the caller.
+  ff::SparseCholesky kept;
+  opt.reuse_factor = true;
+  opt.factor = &kept;
+  ExpChain first(b);
+  const ff::NewtonResult r1 = ff::minimizeNewton(first, Eigen::VectorXd::Zero(60), opt);
+  ASSERT_TRUE(r1.converged()) << r1.message;
+  EXPECT_LT((r1.x - exact.x).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_LT(r1.factorizations, r1.iterations);  // later steps by CG with the earlier factor
+  EXPECT_GT(r1.cg_steps, 0);
+  EXPECT_TRUE(kept.factored());
+  ExpChain moved(b * 1.02);
+  const ff::NewtonResult r2 = ff::minimizeNewton(moved, r1.x, opt);
+  ExpChain moved_exact(b * 1.02);
+  opt.reuse_factor = false;
+  opt.factor = nullptr;
+  const ff::NewtonResult e2 = ff::minimizeNewton(moved_exact, r1.x, opt);
+  ASSERT_TRUE(r2.converged() && e2.converged());
+  EXPECT_LT((r2.x - e2.x).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ(r2.factorizations, 0);  // every step preconditioned by the kept factor
+  EXPECT_EQ(r2.cg_steps, r2.iterations);
+  EXPECT_GT(e2.factorizations, 0);
+}
+
+TEST(Newton, AKeptFactorOfAnotherPatternIsNeverUsed) {
+  // A factor of a 3 x 3 diagonal matrix handed to a 60-unknown solve: not its pattern, so the solve
+  // factorises its own Hessian (and converges as without it).
+  ff::SparseCholesky other;
+  Eigen::SparseMatrix<double> D(3, 3);
+  D.setIdentity();
+  ASSERT_TRUE(other.factorize(D));
+  EXPECT_FALSE(other.samePattern(Eigen::SparseMatrix<double>(60, 60)));
+  ff::NewtonOptions opt;
+  opt.reuse_factor = true;
+  opt.factor = &other;
+  ExpChain p(Eigen::VectorXd::Constant(60, 2.0));
+  const ff::NewtonResult r = ff::minimizeNewton(p, Eigen::VectorXd::Zero(60), opt);
+  ASSERT_TRUE(r.converged()) << r.message;
+  EXPECT_GE(r.factorizations, 1);
+  EXPECT_LT((r.x.array() - std::log(2.0)).abs().maxCoeff(), 1e-12);
+  EXPECT_EQ(other.analyses(), 2);  // its own 3 x 3 one, then the solve's Hessian's
+}
+
+TEST(Newton, SparseCholeskyReanalysesAMatrixOfAnotherPattern) {
+  ff::SparseCholesky chol;
+  Eigen::SparseMatrix<double> A(3, 3);
+  A.insert(0, 0) = 4;
+  A.insert(1, 1) = 5;
+  A.insert(2, 2) = 6;
+  ASSERT_TRUE(chol.factorize(A));
+  EXPECT_EQ(chol.analyses(), 1);
+  EXPECT_TRUE(chol.samePattern(A));
+  Eigen::SparseMatrix<double> B = A;
+  B.insert(2, 0) = 1;  // a new entry (uncompressed): another pattern
+  B.insert(0, 2) = 1;
+  EXPECT_FALSE(chol.samePattern(B));
+  ASSERT_TRUE(chol.factorize(B));
+  EXPECT_EQ(chol.analyses(), 2);
+  Eigen::VectorXd b(3);
+  b << 1, 2, 3;
+  EXPECT_LT((B * chol.solve(b) - b).norm(), 1e-14);
+  B.makeCompressed();
+  EXPECT_TRUE(chol.samePattern(B));
+  ASSERT_TRUE(chol.factorize(B));
+  EXPECT_EQ(chol.analyses(), 2);
+}
+
 TEST(Newton, RejectsInvalidOptions) {
   ff::NewtonOptions opt;
   opt.armijo = 0.7;
   EXPECT_THROW(opt.validate(), std::invalid_argument);
+  ff::NewtonOptions cg;
+  cg.max_cg_iterations = 0;
+  EXPECT_THROW(cg.validate(), std::invalid_argument);
 }
 
 }  // namespace

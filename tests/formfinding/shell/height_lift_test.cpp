@@ -91,6 +91,40 @@ TEST(HeightLift, IndefiniteStarsFallBackAndStillSolve) {
   EXPECT_LT(residual(wt, stars, z, rho, support), 1e-11);
 }
 
+TEST(HeightLift, AKeptFactorPreconditionsTheNextLiftWithoutFactorising) {
+  const ff::WeightedTriangulation wt(fftest::delaunayDisk(10));
+  const auto support = boundaryFlags(wt);
+  const Eigen::VectorXd h = Eigen::VectorXd::Zero(wt.numVertices());
+  const Eigen::VectorXd rho = Eigen::VectorXd::Constant(wt.numVertices(), 0.01);
+  const Eigen::VectorXd stars = wt.stars(fftest::randomDualMetricWeights(wt, 5, 0.1));
+  const Eigen::VectorXd stars2 = wt.stars(fftest::randomDualMetricWeights(wt, 6, 0.1));
+  ff::HeightLifter lifter(wt.edges(), support);
+  lifter.factorize(stars, /*reuse=*/true);  // nothing kept yet: factorises
+  EXPECT_EQ(lifter.factorizations(), 1);
+  lifter.solve(rho, h);
+  lifter.factorize(stars2, /*reuse=*/true);
+  const Eigen::VectorXd z = lifter.solve(rho, h);
+  EXPECT_EQ(lifter.factorizations(), 1);  // the first factor preconditioned CG
+  EXPECT_GT(lifter.cgIterations(), 0);
+  EXPECT_LT(residual(wt, stars2, z, rho, support), 1e-13);
+  ff::HeightLifter fresh(wt.edges(), support);
+  fresh.factorize(stars2);
+  EXPECT_LT((z - fresh.solve(rho, h)).cwiseAbs().maxCoeff(), 1e-12 * z.cwiseAbs().maxCoeff());
+  // Tension stars: CG with the kept SPD factor fails, the lift factorises (LDL^T) and still solves.
+  Eigen::VectorXd tension = stars2;
+  int changed = 0;
+  for (int e = 0; e < wt.numEdges() && changed < 4; e += 17)
+    if (!wt.isBoundaryEdge()[e]) {
+      tension[e] = -3.0;
+      ++changed;
+    }
+  lifter.factorize(tension, /*reuse=*/true);
+  const Eigen::VectorXd zt = lifter.solve(rho, h);
+  EXPECT_EQ(lifter.factorizations(), 2);
+  EXPECT_FALSE(lifter.positiveDefinite());
+  EXPECT_LT(residual(wt, tension, zt, rho, support), 1e-11);
+}
+
 TEST(HeightLift, NoSupportIsAnError) {
   const ff::WeightedTriangulation wt(fftest::delaunayDisk(2));
   EXPECT_THROW(ff::HeightLifter(wt.edges(), std::vector<bool>(wt.numVertices(), false)), ff::Error);

@@ -1,6 +1,6 @@
 // ShellSession (issue 16, item 1): warm re-solves after a change of H, rise or loads give the cold
 // solve's shell (weights within the solver's tolerance, heights to 1e-10 of the rise) in fewer
-// Newton steps; a rise-only change takes none; a plan whose connectivity, positions or supports
+// Newton steps and (almost) no factorisation; a rise-only change takes neither; a plan whose connectivity, positions or supports
 // changed starts cold and gives exactly the cold solve; every method and free chains.
 #include <gtest/gtest.h>
 
@@ -34,6 +34,8 @@ TEST(ShellSession, WarmChangesOfHRiseAndLoadsGiveTheColdShellInFewerSteps) {
   const ff::SelfSupportingResult first = session.solve(p);
   ASSERT_TRUE(first.converged) << first.message;
   EXPECT_FALSE(session.lastWasWarm());
+  const int cold_factorizations = session.lastFactorizations();
+  EXPECT_EQ(cold_factorizations, first.iterations + 1);  // one per Newton step, one for the lift
   const double H = first.H;
 
   p.H = 1.1 * H;  // H up by 10%: warm from the last weights
@@ -42,11 +44,13 @@ TEST(ShellSession, WarmChangesOfHRiseAndLoadsGiveTheColdShellInFewerSteps) {
   const ff::SelfSupportingResult cold_h = ff::solveSelfSupporting(p);
   expectSameShell(warm_h, cold_h);
   EXPECT_LT(warm_h.iterations, cold_h.iterations);
+  EXPECT_LE(session.lastFactorizations(), 1);  // the kept factors precondition CG instead
 
   p.rise = 2.5;  // only the stress scale changes: no Newton step at all
   const ff::SelfSupportingResult warm_rise = session.solve(p);
   EXPECT_TRUE(session.lastWasWarm());
   EXPECT_EQ(warm_rise.iterations, 0);
+  EXPECT_EQ(session.lastFactorizations(), 0);
   EXPECT_NEAR(warm_rise.max_height, 2.5, 1e-12);
   expectSameShell(warm_rise, ff::solveSelfSupporting(p));
 

@@ -7,12 +7,14 @@
 // that result's weights and plain Newton on C (capacity.enforce_dual_metric = false: the last
 // solution usually sits on the boundary of Eq. 8's polytope, where the staged solve of
 // capacity_stages.h would crawl). A warm solve that does not converge is repeated cold, and so is
-// every other solve: solveSelfSupporting(problem, options) from w = 0, as a new session would. Nothing
-// else is carried over: every solve builds its own triangulation and factorisations, so a changed
-// plan can never meet a stale factor. A rise-only change leaves the weights' targets as they were, so
-// Newton stops at its first gradient test (0 iterations) and only the lift runs; a change of H or
-// loads takes a few Newton steps from the last weights. Warm and cold solves converge to the same
-// weights within the solver's tolerance (the stationary point of C that both reach).
+// every other solve: solveSelfSupporting(problem, options) from w = 0, bit for bit as without a
+// session. The session also keeps the CHOLMOD factors of its last solve (solve_workspace.h): a warm
+// solve's Newton steps and lift are conjugate gradients preconditioned with them, factorising only
+// where CG does not converge; a cold solve clears them first, so a changed plan never meets a stale
+// factor. A rise-only change leaves the weights' targets as they were, so Newton stops at its first
+// gradient test (0 iterations) and only the lift runs; a change of H or loads takes a few Newton
+// steps from the last weights. Warm and cold solves converge to the same weights within the solver's
+// tolerance (the stationary point of C that both reach).
 // Sizes and units: as solveSelfSupporting (self_supporting.h).
 // Failure behaviour: as solveSelfSupporting (ff::Error on bad input; a failed weight solver's best
 // iterate is returned with converged = false). A solve that throws leaves the session as it was; a
@@ -40,7 +42,7 @@ class ShellSession {
   bool lastWasWarm() const { return last_warm_; }  // the last result came from the warm start
   // CHOLMOD factorisations of the last solve (Newton's Hessians and the lift's; Ipopt's not counted).
   int lastFactorizations() const { return last_factorizations_; }
-  // The options of every solve (start_weights is the session's to set; a caller's value is ignored).
+  // The options of every solve (start_weights and workspace are the session's to set: ignored here).
   SelfSupportingOptions& options() { return options_; }
   void reset();  // forget the last result: the next solve is cold
 

@@ -41,7 +41,7 @@ HeightLifter::HeightLifter(const Eigen::MatrixX2i& edges, const std::vector<bool
 
 HeightLifter::~HeightLifter() = default;
 
-void HeightLifter::factorize(const Eigen::VectorXd& stars, bool reuse) {
+void HeightLifter::factorize(const Eigen::VectorXd& stars, bool reuse, const SparseCholesky* preconditioner) {
   if (stars.size() != edges_.rows())
     throw Error("height lift: expected one star per edge (" + std::to_string(edges_.rows()) + ")");
   if (!stars.allFinite()) throw Error("height lift: a star (dual length / length) is not finite");
@@ -50,12 +50,18 @@ void HeightLifter::factorize(const Eigen::VectorXd& stars, bool reuse) {
   stars_ = stars;
   factored_ = false;
   kept_factor_ = false;
+  preconditioner_ = nullptr;
   if (free_vertices_.empty()) {
     factored_ = true;
     positive_definite_ = true;
     return;
   }
   factor_->assembler.assemble(stars, L_);
+  if (preconditioner && preconditioner->factored() && preconditioner->samePattern(L_)) {
+    preconditioner_ = preconditioner;
+    factored_ = true;
+    return;
+  }
   if (keep) {
     kept_factor_ = true;
     factored_ = true;
@@ -64,9 +70,16 @@ void HeightLifter::factorize(const Eigen::VectorXd& stars, bool reuse) {
   factorNumeric();
 }
 
+void HeightLifter::releasePreconditioner() {
+  if (!preconditioner_) return;
+  preconditioner_ = nullptr;
+  factored_ = false;
+}
+
 void HeightLifter::factorNumeric() const {
   ++factorizations_;
   kept_factor_ = false;
+  preconditioner_ = nullptr;
   if (factor_->cholesky.factorize(L_)) {
     factor_->kind = Factor::Kind::Cholesky;
     positive_definite_ = true;
@@ -101,9 +114,10 @@ void HeightLifter::factorNumeric() const {
 }
 
 Eigen::VectorXd HeightLifter::solveFactored(const Eigen::VectorXd& b) const {
-  if (kept_factor_) {
+  if (kept_factor_ || preconditioner_) {
     Eigen::VectorXd x;
-    const ConjugateGradientResult cg = preconditionedConjugateGradient(L_, factor_->cholesky, b, 1e-14, 40, x);
+    const SparseCholesky& M = preconditioner_ ? *preconditioner_ : factor_->cholesky;
+    const ConjugateGradientResult cg = preconditionedConjugateGradient(L_, M, b, 1e-14, 40, x);
     cg_iterations_ += cg.iterations;
     if (cg.converged && x.allFinite()) return x;
     factorNumeric();  // too far from the kept factor, or not positive definite: factorise L_ itself

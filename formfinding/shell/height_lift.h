@@ -20,6 +20,8 @@
 
 namespace ff {
 
+class SparseCholesky;
+
 class HeightLifter {
  public:
   // edges: #E x 2 vertex ids; support: #V flags (at least one true). Throws ff::Error when no
@@ -37,7 +39,14 @@ class HeightLifter {
   // gradients; each solve with it runs CG to a relative residual of 1e-14 (at most 40 iterations)
   // and factorises L_FF itself when CG does not get there (not positive definite, or too far).
   // The refinement of solve() then works against the exact L_FF, as after a factorisation.
-  void factorize(const Eigen::VectorXd& stars, bool reuse = false);
+  // preconditioner (not null): a factor of a matrix of L_FF's pattern to use in the same way, e.g. the
+  // last Newton factor of the weights (space_laplacian.h assembles the same pattern); ignored when
+  // it has another pattern or no factor. It must outlive the solves until the next factorize() or
+  // releasePreconditioner().
+  void factorize(const Eigen::VectorXd& stars, bool reuse = false, const SparseCholesky* preconditioner = nullptr);
+  // Stops using factorize()'s preconditioner; solves need a new factorize() after this when it was
+  // in use.
+  void releasePreconditioner();
   int factorizations() const { return factorizations_; }  // numeric factorisations so far
   int cgIterations() const { return cg_iterations_; }      // CG iterations with a kept factor so far
   // #V heights: z_i solves Eq. 25 at free vertices, z_b = support_height_b at supports
@@ -71,6 +80,7 @@ class HeightLifter {
   mutable bool factored_ = false;
   mutable bool positive_definite_ = false;
   mutable bool kept_factor_ = false;  // factor_ is an earlier L_FF's Cholesky factor (reuse)
+  mutable const SparseCholesky* preconditioner_ = nullptr;  // factorize()'s, while in use
   mutable int factorizations_ = 0, cg_iterations_ = 0;
 };
 

@@ -213,8 +213,11 @@ class PassLifter {
  public:
   explicit PassLifter(SolveWorkspace* workspace) : workspace_(workspace) {}
   // closure_lengths: #E or empty (WeightStep::closure_lengths).
+  // newton_factor: the weight step's last Newton factor (its Hessian has L_FF's pattern on plans
+  // without chains), tried as the lift's CG preconditioner; nullptr: none.
   RiseLift lift(const ShellProblem& problem, const WeightedTriangulation& wt, const Eigen::VectorXd& weights,
-                const Eigen::VectorXd& closure_lengths, const Eigen::VectorXd& loads, double lowest_support) {
+                const Eigen::VectorXd& closure_lengths, const Eigen::VectorXd& loads, double lowest_support,
+                const SparseCholesky* newton_factor) {
     Eigen::VectorXd ls = wt.dualLengths(weights);
     if (closure_lengths.size()) ls += closure_lengths;
     const Eigen::VectorXd stars = ls.cwiseQuotient(wt.edgeLengths());
@@ -222,7 +225,6 @@ class PassLifter {
     HeightLifter* lifter = nullptr;
     if (workspace_) {
       lifter = &workspace_->lifterFor(wt.edges(), problem.support, reuse);
-      reuse = reuse && workspace_->precondition;
     } else {
       if (!lifter_ || edges_.rows() != wt.edges().rows() || edges_ != wt.edges()) {
         lifter_ = std::make_unique<HeightLifter>(wt.edges(), problem.support);
@@ -230,10 +232,13 @@ class PassLifter {
       }
       lifter = lifter_.get();
     }
-    lifter->factorize(stars, reuse);
-    if (problem.rise) return liftToRise(*lifter, loads, problem.support_height, lowest_support, *problem.rise);
+    lifter->factorize(stars, reuse, newton_factor);
     RiseLift out;
-    out.heights = lifter->solve(loads, problem.support_height);
+    if (problem.rise)
+      out = liftToRise(*lifter, loads, problem.support_height, lowest_support, *problem.rise);
+    else
+      out.heights = lifter->solve(loads, problem.support_height);
+    lifter->releasePreconditioner();
     return out;
   }
 
@@ -298,7 +303,10 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
     const WeightedTriangulation wt(out.mesh);
     RiseLift lifted;
     try {
-      lifted = lifter.lift(problem, wt, out.weights, step.closure_lengths, out.loads, lowest_support);
+      // Ipopt's weights are far from its Newton start's: no preconditioner from there.
+      const SparseCholesky* newton_factor =
+          problem.method == CompressionMethod::Ipopt ? nullptr : weight_options.capacity.factor;
+      lifted = lifter.lift(problem, wt, out.weights, step.closure_lengths, out.loads, lowest_support, newton_factor);
     } catch (const Error& e) {
       if (!step.failed()) throw;
       throw Error(failureHead(failure) + "; its best iterate cannot be lifted (" + e.what() +
@@ -364,10 +372,9 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   weight_options.max_flip_rounds = options.max_flip_rounds;
   if (problem.max_iterations > 0)
     weight_options.capacity.max_iterations = weight_options.ipopt.max_iterations = problem.max_iterations;
-  if (options.workspace) {
-    weight_options.capacity.reuse_factor = options.workspace->precondition;
-    weight_options.capacity.factor = options.workspace->newton_factor.get();
-  }
+  // Newton's factor, kept across its steps (and, in a workspace, across solves) and offered to the lift.
+  SparseCholesky own_factor;
+  weight_options.capacity.factor = options.workspace ? options.workspace->newton_factor.get() : &own_factor;
 
   SelfSupportingResult R;
   R.method = problem.method;

@@ -38,14 +38,12 @@ const SelfSupportingResult& ShellSession::solve(const ShellProblem& problem, con
     warm_options.start_weights = last_->weights;
     warm_options.capacity.enforce_dual_metric = false;
     warm_options.workspace = &workspace_;
-    workspace_.precondition = true;
     r = solveSelfSupporting(problem, warm_options, progress);
     factorizations += workspace_.factorizations();
     if (!r->converged) warm = false;  // too far from the last solve: cold, as a new session
   }
   if (!warm) {
-    workspace_.clear();
-    workspace_.precondition = false;  // a cold solve as without the session; its factors kept for the next
+    workspace_.clear();  // a cold solve, bit for bit as without the session; its factors kept for the next
     options.workspace = &workspace_;
     r = solveSelfSupporting(problem, options, progress);
     factorizations += workspace_.factorizations();

@@ -7,7 +7,8 @@
 // Safety: a kept factor is only ever a preconditioner, and only for a matrix of its own pattern
 // (SparseCholesky::samePattern; the lifter is kept only for the same edges and supports); the
 // results meet the same tolerances as without a workspace. The owner clears it when the plan
-// changes. Not thread-safe: one workspace per solving thread.
+// changes (clear()): a solve with an empty workspace is bit for bit the solve without one. Not
+// thread-safe: one workspace per solving thread.
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
@@ -18,9 +19,6 @@
 namespace ff {
 
 struct SolveWorkspace {
-  // true: the kept factors precondition this solve; false: the solve factorises as without a workspace
-  // (bit for bit the same result) and only leaves its factors here for the next one.
-  bool precondition = true;
   std::unique_ptr<SparseCholesky> newton_factor = std::make_unique<SparseCholesky>();
   std::unique_ptr<HeightLifter> lifter;  // for lifter_edges and lifter_support
   Eigen::MatrixX2i lifter_edges;

@@ -32,9 +32,10 @@ struct CapacityOptions {
   int max_boundary_crawl = 2;
   int max_iterations = 100;
   // Newton's factor reuse (newton.h, NewtonOptions::reuse_factor / factor): CG preconditioned by an
-  // earlier Hessian's factor before factorising; factor: a caller-owned factor kept across solves of
-  // the same plan (a ShellSession's), nullptr for the solve's own.
-  bool reuse_factor = false;
+  // earlier Hessian's factor before factorising; factor: a caller-owned factor (kept across the
+  // stages of a solve, offered to its lift, or kept across solves of the same plan by a
+  // ShellSession), nullptr for each Newton run's own.
+  bool reuse_factor = true;
   SparseCholesky* factor = nullptr;
   void validate() const;
 };

@@ -47,7 +47,10 @@ TEST(CapacityStages, EachStageSeesItsOptionsAndTheIterationsAdd) {
     total += r.iterations;
     return r;
   };
-  const ff::StagedCapacity s = ff::solveCapacityAcrossEq8(wt, newton, Eigen::VectorXd::Zero(wt.numVertices()), {});
+  // Exact Newton steps (no factor reuse): the path through all four stages.
+  ff::CapacityOptions exact;
+  exact.reuse_factor = false;
+  const ff::StagedCapacity s = ff::solveCapacityAcrossEq8(wt, newton, Eigen::VectorXd::Zero(wt.numVertices()), exact);
   ASSERT_TRUE(s.result.converged) << s.result.message;
   EXPECT_FALSE(s.outside_dual_metric);
   EXPECT_EQ(s.result.iterations, total);
@@ -57,6 +60,13 @@ TEST(CapacityStages, EachStageSeesItsOptionsAndTheIterationsAdd) {
   EXPECT_EQ(calls[1], std::make_pair(false, 2));
   EXPECT_EQ(calls[2], std::make_pair(true, 0));
   EXPECT_EQ(calls[3], std::make_pair(false, 2));
+  // With the default inexact steps (factor reuse) the outside stage converges from the cut-off point.
+  calls.clear();
+  total = 0;
+  const ff::StagedCapacity inexact = ff::solveCapacityAcrossEq8(wt, newton, Eigen::VectorXd::Zero(wt.numVertices()), {});
+  ASSERT_TRUE(inexact.result.converged) << inexact.result.message;
+  EXPECT_EQ(inexact.result.iterations, total);
+  EXPECT_GE(calls.size(), 2u);
   // Outside only: one stage.
   calls.clear();
   ff::CapacityOptions outside;

@@ -14,14 +14,11 @@
 
 namespace ffgui {
 
-// The orthogonal dual of the weighted plan triangulation (de Goes et al. 2014, Fig. 1): one
-// segment per primal edge (ff::WeightedTriangulation::dualSegments), between the weighted
-// circumcentres of its two faces (on a boundary edge: from the face's dual vertex to the edge's
-// power point x_i + d_ij e_ij / l_ij), in the edge order of the plan's triangulation. Its
-// length is the dual length l*, i.e. the horizontal force of the member for unit stress scale:
-// this is the thrust network's force diagram, drawn in place (rotated by 90 degrees).
-// With free edges (issue 14) the segments of a free chain's edges end at the chain's dual point
-// p_c, which closes the cells of its vertices (ff::forceDiagramSegments).
+// The force diagram of a solve folder as the views draw it: ff::resultForceDiagram
+// (io/result_force_diagram.h: the orthogonal dual of the weighted plan triangulation, one segment per
+// edge in edges.csv order, as long as the edge's |l*|, the thrust network's force diagram drawn in
+// place, rotated by 90 degrees; the free chains' edges ending at their dual points p_c; tension by
+// the library's rule), in Qt's types.
 struct ForceDiagram {
   std::vector<QLineF> segments;    // plan coordinates
   std::vector<char> negative;      // per segment: l* < 0 on an edge with a free endpoint (tension)
@@ -30,10 +27,8 @@ struct ForceDiagram {
   int negative_count = 0;
 };
 
-// Computes the force diagram of a solve folder (plan = the shell's x, y with the shell's faces,
-// which include any flips; weights from vertices.csv; tension from edges.csv's dual lengths, the
-// closure included) with the solve's free chains. Throws ff::Error for a degenerate plan.
-ForceDiagram computeForceDiagram(const ff::ResultFolder& result, const std::vector<ff::FreeEdgeFigures>& free_edges);
+// Throws ff::Error for a degenerate plan. An empty diagram for a folder without solve data.
+ForceDiagram computeForceDiagram(const ff::ResultFolder& result);
 
 struct SolveOutcome {
   ff::ResultFolder result;

@@ -26,7 +26,7 @@ SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QS
   ff::prepareOutputFolder(dir);
   ff::writeResultFolder(dir, result);
   outcome->result = ff::readResultFolder(dir);
-  outcome->force_diagram = computeForceDiagram(outcome->result, result.free_edges);
+  outcome->force_diagram = computeForceDiagram(outcome->result);
   outcome->solved = std::move(result);
   return outcome;
 }

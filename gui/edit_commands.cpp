@@ -34,19 +34,12 @@ PlanEditCommand::PlanEditCommand(ProjectDocument* doc, ProjectDocument::PlanSnap
 
 void PlanEditCommand::redo() {
   if (first_) {
-    first_ = false;  // applied by pushPlanEdit
+    first_ = false;  // committed by the plan editor
     return;
   }
   doc_->restore(after_);
 }
 void PlanEditCommand::undo() { doc_->restore(before_); }
-
-void pushPlanEdit(ProjectDocument* doc, QUndoStack* stack, const QString& text, const std::function<void()>& edit) {
-  ProjectDocument::PlanSnapshot before = doc->snapshot();
-  const int revision = doc->revision();
-  edit();  // throws when refused
-  if (doc->revision() != revision) stack->push(new PlanEditCommand(doc, std::move(before), text));
-}
 
 PaintLoadsCommand::PaintLoadsCommand(ProjectDocument* doc, std::vector<int> vertices, std::vector<double> before,
                                      std::vector<double> after, bool was_painted)
@@ -76,6 +69,14 @@ SetPointLoadsCommand::SetPointLoadsCommand(ProjectDocument* doc, std::vector<ff:
 
 void SetPointLoadsCommand::redo() { doc_->setPointLoads(after_); }
 void SetPointLoadsCommand::undo() { doc_->setPointLoads(before_); }
+
+SetTargetCommand::SetTargetCommand(ProjectDocument* doc, ff::TargetSpec after, const QString& text)
+    : doc_(doc), before_(doc->target()), after_(std::move(after)) {
+  setText(text);
+}
+
+void SetTargetCommand::redo() { doc_->setTarget(after_); }
+void SetTargetCommand::undo() { doc_->setTarget(before_); }
 
 SetParameterCommand::SetParameterCommand(ProjectDocument* doc, Kind kind) : doc_(doc), kind_(kind) {}
 

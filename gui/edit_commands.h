@@ -1,14 +1,12 @@
 #pragma once
 // Every edit a designer makes is one of these QUndoCommands, pushed on the main window's
 // QUndoStack: toggling a support, a brush stroke on the load map, adding/removing a point load,
-// changing H, the target rise or the method, the sag and "corners only". Each stores what it
-// needs to restore the previous state exactly (a brush stroke stores the old and new loads of the
-// vertices it touched only; a plan edit the plan and supports before and after).
+// changing H, the target rise or the method, the sag and "corners only", the fit target. Each
+// stores what it needs to restore the previous state exactly (a brush stroke stores the old and
+// new loads of the vertices it touched only; a plan edit the plan and supports before and after).
 // Edits the document can refuse (free edges: project_document.h) are applied before they are
-// pushed (pushPlanEdit, ToggleSupportCommand::applyAndPush), so a refused edit leaves no step.
+// pushed (plan_editor.h, ToggleSupportCommand::applyAndPush), so a refused edit leaves no step.
 #include <QUndoCommand>
-
-#include <functional>
 
 #include <optional>
 #include <vector>
@@ -37,7 +35,8 @@ class ToggleSupportCommand : public QUndoCommand {
   bool first_ = true;
 };
 
-// A plan edit (sag, corners only): the document before and after.
+// A plan edit (sag, corners only, a support that re-arches): the document before and after (the
+// document holds `after` when the command is made, so the first redo() does nothing).
 class PlanEditCommand : public QUndoCommand {
  public:
   PlanEditCommand(ProjectDocument* doc, ProjectDocument::PlanSnapshot before, const QString& text);
@@ -49,10 +48,6 @@ class PlanEditCommand : public QUndoCommand {
   ProjectDocument::PlanSnapshot before_, after_;
   bool first_ = true;
 };
-
-// Runs `edit` on the document and pushes it as one PlanEditCommand; rethrows ff::Error (nothing
-// pushed, the document unchanged) when the document refuses it.
-void pushPlanEdit(ProjectDocument* doc, QUndoStack* stack, const QString& text, const std::function<void()>& edit);
 
 // A brush stroke: the document already holds the new values when the command is pushed (the
 // stroke was applied live while painting), so the first redo() does nothing.
@@ -80,6 +75,18 @@ class SetPointLoadsCommand : public QUndoCommand {
  private:
   ProjectDocument* doc_;
   std::vector<ff::PointLoad> before_, after_;
+};
+
+// The fit target (ProjectDocument::setTarget): the section before and after.
+class SetTargetCommand : public QUndoCommand {
+ public:
+  SetTargetCommand(ProjectDocument* doc, ff::TargetSpec after, const QString& text);
+  void redo() override;
+  void undo() override;
+
+ private:
+  ProjectDocument* doc_;
+  ff::TargetSpec before_, after_;
 };
 
 // H, rise and method. Consecutive changes of the same parameter merge into one undo step (a

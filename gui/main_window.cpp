@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <utility>
 
 #include "formfinding/base/error.h"
 #include "formfinding/export/export.h"
@@ -31,7 +32,9 @@
 #include "gui/colour_map.h"
 #include "gui/edit_commands.h"
 #include "gui/export_dialog.h"
+#include "gui/fit_runner.h"
 #include "gui/parameters_panel.h"
+#include "gui/plan_editor.h"
 #include "gui/plan_view.h"
 #include "gui/project_document.h"
 #include "gui/results_panel.h"
@@ -53,10 +56,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   doc_ = new ProjectDocument(this);
   undo_ = new QUndoStack(this);
   job_ = new BackgroundJob(this);
+  editor_ = new PlanEditor(doc_, undo_, this);
 
   plan_ = new PlanView(this);
   plan_->setObjectName("plan_view");
   plan_->setUndoStack(undo_);
+  plan_->setPlanEditor(editor_);
   plan_->setDocument(doc_);
   shell_ = new ShellView(this);
   shell_->setObjectName("shell_view");
@@ -67,7 +72,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   splitter_->setStretchFactor(1, 3);
   setCentralWidget(splitter_);
 
-  params_ = new ParametersPanel(doc_, undo_, plan_, this);
+  params_ = new ParametersPanel(doc_, undo_, editor_, plan_, this);
   auto* params_scroll = new QScrollArea(this);
   params_scroll->setWidget(params_);
   params_scroll->setWidgetResizable(true);
@@ -98,8 +103,21 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
       this, shell_, [this](const QString& title, const QString& message) { showError(title, message); },
       [this](const QString& text) { status_label_->setText(text); });
   connect(plan_, &PlanView::statusMessage, status_label_, &QLabel::setText);
-  connect(plan_, &PlanView::editRefused, this, &MainWindow::showError);
-  connect(params_, &ParametersPanel::editRefused, this, &MainWindow::showError);
+  connect(editor_, &PlanEditor::refused, this, [this](const QString& title, const QString& message) {
+    showError(title, message);
+    if (!after_plan_.isEmpty()) finishedSignal(std::exchange(after_plan_, QString()), false, message);
+  });
+  connect(editor_, &PlanEditor::busyChanged, this, [this](bool busy) {
+    if (busy) status_label_->setText(tr("Rebuilding the plan..."));
+  });
+  connect(editor_, &PlanEditor::committed, this, [this](const QString& text) {
+    status_label_->setText(tr("Plan rebuilt: %1").arg(text));
+  });
+  connect(editor_, &PlanEditor::idle, this, [this] {
+    const QString run = std::exchange(after_plan_, QString());
+    if (run == "solve") solve();
+    else if (run == "fit") fit();
+  });
   connect(params_, &ParametersPanel::cornersOnlyRequested, this, &MainWindow::cornersOnly);
 
   connect(params_, &ParametersPanel::solveRequested, this, &MainWindow::solve);
@@ -132,6 +150,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 MainWindow::~MainWindow() {
   job_->cancel();
   job_->wait();
+  // The stack's destructor can emit cleanChanged, whose handler reads the document (a child deleted first).
+  undo_->disconnect(this);
 }
 
 void MainWindow::buildMenus() {
@@ -148,6 +168,7 @@ void MainWindow::buildMenus() {
   tools->addAction(corners_action_);
   tools->addSeparator();
   tools->addAction(solve_action_);
+  tools->addAction(fit_action_);
   tools->addAction(cancel_action_);
   tools->addAction(pack_action_);
 }
@@ -162,6 +183,8 @@ void MainWindow::buildFileMenu() {
   file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { save(); });
   file->addAction(tr("Save &as..."), QKeySequence::SaveAs, this, [this] { saveAsDialog(); });
   file->addAction(tr("Save result &folder as..."), this, &MainWindow::saveResultFolderDialog);
+  file->addSeparator();
+  file->addAction(tr("Load &target..."), this, &MainWindow::loadTargetDialog)->setObjectName("load_target");
   file->addSeparator();
   export_menu_ = file->addMenu(tr("&Export"));
   const char* labels[] = {"STEP (B-rep shell or solid)...", "IGES (B-rep)...", "DXF (3D faces, members, spheres)...",
@@ -197,13 +220,7 @@ void MainWindow::buildEditMenu() {
   corners_action_->setToolTip(tr("Support the plan at its corners only: every other boundary vertex becomes free"));
 }
 
-void MainWindow::cornersOnly() {
-  try {
-    pushPlanEdit(doc_, undo_, tr("supports at the corners only"), [this] { doc_->setCornersOnly(); });
-  } catch (const std::exception& e) {
-    showError(tr("Cannot support the corners"), QString::fromUtf8(e.what()));
-  }
-}
+void MainWindow::cornersOnly() { editor_->cornersOnly(); }
 
 void MainWindow::buildViewMenu() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
@@ -223,7 +240,8 @@ void MainWindow::buildViewMenu() {
   auto* colour_group = new QActionGroup(this);
   const std::pair<ShellView::ColourBy, const char*> modes[] = {{ShellView::ColourBy::Height, "Height"},
                                                                {ShellView::ColourBy::ForceDensity, "Force density"},
-                                                               {ShellView::ColourBy::DualLength, "Dual length"}};
+                                                               {ShellView::ColourBy::DualLength, "Dual length"},
+                                                               {ShellView::ColourBy::Deviation, "Deviation from the target (fit)"}};
   for (const auto& [mode, name] : modes) {
     QAction* a = colour->addAction(tr(name));
     a->setCheckable(true);
@@ -231,7 +249,11 @@ void MainWindow::buildViewMenu() {
     colour_group->addAction(a);
     const ShellView::ColourBy m = mode;
     connect(a, &QAction::triggered, this, [this, m] { shell_->setColourBy(m); });
+    if (mode == ShellView::ColourBy::Height) height_colour_action_ = a;
+    if (mode == ShellView::ColourBy::Deviation) deviation_colour_action_ = a;
   }
+  deviation_colour_action_->setObjectName("colour_deviation");
+  deviation_colour_action_->setEnabled(false);  // after a fit
   QMenu* shell_items = view->addMenu(tr("3D &items"));
   const std::pair<void (ShellView::*)(bool), const char*> items[] = {
       {&ShellView::setShowMembers, "Members (width ∝ axial force)"},
@@ -239,13 +261,15 @@ void MainWindow::buildViewMenu() {
       {&ShellView::setShowSupports, "Supports"},
       {&ShellView::setShowReactions, "Reaction arrows"},
       {&ShellView::setShowSpheres, "Spheres (packing)"},
-      {&ShellView::setShowIncircles, "Incircles (packing)"}};
+      {&ShellView::setShowIncircles, "Incircles (packing)"},
+      {&ShellView::setShowGhost, "Target (ghost surface, fit)"}};
   for (const auto& [setter, name] : items) {
     QAction* a = shell_items->addAction(tr(name));
     a->setCheckable(true);
     a->setChecked(true);
     auto s = setter;
     connect(a, &QAction::toggled, this, [this, s](bool on) { (shell_->*s)(on); });
+    if (setter == &ShellView::setShowGhost) a->setObjectName("view_ghost");
   }
   view->addSeparator();
   view->addAction(tr("&Blocks (voussoirs)..."), this, [this] { blocks_->showDialog(); })->setObjectName("view_blocks");
@@ -265,6 +289,10 @@ void MainWindow::buildSolveMenu() {
   solve_action_ = solve->addAction(tr("&Solve"), this, &MainWindow::solve);
   solve_action_->setShortcut(Qt::Key_F5);
   solve_action_->setObjectName("solve_action");
+  fit_action_ = solve->addAction(tr("&Fit to the target"), this, &MainWindow::fit);
+  fit_action_->setShortcut(Qt::Key_F6);
+  fit_action_->setObjectName("fit_action");
+  fit_action_->setToolTip(tr("The self-supporting shell nearest to the project's target (formfind fit)"));
   cancel_action_ = solve->addAction(tr("&Cancel"), this, &MainWindow::cancelJob);
   cancel_action_->setShortcut(Qt::Key_Escape);
   cancel_action_->setEnabled(false);
@@ -429,7 +457,7 @@ void MainWindow::solve() {
     emit solveFinished(false, tr("no project"));
     return;
   }
-  if (job_->isRunning()) return;
+  if (job_->isRunning() || deferWhilePlanRebuilds("solve")) return;
   ff::ShellProblem problem;
   try {
     problem = doc_->problem();
@@ -447,6 +475,81 @@ void MainWindow::solve() {
   });
   setBusy(true);
   status_label_->setText(tr("Solving (%1)...").arg(ff::toString(doc_->method())));
+}
+
+bool MainWindow::deferWhilePlanRebuilds(const QString& what) {
+  if (!editor_->isBusy()) return false;
+  after_plan_ = what;
+  status_label_->setText(what == "fit" ? tr("Fitting once the plan is rebuilt...") : tr("Solving once the plan is rebuilt..."));
+  return true;
+}
+
+void MainWindow::finishedSignal(const QString& job, bool ok, const QString& message) {
+  if (job == "solve") emit solveFinished(ok, message);
+  else if (job == "fit") emit fitFinished(ok, message);
+  else emit packingFinished(ok, message);
+}
+
+void MainWindow::fit() {
+  if (!doc_->hasPlan()) {
+    showError(tr("Nothing to fit"), tr("Open a project or start a new one first."));
+    emit fitFinished(false, tr("no project"));
+    return;
+  }
+  if (job_->isRunning() || deferWhilePlanRebuilds("fit")) return;
+  ff::ShellProblem problem;
+  try {
+    problem = doc_->problem();
+  } catch (const std::exception& e) {
+    showError(tr("Cannot fit"), QString::fromUtf8(e.what()));
+    emit fitFinished(false, QString::fromUtf8(e.what()));
+    return;
+  }
+  if (!temp_dir_) temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
+  const QString dir = QDir(temp_dir_->path()).filePath(QString("fit-%1").arg(++solve_count_));
+  const int revision = doc_->revision();
+  auto shared = std::make_shared<const std::pair<ff::Project, ff::ShellProblem>>(doc_->project(), std::move(problem));
+  job_->start("fit", [shared, revision, dir](const BackgroundJob::Report& report) -> std::any {
+    return runFit(shared->first, shared->second, revision, dir, report);
+  });
+  setBusy(true);
+  params_->setStatusText(tr("Fitting to the target: the fit reports when it ends..."));
+  status_label_->setText(tr("Fitting to the target..."));
+}
+
+bool MainWindow::loadTarget(const QString& file, double min, double max) {
+  const QString ext = QFileInfo(file).suffix().toLower();
+  ff::TargetSpec target;
+  target.kind = ext == "png" ? ff::TargetSpec::Kind::Image : ext == "csv" ? ff::TargetSpec::Kind::Csv : ff::TargetSpec::Kind::Mesh;
+  target.path = QFileInfo(file).absoluteFilePath().toStdString();
+  target.min = min;
+  target.max = max;
+  try {
+    if (!doc_->hasPlan()) throw ff::Error("no plan: open a project or start a new one first");
+    if (!QFileInfo::exists(file)) throw ff::Error("no such file: " + file.toStdString());
+    ff::parseTargetSection(ff::targetToJson(target, doc_->project().base_dir), doc_->project().base_dir);  // checks it
+  } catch (const std::exception& e) {
+    showError(tr("Cannot use %1 as the target").arg(QFileInfo(file).fileName()), QString::fromUtf8(e.what()));
+    return false;
+  }
+  undo_->push(new SetTargetCommand(doc_, target, tr("target %1").arg(QFileInfo(file).fileName())));
+  status_label_->setText(tr("Target: %1 (Solve > Fit to the target)").arg(QDir::toNativeSeparators(file)));
+  return true;
+}
+
+void MainWindow::loadTargetDialog() {
+  const QString f = QFileDialog::getOpenFileName(this, tr("Load the fit's target"), QString(),
+                                                 tr("Targets (*.obj *.off *.ply *.stl *.png *.csv)"));
+  if (f.isEmpty()) return;
+  double min = 0, max = 1;
+  if (QFileInfo(f).suffix().toLower() == "png") {
+    bool ok = false;
+    min = QInputDialog::getDouble(this, tr("Height field"), tr("Height of black (plan units):"), 0, -1e9, 1e9, 4, &ok);
+    if (!ok) return;
+    max = QInputDialog::getDouble(this, tr("Height field"), tr("Height of white (plan units):"), 1, -1e9, 1e9, 4, &ok);
+    if (!ok) return;
+  }
+  loadTarget(f, min, max);
 }
 
 void MainWindow::runPacking() {
@@ -470,6 +573,7 @@ void MainWindow::runPacking() {
 void MainWindow::setBusy(bool busy) {
   params_->setSolving(busy);
   solve_action_->setEnabled(!busy);
+  fit_action_->setEnabled(!busy);
   cancel_action_->setEnabled(busy);
   pack_action_->setEnabled(!busy && outcome_ != nullptr);
 }
@@ -477,7 +581,8 @@ void MainWindow::setBusy(bool busy) {
 void MainWindow::cancelJob() {
   if (job_->isRunning()) {
     job_->cancel();
-    status_label_->setText(tr("Cancelling..."));
+    status_label_->setText(job_->name() == "fit" ? tr("Cancelling: the fit's result is dropped when it ends...")
+                                                  : tr("Cancelling..."));
   }
 }
 
@@ -487,49 +592,67 @@ void MainWindow::jobProgress(const QString& stage, int iteration, double error) 
 
 void MainWindow::jobSucceeded() {
   setBusy(false);
-  if (job_->name() == "solve") {
-    auto outcome = std::any_cast<SolveOutcomePtr>(job_->result());
-    setOutcome(outcome);
-    const bool converged = outcome->result.converged;
-    const QString msg = QString::fromStdString(outcome->result.report.value("message", std::string()));
+  if (job_->name() != "packing") {
+    resultSucceeded(job_->name() == "fit");
+    return;
+  }
+  auto packing = std::any_cast<std::shared_ptr<PackingOutcome>>(job_->result());
+  shell_->setPacking(packing->display);
+  packing_report_ = packing->report;
+  results_->setPackingReport(packing->report, doc_->lengthUnit());
+  params_->setStatusText(tr("packing %1 in %2 s, tangency %3")
+                             .arg(packing->converged ? tr("converged") : tr("not converged"))
+                             .arg(job_->seconds(), 0, 'f', 2)
+                             .arg(formatNumber(packing->report.value("tangency_max", 0.0))));
+  status_label_->setText(packing->converged ? tr("Packing done: %1").arg(packing->message)
+                                            : tr("Packing not converged: %1").arg(packing->message));
+  emit packingFinished(true, packing->message);
+}
+
+void MainWindow::resultSucceeded(bool fitted) {
+  auto outcome = std::any_cast<SolveOutcomePtr>(job_->result());
+  setOutcome(outcome);
+  const nlohmann::json& report = outcome->result.report;
+  const bool converged = outcome->result.converged;
+  const QString msg = QString::fromStdString(report.value("message", std::string()));
+  const QString residual = formatNumber(report.value("equilibrium_residual", 0.0));
+  if (fitted) {
+    deviation_colour_action_->trigger();
+    const nlohmann::json deviation = report.contains("fit") ? report["fit"].value("deviation", nlohmann::json()) : nullptr;
+    params_->setStatusText(tr("%1 in %2 s: deviation max %3, RMS %4 %5, equilibrium residual %6")
+                               .arg(converged ? tr("Fitted") : tr("Fitted, not converged"))
+                               .arg(job_->seconds(), 0, 'f', 2)
+                               .arg(formatNumber(deviation.is_object() ? deviation.value("max", 0.0) : 0.0))
+                               .arg(formatNumber(deviation.is_object() ? deviation.value("rms", 0.0) : 0.0))
+                               .arg(doc_->lengthUnit())
+                               .arg(residual));
+  } else {
     params_->setStatusText(tr("%1 in %2 s: %3 iterations, equilibrium residual %4")
                                .arg(converged ? tr("Solved") : tr("Not converged"))
                                .arg(job_->seconds(), 0, 'f', 2)
-                               .arg(outcome->result.report.value("iterations", 0))
-                               .arg(formatNumber(outcome->result.report.value("equilibrium_residual", 0.0))));
-    status_label_->setText(converged ? tr("Solved: %1").arg(msg) : tr("Solved, not converged: %1").arg(msg));
-    emit solveFinished(true, msg);
-  } else {
-    auto packing = std::any_cast<std::shared_ptr<PackingOutcome>>(job_->result());
-    shell_->setPacking(packing->display);
-    packing_report_ = packing->report;
-    results_->setPackingReport(packing->report, doc_->lengthUnit());
-    params_->setStatusText(tr("packing %1 in %2 s, tangency %3")
-                               .arg(packing->converged ? tr("converged") : tr("not converged"))
-                               .arg(job_->seconds(), 0, 'f', 2)
-                               .arg(formatNumber(packing->report.value("tangency_max", 0.0))));
-    status_label_->setText(packing->converged ? tr("Packing done: %1").arg(packing->message)
-                                              : tr("Packing not converged: %1").arg(packing->message));
-    emit packingFinished(true, packing->message);
+                               .arg(report.value("iterations", 0))
+                               .arg(residual));
   }
+  const QString done = fitted ? tr("Fitted") : tr("Solved");
+  status_label_->setText(converged ? tr("%1: %2").arg(done, msg) : tr("%1, not converged: %2").arg(done, msg));
+  finishedSignal(job_->name(), true, msg);
 }
 
 void MainWindow::jobFailed(const QString& message) {
   setBusy(false);
-  const bool solving = job_->name() == "solve";
-  params_->setStatusText(solving ? tr("The solve failed: %1").arg(message) : tr("The packing failed: %1").arg(message));
+  const QString job = job_->name();
+  const QString what = job == "solve" ? tr("The solve failed") : job == "fit" ? tr("The fit failed") : tr("The packing failed");
+  params_->setStatusText(tr("%1: %2").arg(what, message));
   status_label_->setText(tr("Failed: %1").arg(message));
-  showError(solving ? tr("The solve failed") : tr("The packing failed"), mergeWhy(message));
-  if (solving) emit solveFinished(false, message);
-  else emit packingFinished(false, message);
+  showError(what, mergeWhy(message));
+  finishedSignal(job, false, message);
 }
 
 void MainWindow::jobCancelled() {
   setBusy(false);
   params_->setStatusText(tr("Cancelled."));
   status_label_->setText(tr("Cancelled."));
-  if (job_->name() == "solve") emit solveFinished(false, tr("cancelled"));
-  else emit packingFinished(false, tr("cancelled"));
+  finishedSignal(job_->name(), false, tr("cancelled"));
 }
 
 void MainWindow::setOutcome(SolveOutcomePtr outcome) {
@@ -544,6 +667,9 @@ void MainWindow::setOutcome(SolveOutcomePtr outcome) {
   blocks_->setResult(outcome_ ? outcome_->result_dir : QString(), QString::fromStdString(doc_->project().units),
                      QDir(base).filePath(stem + "-blocks"));
   pack_action_->setEnabled(outcome_ != nullptr && !job_->isRunning());
+  const bool fitted = outcome_ && outcome_->fit.present();
+  deviation_colour_action_->setEnabled(fitted);
+  if (!fitted && deviation_colour_action_->isChecked()) height_colour_action_->trigger();
   refreshResultsPanel();
 }
 
@@ -552,7 +678,8 @@ void MainWindow::refreshResultsPanel() {
     results_->clear();
     return;
   }
-  results_->setReport(outcome_->result.report, doc_->lengthUnit(), outcome_->document_revision != doc_->revision());
+  results_->setReport(outcome_->result.report, doc_->lengthUnit(), outcome_->document_revision != doc_->revision(),
+                      outcome_->force_diagram.chain_tension);
   if (!packing_report_.is_null()) results_->setPackingReport(packing_report_, doc_->lengthUnit());
 }
 

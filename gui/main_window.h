@@ -1,7 +1,9 @@
 #pragma once
-// The main window of formfind-gui: menus (File with recent files, Edit with undo/redo, View,
-// Solve, Export), the plan view and the 3D shell view side by side, the parameters panel on the
-// left and the results panel on the right, the status bar.
+// The main window of formfind-gui: menus (File with recent files and the fit target, Edit with
+// undo/redo, View, Solve with Fit, Export), the plan view and the 3D shell view side by side, the
+// parameters panel on the left and the results panel on the right, the status bar.
+// Solve and Fit pressed while a plan edit is being rebuilt (plan_editor.h) run once the new plan
+// is committed, and not at all when the edit is refused (solveFinished / fitFinished false).
 //
 // Script mode (command line --run/--screenshot/--quit): errors go to stderr and the exit code
 // instead of message boxes, and nothing asks a question.
@@ -25,6 +27,7 @@ namespace ffgui {
 class BackgroundJob;
 class BlocksController;
 class ParametersPanel;
+class PlanEditor;
 class PlanView;
 class ProjectDocument;
 class ResultsPanel;
@@ -44,11 +47,13 @@ class MainWindow : public QMainWindow {
   ParametersPanel* parametersPanel() const { return params_; }
   BackgroundJob* job() const { return job_; }
   BlocksController* blocks() const { return blocks_; }
+  PlanEditor* planEditor() const { return editor_; }
   SolveOutcomePtr outcome() const { return outcome_; }
   // The export action of a format name ("step", "iges", "dxf", "obj", "ply", "stl", "csv").
   QAction* exportAction(const QString& format) const;
   QAction* solveAction() const { return solve_action_; }
   QAction* packAction() const { return pack_action_; }
+  QAction* fitAction() const { return fit_action_; }
 
   void setScriptMode(bool on) { script_mode_ = on; }
   // "both" (default), "plan" or "shell": which views the central area shows.
@@ -61,9 +66,14 @@ class MainWindow : public QMainWindow {
   bool exportTo(const QString& format, const QString& file, double thickness, bool spheres, bool members);
   // Folder of the latest result (empty before the first solve).
   QString resultFolder() const;
+  // Sets the fit target (one undo step) to a mesh (OBJ/OFF/PLY/STL), a height-field PNG (heights
+  // min + (max - min) * grey) or a CSV of heights per vertex ("id,z"), chosen by the extension.
+  bool loadTarget(const QString& file, double min = 0, double max = 1);
 
  public slots:
   void solve();
+  // The self-supporting shell nearest to the project's target (fit_runner.h), off the GUI thread.
+  void fit();
   void cancelJob();
   void runPacking();
   // Edit > Supports at the corners only (also the panel's button): one undo step.
@@ -71,6 +81,7 @@ class MainWindow : public QMainWindow {
 
  signals:
   void solveFinished(bool ok, const QString& message);
+  void fitFinished(bool ok, const QString& message);
   void packingFinished(bool ok, const QString& message);
 
  protected:
@@ -98,7 +109,12 @@ class MainWindow : public QMainWindow {
   bool saveAsDialog();
   void saveResultFolderDialog();
   void exportDialog(const QString& format);
+  void loadTargetDialog();
+  // True (and `what`, "solve" or "fit", noted to run later) while the plan editor is busy.
+  bool deferWhilePlanRebuilds(const QString& what);
+  void finishedSignal(const QString& job, bool ok, const QString& message);
   void jobSucceeded();
+  void resultSucceeded(bool fitted);
   void jobFailed(const QString& message);
   void jobCancelled();
   void jobProgress(const QString& stage, int iteration, double error);
@@ -114,6 +130,7 @@ class MainWindow : public QMainWindow {
   ResultsPanel* results_;
   BackgroundJob* job_;
   BlocksController* blocks_;
+  PlanEditor* editor_;
   QLabel* status_label_;
   QMenu* recent_menu_ = nullptr;
   QMenu* export_menu_ = nullptr;
@@ -123,6 +140,10 @@ class MainWindow : public QMainWindow {
   QAction* cancel_action_ = nullptr;
   QAction* corners_action_ = nullptr;
   QAction* pack_action_ = nullptr;
+  QAction* fit_action_ = nullptr;
+  QAction* height_colour_action_ = nullptr;
+  QAction* deviation_colour_action_ = nullptr;
+  QString after_plan_;  // "solve" or "fit" waiting for the plan editor, or empty
   std::vector<std::pair<QString, QAction*>> export_actions_;
   SolveOutcomePtr outcome_;
   std::unique_ptr<QTemporaryDir> temp_dir_;

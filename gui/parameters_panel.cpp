@@ -18,13 +18,15 @@
 
 #include "gui/colour_map.h"
 #include "gui/edit_commands.h"
+#include "gui/plan_editor.h"
 #include "gui/plan_view.h"
 #include "gui/project_document.h"
 
 namespace ffgui {
 
-ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanView* plan, QWidget* parent)
-    : QWidget(parent), doc_(doc), undo_(undo), plan_(plan) {
+ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanEditor* editor, PlanView* plan,
+                                 QWidget* parent)
+    : QWidget(parent), doc_(doc), undo_(undo), editor_(editor), plan_(plan) {
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(buildShellGroup());
   connectShellGroup();
@@ -41,6 +43,7 @@ ParametersPanel::ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanVie
   connect(doc_, &ProjectDocument::parametersChanged, this, &ParametersPanel::refresh);
   connect(doc_, &ProjectDocument::supportsChanged, this, &ParametersPanel::refresh);
   connect(doc_, &ProjectDocument::loadsChanged, this, &ParametersPanel::refresh);
+  connect(editor_, &PlanEditor::refused, this, &ParametersPanel::refresh);  // back to the document's values
   refresh();
 }
 
@@ -242,13 +245,7 @@ void ParametersPanel::pushRise() {
 
 void ParametersPanel::pushSag() {
   const std::optional<double> sag = sag_on_->isChecked() ? std::optional<double>(sag_->value()) : std::nullopt;
-  const QString text = sag ? tr("sag %1").arg(*sag) : tr("straight free edges");
-  try {
-    pushPlanEdit(doc_, undo_, text, [&] { doc_->setSag(sag); });
-  } catch (const std::exception& e) {
-    refresh();  // back to the document's value
-    emit editRefused(tr("Cannot arch the free edges"), QString::fromUtf8(e.what()));
-  }
+  editor_->setSag(sag);
 }
 
 void ParametersPanel::refresh() {

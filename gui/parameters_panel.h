@@ -19,12 +19,13 @@ class QUndoStack;
 namespace ffgui {
 
 class ProjectDocument;
+class PlanEditor;
 class PlanView;
 
 class ParametersPanel : public QWidget {
   Q_OBJECT
  public:
-  ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanView* plan, QWidget* parent = nullptr);
+  ParametersPanel(ProjectDocument* doc, QUndoStack* undo, PlanEditor* editor, PlanView* plan, QWidget* parent = nullptr);
 
   QPushButton* solveButton() const { return solve_; }
   QPushButton* cancelButton() const { return cancel_; }
@@ -41,8 +42,6 @@ class ParametersPanel : public QWidget {
   void solveRequested();
   void cancelRequested();
   void cornersOnlyRequested();
-  // An edit the document refused (one line from the library), for the window to show.
-  void editRefused(const QString& title, const QString& message);
 
  private:
   // The three groups of the panel (they set the member widgets below).
@@ -52,10 +51,11 @@ class ParametersPanel : public QWidget {
   QGroupBox* buildSolveGroup();
   void pushH();
   void pushRise();
-  void pushSag();  // an undoable plan edit; a refusal is reported by editRefused
+  void pushSag();  // a plan edit (plan_editor.h); a refusal sets the controls back (refresh)
 
   ProjectDocument* doc_;
   QUndoStack* undo_;
+  PlanEditor* editor_;
   PlanView* plan_;
   bool updating_ = false;
   QRadioButton* h_auto_;

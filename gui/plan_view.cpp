@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "gui/edit_commands.h"
+#include "gui/plan_editor.h"
 #include "gui/project_document.h"
 
 namespace ffgui {
@@ -394,13 +395,7 @@ void PlanView::mousePressEvent(QMouseEvent* e) {
   const bool shift = e->modifiers() & Qt::ShiftModifier;
   if (tool_ == Tool::Supports) {
     const int v = vertexAt(e->position());
-    if (v >= 0 && undo_) {
-      try {
-        ToggleSupportCommand::applyAndPush(doc_, undo_, v);
-      } catch (const std::exception& e) {
-        emit editRefused(tr("Cannot change the support"), QString::fromUtf8(e.what()));
-      }
-    }
+    if (v >= 0 && editor_) editor_->toggleSupport(v);  // a refusal is the editor's signal
   } else if (tool_ == Tool::PointLoad) {
     const int v = vertexAt(e->position());
     if (v >= 0) clickPointLoad(v, shift);

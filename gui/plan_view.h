@@ -12,7 +12,8 @@
 //              fall-off to 0 at the radius; Shift removes. One stroke = one undo step.
 //   PointLoad  click adds the point load to the nearest vertex (adds up); Shift+click removes the
 //              vertex's point loads.
-// Every edit is pushed on the QUndoStack given to setUndoStack().
+// Every edit is pushed on the QUndoStack given to setUndoStack(); support clicks go through the
+// PlanEditor given to setPlanEditor() (a support can re-arch the plan: plan_editor.h).
 #include <QImage>
 #include <QWidget>
 
@@ -26,6 +27,7 @@ class QUndoStack;
 
 namespace ffgui {
 
+class PlanEditor;
 class ProjectDocument;
 
 class PlanView : public QWidget {
@@ -37,6 +39,7 @@ class PlanView : public QWidget {
   explicit PlanView(QWidget* parent = nullptr);
   void setDocument(ProjectDocument* doc);
   void setUndoStack(QUndoStack* stack) { undo_ = stack; }
+  void setPlanEditor(PlanEditor* editor) { editor_ = editor; }
   void setResult(SolveOutcomePtr outcome);
 
   Tool tool() const { return tool_; }
@@ -61,8 +64,6 @@ class PlanView : public QWidget {
 
  signals:
   void statusMessage(const QString& text);
-  // An edit the document refused (one line from the library), for the window to show.
-  void editRefused(const QString& title, const QString& message);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -96,6 +97,7 @@ class PlanView : public QWidget {
 
   ProjectDocument* doc_ = nullptr;
   QUndoStack* undo_ = nullptr;
+  PlanEditor* editor_ = nullptr;
   SolveOutcomePtr outcome_;
   std::vector<std::pair<int, int>> edges_;         // unique plan edges
   std::vector<std::pair<int, int>> result_edges_;  // the solved triangulation's (after flips)

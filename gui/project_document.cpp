@@ -10,6 +10,7 @@
 #include "formfinding/base/atomic_file.h"
 #include "formfinding/base/csv.h"
 #include "formfinding/base/error.h"
+#include "formfinding/io/fit_project.h"
 #include "formfinding/shell/free_edge_arching.h"
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/self_supporting.h"
@@ -144,8 +145,11 @@ void ProjectDocument::saveAs(const QString& path) {
     project.loads.csv_path = csv;
   }
   ff::saveProject(project, info.absoluteFilePath().toStdString());
+  const ff::TargetSpec target = ff::projectTarget(project);
   project.path = info.absoluteFilePath().toStdString();
   project.base_dir = info.absolutePath().toStdString();
+  // The target's paths were relative to the old folder: relative to the new one, as written.
+  if (target.kind != ff::TargetSpec::Kind::None) project.raw["target"] = ff::targetToJson(target, project.base_dir);
   project_ = std::move(project);
   loads_painted_ = false;
   setModified(false);
@@ -158,22 +162,32 @@ int ProjectDocument::supportCount() const {
 void ProjectDocument::setSupport(int v, bool is_support) {
   if (v < 0 || v >= numVertices()) return;
   if (support_[v] == is_support) return;
+  if (supportsShapePlan())
+    throw ff::Error("this support change re-arches the free edges: it is a plan edit (supportEdit)");
+  std::vector<bool> support = support_;
+  support[v] = is_support;
+  Eigen::VectorXd heights = support_height_;
+  heights[v] = 0.0;
+  project_.supports = toggledSpec(v, is_support, support, heights);
+  support_ = std::move(support);
+  support_height_ = std::move(heights);
+  setModified(true);
+  ++revision_;
+  emit supportsChanged();
+}
+
+ProjectDocument::PlanEdit ProjectDocument::supportEdit(int v, bool is_support) const {
+  if (v < 0 || v >= numVertices()) throw ff::Error("no vertex " + std::to_string(v) + " in the plan");
   std::vector<bool> support = support_;
   support[v] = is_support;
   Eigen::VectorXd heights = support_height_;
   heights[v] = 0.0;
   ff::Project project = project_;
   project.supports = toggledSpec(v, is_support, support, heights);
-  if (!project.plan.isOutline() && project.free_edge_sag) {
-    rebuildPlan(std::move(project), &support, &heights);  // the arches follow the supports
-    return;
-  }
-  project_ = std::move(project);
-  support_ = std::move(support);
-  support_height_ = std::move(heights);
-  setModified(true);
-  ++revision_;
-  emit supportsChanged();
+  PlanEdit edit = planEdit(std::move(project), true);
+  edit.support = std::move(support);  // the arches follow the supports
+  edit.heights = std::move(heights);
+  return edit;
 }
 
 ff::SupportSpec ProjectDocument::toggledSpec(int v, bool is_support, const std::vector<bool>& support,
@@ -200,52 +214,65 @@ ff::SupportSpec ProjectDocument::toggledSpec(int v, bool is_support, const std::
   return explicitSupportSpec(boundary_, support, heights);
 }
 
-void ProjectDocument::setCornersOnly() {
+ProjectDocument::PlanEdit ProjectDocument::planEdit(ff::Project project, bool keep_supports) const {
+  PlanEdit edit;
+  edit.project = std::move(project);
+  edit.keep_supports = keep_supports;
+  if (keep_supports) {
+    edit.support = support_;
+    edit.heights = support_height_;
+  }
+  edit.base_plan = base_plan_;
+  edit.loads_painted = loads_painted_;
+  edit.distributed = distributed_;
+  return edit;
+}
+
+ProjectDocument::PlanEdit ProjectDocument::cornersOnlyEdit() const {
   if (!hasPlan()) throw ff::Error("no plan: open a project or start a new one first");
   ff::Project project = project_;
   project.supports = ff::SupportSpec();
   project.supports.boundary = ff::BoundarySupports::None;
   project.supports.corners = true;
-  rebuildPlan(std::move(project), nullptr, nullptr);
+  return planEdit(std::move(project), false);
 }
 
-void ProjectDocument::setSag(std::optional<double> sag) {
-  if (project_.free_edge_sag == sag) return;
+ProjectDocument::PlanEdit ProjectDocument::sagEdit(std::optional<double> sag) const {
   if (!hasPlan()) throw ff::Error("no plan: open a project or start a new one first");
   ff::Project project = project_;
   project.free_edge_sag = sag;
   // The library checks the sag and says what is wrong (ff::archFreeEdges, ff::archOutline).
-  const std::vector<bool> support = support_;
-  const Eigen::VectorXd heights = support_height_;
-  rebuildPlan(std::move(project), &support, &heights);
+  return planEdit(std::move(project), true);
 }
 
-void ProjectDocument::rebuildPlan(ff::Project project, const std::vector<bool>* support, const Eigen::VectorXd* heights) {
-  ff::TriMesh plan;
-  std::vector<bool> flags;
-  Eigen::VectorXd z;
+ProjectDocument::PlanSnapshot ProjectDocument::buildPlan(const PlanEdit& edit) {
+  PlanSnapshot out;
+  out.project = edit.project;
+  const ff::Project& project = edit.project;
   if (project.plan.isOutline()) {
-    if (loads_painted_)
+    if (edit.loads_painted)
       throw ff::Error("this change meshes the outline plan again, and the painted loads belong to the current mesh: "
                       "undo the painting first, or paint after the change");
     ff::ShellProblem problem = ff::buildShellProblem(project);
-    plan = std::move(problem.plan);
-    flags = std::move(problem.support);
-    z = std::move(problem.support_height);
+    out.plan = std::move(problem.plan);
+    out.support = std::move(problem.support);
+    out.support_height = std::move(problem.support_height);
   } else {
-    if (support && heights) {
-      flags = *support;
-      z = *heights;
+    if (edit.keep_supports) {
+      out.support = edit.support;
+      out.support_height = edit.heights;
     } else {
-      ff::ResolvedSupports r = ff::resolveSupports(base_plan_, project.supports);
-      flags = std::move(r.support);
-      z = std::move(r.heights);
+      ff::ResolvedSupports r = ff::resolveSupports(edit.base_plan, project.supports);
+      out.support = std::move(r.support);
+      out.support_height = std::move(r.heights);
     }
     // As ff::buildShellProblem: supports resolved on the loaded plan, then the free edges arched.
-    plan = project.free_edge_sag ? ff::archFreeEdges(base_plan_, flags, *project.free_edge_sag).plan : base_plan_;
+    out.plan = project.free_edge_sag ? ff::archFreeEdges(edit.base_plan, out.support, *project.free_edge_sag).plan
+                                     : edit.base_plan;
   }
-  Eigen::VectorXd distributed = loads_painted_ ? distributed_ : distributedPart(plan, project.loads);
-  commitPlan(std::move(project), std::move(plan), std::move(flags), std::move(z), std::move(distributed));
+  const ff::WeightedTriangulation wt(out.plan);  // throws for degenerate faces, as setGeometry would
+  out.distributed = edit.loads_painted ? edit.distributed : distributedPart(out.plan, project.loads);
+  return out;
 }
 
 void ProjectDocument::commitPlan(ff::Project project, ff::TriMesh plan, std::vector<bool> support,
@@ -269,6 +296,17 @@ ProjectDocument::PlanSnapshot ProjectDocument::snapshot() const {
 
 void ProjectDocument::restore(const PlanSnapshot& s) {
   commitPlan(s.project, s.plan, s.support, s.support_height, s.distributed);
+}
+
+ff::TargetSpec ProjectDocument::target() const { return ff::projectTarget(project_); }
+
+void ProjectDocument::setTarget(const ff::TargetSpec& target) {
+  if (!project_.raw.is_object()) project_.raw = nlohmann::json::object();
+  if (target.kind == ff::TargetSpec::Kind::None) project_.raw.erase("target");
+  else project_.raw["target"] = ff::targetToJson(target, project_.base_dir);
+  setModified(true);
+  ++revision_;
+  emit targetChanged();
 }
 
 Eigen::VectorXd ProjectDocument::loadIntensity() const {

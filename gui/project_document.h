@@ -12,23 +12,29 @@
 // CSV source, or painted); point loads (ff::PointLoad, force) are kept as a list and added on
 // top. Painting turns the intensity source into per-vertex loads, written on save as a CSV
 // ("id,load") next to the project file and referenced by "loads": {"csv": ...}.
-// Free edges (issue 14): the Supports tool frees boundary vertices, setCornersOnly() supports the
-// plan's corners by the library's rule ("supports": {"corners": true}), setSag() arches the free
+// Free edges (issue 14): the Supports tool frees boundary vertices, cornersOnlyEdit() supports the
+// plan's corners by the library's rule ("supports": {"corners": true}), sagEdit() arches the free
 // edges ("free_edges": {"sag": s}). The plan then is what ff::buildShellProblem makes of the
 // project: a mesh plan is the loaded plan (basePlan()) arched for the current supports
 // (ff::archFreeEdges), so a support change re-arches it (vertex ids kept); an outline plan is
 // meshed again (ff::buildShellProblem) when its outline-level supports or the sag change, and
 // vertex-level support changes are written as "vertices" ids of that mesh.
+// Such plan edits are made in three steps, so that the long part runs off the GUI thread
+// (plan_editor.h): an *Edit() call copies what the rebuild needs (PlanEdit), the static
+// buildPlan() builds the new plan from it alone, restore() commits the result.
+// Fit target (issue 15): setTarget() sets the project's "target" section (fit_target.h), which
+// `formfind fit` reads and saveAs() writes.
 // Failure behaviour: open/new/save and every edit that can be refused (a sag the library refuses,
 // an arch that folds a triangle, freeing an outline-level support of an arched outline plan,
 // re-meshing an outline plan with painted loads) throw ff::Error (one line) and leave the document
-// unchanged.
+// unchanged: the *Edit() calls for what they can tell at once, buildPlan() for the rest.
 #include <QObject>
 #include <QString>
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "formfinding/io/fit_target.h"
 #include "formfinding/io/project.h"
 #include "formfinding/shell/shell_problem.h"
 
@@ -70,19 +76,16 @@ class ProjectDocument : public QObject {
   int supportCount() const;
   // Makes vertex v a support (height 0) or a free vertex. A mesh plan's support spec is rewritten
   // as {"boundary": b, "vertices": [...]} with the fewest explicit ids (boundary kept when every
-  // boundary vertex is still a support), and re-arched when a sag is set. An outline plan adds or
-  // removes v in "vertices"; freeing a vertex its outline-level supports (boundary, corners,
-  // segments, holes) pin rewrites them as explicit ids, which is refused (ff::Error) when the sag
-  // or on-outline "points" make the mesh depend on them.
+  // boundary vertex is still a support). An outline plan adds or removes v in "vertices"; freeing
+  // a vertex its outline-level supports (boundary, corners, segments, holes) pin rewrites them as
+  // explicit ids, which is refused (ff::Error) when the sag or on-outline "points" make the mesh
+  // depend on them. Refused (ff::Error) when supportsShapePlan(): that change is a supportEdit().
   void setSupport(int v, bool is_support);
-  // Supports exactly at the plan's corners ({"boundary": false, "corners": true}: the library's
-  // corner rule, ff::planCorners); pillars, points and heights are dropped.
-  void setCornersOnly();
+  // A mesh plan with arched free edges: a support change re-arches the plan (supportEdit()).
+  bool supportsShapePlan() const { return !project_.plan.isOutline() && project_.free_edge_sag.has_value(); }
 
   // --- free edges ---------------------------------------------------------------------------
   std::optional<double> sag() const { return project_.free_edge_sag; }
-  // "free_edges": {"sag": s} (0 < s < 0.5), or nullopt for straight free edges.
-  void setSag(std::optional<double> sag);
   // A mesh plan as loaded, before arching (== plan() without a sag); empty for outline plans.
   const ff::TriMesh& basePlan() const { return base_plan_; }
 
@@ -94,7 +97,35 @@ class ProjectDocument : public QObject {
     Eigen::VectorXd support_height, distributed;
   };
   PlanSnapshot snapshot() const;
+  // Commits a snapshot (an undo step, or a buildPlan() result) as the document's plan.
   void restore(const PlanSnapshot& snapshot);
+
+  // A plan edit's input, copied from the document: buildPlan() reads nothing else.
+  struct PlanEdit {
+    ff::Project project;            // the project after the edit
+    bool keep_supports = false;     // mesh plan: support / heights as given (else project.supports resolved)
+    std::vector<bool> support;      // #V of the loaded plan
+    Eigen::VectorXd heights;        // #V
+    ff::TriMesh base_plan;          // basePlan()
+    bool loads_painted = false;     // painted loads are kept as they are (distributed)
+    Eigen::VectorXd distributed;    // #V
+  };
+  // "free_edges": {"sag": s} (0 < s < 0.5; the library checks it), or nullopt for straight free edges.
+  PlanEdit sagEdit(std::optional<double> sag) const;
+  // Supports exactly at the plan's corners ({"boundary": false, "corners": true}: the library's
+  // corner rule, ff::planCorners); pillars, points and heights are dropped.
+  PlanEdit cornersOnlyEdit() const;
+  // Vertex v a support or free on a plan whose supports shape it (supportsShapePlan()).
+  PlanEdit supportEdit(int v, bool is_support) const;
+  // The plan after an edit, as ff::buildShellProblem makes it of edit.project (see the top). Reads
+  // no document: safe on any thread. Throws ff::Error (the library's line) when refused.
+  static PlanSnapshot buildPlan(const PlanEdit& edit);
+
+  // --- fit target ---------------------------------------------------------------------------
+  // The project's "target" (Kind::None without one); setTarget writes it as the section
+  // (ff::targetToJson, paths relative to the project's folder), None removes it.
+  ff::TargetSpec target() const;
+  void setTarget(const ff::TargetSpec& target);
 
   // --- loads --------------------------------------------------------------------------------
   const Eigen::VectorXd& distributedLoads() const { return distributed_; }
@@ -129,6 +160,7 @@ class ProjectDocument : public QObject {
   void loadsChanged();
   void parametersChanged();
   void modifiedChanged(bool modified);
+  void targetChanged();
 
  private:
   void adopt(ff::Project project, ff::TriMesh plan, Eigen::VectorXd distributed, const ff::ShellProblem& problem);
@@ -136,10 +168,8 @@ class ProjectDocument : public QObject {
   // The support spec after toggling v (see setSupport); throws when it cannot be written.
   ff::SupportSpec toggledSpec(int v, bool is_support, const std::vector<bool>& support,
                               const Eigen::VectorXd& heights) const;
-  // Replaces the plan for `project` as ff::buildShellProblem makes it (see the top); a mesh
-  // plan keeps `support` / `heights` when given, else resolves project.supports. Throws
-  // without changing anything.
-  void rebuildPlan(ff::Project project, const std::vector<bool>* support, const Eigen::VectorXd* heights);
+  // A PlanEdit of `project` with the document's plan data (and its supports when keep_supports).
+  PlanEdit planEdit(ff::Project project, bool keep_supports) const;
   void commitPlan(ff::Project project, ff::TriMesh plan, std::vector<bool> support, Eigen::VectorXd heights,
                   Eigen::VectorXd distributed);
 

@@ -136,6 +136,35 @@ std::vector<Vec3> heightColours(const ff::ResultFolder& r, const QString& unit, 
   return colours;
 }
 
+// Corner colours by a fit's deviation z - target, diverging about 0.
+std::vector<Vec3> deviationColours(const ff::ResultFolder& r, const Eigen::VectorXd& deviation, const QString& unit,
+                                   ColourScale& scale) {
+  const Eigen::MatrixX3i& F = r.faces;
+  scale = ColourScale::fromRange(Ramp::Diverging, deviation.minCoeff(), deviation.maxCoeff(),
+                                 tr("deviation z − target [%1]").arg(unit));
+  std::vector<Vec3> colours(static_cast<size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) colours[3 * f + k] = rgb(scale.colour(deviation[F(f, k)]));
+  return colours;
+}
+
+// The target surface: the result's faces at the target heights, one light colour, vertex normals.
+void addGhost(ShellScene& scene, const ff::ResultFolder& r, const Eigen::VectorXd& target) {
+  Eigen::MatrixX3d V = r.positions;
+  V.col(2) = target;
+  const ShellGeometry g = shellGeometry(V, r.faces);
+  const Vec3 colour(0.35, 0.72, 0.42);  // green: apart from the diverging blue-white-red
+  scene.ghost.reserve(static_cast<size_t>(r.faces.rows()) * 3);
+  for (Eigen::Index f = 0; f < r.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      SceneVertex v;
+      put(v.p, V.row(r.faces(f, k)));
+      put(v.n, g.N.row(r.faces(f, k)));
+      put(v.c, colour);
+      scene.ghost.push_back(v);
+    }
+}
+
 // Corner colours by an edge quantity (force density or dual length): each face the mean over its
 // active edges (grey without one), over a robust range (1st to 99th percentile) so that a few
 // outliers do not flatten the colours.
@@ -377,15 +406,20 @@ void addPacking(SceneWriter& out, const PackingDisplay& pk, const ShellSceneSett
 }  // namespace
 
 ShellScene buildShellScene(const ff::ResultFolder& r, const PackingDisplay* packing,
-                           const ShellSceneSettings& settings, const std::vector<ff::FreeEdgeFigures>& free_edges) {
+                           const ShellSceneSettings& settings, const std::vector<ff::FreeEdgeFigures>& free_edges,
+                           const FitDisplay* fit) {
   ShellScene scene;
   if (r.numFaces() == 0) return scene;
   const ShellGeometry geometry = shellGeometry(r.positions, r.faces);
   const EdgeTable edges = edgeTable(r);
-  const ColourBy mode = edges.present ? settings.colour_by : ColourBy::Height;
-  const std::vector<Vec3> colour = mode == ColourBy::Height
-                                       ? heightColours(r, settings.length_unit, scene.scale)
-                                       : edgeColours(r, edges, mode, settings.length_unit, scene.scale);
+  const bool fitted = fit && fit->present() && fit->target.size() == r.numVertices() &&
+                      fit->deviation.size() == r.numVertices();
+  ColourBy mode = edges.present ? settings.colour_by : ColourBy::Height;
+  if (mode == ColourBy::Deviation && !fitted) mode = ColourBy::Height;
+  const std::vector<Vec3> colour =
+      mode == ColourBy::Height      ? heightColours(r, settings.length_unit, scene.scale)
+      : mode == ColourBy::Deviation ? deviationColours(r, fit->deviation, settings.length_unit, scene.scale)
+                                    : edgeColours(r, edges, mode, settings.length_unit, scene.scale);
   scene.has_scale = true;
 
   SceneWriter out(scene);
@@ -401,6 +435,7 @@ ShellScene buildShellScene(const ff::ResultFolder& r, const PackingDisplay* pack
     if (settings.reactions && r.has_solve_data) scene.reaction_stride = addReactions(out, r, geometry);
   }
   if (packed) addPacking(out, *packing, settings, geometry.diag);
+  if (fitted && settings.ghost && !packed) addGhost(scene, r, fit->target);
   return scene;
 }
 

@@ -5,7 +5,10 @@
 // What the scene holds (lengths in the project's unit, in the shell's coordinates):
 //   the shell's triangles with area-weighted vertex normals, coloured by height, force density or
 //     dual length (per face: the mean over its edges that have a free endpoint; the colour scale
-//     of those two spans their 1st to 99th percentile, diverging about 0 when tension is present);
+//     of those two spans their 1st to 99th percentile, diverging about 0 when tension is present),
+//     or after a fit by deviation z - target (per vertex, diverging about 0 over +-max |deviation|);
+//   after a fit, the target (issue 15) as a ghost: the plan's faces at the target heights, a
+//     separate triangle list (`ghost`) that the view draws translucent over everything else;
 //   members: a ribbon per such edge, lifted 0.004 diagonal off the surface on its normal side,
 //     width 0.3 mean edge length x |axial force| / max |axial force| (dark: compression, red:
 //     tension), none below 1e-3 of the maximum;
@@ -28,7 +31,14 @@
 
 namespace ffgui {
 
-enum class ColourBy { Height, ForceDensity, DualLength };
+enum class ColourBy { Height, ForceDensity, DualLength, Deviation };
+
+// A fit's target over the plan (issue 15): #V target heights and #V deviations z - target; both
+// empty after a solve.
+struct FitDisplay {
+  Eigen::VectorXd target, deviation;
+  bool present() const { return target.size() > 0; }
+};
 
 // A packing to show: the packed mesh (positions, faces) and one sphere radius per vertex.
 struct PackingDisplay {
@@ -38,8 +48,10 @@ struct PackingDisplay {
 };
 
 struct ShellSceneSettings {
-  ColourBy colour_by = ColourBy::Height;  // falls back to Height for a result without edges.csv
+  ColourBy colour_by = ColourBy::Height;  // falls back to Height for a result without edges.csv, and
+                                          // Deviation to Height without a fit
   bool members = true, reactions = true, supports = true, spheres = true, incircles = true, arches = true;
+  bool ghost = true;                      // the fit's target surface
   QString length_unit = "m";              // for the colour scale's title
 };
 
@@ -51,6 +63,7 @@ struct SceneVertex {
 struct ShellScene {
   std::vector<SceneVertex> triangles;  // lit triangle list, 3 vertices per triangle
   std::vector<SceneVertex> lines;      // unlit line list, 2 vertices per segment
+  std::vector<SceneVertex> ghost;      // lit triangle list drawn translucent (the fit's target)
   bool has_scale = false;              // scale holds the surface colours' legend
   ColourScale scale;
   bool has_arch_scale = false;         // arch_scale holds the free edges' axial force legend
@@ -60,8 +73,9 @@ struct ShellScene {
 
 // packing: null or a packing with no vertices shows the shell itself. free_edges: the solve's
 // free chains (SelfSupportingResult::free_edges; their vertex pairs must be edges of the result).
+// fit: null or empty after a solve; else #V target and deviation of the result's vertices.
 ShellScene buildShellScene(const ff::ResultFolder& result, const PackingDisplay* packing,
                            const ShellSceneSettings& settings,
-                           const std::vector<ff::FreeEdgeFigures>& free_edges = {});
+                           const std::vector<ff::FreeEdgeFigures>& free_edges = {}, const FitDisplay* fit = nullptr);
 
 }  // namespace ffgui

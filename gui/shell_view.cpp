@@ -35,9 +35,10 @@ in vec3 v_normal;
 in vec3 v_colour;
 in vec3 v_eye;
 uniform int lit;
+uniform float alpha;
 out vec4 frag;
 void main() {
-  if (lit == 0) { frag = vec4(v_colour, 1.0); return; }
+  if (lit == 0) { frag = vec4(v_colour, alpha); return; }
   vec3 n = normalize(v_normal);
   vec3 v = normalize(-v_eye);
   if (dot(n, v) < 0.0) n = -n;                  // two-sided
@@ -45,7 +46,7 @@ void main() {
   float diffuse = 0.55 * max(dot(n, v), 0.0) + 0.35 * max(dot(n, key), 0.0);
   vec3 h = normalize(key + v);
   float spec = 0.12 * pow(max(dot(n, h), 0.0), 40.0);
-  frag = vec4(v_colour * (0.28 + diffuse) + vec3(spec), 1.0);
+  frag = vec4(v_colour * (0.28 + diffuse) + vec3(spec), alpha);
 }
 )";
 
@@ -79,8 +80,10 @@ ShellView::~ShellView() {
   makeCurrent();
   tri_vbo_.destroy();
   line_vbo_.destroy();
+  ghost_vbo_.destroy();
   tri_vao_.destroy();
   line_vao_.destroy();
+  ghost_vao_.destroy();
   program_.reset();
   doneCurrent();
 }
@@ -128,6 +131,7 @@ void ShellView::setShowSupports(bool on) { settings_.supports = on; changed(); }
 void ShellView::setShowSpheres(bool on) { settings_.spheres = on; changed(); }
 void ShellView::setShowIncircles(bool on) { settings_.incircles = on; changed(); }
 void ShellView::setShowArches(bool on) { settings_.arches = on; changed(); }
+void ShellView::setShowGhost(bool on) { settings_.ghost = on; changed(); }
 
 void ShellView::initializeGL() {
   initializeOpenGLFunctions();
@@ -153,6 +157,7 @@ void ShellView::initializeGL() {
   };
   setup(tri_vao_, tri_vbo_);
   setup(line_vao_, line_vbo_);
+  setup(ghost_vao_, ghost_vbo_);
   gl_ready_ = true;
   dirty_ = true;
 }
@@ -166,8 +171,12 @@ void ShellView::upload() {
   line_vbo_.bind();
   line_vbo_.allocate(lines.data(), static_cast<int>(lines.size() * sizeof(SceneVertex)));
   line_vbo_.release();
+  ghost_vbo_.bind();
+  ghost_vbo_.allocate(scene_.ghost.data(), static_cast<int>(scene_.ghost.size() * sizeof(SceneVertex)));
+  ghost_vbo_.release();
   tri_count_ = static_cast<int>(triangles.size());
   line_count_ = static_cast<int>(lines.size());
+  ghost_count_ = static_cast<int>(scene_.ghost.size());
 }
 
 void ShellView::resizeGL(int, int) { overlay_->setGeometry(rect()); }
@@ -209,14 +218,15 @@ void ShellView::fit() {
 void ShellView::paintGL() {
   if (dirty_) {
     scene_ = blocks_    ? buildBlocksScene(*blocks_)
-             : outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_, outcome_->solved.free_edges)
+             : outcome_ ? buildShellScene(outcome_->result, packing_.get(), settings_, outcome_->solved.free_edges,
+                                          &outcome_->fit)
                         : ShellScene{};
     upload();
     dirty_ = false;
   }
   glClearColor(0.97f, 0.97f, 0.98f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (tri_count_ > 0 || line_count_ > 0) {
+  if (tri_count_ > 0 || line_count_ > 0 || ghost_count_ > 0) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     glDisable(GL_CULL_FACE);
@@ -227,6 +237,7 @@ void ShellView::paintGL() {
     program_->setUniformValue("mvp", mvp);
     program_->setUniformValue("modelview", view);
     program_->setUniformValue("lit", 1);
+    program_->setUniformValue("alpha", 1.0f);
     tri_vao_.bind();
     glDrawArrays(GL_TRIANGLES, 0, tri_count_);
     tri_vao_.release();
@@ -235,6 +246,19 @@ void ShellView::paintGL() {
       line_vao_.bind();
       glDrawArrays(GL_LINES, 0, line_count_);
       line_vao_.release();
+    }
+    if (ghost_count_ > 0) {  // translucent, last: blended over what is drawn, not hiding it
+      glEnable(GL_BLEND);
+      // Colour blended; the frame's alpha kept at 1 (the widget composes the frame by its alpha).
+      glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+      glDepthMask(GL_FALSE);
+      program_->setUniformValue("lit", 1);
+      program_->setUniformValue("alpha", 0.38f);
+      ghost_vao_.bind();
+      glDrawArrays(GL_TRIANGLES, 0, ghost_count_);
+      ghost_vao_.release();
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
     }
     program_->release();
     glDisable(GL_DEPTH_TEST);
@@ -266,6 +290,7 @@ void ShellView::paintOverlay(QPainter& p) {
     if (settings_.members) key << tr("members: width ∝ |axial force|, dark = compression, red = tension");
     if (scene_.has_arch_scale)
       key << tr("free edges (arches): thickness ∝ |axial force|, colour = axial force (compression > 0)");
+    if (!scene_.ghost.empty()) key << tr("translucent green: the fit's target surface (hidden where the shell is above it)");
     if (settings_.reactions)
       key << (scene_.reaction_stride > 1
                   ? tr("orange arrows: support reactions (force on the shell), one arrow per %1 supports")

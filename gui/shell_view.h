@@ -4,7 +4,9 @@
 // in the surface with width proportional to |axial force| (dark: compression, red: tension),
 // free edges as beams coloured by their axial force (own legend), supports as small pyramids, reactions as arrows (the force each support exerts on the shell,
 // length proportional to its magnitude), and after a packing its spheres and incircles; or the
-// shell cut into masonry blocks, coloured by joint angle.
+// shell cut into masonry blocks, coloured by joint angle. After a fit it can colour the shell by
+// its deviation from the target and shows the target as a translucent ghost surface (blended over
+// the opaque scene, depth-tested but not written).
 //
 // Mouse: left drag orbits, right/middle drag (or Shift+left) pans, wheel zooms, double click or
 // F fits. The scene is rebuilt on the CPU (buildShellScene, shell_scene.h) only when the data or
@@ -48,6 +50,9 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void setShowSpheres(bool on);
   void setShowIncircles(bool on);
   void setShowArches(bool on);
+  void setShowGhost(bool on);
+  // The scene as last built (for tests and scripts; rebuilt at the next paint after a change).
+  const ShellScene& scene() const { return scene_; }
 
  public slots:
   void fit();
@@ -81,9 +86,10 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool dirty_ = true;
   bool gl_ready_ = false;
   std::unique_ptr<QOpenGLShaderProgram> program_;
-  QOpenGLVertexArrayObject tri_vao_, line_vao_;
-  QOpenGLBuffer tri_vbo_{QOpenGLBuffer::VertexBuffer}, line_vbo_{QOpenGLBuffer::VertexBuffer};
-  int tri_count_ = 0, line_count_ = 0;
+  QOpenGLVertexArrayObject tri_vao_, line_vao_, ghost_vao_;
+  QOpenGLBuffer tri_vbo_{QOpenGLBuffer::VertexBuffer}, line_vbo_{QOpenGLBuffer::VertexBuffer},
+      ghost_vbo_{QOpenGLBuffer::VertexBuffer};
+  int tri_count_ = 0, line_count_ = 0, ghost_count_ = 0;
 
   // camera
   QVector3D target_;

@@ -56,6 +56,9 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result, const std::vect
     diagram.negative_count += neg;
   }
   diagram.chain = segments.chain;
+  diagram.chain_tension.assign(free_edges.size(), 0);
+  for (int e = 0; e < E; ++e)
+    if (diagram.chain[e] >= 0 && diagram.negative[e]) ++diagram.chain_tension[diagram.chain[e]];
   for (const ff::FreeEdgeFigures& f : free_edges) diagram.dual_points.emplace_back(f.dual_point.x(), f.dual_point.y());
   return diagram;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// What the views show after a solve: the result folder as read back (ff::ResultFolder: shell,
+// What the views show after a solve or a fit: the result folder as read back (ff::ResultFolder: shell,
 // weights, stars, force densities, axial forces, reactions, report) plus the force diagram
 // derived from it, and the solve's own result (for the packing). Built off the GUI thread
 // (solve_runner.h) and shared read-only afterwards.
@@ -11,6 +11,7 @@
 
 #include "formfinding/io/result_folder_reader.h"
 #include "formfinding/shell/self_supporting.h"
+#include "gui/shell_scene.h"
 
 namespace ffgui {
 
@@ -27,6 +28,7 @@ struct ForceDiagram {
   std::vector<char> negative;      // per segment: l* < 0 on an edge with a free endpoint (tension)
   std::vector<int> chain;          // per segment: the free chain whose p_c it ends at, or -1
   std::vector<QPointF> dual_points;  // per free chain: p_c (plan coordinates)
+  std::vector<int> chain_tension;    // per free chain: its edges in tension (negative and chain == c)
   int negative_count = 0;
 };
 
@@ -39,6 +41,7 @@ struct SolveOutcome {
   ff::ResultFolder result;
   ff::SelfSupportingResult solved;  // the solve as computed, before writing: what a packing packs
   ForceDiagram force_diagram;
+  FitDisplay fit;          // after a fit (fit_runner.h): the target and the deviation; empty after a solve
   QString result_dir;      // where the folder lives (a temporary folder unless saved)
   int document_revision = 0;  // the document revision it was solved for
 };

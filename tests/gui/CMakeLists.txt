@@ -20,7 +20,8 @@ if(TARGET ffgui AND Qt6Test_FOUND)
   foreach(t openRunMatchesCli toggleSupportAndUndo paintLoadsAndUndo pointLoadAndUndo parametersUndo
             exportStepThroughMenu shellViewNotBlank failureShowsMessage saveAndReopen packingShowsSpheres
             cancelAndResponsiveness newProjectsAndRecent exportEveryFormat packingMatchesCli blocksViewAndExport
-            cornersOnlyAndSagMatchCli toggleFreeEdgeSupportAndSag forceDiagramClosesFreeEdges)
+            cornersOnlyAndSagMatchCli toggleFreeEdgeSupportAndSag forceDiagramClosesFreeEdges
+            sagRebuildOffGuiThread loadTargetAndUndo fitDomeMatchesCli)
     add_test(NAME gui.${t} COMMAND ${_display} $<TARGET_FILE:gui_tests> ${t})
     set_tests_properties(gui.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
   endforeach()

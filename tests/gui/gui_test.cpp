@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -41,6 +42,7 @@
 #include "gui/export_dialog.h"
 #include "gui/main_window.h"
 #include "gui/parameters_panel.h"
+#include "gui/plan_editor.h"
 #include "gui/plan_view.h"
 #include "gui/project_document.h"
 #include "gui/results_panel.h"
@@ -172,17 +174,22 @@ QString writeSquareProject(const QTemporaryDir& dir) {
   return dir.filePath("project.json");
 }
 
-// Sets the panel's sag control as a designer does (check box, then value).
+// Waits until the plan editor has committed (or refused) every plan edit it was given.
+bool waitForPlan(MainWindow& w) {
+  if (!w.planEditor()->isBusy()) return true;
+  QSignalSpy idle(w.planEditor(), &PlanEditor::idle);
+  return idle.wait(120000);
+}
+
+// Sets the panel's sag control as a designer does (check box, then value) and waits for the plan.
 void setSagControl(MainWindow& w, std::optional<double> sag) {
   auto* on = w.parametersPanel()->findChild<QCheckBox*>("sag_on");
   auto* value = w.parametersPanel()->findChild<QDoubleSpinBox*>("sag");
   QVERIFY(on && value);
-  if (!sag) {
-    on->setChecked(false);
-    return;
-  }
-  if (value->value() == *sag) on->setChecked(true);
+  if (!sag) on->setChecked(false);
+  else if (value->value() == *sag) on->setChecked(true);
   else value->setValue(*sag);  // checks the box too
+  QVERIFY(waitForPlan(w));
 }
 
 // Pixels of the image within `tolerance` of colour c (per channel).
@@ -627,6 +634,7 @@ class GuiTest : public QObject {
     QAction* corners = w.findChild<QAction*>("corners_only_action");
     QVERIFY(corners);
     corners->trigger();
+    QVERIFY(waitForPlan(w));
     QCOMPARE(doc->supportCount(), 4);
     QVERIFY(doc->project().supports.corners);
     QVERIFY(doc->project().supports.boundary == ff::BoundarySupports::None);
@@ -688,6 +696,7 @@ class GuiTest : public QObject {
     QVERIFY(std::abs(doc->planVertices()(mid, 1) - 1.0) < 1e-2);  // near the arch's middle
     w.planView()->setTool(PlanView::Tool::Supports);
     QTest::mouseClick(w.planView(), Qt::LeftButton, {}, screenOf(*w.planView(), *doc, mid));
+    QVERIFY(waitForPlan(w));
     QVERIFY(doc->supports()[mid]);
     QCOMPARE(doc->supportCount(), 5);
     QVERIFY(std::abs(doc->planVertices()(mid, 1)) < 1e-12);  // a support stays where it was loaded
@@ -712,11 +721,12 @@ class GuiTest : public QObject {
     QVERIFY(w.saveProjectAs(saved));
     QVERIFY(!nlohmann::json::parse(fileBytes(saved).toStdString()).contains("free_edges"));
     // Refusals: out of range (the library's words), and nothing to arch on the boundary-supported dome.
-    try {
-      doc->setSag(0.6);
-      QFAIL("a sag of 0.6 was accepted");
-    } catch (const ff::Error& e) {
-      QVERIFY2(QString(e.what()).contains("must be in (0, 0.5)"), e.what());
+    {
+      QSignalSpy refused(w.planEditor(), &PlanEditor::refused);
+      w.planEditor()->setSag(0.6);
+      QVERIFY(waitForPlan(w));
+      QCOMPARE(refused.count(), 1);
+      QVERIFY2(refused.at(0).at(1).toString().contains("must be in (0, 0.5)"), qPrintable(refused.at(0).at(1).toString()));
     }
     QVERIFY(!doc->sag());
     QVERIFY(w.openProject(kDome));
@@ -759,6 +769,208 @@ class GuiTest : public QObject {
     const QImage shell = w.shellView()->grabFramebuffer();
     keepScreenshot(shell, "free_edges_shell.png");
     QVERIFY(sampledColours(shell, 2).size() > 100);
+  }
+
+  // Issue 14: a sag change on the cross vault re-meshes its arched outline off the GUI thread. The
+  // window keeps the last plan until the new one is ready and its event loop runs meanwhile; Solve
+  // pressed meanwhile solves the new plan; the results panel lists each chain's figures as
+  // report.json has them; a sag the library refuses leaves the previous plan.
+  void sagRebuildOffGuiThread() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w, FF_SOURCE_DIR "/projects/cross_vault/project.json"));
+    ProjectDocument* doc = w.document();
+    PlanEditor* editor = w.planEditor();
+    QCOMPARE(doc->sag(), std::optional<double>(0.1));
+    auto middleOfSide = [doc] { return doc->planVertices()(ff::nearestVertex(doc->plan(), 5, 0), 1); };
+    QVERIFY(std::abs(middleOfSide() - 1.0) < 1e-2);  // the side arched in by 0.1 x its 10 m chord
+    const Eigen::MatrixX3d before = doc->planVertices();
+    const int steps = w.undoStack()->count();
+    // A 10 ms timer on the GUI thread while the plan is rebuilt: its longest gap stays short.
+    QElapsedTimer clock;
+    qint64 last = 0, longest = 0;
+    int ticks = 0;
+    QTimer ticker;
+    ticker.setInterval(10);
+    connect(&ticker, &QTimer::timeout, this, [&] {
+      const qint64 now = clock.elapsed();
+      if (editor->isBusy()) {
+        longest = std::max(longest, now - last);
+        ++ticks;
+      }
+      last = now;
+    });
+    clock.start();
+    ticker.start();
+    QSignalSpy idle(editor, &PlanEditor::idle);
+    QSignalSpy solved(&w, &MainWindow::solveFinished);
+    w.parametersPanel()->findChild<QDoubleSpinBox*>("sag")->setValue(0.2);
+    // Back on the GUI thread at once: the rebuild runs, the last plan is still the document's, and
+    // an event posted now is handled while it runs.
+    bool handled_while_busy = false;
+    QTimer::singleShot(0, this, [&] { handled_while_busy = editor->isBusy(); });
+    QVERIFY(editor->isBusy());
+    QCOMPARE(doc->sag(), std::optional<double>(0.1));
+    QVERIFY(doc->planVertices() == before);
+    w.solveAction()->trigger();  // waits for the new plan
+    QVERIFY(!w.job()->isRunning());
+    const qint64 started = clock.elapsed();
+    QVERIFY(idle.wait(120000));
+    const qint64 rebuild_ms = clock.elapsed() - started;
+    ticker.stop();
+    qInfo("plan rebuilt in %lld ms; %d GUI timer ticks meanwhile, longest gap %lld ms", rebuild_ms, ticks, longest);
+    QVERIFY(handled_while_busy);
+    if (rebuild_ms > 500) {
+      QVERIFY(ticks > 10);
+      QVERIFY2(longest < 1000, qPrintable(QString("GUI blocked for %1 ms").arg(longest)));
+    }
+    QCOMPARE(doc->sag(), std::optional<double>(0.2));
+    QVERIFY(std::abs(middleOfSide() - 2.0) < 2e-2);  // re-arched: 0.2 x 10 m
+    QCOMPARE(w.undoStack()->count(), steps + 1);
+    QVERIFY(solved.wait(300000));
+    QVERIFY2(solved.at(0).at(0).toBool(), qPrintable(solved.at(0).at(1).toString()));
+    QCOMPARE(w.outcome()->result.numVertices(), doc->numVertices());
+    // The results panel's chains: report.json's "free_edges", and the force diagram's tension count.
+    const nlohmann::json chains = w.outcome()->result.report["free_edges"];
+    QCOMPARE(chains.size(), size_t(4));
+    const std::vector<int>& tension = w.outcome()->force_diagram.chain_tension;
+    QCOMPARE(tension.size(), chains.size());
+    auto chainLabel = [&](size_t c, const char* key) {
+      auto* label = w.resultsPanel()->findChild<QLabel*>(QString("free_edge_%1_%2").arg(c).arg(key));
+      return label ? label->text() : QString("<no label %1 of chain %2>").arg(key).arg(c);
+    };
+    for (size_t c = 0; c < chains.size(); ++c) {
+      const nlohmann::json& chain = chains[c];
+      QCOMPARE(chainLabel(c, "supports"),
+               QString("%1 – %2").arg(chain["supports"][0].get<int>()).arg(chain["supports"][1].get<int>()));
+      QCOMPARE(chainLabel(c, "vertices"), QString::number(chain["vertices"].get<int>()));
+      QCOMPARE(chainLabel(c, "sag"), ResultsPanel::formatReportValue(chain["sag"]) + " × chord");
+      QVERIFY(std::abs(chain["sag"].get<double>() - 0.2) < 1e-3);
+      QCOMPARE(chainLabel(c, "max_axial_force"), ResultsPanel::formatReportValue(chain["max_axial_force"]) + " kN");
+      QCOMPARE(chainLabel(c, "min_axial_force"), ResultsPanel::formatReportValue(chain["min_axial_force"]) + " kN");
+      const bool shown = w.resultsPanel()->findChild<QLabel*>(QString("free_edge_%1_tension_edges").arg(c)) != nullptr;
+      QCOMPARE(shown, tension[c] > 0);
+      if (shown) QCOMPARE(chainLabel(c, "tension_edges"), QString::number(tension[c]));
+    }
+    QTest::qWait(100);
+    keepScreenshot(w.grab().toImage(), "cross_vault_window.png");
+    keepScreenshot(w.resultsPanel()->grab().toImage(), "cross_vault_results_panel.png");
+    // A refused sag: one message, the previous plan and no undo step.
+    const Eigen::MatrixX3d arched = doc->planVertices();
+    QSignalSpy refused(editor, &PlanEditor::refused);
+    editor->setSag(0.6);
+    QVERIFY(waitForPlan(w));
+    QCOMPARE(refused.count(), 1);
+    QVERIFY2(refused.at(0).at(1).toString().contains("must be in (0, 0.5)"), qPrintable(refused.at(0).at(1).toString()));
+    QCOMPARE(doc->sag(), std::optional<double>(0.2));
+    QVERIFY(doc->planVertices() == arched);
+    QCOMPARE(w.undoStack()->count(), steps + 1);
+    QCOMPARE(w.parametersPanel()->findChild<QDoubleSpinBox*>("sag")->value(), 0.2);
+  }
+
+  // File > Load target sets the project's "target" (one undo step) and Save writes it relative to
+  // the project file; undo takes it back.
+  void loadTargetAndUndo() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w));
+    ProjectDocument* doc = w.document();
+    QVERIFY(w.findChild<QAction*>("load_target") != nullptr);
+    QVERIFY(doc->target().kind == ff::TargetSpec::Kind::None);
+    QTemporaryDir dir;
+    const QString obj = dir.filePath("shape.obj");
+    QVERIFY(QFile::copy(FF_SOURCE_DIR "/projects/fit_dome/target.obj", obj));
+    QVERIFY(!w.loadTarget(dir.filePath("missing.obj")));
+    QVERIFY(w.loadTarget(obj));
+    QVERIFY(doc->target().kind == ff::TargetSpec::Kind::Mesh);
+    QCOMPARE(QString::fromStdString(doc->target().path), QFileInfo(obj).absoluteFilePath());
+    const QString saved = dir.filePath("project.json");
+    QVERIFY(w.saveProjectAs(saved));
+    const nlohmann::json written = nlohmann::json::parse(fileBytes(saved).toStdString());
+    QCOMPARE(QString::fromStdString(written["target"]["mesh"].get<std::string>()), QString("shape.obj"));
+    QCOMPARE(QString::fromStdString(doc->target().path), QFileInfo(obj).absoluteFilePath());  // after the move
+    QVERIFY(w.loadTarget(dir.filePath("h.png"), 0, 2) == false);  // no such image
+    std::ofstream(dir.filePath("h.csv").toStdString()) << "id,z\n0,0\n";
+    QVERIFY(w.loadTarget(dir.filePath("h.csv")));
+    QVERIFY(doc->target().kind == ff::TargetSpec::Kind::Csv);
+    w.undoStack()->undo();
+    QVERIFY(doc->target().kind == ff::TargetSpec::Kind::Mesh);
+    w.undoStack()->undo();
+    QVERIFY(doc->target().kind == ff::TargetSpec::Kind::None);
+  }
+
+  // Issue 15: Solve > Fit on projects/fit_dome runs off the GUI thread, colours the shell by its
+  // deviation from the target (with a legend) and shows the target as a ghost layer that the
+  // View menu toggles; the result files are `formfind fit`'s for the same project.
+  void fitDomeMatchesCli() {
+    const QString project = FF_SOURCE_DIR "/projects/fit_dome/project.json";
+    QTemporaryDir out;
+    QProcess cli;
+    cli.start(FF_FORMFIND, {"fit", project, "-o", out.path()});
+    MainWindow w;
+    QVERIFY(showAndOpen(w, project));
+    QAction* deviation = w.findChild<QAction*>("colour_deviation");
+    QAction* ghost = w.findChild<QAction*>("view_ghost");
+    QVERIFY(deviation && ghost);
+    QVERIFY(!deviation->isEnabled());
+    QSignalSpy fitted(&w, &MainWindow::fitFinished);
+    w.fitAction()->trigger();
+    QVERIFY(w.job()->isRunning());
+    QVERIFY(!w.solveAction()->isEnabled());
+    QVERIFY(fitted.wait(600000));
+    QVERIFY2(fitted.at(0).at(0).toBool(), qPrintable(fitted.at(0).at(1).toString()));
+    if (cli.state() != QProcess::NotRunning) QVERIFY(cli.waitForFinished(600000));  // may have ended meanwhile
+    QCOMPARE(cli.exitStatus(), QProcess::NormalExit);
+    QVERIFY2(cli.exitCode() == 0 || cli.exitCode() == 2, cli.readAllStandardError().constData());
+    // The files: the CLI's heights, targets and deviations to 1e-12, the same edges and report figures.
+    auto columns = [](const QString& file) {
+      std::ifstream in(file.toStdString());
+      std::string line;
+      std::getline(in, line);
+      std::vector<std::array<double, 3>> rows;  // z, target_z, deviation
+      while (std::getline(in, line)) {
+        std::vector<double> v;
+        std::stringstream cells(line);
+        for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+        if (v.size() == 14) rows.push_back({v[3], v[12], v[13]});
+      }
+      return rows;
+    };
+    const auto gui = columns(w.resultFolder() + "/vertices.csv"), ref = columns(out.filePath("vertices.csv"));
+    QCOMPARE(gui.size(), size_t(w.document()->numVertices()));
+    QCOMPARE(gui.size(), ref.size());
+    for (size_t i = 0; i < gui.size(); ++i)
+      for (int k = 0; k < 3; ++k) QVERIFY2(std::abs(gui[i][k] - ref[i][k]) <= 1e-12, qPrintable(QString("vertex %1").arg(i)));
+    const nlohmann::json cli_report = nlohmann::json::parse(fileBytes(out.filePath("report.json")).toStdString());
+    const nlohmann::json& gui_report = w.outcome()->result.report;
+    QCOMPARE(gui_report["converged"], cli_report["converged"]);
+    QVERIFY(std::abs(gui_report["fit"]["deviation"]["max"].get<double>() - cli_report["fit"]["deviation"]["max"].get<double>()) <= 1e-12);
+    QCOMPARE(w.resultsPanel()->findChild<QLabel*>("fit_deviation_max")->text(),
+             ResultsPanel::formatReportValue(gui_report["fit"]["deviation"]["max"]) + " m");
+    // Deviation colours with their legend, and the ghost layer.
+    QVERIFY(w.outcome()->fit.present());
+    QVERIFY(deviation->isEnabled() && deviation->isChecked());
+    QVERIFY(w.shellView()->colourBy() == ShellView::ColourBy::Deviation);
+    QTest::qWait(100);
+    const QImage with_ghost = w.shellView()->grabFramebuffer();
+    QVERIFY(w.shellView()->scene().scale.title.startsWith("deviation"));
+    QVERIFY(w.shellView()->scene().scale.ramp == Ramp::Diverging);
+    QCOMPARE(w.shellView()->scene().ghost.size(), size_t(3 * w.outcome()->result.numFaces()));
+    QVERIFY(sampledColours(with_ghost, 2).size() > 100);
+    keepScreenshot(with_ghost, "fit_dome_shell.png");
+    keepScreenshot(w.grab().toImage(), "fit_dome_window.png");
+    ghost->trigger();  // off
+    QTest::qWait(100);
+    const QImage without = w.shellView()->grabFramebuffer();
+    QVERIFY(w.shellView()->scene().ghost.empty());
+    QVERIFY(without != with_ghost);
+    ghost->trigger();
+    QTest::qWait(100);
+    QVERIFY(!w.shellView()->grabFramebuffer().isNull());
+    QVERIFY(!w.shellView()->scene().ghost.empty());
+    // A solve afterwards has no deviation: the colours go back to height.
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY(!deviation->isEnabled());
+    QVERIFY(w.shellView()->colourBy() == ShellView::ColourBy::Height);
   }
 
   // Solve > Sphere packing: spheres are shown, spheres.csv lands in the result folder.

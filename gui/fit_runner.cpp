@@ -11,12 +11,10 @@ namespace ffgui {
 
 SolveOutcomePtr runFit(const ff::Project& project, const ff::ShellProblem& shell, int revision,
                        const QString& result_dir, const BackgroundJob::Report& report) {
-  if (!report("fit: target heights", 0, 0)) throw ff::Error("cancelled");
   ff::FitProblem problem = ff::buildFitProblem(project);
   if (problem.shell.plan.n_vertices() != shell.plan.n_vertices())
     throw ff::Error("the document's plan is not the project's: save and open the project again");
   problem.shell = shell;
-  report("fit: weights and stress scale", 0, 0);
   const ff::FitResult fit = ff::fitShell(problem, ff::FitOptions{});
   if (!report("done", 0, 0)) throw ff::Error("cancelled");
   const std::string dir = result_dir.toStdString();

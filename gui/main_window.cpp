@@ -138,6 +138,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(doc_, &ProjectDocument::supportsChanged, this, stale);
   connect(doc_, &ProjectDocument::loadsChanged, this, stale);
   connect(doc_, &ProjectDocument::parametersChanged, this, stale);
+  connect(doc_, &ProjectDocument::targetChanged, this, stale);
   connect(undo_, &QUndoStack::cleanChanged, this, [this](bool clean) {
     if (clean && !doc_->loadsPainted()) doc_->setModified(false);
   });

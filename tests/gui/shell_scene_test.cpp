@@ -344,6 +344,41 @@ class ShellSceneTest : public QObject {
     settings.arches = false;
     QCOMPARE(buildShellScene(r, nullptr, settings, {chain}).triangles.size(), plain.triangles.size());
   }
+  // After a fit: colours by deviation (diverging about 0 over +-max |deviation|, per vertex) and
+  // the target as a ghost (the result's faces at the target heights), which the setting hides;
+  // without a fit, Deviation falls back to Height and there is no ghost.
+  void fitShowsDeviationColoursAndTheTargetGhost() {
+    const ff::ResultFolder r = dome(8, false);
+    FitDisplay fit;
+    fit.target = r.positions.col(2) * 0.9;
+    fit.deviation = r.positions.col(2) - fit.target;
+    fit.deviation[0] = -0.3;  // one vertex below its target
+    ShellSceneSettings settings = nothingButTheShell();
+    settings.colour_by = ColourBy::Deviation;
+    const ShellScene scene = buildShellScene(r, nullptr, settings, {}, &fit);
+    QVERIFY(scene.has_scale);
+    QVERIFY(scene.scale.ramp == Ramp::Diverging);
+    QCOMPARE(scene.scale.min, -0.3);
+    QCOMPARE(scene.scale.max, 0.3);
+    QVERIFY(scene.scale.title.startsWith("deviation"));
+    for (int f = 0; f < r.numFaces(); ++f)
+      for (int k = 0; k < 3; ++k)
+        QVERIFY((colour(scene.triangles[3 * f + k]) - rgb(scene.scale.colour(fit.deviation[r.faces(f, k)]))).norm() < 1e-6);
+    QCOMPARE(scene.ghost.size(), size_t(3 * r.numFaces()));
+    for (int f = 0; f < r.numFaces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int v = r.faces(f, k);
+        const SceneVertex& g = scene.ghost[3 * f + k];
+        QVERIFY((point(g) - Vec3(r.positions(v, 0), r.positions(v, 1), fit.target[v])).norm() < 1e-7);
+        QVERIFY(std::abs(normal(g).norm() - 1) < 1e-6);
+      }
+    settings.ghost = false;
+    QVERIFY(buildShellScene(r, nullptr, settings, {}, &fit).ghost.empty());
+    settings.ghost = true;
+    const ShellScene solved = buildShellScene(r, nullptr, settings);
+    QVERIFY(solved.ghost.empty());
+    QCOMPARE(solved.scale.title, QString("height z [m]"));
+  }
 };
 
 QTEST_APPLESS_MAIN(ShellSceneTest)

@@ -189,6 +189,7 @@ void ResultsPanel::fillFreeEdges(const nlohmann::json& free_edges, const std::ve
     auto* l = new QLabel(text, this);
     l->setObjectName(QString("free_edge_%1_%2").arg(c).arg(key));
     l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    l->setWordWrap(true);  // as the other values: the scroll area then scrolls instead of squeezing rows
     free_edges_form_->addRow(label, l);
   };
   for (int c = 0; c < static_cast<int>(free_edges.size()); ++c) {

@@ -851,7 +851,7 @@ class GuiTest : public QObject {
       QCOMPARE(shown, tension[c] > 0);
       if (shown) QCOMPARE(chainLabel(c, "tension_edges"), QString::number(tension[c]));
     }
-    QTest::qWait(100);
+    QTest::qWait(1000);
     keepScreenshot(w.grab().toImage(), "cross_vault_window.png");
     keepScreenshot(w.resultsPanel()->grab().toImage(), "cross_vault_results_panel.png");
     // A refused sag: one message, the previous plan and no undo step.

@@ -803,11 +803,12 @@ class GuiTest : public QObject {
     ticker.start();
     QSignalSpy idle(editor, &PlanEditor::idle);
     QSignalSpy solved(&w, &MainWindow::solveFinished);
-    w.parametersPanel()->findChild<QDoubleSpinBox*>("sag")->setValue(0.2);
-    // Back on the GUI thread at once: the rebuild runs, the last plan is still the document's, and
-    // an event posted now is handled while it runs.
+    // An event posted before the edit is handled before the rebuild's end can be (posted events
+    // are handled in order): it sees the editor busy, i.e. the event loop runs while it works.
     bool handled_while_busy = false;
     QTimer::singleShot(0, this, [&] { handled_while_busy = editor->isBusy(); });
+    w.parametersPanel()->findChild<QDoubleSpinBox*>("sag")->setValue(0.2);
+    // Back on the GUI thread at once: the rebuild runs, the last plan is still the document's.
     QVERIFY(editor->isBusy());
     QCOMPARE(doc->sag(), std::optional<double>(0.1));
     QVERIFY(doc->planVertices() == before);

@@ -17,6 +17,9 @@ ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
   }
   diagram.negative_count = d.tension_count;
   diagram.chain = d.chain;
+  diagram.chain_tension.assign(d.free_edges.size(), 0);
+  for (Eigen::Index e = 0; e < E; ++e)
+    if (diagram.chain[e] >= 0 && diagram.negative[e]) ++diagram.chain_tension[diagram.chain[e]];
   for (const ff::FreeEdgeFigures& f : d.free_edges) diagram.dual_points.emplace_back(f.dual_point.x(), f.dual_point.y());
   return diagram;
 }

@@ -86,8 +86,10 @@ int main(int argc, char** argv) {
       r.residual = f.shell.equilibrium_residual;
       r.tension = f.shell.tension_edges;
       r.converged = f.converged;
-      std::snprintf(r.status, sizeof r.status, "%s%s%s", f.converged ? "converged" : "NOT converged",
-                    f.refine_status ? ", " : "", f.refine_status ? ff::toString(*f.refine_status) : "");
+      std::snprintf(r.status, sizeof r.status, "%s%s%s%s", f.converged ? "converged" : "NOT converged",
+                    f.refine_method ? ", " : "",
+                    f.refine_method ? ff::toString(*f.refine_method) : "",
+                    f.refine_converged ? (*f.refine_converged ? " converged" : " stopped") : "");
       return r;
     });
     if (!fit.ok) {

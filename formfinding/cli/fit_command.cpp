@@ -25,7 +25,7 @@ struct FitArgs {
 };
 
 void printStep(const char* name, const ff::FitDeviationFigures& f, double diameter) {
-  std::printf("  %-10s deviation max %.3e, RMS %.3e (%.3e of the diameter), %d Ipopt iteration(s), %d tension "
+  std::printf("  %-10s deviation max %.3e, RMS %.3e (%.3e of the diameter), %d iteration(s), %d tension "
               "edge(s), %.3f s\n",
               name, f.max_abs, f.rms, f.rms / diameter, f.iterations, f.tension_edges, f.seconds);
 }

@@ -66,6 +66,10 @@ nlohmann::json fitReport(const FitResult& r, const Project& project) {
   j["refined"] = stepJson(r.refined);
   j["refined_kept"] = r.refined_kept;
   j["refine_from_zero_weights"] = r.refine_from_zero_weights;
+  if (r.refine_method) j["refine_method"] = toString(*r.refine_method);
+  else j["refine_method"] = nullptr;
+  if (r.refine_converged) j["refine_converged"] = *r.refine_converged;
+  else j["refine_converged"] = nullptr;
   if (r.refine_status) j["refine_status"] = toString(*r.refine_status);
   else j["refine_status"] = nullptr;
   j["iterations"] = r.first_step.iterations + r.refined.iterations;

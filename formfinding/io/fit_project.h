@@ -10,7 +10,8 @@
 // target_self_supporting, target_residual, target_tension_edges, first_step and refined
 // {max_deviation, rms_deviation, objective, iterations, seconds, tension_edges}, refined_kept,
 // refine_from_zero_weights,
-// refine_status, iterations (Ipopt iterations of both steps), self_weight_iterations, seconds}.
+// refine_method, refine_converged, refine_status (Ipopt's, limited-memory method only; each null
+// when not run), iterations (of both steps), self_weight_iterations, seconds}.
 //
 // Failure behaviour: ff::Error (one line) for a project without "target", "fit": {"plan": "free"}
 // or {"supports": "free_heights"} (not supported yet), and every error of buildShellProblem and

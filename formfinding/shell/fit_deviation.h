@@ -42,6 +42,10 @@ class FitDeviation {
   const Eigen::MatrixX2i& edges() const { return edges_; }
   const Eigen::VectorXd& planEdgeLengths() const { return lengths_; }
   const Eigen::VectorXd& vertexAreas() const { return areas_; }
+  const std::vector<bool>& support() const { return support_; }
+  const Eigen::VectorXd& loads() const { return loads_; }
+  const Eigen::VectorXd& supportHeights() const { return support_height_; }
+  const Eigen::VectorXd& target() const { return target_; }
   // #E plan dual lengths for free weights w_F.
   Eigen::VectorXd dualLengths(const Eigen::VectorXd& w_free) const;
   // #E x #free: d l* / d w_F.

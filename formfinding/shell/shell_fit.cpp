@@ -12,6 +12,7 @@
 #include "formfinding/shell/fit_deviation.h"
 #include "formfinding/shell/self_weight.h"
 #include "formfinding/shell/fit_first_step.h"
+#include "formfinding/shell/fit_refinement.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
 #include "formfinding/weights/tension_rule.h"
 #include "solver/ipopt_limited_memory.h"
@@ -25,6 +26,10 @@ void FitOptions::validate() const {
   if (!(target_tolerance > 0)) throw Error("fit: target_tolerance must be positive");
   if (!(self_weight_tolerance > 0)) throw Error("fit: self_weight_tolerance must be positive");
   if (max_self_weight_iterations < 1) throw Error("fit: max_self_weight_iterations must be at least 1");
+}
+
+const char* toString(FitRefineMethod m) {
+  return m == FitRefineMethod::GaussNewtonBarrier ? "gauss-newton barrier" : "ipopt limited-memory";
 }
 
 double planDiameter(const TriMesh& plan) {
@@ -146,8 +151,9 @@ class RefineObjective : public IpoptGradientObjective {
   bool ok_ = false;
 };
 
-// Step 2 from `start`; returns the lifted last iterate (f = inf when it cannot be lifted).
-Candidate refine(FitDeviation& dev, const Candidate& start, const FitOptions& options, IpoptResult& ir) {
+// Step 2 by Ipopt with a limited-memory Hessian on the reduced problem (plans where the barrier has no
+// interior start: refineFitApplies false); returns the lifted last iterate (f = inf when it cannot be lifted).
+Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const FitOptions& options, IpoptResult& ir) {
   const int nf = dev.numFree();
   const double ell = dev.planEdgeLengths().mean();
   const double ell2 = ell * ell, t_scale = start.t;
@@ -193,6 +199,17 @@ Candidate refine(FitDeviation& dev, const Candidate& start, const FitOptions& op
   }
 }
 
+// Step 2 by Gauss-Newton steps on a log barrier (fit_refinement.h); returns the lifted last iterate
+// (f = inf when it cannot be lifted).
+Candidate refineBarrier(FitDeviation& dev, const Candidate& start, const FitOptions& options, FitRefinement& r) {
+  r = refineFit(dev, start.w_free, start.t, options.max_refine_iterations, options.refine_tolerance);
+  try {
+    return lifted(dev, r.w_free, r.t);
+  } catch (const Error&) {
+    return {};
+  }
+}
+
 int tensionCount(const FitDeviation& dev, const Candidate& c, const std::vector<bool>& support) {
   return static_cast<int>(
       findTensionEdges(dev.edges(), dev.dualLengths(c.w_free), support, dev.planEdgeLengths().mean()).edges.size());
@@ -228,7 +245,9 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   R.refined = {};
   R.refined_kept = false;
   R.refine_from_zero_weights = false;
+  R.refine_converged.reset();
   R.refine_status.reset();
+  R.refine_method.reset();
   R.message = step.success ? "" : std::string("first step: Ipopt ended with ") + toString(*step.status) + "; ";
   if (!options.refine || !(first.f > 0)) return first;
 
@@ -237,17 +256,32 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   const Stopwatch refine_watch;
   const Candidate zero = lifted(dev, Eigen::VectorXd::Zero(dev.numFree()), t0);
   R.refine_from_zero_weights = zero.f < first.f && tensionCount(dev, zero, sp.support) == 0;
-  IpoptResult ir;
-  const Candidate second = refine(dev, R.refine_from_zero_weights ? zero : first, options, ir);
-  R.refine_status = ir.status;
-  R.refined.iterations = ir.iterations;
+  const Candidate& from = R.refine_from_zero_weights ? zero : first;
+  Candidate second;
+  std::string stopped;
+  if (refineFitApplies(dev)) {
+    FitRefinement fr;
+    second = refineBarrier(dev, from, options, fr);
+    R.refine_method = FitRefineMethod::GaussNewtonBarrier;
+    R.refine_converged = fr.converged;
+    R.refined.iterations = fr.iterations;
+    if (!fr.converged) stopped = "refinement stopped before its tolerance (" + std::to_string(fr.iterations) + " steps); ";
+  } else {
+    IpoptResult ir;
+    second = refineLimitedMemory(dev, from, options, ir);
+    R.refine_method = FitRefineMethod::IpoptLimitedMemory;
+    R.refine_status = ir.status;
+    R.refine_converged = ir.success;
+    R.refined.iterations = ir.iterations;
+    if (!ir.success) stopped = std::string("refinement ended with Ipopt ") + toString(ir.status) + "; ";
+  }
   R.refined.seconds = refine_watch.seconds();
   if (!std::isfinite(second.f)) {
-    R.message += std::string("refinement (Ipopt ") + toString(ir.status) + ") gave no liftable weights; first step kept; ";
+    R.message += "refinement gave no liftable weights; first step kept; ";
     return first;
   }
   deviationFigures(dev, second, problem.target, sp.support, R.refined);
-  if (!ir.success) R.message += std::string("refinement ended with Ipopt ") + toString(ir.status) + "; ";
+  R.message += stopped;
   R.refined_kept = second.f < first.f && R.refined.tension_edges <= R.first_step.tension_edges;
   return R.refined_kept ? second : first;
 }

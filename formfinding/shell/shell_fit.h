@@ -10,10 +10,11 @@
 //      vertices s.t. l*_e(w) >= 0 (every edge with a free endpoint), are a convex QP in (u = s w, s)
 //      (exact weights when the target itself is self-supporting). Then the exact lift of those
 //      weights.
-//   2. refinement: min f(w, t) = 1/2 sum_i a_i (z_i(w, t) - zbar_i)^2 (fit_deviation.h: the true
-//      deviation of the lifted shell, adjoint gradient) s.t. l*_e(w) >= 0, t > 0, by Ipopt with its
-//      limited-memory Hessian, started from step 1, or from the w = 0 shell with the target's rise
-//      when that one is compression-only and nearer the target (f smaller).
+//   2. refinement: min f = 1/2 sum_i a_i (z_i - zbar_i)^2 of the exact lift over the force
+//      densities q = s l*(w) / l >= 0 (every edge with a free endpoint), by Gauss-Newton steps on a
+//      log barrier (fit_refinement.h; FitRefineMethod for the plans where it cannot start), started
+//      from step 1, or from the w = 0 shell with the target's rise when that one is
+//      compression-only and nearer the target (f smaller).
 // The result is the better of the two lifted shells by f (FitResult::refined_kept says which).
 // With self weight the loads follow the fitted shell: loads = given + self weight of the fitted
 // surface, fitted again until the heights settle (self_weight.h's heightChange).
@@ -28,8 +29,8 @@
 // (free edges) are refused: ff::Error "fit: ... free edges are not supported by fit yet".
 // Units: as the solve (shell_problem.h): lengths, loads force, s force/length.
 // Failure behaviour: bad input (sizes, a target height that is not finite, no free vertex, free
-// boundary vertices, bad loads) throws ff::Error (one line). A refinement Ipopt that ends with a
-// failing status keeps the better of its last iterate and step 1 and says so in `message`; the
+// boundary vertices, bad loads) throws ff::Error (one line). A refinement that stops before its
+// tolerance keeps the better of its last iterate and step 1 and says so in `message`; the
 // result is judged by `converged` (residual <= equilibrium_tolerance, no tension edge, self weight
 // settled), never thrown.
 #include <Eigen/Core>
@@ -42,6 +43,14 @@
 
 namespace ff {
 
+// How step 2 ran: Gauss-Newton steps on a log barrier (fit_refinement.h), or, on plans where some
+// edge with a free endpoint has a (near) zero dual length at w = 0 (cocircular neighbours: the
+// barrier has no interior start, refineFitApplies false), Ipopt with a limited-memory Hessian on
+// f(w, t) with the adjoint gradient (fit_deviation.h), which the barrier beats on every plan where
+// both apply (bench/README.md, "Fit to a target").
+enum class FitRefineMethod { GaussNewtonBarrier, IpoptLimitedMemory };
+const char* toString(FitRefineMethod m);  // "gauss-newton barrier", "ipopt limited-memory"
+
 struct FitProblem {
   ShellProblem shell;       // plan, loads, supports, support heights, self weight (H, rise, method unused)
   Eigen::VectorXd target;   // #V target heights zbar (finite)
@@ -49,8 +58,9 @@ struct FitProblem {
 
 struct FitOptions {
   bool refine = true;                   // run step 2
-  int max_refine_iterations = 300;      // Ipopt iterations of step 2
-  double refine_tolerance = 1e-9;       // Ipopt "tol" of step 2 (objective scaled to 1 at its start)
+  int max_refine_iterations = 300;      // Gauss-Newton steps of step 2
+  double refine_tolerance = 1e-9;       // step 2 ends at barrier parameter x rows <= this (f scaled
+                                        // to 1 at its start)
   double equilibrium_tolerance = 1e-12; // converged needs the result's equilibrium residual <= this
   double target_tolerance = 1e-10;      // target_self_supporting: its residual under step 1's weights
   double self_weight_tolerance = 1e-10; // heights settled: max |dz| <= tol * max |z - z_min|
@@ -62,7 +72,7 @@ struct FitOptions {
 struct FitDeviationFigures {
   double max_abs = 0, rms = 0;          // length
   double objective = 0;                 // f = 1/2 sum a_i d_i^2
-  int iterations = 0;                   // Ipopt iterations of the step
+  int iterations = 0;                   // Ipopt iterations (step 1), Gauss-Newton steps (step 2)
   double seconds = 0;
   int tension_edges = 0;
 };
@@ -77,7 +87,9 @@ struct FitResult {
   bool refined_kept = false;            // the result is step 2's
   bool refine_from_zero_weights = false;  // step 2 started from the w = 0 shell with the target's rise
                                         // (it lifted nearer the target than step 1, compression-only)
-  std::optional<IpoptStatus> refine_status;
+  std::optional<FitRefineMethod> refine_method;  // step 2's (unset: not run)
+  std::optional<bool> refine_converged;  // step 2 reached its tolerance (unset: not run)
+  std::optional<IpoptStatus> refine_status;  // step 2's Ipopt status (IpoptLimitedMemory only)
   bool target_self_supporting = false;
   double target_residual = 0;           // step 1's residual of the target (equilibrium_residual measure)
   int target_tension_edges = 0;         // tension edges of the target's exact (LU) weights

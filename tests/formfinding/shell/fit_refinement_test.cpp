@@ -1,0 +1,103 @@
+// The refinement's reduced problem (fit_refinement.h) on two disk meshes: its gradient against
+// central finite differences of the lifted deviation, its equilibrium Jacobian G against the
+// lift's own derivative (L_FF dz/dx = -G on the equilibrium manifold), its barrier rows against
+// the dual lengths; and the refinement recovering a solved shell from the w = 0 shell.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/shell/fit_deviation.h"
+#include "formfinding/shell/fit_refinement.h"
+#include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/shell_fit.h"
+#include "support/disk_dome.h"
+
+namespace {
+
+Eigen::VectorXd paraboloid(const ff::TriMesh& plan, double radius, double rise) {
+  Eigen::VectorXd z(plan.n_vertices());
+  for (auto v : plan.vertices()) {
+    const auto& p = plan.point(v);
+    z[v.idx()] = rise * std::max(0.0, 1 - (p[0] * p[0] + p[1] * p[1]) / (radius * radius));
+  }
+  return z;
+}
+
+// Smooth weights with every dual length positive (small, around w = 0 on a Delaunay plan).
+Eigen::VectorXd smallWeights(int n) {
+  Eigen::VectorXd w(n);
+  for (int r = 0; r < n; ++r) w[r] = 0.01 * std::sin(1.7 * r);
+  return w;
+}
+
+Eigen::VectorXd freeHeights(const ff::FitDeviation& dev, const Eigen::VectorXd& z) {
+  Eigen::VectorXd zf(dev.numFree());
+  for (int r = 0; r < dev.numFree(); ++r) zf[r] = z[dev.freeVertices()[r]];
+  return zf;
+}
+
+class FitReducedDerivatives : public testing::TestWithParam<double> {};
+
+TEST_P(FitReducedDerivatives, MatchFiniteDifferences) {
+  const ff::ShellProblem p = fftest::diskDome(GetParam());
+  ff::FitDeviation dev(p.plan, p.support, p.loads, p.support_height, paraboloid(p.plan, 5, 2.0));
+  ff::FitReducedProblem P(dev, 2.0, 3.0);
+  const Eigen::VectorXd x = P.pack(smallWeights(dev.numFree()), 1.3);
+  ASSERT_TRUE(P.evaluate(x));
+  const Eigen::VectorXd g = P.deviationGradient();
+  const Eigen::SparseMatrix<double> G = P.equilibriumJacobian(), L = P.laplacian();
+  const Eigen::VectorXd z = freeHeights(dev, P.heights());
+  const int n = P.numVariables();
+  const double h = 1e-6;
+  const Eigen::MatrixXd Gd(G);
+  const double g_scale = Gd.cwiseAbs().maxCoeff();
+  for (int c : {0, n / 3, n - 2, n - 1}) {  // weights and the stress scale
+    Eigen::VectorXd xp = x, xm = x;
+    xp[c] += h;
+    xm[c] -= h;
+    ASSERT_TRUE(P.evaluate(xp));
+    const double fp = P.deviation();
+    const Eigen::VectorXd zp = freeHeights(dev, P.heights());
+    ASSERT_TRUE(P.evaluate(xm));
+    const double fm = P.deviation();
+    const Eigen::VectorXd zm = freeHeights(dev, P.heights());
+    EXPECT_NEAR(g[c], (fp - fm) / (2 * h), 1e-6 * std::max(1.0, std::abs(g[c]))) << "gradient, variable " << c;
+    const Eigen::VectorXd Ldz = L * ((zp - zm) / (2 * h));
+    EXPECT_LE((Ldz + Gd.col(c)).cwiseAbs().maxCoeff(), 1e-6 * g_scale) << "equilibrium Jacobian column " << c;
+  }
+  EXPECT_GT(g.cwiseAbs().maxCoeff(), 1e-6);  // the checks are not vacuous
+  EXPECT_GT(g_scale, 1e-6);
+  // Barrier rows: s l*_e(w) / (s0 ell) on the edges with a free endpoint, in edge order.
+  const Eigen::VectorXd rows = P.barrierRows(x);
+  const Eigen::VectorXd lstar = dev.dualLengths(P.weights(x));
+  const double s = 1.3, s0 = 2.0, ell = dev.planEdgeLengths().mean();
+  int k = 0;
+  for (Eigen::Index e = 0; e < dev.edges().rows(); ++e) {
+    if (p.support[dev.edges()(e, 0)] && p.support[dev.edges()(e, 1)]) continue;
+    EXPECT_NEAR(rows[k], s * lstar[e] / (s0 * ell), 1e-12 * std::max(1.0, std::abs(rows[k]))) << "edge " << e;
+    ++k;
+  }
+  EXPECT_EQ(k, P.numBarrierRows());
+}
+
+INSTANTIATE_TEST_SUITE_P(TwoMeshes, FitReducedDerivatives, testing::Values(1.5, 0.9));
+
+TEST(FitRefinement, RecoversASolvedShellFromTheZeroWeights) {
+  // A newton shell (every member in compression, none at zero force) as the target: the
+  // refinement alone, started from the w = 0 shell, finds it again.
+  ff::ShellProblem p = fftest::diskDome(1.0, ff::CompressionMethod::Newton);
+  p.rise = 2.0;
+  const ff::SelfSupportingResult solved = ff::solveSelfSupporting(p);
+  ASSERT_TRUE(solved.converged) << solved.message;
+  ff::FitDeviation dev(p.plan, p.support, solved.loads, p.support_height, solved.heights);
+  const ff::FitRefinement r = ff::refineFit(dev, Eigen::VectorXd::Zero(dev.numFree()), 1.0, 300, 1e-18);
+  dev.evaluate(r.w_free, r.t);
+  const double diameter = ff::planDiameter(p.plan);
+  const double max_dev = (dev.heights() - solved.heights).cwiseAbs().maxCoeff();
+  EXPECT_LE(max_dev, 1e-8 * diameter);
+  std::printf("refinement recovery: %zu vertices, max deviation %.3e of the diameter, %d steps, %d lifts\n",
+              p.plan.n_vertices(), max_dev / diameter, r.iterations, r.lifts);
+}
+
+}  // namespace

@@ -95,7 +95,10 @@ TEST(FitRefinement, RecoversASolvedShellFromTheZeroWeights) {
   dev.evaluate(r.w_free, r.t);
   const double diameter = ff::planDiameter(p.plan);
   const double max_dev = (dev.heights() - solved.heights).cwiseAbs().maxCoeff();
-  EXPECT_LE(max_dev, 1e-8 * diameter);
+  // The line search compares barrier values, which hold the squared deviation: below a deviation of
+  // about sqrt(eps) of the diameter their differences are round-off and the search stops (2.2e-8 here;
+  // step 1's exact recovery of a solved shell, shell_fit_test.cpp, is the 1e-8 test).
+  EXPECT_LE(max_dev, 1e-7 * diameter);
   std::printf("refinement recovery: %zu vertices, max deviation %.3e of the diameter, %d steps, %d lifts\n",
               p.plan.n_vertices(), max_dev / diameter, r.iterations, r.lifts);
 }

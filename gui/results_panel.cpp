@@ -174,8 +174,10 @@ void ResultsPanel::fillFit(const nlohmann::json& fit, const QString& L) {
   add("target_self_supporting", tr("target self-supporting"), fit.value("target_self_supporting", none), {});
   add("target_residual", tr("target residual"), fit.value("target_residual", none), {});
   add("refined_kept", tr("refined step kept"), fit.value("refined_kept", none), {});
-  add("refine_status", tr("refinement status"), fit.value("refine_status", none), {});
-  add("iterations", tr("Ipopt iterations"), fit.value("iterations", none), {});
+  add("refine_method", tr("refinement"), fit.value("refine_method", none), {});
+  add("refine_converged", tr("refinement converged"), fit.value("refine_converged", none), {});
+  add("refine_status", tr("Ipopt status"), fit.value("refine_status", none), {});
+  add("iterations", tr("iterations"), fit.value("iterations", none), {});
   add("seconds", tr("fit time"), fit.value("seconds", none), "s");
 }
 

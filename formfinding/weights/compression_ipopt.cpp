@@ -10,6 +10,7 @@
 #include "formfinding/base/format_number.h"
 #include "formfinding/base/free_vertex_index.h"
 #include "formfinding/weights/space_capacity.h"
+#include "formfinding/weights/tension_rule.h"
 #include "formfinding/weights/weight_space.h"
 
 namespace ff {
@@ -222,13 +223,24 @@ void measure(const WeightedTriangulation& wt, const Eigen::VectorXd& targets, co
   const int nv = wt.numVertices();
   for (int v = 0; v < nv; ++v)
     if (has_row[v]) target_scale = std::max(target_scale, std::abs(targets[v]));
+  // A vertex's diamonds: the sum over its edges of 1/4 l_e max(l*_e, 0), half of each edge's
+  // diamond (the quadrilateral of the edge and its dual). It is the dual cell's area at w = 0 and,
+  // unlike the plan's a* (open at a free chain's vertices), it is 0 only when q = 0 on every edge.
+  Eigen::VectorXd diamonds = Eigen::VectorXd::Zero(nv);
+  const auto& E = wt.edges();
+  const auto& len = wt.edgeLengths();
+  for (int e = 0; e < wt.numEdges(); ++e) {
+    const double d = 0.25 * len[e] * std::max(ls[e], 0.0);
+    diamonds[E(e, 0)] += d;
+    diamonds[E(e, 1)] += d;
+  }
   for (int v = 0; v < nv; ++v) {
     if (!has_row[v]) continue;
     if (own_column[v])
       result.max_rel_area_error =
           std::max(result.max_rel_area_error, std::abs(areas[v] - targets[v]) / std::max(std::abs(targets[v]), 1e-300));
     // An empty dual cell cannot carry its load: q = 0 on all its edges, the heights blow up.
-    if (targets[v] > kEmptyCell * target_scale && areas[v] <= kEmptyCell * targets[v]) ++result.empty_cells;
+    if (targets[v] > kEmptyCell * target_scale && diamonds[v] <= kEmptyCell * targets[v]) ++result.empty_cells;
   }
 }
 
@@ -317,7 +329,8 @@ CompressionIpoptResult solveCompressionIpoptInSpace(const WeightedTriangulation&
   result.weights = objective.expand(ir.x);
   result.coordinates = L2 * ir.x;
   measure(wt, targets, has_row, own_column, cons, ir.x, options, result);
-  if (ir.success && result.min_dual_length >= -cons.tolerance() && result.empty_cells == 0) {
+  if (ir.success && !isNegativeDualLength(result.min_dual_length, tensionAllowance(cons.meanEdgeLength())) &&
+      result.empty_cells == 0) {
     result.success = true;
     return result;
   }

@@ -15,8 +15,10 @@
 // Start from good weights (e.g. plain Newton's) for a small working set (see the options).
 // Internally the weights are scaled by the squared mean edge length, so the problem is O(1).
 // Failure (Ipopt status other than Solve_Succeeded / Solved_To_Acceptable_Level, a dual length
-// below -tolerance afterwards, or a loaded free vertex left with an empty dual cell, a* <=
-// kEmptyCell * target, which could carry its load only with infinite heights) is returned, not
+// negative beyond the tension rule's zero-member allowance afterwards (tension_rule.h), or a loaded
+// free vertex left with an empty dual cell, which could carry its load only with infinite heights:
+// q = 0 on all its edges, measured by its diamonds sum_e 1/4 l_e max(l*_e, 0) <= kEmptyCell x target,
+// with the closed l* at a free chain's vertices, whose plan cells are open) is returned, not
 // thrown. On failure the linear program of compression_feasibility.h (its time capped at the
 // failed solve's, at least 10 s) tells whether any weights
 // make every dual length positive on this connectivity; when none do (a non-regular
@@ -39,7 +41,8 @@
 
 namespace ff {
 
-// A free vertex whose dual area is at most this fraction of its (positive) target is "empty".
+// A free vertex whose diamonds (sum of 1/4 l_e max(l*_e, 0) over its edges: its dual cell's area at
+// w = 0) are at most this fraction of its (positive) target is "empty".
 constexpr double kEmptyCell = 1e-6;
 
 struct CompressionIpoptOptions {
@@ -66,11 +69,11 @@ enum class CompressionIpoptFailure {
   NotRegular,   // no weights make every dual length positive on this connectivity (the LP says so)
   IpoptFailed,  // Ipopt ended with a failing status (e.g. its iteration or time limit)
   EmptyCells,   // Ipopt's optimum leaves loaded free vertices with an empty dual cell
-  Tension       // Ipopt succeeded but a dual length is below -tolerance
+  Tension       // Ipopt succeeded but a dual length is negative by the tension rule
 };
 
 struct CompressionIpoptResult {
-  bool success = false;           // Ipopt succeeded and every l* >= -tolerance
+  bool success = false;           // Ipopt succeeded, no tension edge, no empty cell
   CompressionIpoptFailure failure = CompressionIpoptFailure::None;
   std::string message;            // why not, one line (empty on success)
   Eigen::VectorXd weights;        // #V (fixed entries as given); the last iterate on failure
@@ -83,7 +86,7 @@ struct CompressionIpoptResult {
   int active_constraints = 0;     // l* constraints within 1e-9 mean edge length of their bound
   int rounds = 0;                 // Ipopt solves (working-set rounds)
   int working_set = 0;            // edges whose constraints Ipopt saw in the last round
-  int empty_cells = 0;            // loaded free vertices with a* <= kEmptyCell * target
+  int empty_cells = 0;            // loaded free vertices whose diamonds are <= kEmptyCell * target
   double feasibility = -1;        // on failure: CompressionFeasibility::t_max (-1: the LP did not
                                   // finish within max(10 s, the failed solve's time))
 };

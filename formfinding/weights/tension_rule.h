@@ -2,7 +2,12 @@
 // The tension rule: which edges of a weighted triangulation are tension members.
 //
 // An edge is a tension edge when it has a free endpoint (not both endpoints supports / fixed) and
-// its dual length is negative beyond round-off: l* < -kTensionTolerance * mean edge length. The
+// its dual length is negative beyond the precision of the compression solves:
+// l* < -kTensionTolerance * mean edge length. A dual length within that of 0 is a zero member, neither
+// tension nor compression: Ipopt meets its bounds l* >= 0 to this precision (1e3 x its constraint
+// tolerance of 1e-12, in units of the mean edge; compression_ipopt.h), and edges that every
+// compression-only solution holds at l* = 0 (a free chain's corner ears) end anywhere within it.
+// Its force density is below 1e-9 of a typical member's (l* ~ the mean edge). The
 // solve's figures and verdict (self_supporting.h), the edge flips, the equilibrium weights of a
 // given shell, the result folder and the GUI's force diagram all count tension edges by this rule.
 // Units: dual lengths and edge lengths in plan length.
@@ -11,8 +16,8 @@
 
 namespace ff {
 
-// Relative round-off allowance of a dual length (relative to the mean edge length).
-constexpr double kTensionTolerance = 1e-13;
+// The zero-member allowance of a dual length, relative to the mean edge length.
+constexpr double kTensionTolerance = 1e-9;
 
 // The allowance in length units: a dual length below -tensionAllowance(mean) is negative.
 inline double tensionAllowance(double mean_edge_length) { return kTensionTolerance * mean_edge_length; }

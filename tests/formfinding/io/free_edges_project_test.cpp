@@ -13,9 +13,11 @@
 #include "formfinding/base/compensated_sum.h"
 #include "formfinding/io/project.h"
 #include "formfinding/mesh/mesh_io.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/plan/outline.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/weights/free_chains.h"
+#include "formfinding/weights/tension_rule.h"
 #include "support/test_files.h"
 
 namespace {
@@ -171,6 +173,31 @@ TEST_P(FreeEdgeProjectSolve, IsInEquilibriumToOneInATrillionOfTheLargestLoad) {
   if (method != ff::CompressionMethod::Newton) EXPECT_EQ(r.tension_edges, 0);
   std::printf("%s %s: residual %.2e (horizontal %.2e, recomputed %.2e), %d tension edges\n", name.c_str(),
               ff::toString(method), r.equilibrium_residual, r.horizontal_residual, worst / max_load, r.tension_edges);
+}
+
+// The cross vault meshed finer, ipopt. At 5254 vertices (max edge 0.15 m) the edges that join the
+// two chains' first free vertices at a corner are held at l* = 0 by every compression-only solution
+// (zero members): Ipopt ends them at l* ~ -2e-13 (within its tolerance), which is no tension. At 9903
+// vertices (0.107 m) chain vertices have open plan cells of negative area although their closed
+// cells carry force: not "empty cells". Both once failed; each is a converged, compression-only
+// shell. The residual is the double-precision floor of these sizes (bench/README.md: the cross vault).
+TEST(FreeEdgesProject, IpoptIsCompressionOnlyOnFinerCrossVaults) {
+  for (const double max_edge : {0.15, 0.107}) {
+    ff::Project project = ff::loadProject(std::string(FF_SOURCE_DIR) + "/projects/cross_vault/project.json");
+    project.plan.max_edge = max_edge;
+    ff::ShellProblem problem = ff::buildShellProblem(project);
+    problem.method = ff::CompressionMethod::Ipopt;
+    const ff::SelfSupportingResult r = ff::solveSelfSupporting(problem);
+    SCOPED_TRACE(max_edge);
+    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_EQ(r.tension_edges, 0);
+    const ff::WeightedTriangulation wt(r.shell);
+    EXPECT_GE(r.min_dual_length, -ff::tensionAllowance(wt.edgeLengths().mean()));
+    EXPECT_LE(r.equilibrium_residual, 5e-11);
+    EXPECT_NEAR(r.total_reaction, r.total_load, 1e-10 * r.total_load);
+    std::printf("max edge %.3g: %zu vertices, min dual length %.3g, residual %.2e\n", max_edge, r.support.size(),
+                r.min_dual_length, r.equilibrium_residual);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

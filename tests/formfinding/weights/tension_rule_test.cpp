@@ -8,7 +8,7 @@ namespace {
 TEST(TensionRule, AllowanceIsRelativeToTheMeanEdgeLength) {
   EXPECT_EQ(ff::tensionAllowance(2.0), 2.0 * ff::kTensionTolerance);
   const double a = ff::tensionAllowance(1.0);
-  EXPECT_FALSE(ff::isNegativeDualLength(-0.5 * a, a));  // round-off
+  EXPECT_FALSE(ff::isNegativeDualLength(-0.5 * a, a));  // a zero member
   EXPECT_FALSE(ff::isNegativeDualLength(-a, a));        // at the allowance: not yet
   EXPECT_TRUE(ff::isNegativeDualLength(-2 * a, a));
   EXPECT_FALSE(ff::isTensionEdge(-1.0, false, a));      // both endpoints supports: no member

@@ -1,10 +1,13 @@
 #include "solver/conjugate_gradient.h"
 
+#include <cmath>
+
 namespace ff {
 
 ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatrix<double>& A,
                                                         const SparseCholesky& preconditioner, const Eigen::VectorXd& b,
-                                                        double tolerance, int max_iterations, Eigen::VectorXd& x) {
+                                                        double tolerance, int max_iterations, Eigen::VectorXd& x,
+                                                        bool give_up_when_slow) {
   ConjugateGradientResult result;
   const double bn = b.norm();
   x.setZero(b.size());
@@ -22,9 +25,14 @@ ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatri
     x += alpha * p;
     r -= alpha * Ap;
     ++result.iterations;
-    if (r.norm() <= tolerance * bn) {
+    const double relative = r.norm() / bn;
+    if (relative <= tolerance) {
       result.converged = true;
       return result;
+    }
+    if (give_up_when_slow && result.iterations >= kSlowCheck) {
+      const double rate = std::pow(relative, 1.0 / result.iterations);  // mean reduction per iteration
+      if (relative * std::pow(rate, max_iterations - result.iterations) > tolerance) return result;
     }
     z = preconditioner.solve(r);
     const double rz_new = r.dot(z);

@@ -7,6 +7,9 @@
 // Starts from x = 0. Converged when |b - A x|_2 <= tolerance |b|_2 after an iteration (b = 0
 // gives x = 0 at once). Not converged after max_iterations iterations, or when a search direction
 // has p^T A p <= 0 (A not positive definite, or not finite); x then holds the last iterate.
+// With give_up_when_slow, also not converged as soon as, from iteration kSlowCheck on, the mean
+// residual reduction per iteration so far would not reach the tolerance by max_iterations: a caller
+// that factorises A when CG fails then pays a few iterations for a poor preconditioner, not all.
 // Failure is the returned flag, never thrown.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -14,6 +17,9 @@
 #include "solver/sparse_cholesky.h"
 
 namespace ff {
+
+// The first iteration after which give_up_when_slow judges the rate.
+constexpr int kSlowCheck = 6;
 
 struct ConjugateGradientResult {
   bool converged = false;
@@ -23,6 +29,7 @@ struct ConjugateGradientResult {
 // x is resized to b.size(); `preconditioner` must hold a factor of an n x n matrix.
 ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatrix<double>& A,
                                                         const SparseCholesky& preconditioner, const Eigen::VectorXd& b,
-                                                        double tolerance, int max_iterations, Eigen::VectorXd& x);
+                                                        double tolerance, int max_iterations, Eigen::VectorXd& x,
+                                                        bool give_up_when_slow = false);
 
 }  // namespace ff

@@ -117,7 +117,7 @@ Eigen::VectorXd HeightLifter::solveFactored(const Eigen::VectorXd& b) const {
   if (kept_factor_ || preconditioner_) {
     Eigen::VectorXd x;
     const SparseCholesky& M = preconditioner_ ? *preconditioner_ : factor_->cholesky;
-    const ConjugateGradientResult cg = preconditionedConjugateGradient(L_, M, b, 1e-14, 40, x);
+    const ConjugateGradientResult cg = preconditionedConjugateGradient(L_, M, b, 1e-14, 40, x, true);
     cg_iterations_ += cg.iterations;
     if (cg.converged && x.allFinite()) return x;
     factorNumeric();  // too far from the kept factor, or not positive definite: factorise L_ itself

@@ -1,10 +1,14 @@
 #include "formfinding/weights/capacity_stages.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace ff {
 
 namespace {
+
+// Iterations of the direct attempt outside Eq. 8 (Newton converges in 5-7 where it converges).
+constexpr int kDirectIterations = 15;
 
 // b after a: iterations summed; the converged one, else the one with the smaller error.
 CapacityResult better(CapacityResult a, CapacityResult b) {
@@ -19,10 +23,9 @@ CapacityResult better(CapacityResult a, CapacityResult b) {
   return std::move(kept);
 }
 
-}  // namespace
-
-StagedCapacity solveCapacityAcrossEq8(const WeightedTriangulation& wt, const CapacityNewton& newton,
-                                      const Eigen::VectorXd& w0, const CapacityOptions& options) {
+// The staged solve: inside Eq. 8, then outside (see the header).
+StagedCapacity solveInStages(const WeightedTriangulation& wt, const CapacityNewton& newton, const Eigen::VectorXd& w0,
+                             const CapacityOptions& options) {
   StagedCapacity out;
   CapacityOptions inside = options;
   if (inside.enforce_dual_metric && !wt.satisfiesDualMetric(w0)) inside.enforce_dual_metric = false;
@@ -50,6 +53,25 @@ StagedCapacity solveCapacityAcrossEq8(const WeightedTriangulation& wt, const Cap
   }
   out.outside_dual_metric = !second.converged;
   out.result = better(std::move(first), std::move(second));
+  return out;
+}
+
+}  // namespace
+
+StagedCapacity solveCapacityAcrossEq8(const WeightedTriangulation& wt, const CapacityNewton& newton,
+                                      const Eigen::VectorXd& w0, const CapacityOptions& options) {
+  if (!options.enforce_dual_metric) return solveInStages(wt, newton, w0, options);
+  CapacityOptions direct_options = options;
+  direct_options.enforce_dual_metric = false;
+  direct_options.max_iterations = std::min(options.max_iterations, kDirectIterations);
+  CapacityResult direct = newton(w0, direct_options);
+  // A caller's own limit within the direct attempt's is a limit on the whole solve.
+  const bool callers_limit = direct.status == NewtonStatus::MaxIterations && options.max_iterations <= kDirectIterations;
+  if (direct.converged || direct.status == NewtonStatus::Cancelled || callers_limit) return {std::move(direct), false};
+  StagedCapacity out = solveInStages(wt, newton, w0, options);
+  out.result.iterations += direct.iterations;
+  out.result.factorizations += direct.factorizations;
+  out.result.cg_steps += direct.cg_steps;
   return out;
 }
 

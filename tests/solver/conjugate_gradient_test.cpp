@@ -90,4 +90,32 @@ TEST(ConjugateGradient, IterationLimitAndIndefiniteMatricesAreReportedNotThrown)
   EXPECT_EQ(r.iterations, 0);
 }
 
+TEST(ConjugateGradient, GivesUpEarlyWhenItsRateCannotReachTheTolerance) {
+  const int n = 400;
+  const Eigen::SparseMatrix<double> A = tridiagonalLower(n, 2.001);  // condition ~4e3
+  Eigen::SparseMatrix<double> identity(n, n);
+  identity.setIdentity();
+  ff::SparseCholesky weak;  // the identity: plain CG, far too slow for 1e-14 in 40 iterations
+  weak.analyze(identity);
+  ASSERT_TRUE(weak.factorize(identity));
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  Eigen::VectorXd x;
+  ff::ConjugateGradientResult r = ff::preconditionedConjugateGradient(A, weak, b, 1e-14, 40, x, true);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, ff::kSlowCheck);
+  r = ff::preconditionedConjugateGradient(A, weak, b, 1e-14, 40, x);  // without: all 40
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 40);
+  // A good preconditioner is not given up: the same solution as without the test.
+  ff::SparseCholesky nearby;
+  nearby.analyze(tridiagonalLower(n, 2.002));
+  ASSERT_TRUE(nearby.factorize(tridiagonalLower(n, 2.002)));
+  Eigen::VectorXd y;
+  r = ff::preconditionedConjugateGradient(A, nearby, b, 1e-14, 40, x, true);
+  const ff::ConjugateGradientResult plain = ff::preconditionedConjugateGradient(A, nearby, b, 1e-14, 40, y);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, plain.iterations);
+  EXPECT_EQ(x, y);
+}
+
 }  // namespace

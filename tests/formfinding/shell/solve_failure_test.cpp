@@ -103,24 +103,24 @@ TEST(SolveFailure, NewtonIterationCapReturnsTheBestIterateLiftedExactly) {
   ASSERT_GT(full.iterations, 2);  // so that a cap of 1 iteration does bite
 
   for (int cap : {1, 2}) {
-    if (full.iterations <= 2 * cap) continue;  // (a second stage outside Eq. 8 may double the steps)
+    if (full.iterations <= cap) continue;
     ff::ShellProblem p = base;
     p.max_iterations = cap;  // the project's "max_iterations"
     const ff::SelfSupportingResult r = ff::solveSelfSupporting(p);
     expectWholeFailedResult(r, p);
     EXPECT_EQ(r.failure, ff::SolveFailure::IterationLimit) << ff::toString(r.failure);
-    // One stage held inside Eq. 8, and a second outside it if the first did not converge.
-    EXPECT_GE(r.iterations, cap);
-    EXPECT_LE(r.iterations, 2 * cap);
+    // The direct attempt (capacity_stages.h) stops at the cap: the cap bounds the whole solve.
+    EXPECT_EQ(r.iterations, cap);
     EXPECT_NE(r.message.find("Newton on C"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("limit of " + std::to_string(cap) + " iteration"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("\"max_iterations\""), std::string::npos) << r.message;
     EXPECT_EQ(r.message.find("worked is"), std::string::npos) << "an iteration cap is not an H problem: " << r.message;
-    // A single stage: the weights are exactly plain Newton's after `cap` steps. Either way the best
-    // iterate is better than the start w = 0.
-    if (r.iterations == cap) {
+    // The weights are exactly plain Newton's (unrestricted by Eq. 8) after `cap` steps, and better
+    // than the start w = 0.
+    {
       ff::CapacityOptions co;
       co.max_iterations = cap;
+      co.enforce_dual_metric = false;
       const ff::CapacityResult cr =
           ff::solveCapacityWeights(ff::WeightedTriangulation(p.plan), r.targets, p.support, {}, co);
       EXPECT_LT((cr.weights - r.weights).cwiseAbs().maxCoeff(), 1e-15 + 1e-12 * cr.weights.cwiseAbs().maxCoeff());

@@ -19,7 +19,7 @@ void LaplacianAssembler::build(const Eigen::MatrixX2i& edges, const std::vector<
   size_ = 0;
   for (int r : unknown_index) size_ = std::max(size_, r + 1);
   std::vector<Eigen::Triplet<double>> t;
-  t.reserve(4 * edges.rows() + size_);
+  t.reserve(2 * edges.rows() + size_);  // the diagonal and both entries of each interior edge
   for (int r = 0; r < size_; ++r) t.emplace_back(r, r, 0.0);
   for (Eigen::Index e = 0; e < edges.rows(); ++e) {
     const int ri = unknown_index[edges(e, 0)], rj = unknown_index[edges(e, 1)];

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "formfinding/base/error.h"
 #include "formfinding/base/error_translation.h"
@@ -250,7 +251,7 @@ class PassLifter {
 
 // What the self-weight loop leaves for the result and its verdict.
 struct LoopOutcome {
-  TriMesh mesh;                 // the plan, or the flipped plan
+  std::optional<TriMesh> flipped;  // the flipped plan (method flips); empty: the problem's plan
   Eigen::VectorXd weights, loads;
   bool settled = false;         // the self weight settled (true without self weight)
   SolveFailure weight_failure = SolveFailure::None;
@@ -276,7 +277,6 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
   LoopOutcome out;
   out.loads = problem.loads;
   out.weights = startWeights(options.start_weights, closure, support);
-  out.mesh = problem.plan;
   out.settled = !self_weight;
   PassLifter lifter(options.workspace);
   Eigen::VectorXd z_prev;
@@ -297,10 +297,10 @@ LoopOutcome selfWeightLoop(const ShellProblem& problem, const ChainClosure& clos
     if (step.failed() && !step.weights.allFinite())
       throw Error(failureHead(failure) + "; its iterate is not finite, so no shell can be written; check the plan and loads");
     out.weights = step.weights;
-    out.mesh = std::move(step.mesh);
+    out.flipped = std::move(step.flipped);  // (TriMesh has no move: a copy, of flipped plans only)
 
     const Stopwatch heights_watch;
-    const WeightedTriangulation wt(out.mesh);
+    const WeightedTriangulation wt(out.flipped ? *out.flipped : problem.plan);
     RiseLift lifted;
     try {
       // Ipopt's weights are far from its Newton start's: no preconditioner from there.
@@ -382,10 +382,11 @@ SelfSupportingResult solveSelfSupporting(const ShellProblem& problem, const Self
   LoopOutcome loop = selfWeightLoop(problem, closure, options, weight_options, progress, R);
 
   // --- the result and its figures ---
-  const WeightedTriangulation wt(loop.mesh);
+  const TriMesh& mesh = loop.flipped ? *loop.flipped : problem.plan;
+  const WeightedTriangulation wt(mesh);
   R.weights = std::move(loop.weights);
   R.loads = std::move(loop.loads);
-  R.shell = std::move(loop.mesh);
+  R.shell = mesh;
   for (auto v : R.shell.vertices()) {
     auto q = R.shell.point(v);
     q[2] = R.heights[v.idx()];

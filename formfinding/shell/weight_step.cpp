@@ -78,7 +78,6 @@ WeightStep solveWeightsNewton(const TriMesh& plan, const Eigen::VectorXd& target
   bool outside = false;
   CapacityResult cr = newtonOnC(wt, targets, support, &closure, start_weights, options.capacity, progress, outside);
   WeightStep step;
-  step.mesh = plan;
   if (!cr.converged) step.failure = newtonFailure(cr, wt, outside, 0);
   step.weights = std::move(cr.weights);
   if (closure.hasChains()) closeChains(plan, closure, closure.space.coordinates(step.weights), step);
@@ -113,7 +112,6 @@ WeightStep solveWeightsIpopt(const TriMesh& plan, const Eigen::VectorXd& targets
           : solveCompressionIpopt(wt, targets, support, {}, start, io, ip);
   if (ir.failure == CompressionIpoptFailure::Cancelled) cancelled();
   WeightStep step;
-  step.mesh = plan;
   if (!ir.success) {
     // A limit is the cause only when Ipopt itself failed (compression_ipopt.h names other causes).
     const bool limit = ir.failure == CompressionIpoptFailure::IpoptFailed &&
@@ -147,9 +145,9 @@ WeightStep solveWeightsFlips(const TriMesh& plan, const Eigen::VectorXd& targets
   if (fr.cancelled) cancelled();
   WeightStep step;
   if (!fr.newton_converged) step.failure = newtonFailure(fr.capacity, WeightedTriangulation(fr.mesh), false, fr.rounds);
-  step.mesh = std::move(fr.mesh);
+  step.flipped = std::move(fr.mesh);
   step.weights = std::move(fr.weights);
-  if (closure.hasChains()) closeChains(step.mesh, closure, closure.space.coordinates(step.weights), step);
+  if (closure.hasChains()) closeChains(*step.flipped, closure, closure.space.coordinates(step.weights), step);
   step.iterations = fr.newton_iterations;
   step.flips = fr.flips;
   step.flip_rounds = fr.rounds;

@@ -58,7 +58,7 @@ struct WeightFailure {
 };
 
 struct WeightStep {
-  TriMesh mesh;                    // the plan, or the flipped plan (method flips)
+  std::optional<TriMesh> flipped;  // the flipped plan (method flips); empty: the plan itself
   Eigen::VectorXd weights;         // #V, 0 at supports; a failed solver's best iterate
   int iterations = 0;              // Newton steps (flips: summed over rounds) or Ipopt iterations
   int flips = 0;
@@ -69,7 +69,7 @@ struct WeightStep {
   int ipopt_active_constraints = 0;  // ipopt: of those, at their bound
   std::optional<IpoptStatus> ipopt_status;  // method ipopt
   std::string tension_message;     // flips: why tension edges are left ("" when compression-only)
-  // #E of mesh, or empty without free chains: the dual length the chains' closure adds to the
+  // #E of the (flipped) plan, or empty without free chains: the dual length the chains' closure adds to the
   // plan's (ChainClosure::ghost at the weights' coordinates). Stars are (l* + this) / l.
   Eigen::VectorXd closure_lengths;
   WeightFailure failure;

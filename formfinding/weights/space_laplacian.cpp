@@ -43,6 +43,7 @@ SpaceLaplacianAssembler::SpaceLaplacianAssembler(const Eigen::MatrixX2i& edges, 
   for (int c = 0; c < nu; ++c) pairs.emplace_back(c, c, 0.0);
   edge_begin_.assign(edges.rows() + 1, 0);
   std::vector<double> coefficients;
+  coefficients.reserve(4 * edges.rows());  // 4 per edge between two one-column vertices: not grown by doubling
   for (Eigen::Index e = 0; e < edges.rows(); ++e) {
     edgeDifference(rows, edges(e, 0), edges(e, 1), d);
     for (const auto& [a, da] : d)

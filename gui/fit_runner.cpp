@@ -15,8 +15,11 @@ SolveOutcomePtr runFit(const ff::Project& project, const ff::ShellProblem& shell
   if (problem.shell.plan.n_vertices() != shell.plan.n_vertices())
     throw ff::Error("the document's plan is not the project's: save and open the project again");
   problem.shell = shell;
-  const ff::FitResult fit = ff::fitShell(problem, ff::FitOptions{});
-  if (!report("done", 0, 0)) throw ff::Error("cancelled");
+  const ff::FitCallback progress = [&report](const ff::FitProgress& p) {
+    return report(QString::fromUtf8(ff::toString(p.stage)), p.iteration, p.error);
+  };
+  const ff::FitResult fit = ff::fitShell(problem, ff::FitOptions{}, progress);
+  if (fit.cancelled || !report("done", 0, 0)) throw ff::Error("cancelled");
   const std::string dir = result_dir.toStdString();
   ff::prepareOutputFolder(dir);
   ff::AtomicFileSet files;

@@ -10,9 +10,9 @@
 // painted loads count). Its plan must be the project's (the document's plan always is).
 // Failure behaviour: ff::Error (one line) for bad input (no target, a target that does not cover
 // the plan or folds, unsupported fit settings, free edges), a failed write, or "cancelled" when
-// report() returns false at the end (ff::fitShell takes no progress callback: the fit runs to its
-// end, and a cancelled fit's result is dropped then). A fit that does not converge is an outcome
-// whose result.converged is false, as `formfind fit` writes it.
+// report() returns false (called per iteration of the fit's steps with ff::toString(FitStage) and
+// its error, ff::FitProgress; the fit stops at once and nothing is written). A fit that does not
+// converge is an outcome whose result.converged is false, as `formfind fit` writes it.
 #include <QString>
 
 #include "formfinding/io/project.h"

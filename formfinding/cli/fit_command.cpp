@@ -7,6 +7,7 @@
 //      supported yet), unwritable folder; nothing written, DIR untouched;
 //   2  not converged (tension edges, equilibrium residual above 1e-12, self weight not settled):
 //      the result is written with "converged": false.
+#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -22,6 +23,7 @@ namespace {
 struct FitArgs {
   std::string project, out;
   bool no_refine = false;
+  bool quiet = false;
 };
 
 void printStep(const char* name, const ff::FitDeviationFigures& f, double diameter) {
@@ -37,6 +39,7 @@ ff::cli::CommandRegistrar registrar(
       sub.add_option("PROJECT", args->project, "project file (JSON) with a \"target\"")->required();
       sub.add_option("-o,--output", args->out, "output folder (created if missing)")->required();
       sub.add_flag("--no-refine", args->no_refine, "only the convex first step (no adjoint refinement)");
+      sub.add_flag("-q,--quiet", args->quiet, "no progress lines");
       sub.footer(
           "Exit codes:\n"
           "  0  the fitted shell is in equilibrium (residual <= 1e-12) and compression-only\n"
@@ -44,6 +47,8 @@ ff::cli::CommandRegistrar registrar(
           "  2  not converged (tension edges, residual above 1e-12, self weight not settled): the result is\n"
           "     written with \"converged\": false; the reason is on stderr");
       return [args]() {
+        using Clock = std::chrono::steady_clock;
+        const auto start = Clock::now();
         ff::prepareOutputFolder(args->out);
         const ff::Project project = ff::loadProject(args->project);
         const ff::FitProblem problem = ff::buildFitProblem(project);
@@ -52,7 +57,20 @@ ff::cli::CommandRegistrar registrar(
         std::fflush(stdout);
         ff::FitOptions options;
         options.refine = !args->no_refine;
-        const ff::FitResult r = ff::fitShell(problem, options);
+        // Progress lines for long fits only (as `formfind solve`): after one second, at most twice a second.
+        auto last = Clock::now();
+        auto progress = [&](const ff::FitProgress& p) {
+          const auto now = Clock::now();
+          if (!args->quiet && now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
+            std::printf("  %-11s %4d  %s %.3e  (%.1f s)\n", ff::toString(p.stage), p.iteration,
+                        p.stage == ff::FitStage::FirstStep ? "objective" : "RMS deviation", p.error,
+                        std::chrono::duration<double>(now - start).count());
+            std::fflush(stdout);
+            last = now;
+          }
+          return true;
+        };
+        const ff::FitResult r = ff::fitShell(problem, options, progress);
         printStep("first step", r.first_step, r.diameter);
         if (options.refine) printStep("refined", r.refined, r.diameter);
         std::printf("  target %s self-supporting (residual %.3e under compression-only weights)\n",

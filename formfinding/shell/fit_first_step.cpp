@@ -30,7 +30,8 @@ class LeastSquares : public IpoptObjective {
 
 // Case 2: the QP in x = (u / (s0 ell^2), s / s0); returns (w_F, s) of its last finite iterate.
 IpoptResult leastSquaresQP(const ShellEquilibriumSystem& sys, const Eigen::VectorXd& rho_f, double s0,
-                           const IpoptOptions& ipopt, Eigen::VectorXd& w_free, double& s) {
+                           const IpoptOptions& ipopt, const IpoptProgress& progress, Eigen::VectorXd& w_free,
+                           double& s) {
   const int nf = sys.numFree();
   const double ell = sys.planEdgeLengths().mean(), ell2 = ell * ell;
   const double rho_max = std::max(rho_f.cwiseAbs().maxCoeff(), 1e-300);
@@ -65,7 +66,7 @@ IpoptResult leastSquaresQP(const ShellEquilibriumSystem& sys, const Eigen::Vecto
   Eigen::VectorXd xl = Eigen::VectorXd::Constant(nf + 1, -std::numeric_limits<double>::infinity());
   const Eigen::VectorXd xu = Eigen::VectorXd::Constant(nf + 1, std::numeric_limits<double>::infinity());
   xl[nf] = 1e-8;
-  const IpoptResult ir = solveWithIpopt(objective, lc, x0, xl, xu, ipopt);
+  const IpoptResult ir = solveWithIpopt(objective, lc, x0, xl, xu, ipopt, progress);
   if (ir.x.size() == nf + 1 && ir.x.allFinite() && ir.x[nf] > 0) {
     s = ir.x[nf] * s0;
     w_free = ir.x.head(nf) * (ell2 / ir.x[nf]);  // w = u / s
@@ -76,7 +77,8 @@ IpoptResult leastSquaresQP(const ShellEquilibriumSystem& sys, const Eigen::Vecto
 }  // namespace
 
 FitFirstStep fitFirstStep(const TriMesh& shell, const std::vector<bool>& support, const Eigen::VectorXd& loads,
-                          double s_start, double tolerance, const IpoptOptions& ipopt) {
+                          double s_start, double tolerance, const IpoptOptions& ipopt,
+                          const IpoptProgress& progress) {
   if (!(s_start > 0) || !std::isfinite(s_start)) throw Error("fit: the starting stress scale must be positive");
   const Stopwatch watch;
   FitFirstStep out;
@@ -105,7 +107,7 @@ FitFirstStep fitFirstStep(const TriMesh& shell, const std::vector<bool>& support
   for (int r = 0; r < sys.numFree(); ++r) rho_f[r] = loads[sys.freeVertices()[r]];
   Eigen::VectorXd w_free = Eigen::VectorXd::Zero(sys.numFree());
   double s = s_start;
-  const IpoptResult ir = leastSquaresQP(sys, rho_f, s_start, ipopt, w_free, s);
+  const IpoptResult ir = leastSquaresQP(sys, rho_f, s_start, ipopt, progress, w_free, s);
   out.status = ir.status;
   out.success = ir.success;
   out.iterations = ir.iterations;

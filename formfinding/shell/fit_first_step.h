@@ -42,8 +42,10 @@ struct FitFirstStep {
 };
 
 // s_start: a positive starting stress scale (e.g. the w = 0 shell's for the target's rise);
-// tolerance: case 1 needs its residual <= tolerance.
+// tolerance: case 1 needs its residual <= tolerance. progress: the QP's Ipopt iterations (value = its
+// objective); false stops the QP (status UserRequestedStop).
 FitFirstStep fitFirstStep(const TriMesh& shell, const std::vector<bool>& support, const Eigen::VectorXd& loads,
-                          double s_start, double tolerance, const IpoptOptions& ipopt = {});
+                          double s_start, double tolerance, const IpoptOptions& ipopt = {},
+                          const IpoptProgress& progress = {});
 
 }  // namespace ff

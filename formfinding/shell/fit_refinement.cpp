@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "formfinding/base/error.h"
 
@@ -40,6 +41,13 @@ Eigen::VectorXd FitReducedProblem::pack(const Eigen::VectorXd& w_free, double s)
   Eigen::VectorXd x(numVariables());
   x.head(dev_.numFree()) = w_free * (s / (s0_ * ell2_));
   x[dev_.numFree()] = s / s0_;
+  return x;
+}
+
+Eigen::VectorXd FitReducedProblem::packAtScale(const Eigen::VectorXd& w_free, double xs) const {
+  Eigen::VectorXd x(numVariables());
+  x.head(dev_.numFree()) = w_free * (xs / ell2_);
+  x[dev_.numFree()] = xs;
   return x;
 }
 
@@ -124,10 +132,9 @@ Eigen::VectorXd FitReducedProblem::residualWeights() const {
 namespace {
 
 // The step's quasi-definite system (fit_refinement.h), both triangles.
-Eigen::SparseMatrix<double> stepSystem(const FitReducedProblem& P, const Eigen::VectorXd& rows, double mu,
+Eigen::SparseMatrix<double> stepSystem(const FitReducedProblem& P, const Eigen::VectorXd& d,
                                        const Eigen::SparseMatrix<double>& G, const Eigen::SparseMatrix<double>& L) {
   const Eigen::SparseMatrix<double>& K = P.barrierJacobian();
-  const Eigen::VectorXd d = mu * rows.cwiseInverse().cwiseAbs2();
   const Eigen::SparseMatrix<double> B = K.transpose() * (d.asDiagonal() * K);
   const Eigen::SparseMatrix<double> S = L * (P.residualWeights().cwiseInverse().asDiagonal() * L);
   const int n1 = P.numVariables(), n2 = static_cast<int>(G.rows());
@@ -164,16 +171,13 @@ double fractionToBoundary(const Eigen::VectorXd& rows, const Eigen::VectorXd& dr
   return alpha;
 }
 
-// x moved towards (0, x_s), the w = 0 weights at the same s, until every barrier row is at least
-// 1% of its value there (a start on the boundary, e.g. step 1's, would stall the barrier); throws
-// when the w = 0 rows are not all positive.
-Eigen::VectorXd interiorStart(const FitReducedProblem& P, Eigen::VectorXd x) {
+// x moved towards (w_open at x_s), the opening weights at the same s (openingWeights), until every
+// barrier row is at least 1% of its value there (a start on the boundary, e.g. step 1's, would stall
+// the barrier).
+Eigen::VectorXd interiorStart(const FitReducedProblem& P, Eigen::VectorXd x, const Eigen::VectorXd& w_open) {
   const Eigen::Index nf = x.size() - 1;
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(x.size());
-  x0[nf] = x[nf];
+  Eigen::VectorXd x0 = P.packAtScale(w_open, x[nf]);
   const Eigen::VectorXd r = P.barrierRows(x), r0 = P.barrierRows(x0);
-  if (!(r0.minCoeff() > 0))
-    throw Error("fit: the w = 0 weights of the plan have a non-positive dual length; the refinement needs a Delaunay plan");
   constexpr double kappa = 0.01;
   double theta = 1;
   for (Eigen::Index k = 0; k < r.size(); ++k)
@@ -183,39 +187,101 @@ Eigen::VectorXd interiorStart(const FitReducedProblem& P, Eigen::VectorXd x) {
 
 }  // namespace
 
-bool refineFitApplies(const FitDeviation& dev) {
-  const double floor = 1e-6 * dev.planEdgeLengths().mean();
+std::optional<Eigen::VectorXd> openingWeights(const FitDeviation& dev) {
+  const double ell = dev.planEdgeLengths().mean(), floor = 1e-6 * ell;
   const Eigen::MatrixX2i& E = dev.edges();
-  for (Eigen::Index e = 0; e < E.rows(); ++e)
-    if ((!dev.support()[E(e, 0)] || !dev.support()[E(e, 1)]) && dev.dualLengthsAtZero()[e] < floor) return false;
-  return true;
+  const Eigen::VectorXd& l0 = dev.dualLengthsAtZero();
+  std::vector<int> rows, closed;  // the edges with a free endpoint; those below the floor
+  for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    if (dev.support()[E(e, 0)] && dev.support()[E(e, 1)]) continue;
+    rows.push_back(static_cast<int>(e));
+    if (l0[e] < floor) closed.push_back(static_cast<int>(e));
+  }
+  const int nf = dev.numFree();
+  if (closed.empty()) return Eigen::VectorXd::Zero(nf);
+  // The least-norm d with l*_e(d) = kOpen l_e on the closed edges: d = J_C^T y, (J_C J_C^T) y = b.
+  constexpr double kOpen = 0.01;
+  const Eigen::SparseMatrix<double>& J = dev.dualLengthJacobianFree();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> Jr = J;
+  std::vector<Eigen::Triplet<double>> tr;
+  Eigen::VectorXd b(static_cast<Eigen::Index>(closed.size()));
+  for (size_t k = 0; k < closed.size(); ++k) {
+    for (RowIterator it(Jr, closed[k]); it; ++it) tr.emplace_back(static_cast<int>(k), it.col(), it.value());
+    b[static_cast<Eigen::Index>(k)] = kOpen * dev.planEdgeLengths()[closed[k]] - l0[closed[k]];
+  }
+  Eigen::SparseMatrix<double> JC(static_cast<Eigen::Index>(closed.size()), nf);
+  JC.setFromTriplets(tr.begin(), tr.end());
+  Eigen::SparseMatrix<double> N = JC * JC.transpose();
+  double diag = 0;
+  for (int k = 0; k < N.outerSize(); ++k) diag = std::max(diag, N.coeff(k, k));
+  if (!(diag > 0)) return std::nullopt;  // a closed edge whose dual length no free weight moves
+  for (int k = 0; k < N.outerSize(); ++k) N.coeffRef(k, k) += 1e-12 * diag;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::VectorXd d = JC.transpose() * ldlt.solve(b);
+  // The largest step in (0, 1] that keeps every open row above half its w = 0 value.
+  const Eigen::VectorXd Jd = J * d;
+  double alpha = 1;
+  for (int e : rows)
+    if (l0[e] >= floor && Jd[e] < 0) alpha = std::min(alpha, -0.5 * l0[e] / Jd[e]);
+  const Eigen::VectorXd w = alpha * d;
+  const Eigen::VectorXd l = dev.dualLengths(w);
+  for (int e : rows)
+    if (!(l[e] >= floor)) return std::nullopt;
+  return w;
 }
 
+bool refineFitApplies(const FitDeviation& dev) { return openingWeights(dev).has_value(); }
+
+namespace {
+
+// The duals after a step along dx (the full direction) from rows r (duals z, sigma = z / r): the linearised
+// complementarity r z = mu gives dz = mu / r - z - sigma (K dx), taken with its own fraction to the
+// boundary, then kept within [1e-10, 1e10] x mu / r at the new rows (as Ipopt's kappa_Sigma).
+void updateDuals(const FitReducedProblem& P, const Eigen::VectorXd& r, const Eigen::VectorXd& sigma,
+                 const Eigen::VectorXd& dx, const Eigen::VectorXd& r_new, double mu, Eigen::VectorXd& z) {
+  const Eigen::VectorXd dz = mu * r.cwiseInverse() - z - sigma.cwiseProduct(P.barrierJacobian() * dx);
+  z += fractionToBoundary(z, dz, 0.995) * dz;
+  for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = std::min(std::max(z[k], 1e-10 * mu / r_new[k]), 1e10 * mu / r_new[k]);
+}
+
+// The right-hand side of the step's system at P's last evaluation.
+Eigen::VectorXd stepRhs(const FitReducedProblem& P, const FitDeviation& dev, const Eigen::VectorXd& g_barrier,
+                        const Eigen::SparseMatrix<double>& L) {
+  Eigen::VectorXd d_free(L.rows());  // z - zbar at the free vertices
+  for (int r = 0; r < dev.numFree(); ++r) {
+    const int v = dev.freeVertices()[r];
+    d_free[r] = P.heights()[v] - dev.target()[v];
+  }
+  Eigen::VectorXd rhs(P.numVariables() + L.rows());
+  rhs << -g_barrier, L * d_free;
+  return rhs;
+}
+
+}  // namespace
+
 FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, double t_start, int max_iterations,
-                        double tolerance) {
+                        double tolerance, const FitStepCallback& progress) {
   const double f_start = dev.evaluate(w_start, t_start);
   FitReducedProblem P(dev, 1.0 / t_start, f_start);
-  Eigen::VectorXd x = interiorStart(P, P.pack(w_start, 1.0 / t_start));
+  const std::optional<Eigen::VectorXd> w_open = openingWeights(dev);
+  if (!w_open)
+    throw Error("fit: the plan has an edge whose dual length no weights open; the refinement needs a regular plan");
+  Eigen::VectorXd x = interiorStart(P, P.pack(w_start, 1.0 / t_start), *w_open);
   FitRefinement out;
   if (!P.evaluate(x)) throw Error("fit: the refinement's start cannot be lifted");
   ++out.lifts;
   const int m = P.numBarrierRows(), n1 = P.numVariables();
   double mu = 1e-2 / m;
+  Eigen::VectorXd duals = mu * P.barrierRows(x).cwiseInverse();
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
   bool analyzed = false;
   while (out.iterations < max_iterations) {
-    const Eigen::VectorXd rows = P.barrierRows(x);
+    const Eigen::VectorXd rows = P.barrierRows(x), sigma = duals.cwiseQuotient(rows);
     const Eigen::SparseMatrix<double> G = P.equilibriumJacobian(), L = P.laplacian();
     const Eigen::VectorXd g_barrier = -mu * (P.barrierJacobian().transpose() * rows.cwiseInverse());
     const Eigen::VectorXd grad = P.deviationGradient() + g_barrier;
-    Eigen::VectorXd d_free(L.rows());  // z - zbar at the free vertices
-    for (int r = 0; r < dev.numFree(); ++r) {
-      const int v = dev.freeVertices()[r];
-      d_free[r] = P.heights()[v] - dev.target()[v];
-    }
-    Eigen::VectorXd rhs(n1 + L.rows());
-    rhs << -g_barrier, L * d_free;
-    const Eigen::SparseMatrix<double> M = stepSystem(P, rows, mu, G, L);
+    const Eigen::SparseMatrix<double> M = stepSystem(P, sigma, G, L);
     if (!analyzed) {
       ldlt.analyzePattern(M);
       analyzed = true;
@@ -223,7 +289,7 @@ FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, doubl
     ldlt.factorize(M);
     ++out.iterations;
     if (ldlt.info() != Eigen::Success) break;
-    const Eigen::VectorXd dx = ldlt.solve(rhs).head(n1);
+    const Eigen::VectorXd dx = ldlt.solve(stepRhs(P, dev, g_barrier, L)).head(n1);
     const double decrement = -grad.dot(dx);
     if (!(decrement > 0) || !dx.allFinite()) break;
     if (decrement <= 0.1 * mu * m) {
@@ -241,13 +307,19 @@ FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, doubl
       const Eigen::VectorXd xt = x + alpha * dx;
       ++out.lifts;
       if (!P.evaluate(xt)) continue;
-      if (barrierValue(P, P.barrierRows(xt), mu) <= phi - 1e-4 * alpha * decrement) {
+      const Eigen::VectorXd rows_t = P.barrierRows(xt);
+      if (barrierValue(P, rows_t, mu) <= phi - 1e-4 * alpha * decrement) {
         x = xt;
         accepted = true;
+        updateDuals(P, rows, sigma, dx, rows_t, mu, duals);
       }
     }
     if (!accepted) {
       P.evaluate(x);
+      break;
+    }
+    if (progress && !progress(out.iterations, P.deviation() * f_start)) {
+      out.cancelled = true;
       break;
     }
   }

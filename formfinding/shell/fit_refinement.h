@@ -10,10 +10,14 @@
 // with w = u / s, t = 1 / s). Minimised:
 //   Phi_mu(p) = f(p) / f0 - mu sum_e log(q_e l_e / (s0 ell)),   f = 1/2 sum_i a_i (z_i - zbar_i)^2,
 // over the edges e with a free endpoint (f0, s0: the start's f and s; ell the mean plan edge length),
-// for mu decreasing by 10 to mu m <= tolerance (m barrier rows). Each step solves the Gauss-Newton
-// system (J^T A J / f0 + mu K^T Q^-2 K + delta I) dp = -grad Phi, J = dz_F / dp = -L_FF^-1 G
-// (G = d(sum_j q_ij (z_i - z_j)) / dp at fixed z), as the sparse quasi-definite system
-//   [ mu K^T Q^-2 K + delta I      G^T             ] [dp]   [ -grad barrier ]
+// for mu decreasing by 10 to mu m <= tolerance (m barrier rows). Each step solves the primal-dual
+// Gauss-Newton system (J^T A J / f0 + K^T Sigma K + delta I) dp = -grad Phi, J = dz_F / dp =
+// -L_FF^-1 G (G = d(sum_j q_ij (z_i - z_j)) / dp at fixed z), Sigma = diag(y_e / r_e) with r = K p
+// the rows and y their duals (y = mu / r at the start; after each step the Newton step of the
+// linearised r y = mu, its own fraction to the boundary, kept within 1e-10 .. 1e10 x mu / r; the
+// primal barrier's Sigma = mu / r^2 took 248 steps on the 1425-vertex bench disk against 115), as
+// the sparse quasi-definite system
+//   [ K^T Sigma K + delta I        G^T             ] [dp]   [ -grad barrier ]
 //   [ G                       -L_FF (A/f0)^-1 L_FF ] [y ] = [ L_FF (z - zbar)_F ]
 // by one sparse LDL^T (its symbolic analysis once), then a backtracking line search on Phi_mu that
 // keeps every q_e above 0.5% of its value (fraction to the boundary). delta = 1e-10 x the largest
@@ -23,13 +27,21 @@
 // target", tried and dropped.)
 //
 // Sizes: free #free, p #free + 1. Units: as fit_deviation.h (u force x length, s force/length).
-// Failure behaviour: a start with some q_e below 1% of its w = 0 value is moved towards the w = 0
-// weights at the same s until none is; a plan with some l*_e(0) <= 0 is refused (ff::Error:
+// Interior start: the barrier needs every q_e > 0, and plans with cocircular neighbours (the bench
+// disks' rims: l*_e(0) = 2e-16) or a non-Delaunay plan have rows at or below 0 for w = 0. The
+// opening weights w_o (openingWeights) are 0 when every l*_e(0) >= 1e-6 ell; else the least-norm
+// change of the free weights that sets l*_e = 1% of l_e on those rows, J_C d = 0.01 l_C - l*_C(0)
+// (J_C their rows of J_F), scaled down until every other row keeps half its w = 0 value. A start
+// with some q_e below 1% of its value at w_o (same s) is moved towards w_o until none is.
+// Failure behaviour: a plan whose rows w_o cannot all open (>= 1e-6 ell) is refused (ff::Error:
 // refineFitApplies tells beforehand);
 // a step whose lift fails (singular L_FF) is halved; the result reports its iterations and whether
-// the barrier reached its tolerance, never throws after the start.
+// the barrier reached its tolerance, never throws after the start. progress (optional) is called
+// after every accepted step; false stops there (FitRefinement::cancelled).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "formfinding/shell/fit_deviation.h"
@@ -44,6 +56,7 @@ class FitReducedProblem {
   int numBarrierRows() const { return static_cast<int>(K_.rows()); }
 
   Eigen::VectorXd pack(const Eigen::VectorXd& w_free, double s) const;
+  Eigen::VectorXd packAtScale(const Eigen::VectorXd& w_free, double xs) const;  // x with x_s = xs
   Eigen::VectorXd weights(const Eigen::VectorXd& x) const;  // w_F = u / s
   double inverseStressScale(const Eigen::VectorXd& x) const { return 1.0 / (x[x.size() - 1] * s0_); }
   // q_e l_e / (s0 ell) per barrier row (linear in x: K x).
@@ -76,14 +89,23 @@ struct FitRefinement {
   int iterations = 0;      // Gauss-Newton steps (= factorisations of the step's system)
   int lifts = 0;           // height lifts (factorisations of L_FF), line search included
   bool converged = false;  // mu m <= tolerance and the last step's decrement small
+  bool cancelled = false;  // progress returned false
 };
 
-// True when every edge with a free endpoint has l*_e(0) >= 1e-6 x the mean edge length (the w = 0
-// weights are strictly inside q > 0, so every start can be moved inside: interiorStart).
+// After each accepted step: its number (1-based, = iterations so far) and the lifted f (length^4,
+// fit_deviation.h). Returns false to stop.
+using FitStepCallback = std::function<bool(int step, double f)>;
+
+// #free opening weights w_o (above): every edge with a free endpoint has l*_e(w_o) >= 1e-6 x the mean
+// edge length, so every start can be moved inside; zero when l*(0) already is; nullopt when the
+// least-norm opening cannot reach that (a dual length no free weight moves, or openings that close
+// other rows).
+std::optional<Eigen::VectorXd> openingWeights(const FitDeviation& dev);
+// openingWeights(dev) has a value.
 bool refineFitApplies(const FitDeviation& dev);
 
 // From (w_start, t_start); tolerance on mu x (barrier rows), at most max_iterations steps.
 FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, double t_start, int max_iterations,
-                        double tolerance);
+                        double tolerance, const FitStepCallback& progress = {});
 
 }  // namespace ff

@@ -28,6 +28,8 @@ void FitOptions::validate() const {
   if (max_self_weight_iterations < 1) throw Error("fit: max_self_weight_iterations must be at least 1");
 }
 
+const char* toString(FitStage s) { return s == FitStage::FirstStep ? "first step" : "refinement"; }
+
 const char* toString(FitRefineMethod m) {
   return m == FitRefineMethod::GaussNewtonBarrier ? "gauss-newton barrier" : "ipopt limited-memory";
 }
@@ -104,6 +106,14 @@ double startingT(FitDeviation& dev, const FitProblem& problem, const Eigen::Vect
   return unit_rise > 0 ? rise / unit_rise : 1.0;
 }
 
+// The RMS deviation (length) of a lifted shell with f = 1/2 sum a_i d_i^2.
+double rmsOf(const FitDeviation& dev, double f) { return std::sqrt(2 * f / dev.vertexAreas().sum()); }
+
+// Step 2's progress as FitProgress (Refinement); always true without a callback.
+bool reportRefinement(const FitCallback& progress, const FitDeviation& dev, int iteration, double f) {
+  return !progress || progress({FitStage::Refinement, iteration, rmsOf(dev, f)});
+}
+
 Candidate lifted(FitDeviation& dev, const Eigen::VectorXd& w_free, double t) {
   Candidate c;
   c.w_free = w_free;
@@ -153,7 +163,8 @@ class RefineObjective : public IpoptGradientObjective {
 
 // Step 2 by Ipopt with a limited-memory Hessian on the reduced problem (plans where the barrier has no
 // interior start: refineFitApplies false); returns the lifted last iterate (f = inf when it cannot be lifted).
-Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const FitOptions& options, IpoptResult& ir) {
+Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const FitOptions& options,
+                              const FitCallback& progress, IpoptResult& ir) {
   const int nf = dev.numFree();
   const double ell = dev.planEdgeLengths().mean();
   const double ell2 = ell * ell, t_scale = start.t;
@@ -190,7 +201,11 @@ Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const F
   io.tolerance = options.refine_tolerance;
   io.dual_infeasibility = 1e-6;
   io.max_iterations = options.max_refine_iterations;
-  ir = solveWithIpoptLimitedMemory(objective, lc, x0, xl, xu, io);
+  const double f_start = start.f;
+  const IpoptProgress step = [&](const IpoptIterate& it) {
+    return reportRefinement(progress, dev, it.iteration, it.value * f_start);
+  };
+  ir = solveWithIpoptLimitedMemory(objective, lc, x0, xl, xu, io, step);
   if (ir.x.size() != nf + 1 || !ir.x.allFinite()) return {};
   try {
     return lifted(dev, ir.x.head(nf) * ell2, ir.x[nf] * t_scale);
@@ -201,8 +216,10 @@ Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const F
 
 // Step 2 by Gauss-Newton steps on a log barrier (fit_refinement.h); returns the lifted last iterate
 // (f = inf when it cannot be lifted).
-Candidate refineBarrier(FitDeviation& dev, const Candidate& start, const FitOptions& options, FitRefinement& r) {
-  r = refineFit(dev, start.w_free, start.t, options.max_refine_iterations, options.refine_tolerance);
+Candidate refineBarrier(FitDeviation& dev, const Candidate& start, const FitOptions& options,
+                        const FitCallback& progress, FitRefinement& r) {
+  const FitStepCallback step = [&](int k, double f) { return reportRefinement(progress, dev, k, f); };
+  r = refineFit(dev, start.w_free, start.t, options.max_refine_iterations, options.refine_tolerance, step);
   try {
     return lifted(dev, r.w_free, r.t);
   } catch (const Error&) {
@@ -226,13 +243,23 @@ void deviationFigures(const FitDeviation& dev, const Candidate& c, const Eigen::
 }
 
 // Steps 1 and 2 for fixed loads; fills the figures of `R` that do not need the final shell.
-Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const FitOptions& options, FitResult& R) {
+// R.cancelled when progress returned false (the candidate is then the last one lifted).
+Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const FitOptions& options,
+                  const FitCallback& progress, FitResult& R) {
   const ShellProblem& sp = problem.shell;
   const Eigen::VectorXd zbar = balancedHeights(problem);
   FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target);
   const double t0 = startingT(dev, problem, problem.target);
 
-  const FitFirstStep step = fitFirstStep(withHeights(sp.plan, zbar), sp.support, loads, 1.0 / t0, options.target_tolerance);
+  IpoptOptions qp;  // a start for step 2: its last digits cost Ipopt 100-270 iterations at round-off
+  qp.tolerance = 1e-8;
+  qp.dual_infeasibility = 1e-6;
+  const IpoptProgress qp_progress = [&](const IpoptIterate& it) {
+    return !progress || progress({FitStage::FirstStep, it.iteration, it.value});
+  };
+  const FitFirstStep step =
+      fitFirstStep(withHeights(sp.plan, zbar), sp.support, loads, 1.0 / t0, options.target_tolerance, qp, qp_progress);
+  R.cancelled = step.status == IpoptStatus::UserRequestedStop;
   R.target_self_supporting = step.target_self_supporting;
   R.target_residual = step.target_residual;
   R.target_tension_edges = step.exact_tension_edges;
@@ -249,7 +276,7 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   R.refine_status.reset();
   R.refine_method.reset();
   R.message = step.success ? "" : std::string("first step: Ipopt ended with ") + toString(*step.status) + "; ";
-  if (!options.refine || !(first.f > 0)) return first;
+  if (R.cancelled || !options.refine || !(first.f > 0)) return first;
 
   // The refinement starts from the first step or, when that lifts farther from the target, from the
   // w = 0 shell with the target's rise (when it is compression-only: a Delaunay plan).
@@ -259,16 +286,20 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   const Candidate& from = R.refine_from_zero_weights ? zero : first;
   Candidate second;
   std::string stopped;
-  if (refineFitApplies(dev)) {
+  const bool barrier = options.refine_method ? *options.refine_method == FitRefineMethod::GaussNewtonBarrier
+                                             : refineFitApplies(dev);
+  if (barrier) {
     FitRefinement fr;
-    second = refineBarrier(dev, from, options, fr);
+    second = refineBarrier(dev, from, options, progress, fr);
+    R.cancelled = fr.cancelled;
     R.refine_method = FitRefineMethod::GaussNewtonBarrier;
     R.refine_converged = fr.converged;
     R.refined.iterations = fr.iterations;
     if (!fr.converged) stopped = "refinement stopped before its tolerance (" + std::to_string(fr.iterations) + " steps); ";
   } else {
     IpoptResult ir;
-    second = refineLimitedMemory(dev, from, options, ir);
+    second = refineLimitedMemory(dev, from, options, progress, ir);
+    R.cancelled = ir.status == IpoptStatus::UserRequestedStop;
     R.refine_method = FitRefineMethod::IpoptLimitedMemory;
     R.refine_status = ir.status;
     R.refine_converged = ir.success;
@@ -288,7 +319,7 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
 
 }  // namespace
 
-FitResult fitShell(const FitProblem& problem, const FitOptions& options) {
+FitResult fitShell(const FitProblem& problem, const FitOptions& options, const FitCallback& progress) {
   options.validate();
   checkFitProblem(problem);
   const Stopwatch watch;
@@ -306,7 +337,13 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options) {
   bool settled = !self_weight;
   const int max_outer = self_weight ? options.max_self_weight_iterations : 1;
   for (int outer = 1; outer <= max_outer; ++outer) {
-    best = fitOnce(problem, loads, options, R);
+    best = fitOnce(problem, loads, options, progress, R);
+    if (R.cancelled) {
+      R.converged = false;
+      R.message = "fit cancelled by the user";
+      R.seconds = watch.seconds();
+      return R;
+    }
     if (!self_weight) break;
     R.self_weight_iterations = outer;
     if (z_prev.size() && heightChange(best.z, z_prev, lowest_support).settled(options.self_weight_tolerance)) {

@@ -28,12 +28,16 @@
 // Scope: supports "fixed" (heights as the project gives them). Plans with free boundary vertices
 // (free edges) are refused: ff::Error "fit: ... free edges are not supported by fit yet".
 // Units: as the solve (shell_problem.h): lengths, loads force, s force/length.
+// Progress and cancel: progress (optional) is called per Ipopt iteration of step 1 and per
+// iteration of step 2 (FitProgress); false stops the fit there: FitResult::cancelled, converged false,
+// and only `message`, `cancelled` and `seconds` are meaningful (write nothing).
 // Failure behaviour: bad input (sizes, a target height that is not finite, no free vertex, free
 // boundary vertices, bad loads) throws ff::Error (one line). A refinement that stops before its
 // tolerance keeps the better of its last iterate and step 1 and says so in `message`; the
 // result is judged by `converged` (residual <= equilibrium_tolerance, no tension edge, self weight
 // settled), never thrown.
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -43,13 +47,26 @@
 
 namespace ff {
 
-// How step 2 ran: Gauss-Newton steps on a log barrier (fit_refinement.h), or, on plans where some
-// edge with a free endpoint has a (near) zero dual length at w = 0 (cocircular neighbours: the
-// barrier has no interior start, refineFitApplies false), Ipopt with a limited-memory Hessian on
-// f(w, t) with the adjoint gradient (fit_deviation.h), which the barrier beats on every plan where
-// both apply (bench/README.md, "Fit to a target").
+// How step 2 ran: Gauss-Newton steps on a log barrier (fit_refinement.h; on plans with cocircular
+// neighbours or non-Delaunay edges from an interior start that opens those dual lengths first), or,
+// on plans where no such opening is found (refineFitApplies false), Ipopt with a limited-memory
+// Hessian on f(w, t) with the adjoint gradient (fit_deviation.h), which the barrier beats on every
+// plan where both apply (bench/README.md, "Fit to a target").
 enum class FitRefineMethod { GaussNewtonBarrier, IpoptLimitedMemory };
 const char* toString(FitRefineMethod m);  // "gauss-newton barrier", "ipopt limited-memory"
+
+enum class FitStage {
+  FirstStep,   // an Ipopt iteration of step 1's QP; error = its objective 1/2 |(s Delta^w zbar - rho) / max rho|^2
+  Refinement   // an iteration of step 2; error = the RMS deviation of the iterate's lifted shell (length)
+};
+const char* toString(FitStage s);  // "first step", "refinement"
+
+struct FitProgress {
+  FitStage stage;
+  int iteration;
+  double error;  // stage-dependent, see FitStage
+};
+using FitCallback = std::function<bool(const FitProgress&)>;  // false: cancel (FitResult::cancelled)
 
 struct FitProblem {
   ShellProblem shell;       // plan, loads, supports, support heights, self weight (H, rise, method unused)
@@ -59,6 +76,9 @@ struct FitProblem {
 struct FitOptions {
   bool refine = true;                   // run step 2
   int max_refine_iterations = 300;      // Gauss-Newton steps of step 2
+  // step 2's method; unset: the barrier where refineFitApplies (fit_refinement.h), else limited memory.
+  // GaussNewtonBarrier on a plan where it does not apply throws ff::Error (fit_refinement.h).
+  std::optional<FitRefineMethod> refine_method;
   double refine_tolerance = 1e-9;       // step 2 ends at barrier parameter x rows <= this (f scaled
                                         // to 1 at its start)
   double equilibrium_tolerance = 1e-12; // converged needs the result's equilibrium residual <= this
@@ -95,6 +115,7 @@ struct FitResult {
   int target_tension_edges = 0;         // tension edges of the target's exact (LU) weights
   int self_weight_iterations = 0;       // 0 without self weight
   bool converged = false;
+  bool cancelled = false;               // progress returned false (see the header)
   std::string message;                  // one line: summary, or why not converged
   double seconds = 0;
 };
@@ -103,6 +124,6 @@ struct FitResult {
 // boundary vertices, so this is the largest distance between any two vertices).
 double planDiameter(const TriMesh& plan);
 
-FitResult fitShell(const FitProblem& problem, const FitOptions& options = {});
+FitResult fitShell(const FitProblem& problem, const FitOptions& options = {}, const FitCallback& progress = {});
 
 }  // namespace ff

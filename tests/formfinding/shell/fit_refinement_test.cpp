@@ -5,12 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/fit_deviation.h"
 #include "formfinding/shell/fit_refinement.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/shell_fit.h"
+#include "formfinding/shell/load_map.h"
+#include "formfinding/shell/supports.h"
 #include "support/disk_dome.h"
 
 namespace {
@@ -82,6 +87,41 @@ TEST_P(FitReducedDerivatives, MatchFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TwoMeshes, FitReducedDerivatives, testing::Values(1.5, 0.9));
+
+TEST(FitRefinement, OpeningWeightsAreZeroOnAnOpenPlanAndOpenACocircularOne) {
+  const ff::ShellProblem open = fftest::diskDome(0.8);
+  ff::FitDeviation dev_open(open.plan, open.support, open.loads, open.support_height, paraboloid(open.plan, 5, 2.0));
+  const std::optional<Eigen::VectorXd> w0 = ff::openingWeights(dev_open);
+  ASSERT_TRUE(w0.has_value());
+  EXPECT_EQ(w0->cwiseAbs().maxCoeff(), 0.0);
+  // The 48-gon meshed without the lattice seed has one free edge with l*_e(0) = 1e-16 (cocircular).
+  ff::Outline outline;
+  for (int i = 0; i < 48; ++i) outline.outer.emplace_back(5 * std::cos(2 * M_PI * i / 48), 5 * std::sin(2 * M_PI * i / 48));
+  ff::PlanMeshOptions mo;
+  mo.max_edge = 0.8;
+  mo.lattice_seed = false;
+  const ff::TriMesh plan = ff::meshPlan(outline, mo).mesh;
+  const std::vector<bool> support = ff::boundaryVertices(plan);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(plan.n_vertices());
+  ff::FitDeviation dev(plan, support, ff::uniformVertexLoads(plan, 1.0), zero, paraboloid(plan, 5, 2.0));
+  const double ell = dev.planEdgeLengths().mean();
+  const std::optional<Eigen::VectorXd> w = ff::openingWeights(dev);
+  ASSERT_TRUE(w.has_value());
+  const Eigen::VectorXd l_open = dev.dualLengths(*w);
+  int closed = 0;
+  for (Eigen::Index e = 0; e < dev.edges().rows(); ++e) {
+    if (support[dev.edges()(e, 0)] && support[dev.edges()(e, 1)]) continue;
+    const double l0 = dev.dualLengthsAtZero()[e];
+    if (l0 < 1e-6 * ell) {
+      ++closed;
+      EXPECT_GE(l_open[e], 1e-3 * dev.planEdgeLengths()[e]) << "closed edge " << e;  // opened (1% of l_e, scaled)
+    } else {
+      EXPECT_GE(l_open[e], 0.5 * l0 - 1e-15 * ell) << "open edge " << e;  // others keep half their length
+    }
+  }
+  EXPECT_GE(closed, 1);
+  EXPECT_TRUE(ff::refineFitApplies(dev));
+}
 
 TEST(FitRefinement, RecoversASolvedShellFromTheZeroWeights) {
   // A newton shell (every member in compression, none at zero force) as the target: the

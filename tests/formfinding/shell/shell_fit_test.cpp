@@ -9,9 +9,11 @@
 
 #include "formfinding/base/error.h"
 #include "formfinding/shell/fit_deviation.h"
+#include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/shell_fit.h"
+#include "formfinding/shell/supports.h"
 #include "support/disk_dome.h"
 #include "support/test_files.h"
 
@@ -183,6 +185,83 @@ TEST(ShellFit, IsInvariantUnderScalingPlanAndTarget) {
   // tolerance or iteration limit: the same fit to 1% in the RMS deviation.
   EXPECT_EQ(r2.refine_from_zero_weights, r1.refine_from_zero_weights);
   EXPECT_NEAR(r2.rms_deviation / r2.diameter, r1.rms_deviation / r1.diameter, 1e-2 * r1.rms_deviation / r1.diameter);
+}
+
+// The 48-gon of radius 5 meshed without the lattice seed at 0.8 (331 vertices): two neighbours
+// cocircular at w = 0 (l*_e(0) = 1e-16 on one edge with a free endpoint), like the bench disks.
+ff::ShellProblem cocircularDisk() {
+  ff::Outline outline;
+  for (int i = 0; i < 48; ++i) outline.outer.emplace_back(5 * std::cos(2 * M_PI * i / 48), 5 * std::sin(2 * M_PI * i / 48));
+  ff::PlanMeshOptions mo;
+  mo.max_edge = 0.8;
+  mo.lattice_seed = false;
+  ff::ShellProblem p;
+  p.plan = ff::meshPlan(outline, mo).mesh;
+  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
+  p.support = ff::boundaryVertices(p.plan);
+  p.support_height = Eigen::VectorXd::Zero(p.plan.n_vertices());
+  return p;
+}
+
+TEST(ShellFit, TakesTheBarrierOnACocircularPlanAndBeatsTheLimitedMemoryPath) {
+  const ff::ShellProblem p = cocircularDisk();
+  const Eigen::VectorXd target = hemisphere(p.plan, 5);
+  ff::FitDeviation dev(p.plan, p.support, p.loads, p.support_height, target);
+  int closed = 0;  // the case is what it says: some row is shut at w = 0
+  for (Eigen::Index e = 0; e < dev.edges().rows(); ++e)
+    if ((!p.support[dev.edges()(e, 0)] || !p.support[dev.edges()(e, 1)]) &&
+        dev.dualLengthsAtZero()[e] < 1e-6 * dev.planEdgeLengths().mean())
+      ++closed;
+  ASSERT_GE(closed, 1);
+  const FitResult barrier = ff::fitShell(FitProblem{p, target});
+  ASSERT_EQ(barrier.refine_method, ff::FitRefineMethod::GaussNewtonBarrier);
+  EXPECT_TRUE(*barrier.refine_converged);
+  expectExactCompression(barrier);
+  EXPECT_TRUE(barrier.refined_kept);
+  ff::FitOptions lm;
+  lm.refine_method = ff::FitRefineMethod::IpoptLimitedMemory;
+  const FitResult limited = ff::fitShell(FitProblem{p, target}, lm);
+  ASSERT_EQ(limited.refine_method, ff::FitRefineMethod::IpoptLimitedMemory);
+  EXPECT_LE(barrier.rms_deviation, limited.rms_deviation);
+  EXPECT_LT(barrier.refined.iterations, limited.refined.iterations);
+  std::printf("cocircular disk: %zu vertices, %d closed rows; barrier RMS %.4e of the diameter (%d steps, %.3f s), "
+              "limited memory %.4e (%d it, %.3f s)\n",
+              p.plan.n_vertices(), closed, barrier.rms_deviation / barrier.diameter, barrier.refined.iterations,
+              barrier.refined.seconds, limited.rms_deviation / limited.diameter, limited.refined.iterations,
+              limited.refined.seconds);
+}
+
+TEST(ShellFit, ACallbackThatReturnsFalseCancels) {
+  const ff::ShellProblem p = fftest::diskDome(1.0);
+  const Eigen::VectorXd target = hemisphere(p.plan, 5);
+  // Every stage reports; stopped in step 2 at its third iteration, and in step 1 at its first.
+  for (ff::FitStage stop : {ff::FitStage::Refinement, ff::FitStage::FirstStep}) {
+    int first = 0, refine = 0;
+    double last_rms = NAN;
+    const FitResult r = ff::fitShell(FitProblem{p, target}, {}, [&](const ff::FitProgress& it) {
+      (it.stage == ff::FitStage::FirstStep ? first : refine)++;
+      if (it.stage == ff::FitStage::Refinement) last_rms = it.error;
+      return !(it.stage == stop && (stop == ff::FitStage::FirstStep || refine == 3));
+    });
+    EXPECT_TRUE(r.cancelled);
+    EXPECT_FALSE(r.converged);
+    EXPECT_NE(r.message.find("cancelled"), std::string::npos) << r.message;
+    if (stop == ff::FitStage::Refinement) {
+      EXPECT_GE(first, 1);
+      EXPECT_EQ(refine, 3);
+      EXPECT_GT(last_rms, 0);
+    } else {
+      EXPECT_EQ(first, 1);
+      EXPECT_EQ(refine, 0);
+    }
+  }
+  // A callback that always returns true changes nothing.
+  const FitResult plain = ff::fitShell(FitProblem{p, target});
+  int calls = 0;
+  const FitResult watched = ff::fitShell(FitProblem{p, target}, {}, [&](const ff::FitProgress&) { return ++calls > 0; });
+  EXPECT_FALSE(watched.cancelled);
+  EXPECT_GT(calls, plain.refined.iterations);
+  EXPECT_EQ(watched.rms_deviation, plain.rms_deviation);
 }
 
 TEST(ShellFit, RefusesBadProblems) {

@@ -298,6 +298,7 @@ FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, doubl
         break;
       }
       mu *= 0.1;
+      duals = mu * rows.cwiseInverse();  // kept from the last mu, the hemisphere test took 242 steps, not 112
       continue;
     }
     const double phi = barrierValue(P, rows, mu);

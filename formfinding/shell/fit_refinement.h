@@ -13,10 +13,10 @@
 // for mu decreasing by 10 to mu m <= tolerance (m barrier rows). Each step solves the primal-dual
 // Gauss-Newton system (J^T A J / f0 + K^T Sigma K + delta I) dp = -grad Phi, J = dz_F / dp =
 // -L_FF^-1 G (G = d(sum_j q_ij (z_i - z_j)) / dp at fixed z), Sigma = diag(y_e / r_e) with r = K p
-// the rows and y their duals (y = mu / r at the start; after each step the Newton step of the
-// linearised r y = mu, its own fraction to the boundary, kept within 1e-10 .. 1e10 x mu / r; the
-// primal barrier's Sigma = mu / r^2 took 248 steps on the 1425-vertex bench disk against 115), as
-// the sparse quasi-definite system
+// the rows and y their duals (y = mu / r at the start and at each new mu; after each step the
+// Newton step of the linearised r y = mu, its own fraction to the boundary, kept within 1e-10 ..
+// 1e10 x mu / r; bench/README.md compares it with the primal Sigma = mu / r^2), as the sparse
+// quasi-definite system
 //   [ K^T Sigma K + delta I        G^T             ] [dp]   [ -grad barrier ]
 //   [ G                       -L_FF (A/f0)^-1 L_FF ] [y ] = [ L_FF (z - zbar)_F ]
 // by one sparse LDL^T (its symbolic analysis once), then a backtracking line search on Phi_mu that

@@ -1,10 +1,10 @@
 // Benchmark of `formfind fit` (issue 15): the bench disks of bench_support.h (1e3 .. 1e5 vertices,
 // radius 10, supported on the rim, unit load per area) fitted to a hemisphere of radius 10. Per size:
 // one CHOLMOD analyse+factorise+solve of the cotan Laplacian (the unit of cost, as in solve_bench),
-// one solve (method ipopt, H auto), and the fit: first step and refinement (seconds, Ipopt
-// iterations, RMS deviation relative to the diameter), the residual and tension edges of the
-// result, and the ratios fit / reference and fit / solve, with the load average (/proc/loadavg)
-// after the row. Every measurement runs in a forked child (bench_support.h). Not a timed test:
+// one solve (method ipopt, H auto), and the fit: its wall and CPU seconds, first step and refinement
+// (seconds, iterations or steps, RMS deviation relative to the diameter), the residual and tension
+// edges of the result, and the ratios fit / reference and fit / solve (wall), with the load average
+// (/proc/loadavg) after the row. Every measurement runs in a forked child (bench_support.h). Not a timed test:
 //   fit_bench                sizes 1e3 1e4 1e5
 //   fit_bench 1201           one size
 // and copy the printed table into bench/README.md.
@@ -26,7 +26,7 @@ using ffbench::Clock;
 using ffbench::since;
 
 struct Row {
-  double total = 0, first_s = 0, refine_s = 0, first_rms = 0, refined_rms = 0, rms = 0, residual = 0, peak_mb = 0;
+  double total = 0, cpu = 0, first_s = 0, refine_s = 0, first_rms = 0, refined_rms = 0, rms = 0, residual = 0, peak_mb = 0;
   int first_it = 0, refine_it = 0, tension = 0, kept_refined = 0, converged = 0, ok = 0;
   char status[96] = {0};
 };
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   std::vector<long> sizes;
   for (int a = 1; a < argc; ++a) sizes.push_back(std::atol(argv[a]));
   if (sizes.empty()) sizes = {1000, 10000, 100000};
-  std::printf("| vertices | reference s | solve s | fit s | fit / reference | fit / solve | first step s (it) | "
+  std::printf("| vertices | reference s | solve s | fit s (CPU s) | fit / reference | fit / solve | first step s (it) | "
               "refine s (it) | RMS / diameter first, refined | kept | residual | tension | load average | status |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---:|---|---|\n");
   std::fflush(stdout);
@@ -73,9 +73,11 @@ int main(int argc, char** argv) {
         const auto& q = plan.point(v);
         fp.target[v.idx()] = std::sqrt(std::max(0.0, 100 - q[0] * q[0] - q[1] * q[1]));
       }
+      const double cpu0 = ffbench::cpuSeconds();
       const ff::FitResult f = ff::fitShell(fp);
       Row r;
       r.total = f.seconds;
+      r.cpu = ffbench::cpuSeconds() - cpu0;
       r.first_s = f.first_step.seconds;
       r.refine_s = f.refined.seconds;
       r.first_it = f.first_step.iterations;
@@ -96,8 +98,8 @@ int main(int argc, char** argv) {
       std::printf("| %zu | %.3f | %.3f | - | - | - | - | - | - | - | - | - | %s | failed: %s |\n", plan.n_vertices(),
                   ref.total, solve.total, loadAverage().c_str(), fit.status);
     } else {
-      std::printf("| %zu | %.3f | %.3f | %.3f | %.0f | %.1f | %.3f (%d) | %.3f (%d) | %.2e, %.2e | %s | %.1e | %d | %s | %s |\n",
-                  plan.n_vertices(), ref.total, solve.total, fit.total, fit.total / ref.total, fit.total / solve.total,
+      std::printf("| %zu | %.3f | %.3f | %.3f (%.3f) | %.0f | %.1f | %.3f (%d) | %.3f (%d) | %.2e, %.2e | %s | %.1e | %d | %s | %s |\n",
+                  plan.n_vertices(), ref.total, solve.total, fit.total, fit.cpu, fit.total / ref.total, fit.total / solve.total,
                   fit.first_s, fit.first_it, fit.refine_s, fit.refine_it, fit.first_rms, fit.refined_rms,
                   fit.kept_refined ? "refined" : "first", fit.residual, fit.tension, loadAverage().c_str(), fit.status);
     }

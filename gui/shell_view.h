@@ -41,6 +41,7 @@ class ShellView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool showsBlocks() const { return blocks_ != nullptr; }
   void clear();
   bool hasResult() const { return outcome_ != nullptr; }
+  SolveOutcomePtr outcome() const { return outcome_; }  // the result shown (null: none)
 
   ColourBy colourBy() const { return settings_.colour_by; }
   void setColourBy(ColourBy c);

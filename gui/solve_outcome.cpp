@@ -1,8 +1,33 @@
 #include "gui/solve_outcome.h"
 
+#include "formfinding/io/result_folder.h"
 #include "formfinding/io/result_force_diagram.h"
+#include "formfinding/mesh/mesh.h"
 
 namespace ffgui {
+
+ff::ResultFolder resultFolderOf(const ff::SelfSupportingResult& result) {
+  ff::ResultFolder r;
+  r.shell = result.shell;
+  r.positions = ff::vertexMatrix(result.shell);
+  r.faces = result.faces;
+  r.heights = r.positions.col(2);
+  r.has_solve_data = true;
+  r.support = result.support;
+  r.weights = result.weights;
+  r.loads = result.loads;
+  r.targets = result.targets;
+  r.dual_areas = result.dual_areas;
+  r.reactions = result.reactions;
+  r.edges = result.edges;
+  r.dual_lengths = result.dual_lengths;
+  r.stars = result.stars;
+  r.force_densities = result.force_densities;
+  r.axial_forces = result.axial_forces;
+  r.report = ff::solveReport(result);
+  r.converged = result.converged;
+  return r;
+}
 
 ForceDiagram computeForceDiagram(const ff::ResultFolder& result) {
   ForceDiagram diagram;

@@ -32,13 +32,20 @@ struct ForceDiagram {
 // Throws ff::Error for a degenerate plan. An empty diagram for a folder without solve data.
 ForceDiagram computeForceDiagram(const ff::ResultFolder& result);
 
+// The result folder `result` would read back as (result_folder_reader.h), built in memory, for a
+// solve that is shown but not written (a live re-solve): the same fields from the same numbers
+// (the files round-trip exactly), report = ff::solveReport(result), dir and shell_file empty.
+ff::ResultFolder resultFolderOf(const ff::SelfSupportingResult& result);
+
 struct SolveOutcome {
   ff::ResultFolder result;
   ff::SelfSupportingResult solved;  // the solve as computed, before writing: what a packing packs
   ForceDiagram force_diagram;
   FitDisplay fit;          // after a fit (fit_runner.h): the target and the deviation; empty after a solve
-  QString result_dir;      // where the folder lives (a temporary folder unless saved)
+  QString result_dir;      // where the folder lives (a temporary folder unless saved); empty: not written
+                           // (a live re-solve: nothing to export, pack or cut until the final solve)
   int document_revision = 0;  // the document revision it was solved for
+  bool written() const { return !result_dir.isEmpty(); }
 };
 
 using SolveOutcomePtr = std::shared_ptr<const SolveOutcome>;

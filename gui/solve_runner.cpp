@@ -17,6 +17,10 @@ SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QS
   };
   ff::SelfSupportingResult result = ff::solveSelfSupporting(problem, ff::SelfSupportingOptions{}, callback);
   if (!report("done", 0, 0)) throw ff::Error("cancelled");
+  return writeSolveOutcome(std::move(result), revision, result_dir);
+}
+
+SolveOutcomePtr writeSolveOutcome(ff::SelfSupportingResult result, int revision, const QString& result_dir) {
   auto outcome = std::make_shared<SolveOutcome>();
   outcome->result_dir = result_dir;
   outcome->document_revision = revision;
@@ -26,6 +30,15 @@ SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QS
   ff::prepareOutputFolder(dir);
   ff::writeResultFolder(dir, result);
   outcome->result = ff::readResultFolder(dir);
+  outcome->force_diagram = computeForceDiagram(outcome->result);
+  outcome->solved = std::move(result);
+  return outcome;
+}
+
+SolveOutcomePtr unwrittenSolveOutcome(ff::SelfSupportingResult result, int revision) {
+  auto outcome = std::make_shared<SolveOutcome>();
+  outcome->document_revision = revision;
+  outcome->result = resultFolderOf(result);
   outcome->force_diagram = computeForceDiagram(outcome->result);
   outcome->solved = std::move(result);
   return outcome;

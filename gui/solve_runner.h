@@ -15,13 +15,21 @@
 
 namespace ffgui {
 
-// Solves `problem`, writes the result folder into result_dir (created; the four result files
-// replaced all or nothing), reads it back and derives the force diagram. A weight solver that
-// fails (iteration limit, Ipopt status) gives an outcome whose result.converged is false (the
-// best iterate, with the reason in its message); ff::Error is thrown only for bad input (or
-// "cancelled" after report() returned false).
+// Solves `problem` (ff::solveSelfSupporting, as `formfind solve`) and writes it (writeSolveOutcome).
+// A weight solver that fails (iteration limit, Ipopt status) gives an outcome whose
+// result.converged is false (the best iterate, with the reason in its message); ff::Error is thrown
+// only for bad input (or "cancelled" after report() returned false).
 SolveOutcomePtr runSolve(const ff::ShellProblem& problem, int revision, const QString& result_dir,
                          const BackgroundJob::Report& report);
+
+// A computed solve as Solve keeps it: the result folder written into result_dir (created; the four
+// result files replaced all or nothing, as `formfind solve` writes them), read back, and its force
+// diagram. Throws ff::Error when a file cannot be written or read back.
+SolveOutcomePtr writeSolveOutcome(ff::SelfSupportingResult result, int revision, const QString& result_dir);
+
+// A computed solve shown without writing anything (a live re-solve, live_solver.h): the result as
+// its folder would read back (resultFolderOf), its force diagram; result_dir empty.
+SolveOutcomePtr unwrittenSolveOutcome(ff::SelfSupportingResult result, int revision);
 
 struct PackingOutcome {
   std::shared_ptr<const PackingDisplay> display;

@@ -33,6 +33,8 @@
 #include "gui/edit_commands.h"
 #include "gui/export_dialog.h"
 #include "gui/fit_runner.h"
+#include "gui/live_solver.h"
+#include "gui/live_update.h"
 #include "gui/parameters_panel.h"
 #include "gui/plan_editor.h"
 #include "gui/plan_view.h"
@@ -98,6 +100,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   addDockWidget(Qt::RightDockWidgetArea, right);
 
   status_label_ = new QLabel(this);
+  status_label_->setObjectName("status_label");
   statusBar()->addWidget(status_label_, 1);
   blocks_ = new BlocksController(
       this, shell_, [this](const QString& title, const QString& message) { showError(title, message); },
@@ -119,6 +122,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     else if (run == "fit") fit();
   });
   connect(params_, &ParametersPanel::cornersOnlyRequested, this, &MainWindow::cornersOnly);
+  live_ = new LiveUpdate(doc_, editor_,
+                         {[this] { return liveAllowed(); }, [this] { return outcome_; },
+                          [this] { return newResultDir("solve"); }},
+                         this);
+  connect(params_, &ParametersPanel::liveEdit, live_, &LiveUpdate::edit);
+  connect(params_, &ParametersPanel::liveRelease, live_, &LiveUpdate::release);
+  connect(plan_, &PlanView::liveEdit, live_, &LiveUpdate::edit);
+  connect(plan_, &PlanView::liveRelease, live_, &LiveUpdate::release);
+  connect(live_, &LiveUpdate::message, status_label_, &QLabel::setText);
+  connect(live_->solver(), &LiveSolver::finished, this, &MainWindow::liveFinished);
 
   connect(params_, &ParametersPanel::solveRequested, this, &MainWindow::solve);
   connect(params_, &ParametersPanel::cancelRequested, this, &MainWindow::cancelJob);
@@ -294,6 +307,15 @@ void MainWindow::buildSolveMenu() {
   fit_action_->setShortcut(Qt::Key_F6);
   fit_action_->setObjectName("fit_action");
   fit_action_->setToolTip(tr("The self-supporting shell nearest to the project's target (formfind fit)"));
+  live_action_ = solve->addAction(tr("&Live update while dragging"));
+  live_action_->setObjectName("live_action");
+  live_action_->setCheckable(true);
+  live_action_->setChecked(true);
+  live_action_->setToolTip(tr("Once solved, the shell follows H, the rise, the load brush and support clicks "
+                              "as they change; the result files are written when the control is released"));
+  connect(live_action_, &QAction::toggled, this, [this](bool on) {
+    if (!on) live_->stop();
+  });
   cancel_action_ = solve->addAction(tr("&Cancel"), this, &MainWindow::cancelJob);
   cancel_action_->setShortcut(Qt::Key_Escape);
   cancel_action_->setEnabled(false);
@@ -467,8 +489,8 @@ void MainWindow::solve() {
     emit solveFinished(false, QString::fromUtf8(e.what()));
     return;
   }
-  if (!temp_dir_) temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
-  const QString dir = QDir(temp_dir_->path()).filePath(QString("solve-%1").arg(++solve_count_));
+  live_->stop();
+  const QString dir = newResultDir("solve");
   const int revision = doc_->revision();
   auto shared = std::make_shared<ff::ShellProblem>(std::move(problem));
   job_->start("solve", [shared, revision, dir](const BackgroundJob::Report& report) -> std::any {
@@ -476,6 +498,11 @@ void MainWindow::solve() {
   });
   setBusy(true);
   status_label_->setText(tr("Solving (%1)...").arg(ff::toString(doc_->method())));
+}
+
+QString MainWindow::newResultDir(const QString& kind) {
+  if (!temp_dir_) temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
+  return QDir(temp_dir_->path()).filePath(QString("%1-%2").arg(kind).arg(++solve_count_));
 }
 
 bool MainWindow::deferWhilePlanRebuilds(const QString& what) {
@@ -506,8 +533,8 @@ void MainWindow::fit() {
     emit fitFinished(false, QString::fromUtf8(e.what()));
     return;
   }
-  if (!temp_dir_) temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
-  const QString dir = QDir(temp_dir_->path()).filePath(QString("fit-%1").arg(++solve_count_));
+  live_->stop();
+  const QString dir = newResultDir("fit");
   const int revision = doc_->revision();
   auto shared = std::make_shared<const std::pair<ff::Project, ff::ShellProblem>>(doc_->project(), std::move(problem));
   job_->start("fit", [shared, revision, dir](const BackgroundJob::Report& report) -> std::any {
@@ -554,7 +581,7 @@ void MainWindow::loadTargetDialog() {
 }
 
 void MainWindow::runPacking() {
-  if (!outcome_ || job_->isRunning()) return;
+  if (!outcome_ || !outcome_->written() || job_->isRunning()) return;
   ff::PackingOptions options;
   try {
     options = ff::parsePackingSection(doc_->project().packing).options;
@@ -576,7 +603,7 @@ void MainWindow::setBusy(bool busy) {
   solve_action_->setEnabled(!busy);
   fit_action_->setEnabled(!busy);
   cancel_action_->setEnabled(busy);
-  pack_action_->setEnabled(!busy && outcome_ != nullptr);
+  pack_action_->setEnabled(!busy && outcome_ && outcome_->written());
 }
 
 void MainWindow::cancelJob() {
@@ -611,7 +638,11 @@ void MainWindow::jobSucceeded() {
 }
 
 void MainWindow::resultSucceeded(bool fitted) {
-  auto outcome = std::any_cast<SolveOutcomePtr>(job_->result());
+  const QString msg = showResult(std::any_cast<SolveOutcomePtr>(job_->result()), fitted, job_->seconds());
+  finishedSignal(job_->name(), true, msg);
+}
+
+QString MainWindow::showResult(SolveOutcomePtr outcome, bool fitted, double seconds) {
   setOutcome(outcome);
   const nlohmann::json& report = outcome->result.report;
   const bool converged = outcome->result.converged;
@@ -622,7 +653,7 @@ void MainWindow::resultSucceeded(bool fitted) {
     const nlohmann::json deviation = report.contains("fit") ? report["fit"].value("deviation", nlohmann::json()) : nullptr;
     params_->setStatusText(tr("%1 in %2 s: deviation max %3, RMS %4 %5, equilibrium residual %6")
                                .arg(converged ? tr("Fitted") : tr("Fitted, not converged"))
-                               .arg(job_->seconds(), 0, 'f', 2)
+                               .arg(seconds, 0, 'f', 2)
                                .arg(formatNumber(deviation.is_object() ? deviation.value("max", 0.0) : 0.0))
                                .arg(formatNumber(deviation.is_object() ? deviation.value("rms", 0.0) : 0.0))
                                .arg(doc_->lengthUnit())
@@ -630,13 +661,51 @@ void MainWindow::resultSucceeded(bool fitted) {
   } else {
     params_->setStatusText(tr("%1 in %2 s: %3 iterations, equilibrium residual %4")
                                .arg(converged ? tr("Solved") : tr("Not converged"))
-                               .arg(job_->seconds(), 0, 'f', 2)
+                               .arg(seconds, 0, 'f', 2)
                                .arg(report.value("iterations", 0))
                                .arg(residual));
   }
   const QString done = fitted ? tr("Fitted") : tr("Solved");
   status_label_->setText(converged ? tr("%1: %2").arg(done, msg) : tr("%1, not converged: %2").arg(done, msg));
-  finishedSignal(job_->name(), true, msg);
+  return msg;
+}
+
+bool MainWindow::liveAllowed() const {
+  return live_action_->isChecked() && outcome_ && doc_->hasPlan() && !job_->isRunning();
+}
+
+bool MainWindow::newerThanShown(const SolveOutcome& outcome) const {
+  if (!outcome_) return true;
+  const int shown = outcome_->document_revision;
+  return outcome.document_revision > shown || (outcome.document_revision == shown && !outcome_->written());
+}
+
+void MainWindow::liveFinished(bool final, bool ok) {
+  const LiveSolver* solver = live_->solver();
+  if (!ok) {
+    status_label_->setText(tr("Live update failed, the last good shell is shown: %1").arg(solver->lastError()));
+    if (final) emit liveSolveFinished(false, solver->lastError());
+    return;
+  }
+  const SolveOutcomePtr outcome = solver->lastOutcome();
+  const bool show = !job_->isRunning() && newerThanShown(*outcome);  // a Solve or a later edit wins
+  if (final) {
+    const QString msg = show ? showResult(outcome, false, solver->lastMilliseconds() / 1000)
+                             : QString::fromStdString(outcome->solved.message);
+    emit liveSolveFinished(true, msg);
+    return;
+  }
+  if (!show) return;
+  if (!outcome->result.converged) {
+    status_label_->setText(tr("Live update not converged, the last good shell is shown: %1")
+                               .arg(QString::fromStdString(outcome->solved.message)));
+    return;
+  }
+  setOutcome(outcome);
+  params_->setStatusText(tr("Live update (written on release): %1 iterations, equilibrium residual %2")
+                             .arg(outcome->solved.iterations)
+                             .arg(formatNumber(outcome->solved.equilibrium_residual)));
+  status_label_->setText(live_->rateText());
 }
 
 void MainWindow::jobFailed(const QString& message) {
@@ -667,7 +736,7 @@ void MainWindow::setOutcome(SolveOutcomePtr outcome) {
   const QString stem = doc_->filePath().isEmpty() ? QString("shell") : QFileInfo(doc_->filePath()).completeBaseName();
   blocks_->setResult(outcome_ ? outcome_->result_dir : QString(), QString::fromStdString(doc_->project().units),
                      QDir(base).filePath(stem + "-blocks"));
-  pack_action_->setEnabled(outcome_ != nullptr && !job_->isRunning());
+  pack_action_->setEnabled(outcome_ && outcome_->written() && !job_->isRunning());
   const bool fitted = outcome_ && outcome_->fit.present();
   deviation_colour_action_->setEnabled(fitted);
   if (!fitted && deviation_colour_action_->isChecked()) height_colour_action_->trigger();
@@ -684,11 +753,16 @@ void MainWindow::refreshResultsPanel() {
   if (!packing_report_.is_null()) results_->setPackingReport(packing_report_, doc_->lengthUnit());
 }
 
+bool MainWindow::requireWrittenResult(const QString& title, const QString& what) {
+  if (outcome_ && outcome_->written()) return true;
+  showError(title, outcome_ ? tr("The shell shown is a live update: its files are written once the control is "
+                                 "released (or Solve).")
+                            : what);
+  return false;
+}
+
 void MainWindow::saveResultFolderDialog() {
-  if (!outcome_) {
-    showError(tr("No result"), tr("Solve first: there is no result folder to save."));
-    return;
-  }
+  if (!requireWrittenResult(tr("No result"), tr("Solve first: there is no result folder to save."))) return;
   const QString dir = QFileDialog::getExistingDirectory(this, tr("Copy the result folder into"));
   if (dir.isEmpty()) return;
   const QDir src(outcome_->result_dir);
@@ -704,10 +778,7 @@ void MainWindow::saveResultFolderDialog() {
 }
 
 void MainWindow::exportDialog(const QString& format) {
-  if (!outcome_) {
-    showError(tr("Nothing to export"), tr("Solve first: export writes the current result."));
-    return;
-  }
+  if (!requireWrittenResult(tr("Nothing to export"), tr("Solve first: export writes the current result."))) return;
   QString base = doc_->filePath().isEmpty() ? QString::fromStdString(doc_->project().base_dir)
                                             : QFileInfo(doc_->filePath()).absolutePath();
   const QString stem = doc_->filePath().isEmpty() ? QString("shell") : QFileInfo(doc_->filePath()).completeBaseName();
@@ -718,10 +789,7 @@ void MainWindow::exportDialog(const QString& format) {
 }
 
 bool MainWindow::exportTo(const QString& format, const QString& file, double thickness, bool spheres, bool members) {
-  if (!outcome_) {
-    showError(tr("Nothing to export"), tr("Solve first: export writes the current result."));
-    return false;
-  }
+  if (!requireWrittenResult(tr("Nothing to export"), tr("Solve first: export writes the current result."))) return false;
   try {
     ff::ExportOptions options;
     options.format = ff::parseExportFormat(format.toStdString());

@@ -4,6 +4,14 @@
 // parameters panel on the left and the results panel on the right, the status bar.
 // Solve and Fit pressed while a plan edit is being rebuilt (plan_editor.h) run once the new plan
 // is committed, and not at all when the edit is refused (solveFinished / fitFinished false).
+// Live update (Solve > Live update, on by default; live_update.h): once a result is shown, moving
+// H, the rise, the load brush or clicking a support re-solves on the solve thread (live_solver.h)
+// and the views and the results panel follow each finished solve, nothing written; the last good
+// shell stays until the next is ready, and a live solve that fails or does not converge leaves it
+// with the reason in the status bar, which otherwise shows the rate. On release one final solve
+// writes the result folder as Solve does (liveSolveFinished). Export, packing and blocks need a
+// written result: during a drag they wait for the final solve. A Solve or fit drops the waiting
+// live request, and live results older than the shown result are not shown.
 //
 // Script mode (command line --run/--screenshot/--quit): errors go to stderr and the exit code
 // instead of message boxes, and nothing asks a question.
@@ -26,6 +34,7 @@ namespace ffgui {
 
 class BackgroundJob;
 class BlocksController;
+class LiveUpdate;
 class ParametersPanel;
 class PlanEditor;
 class PlanView;
@@ -48,12 +57,14 @@ class MainWindow : public QMainWindow {
   BackgroundJob* job() const { return job_; }
   BlocksController* blocks() const { return blocks_; }
   PlanEditor* planEditor() const { return editor_; }
+  LiveUpdate* liveUpdate() const { return live_; }
   SolveOutcomePtr outcome() const { return outcome_; }
   // The export action of a format name ("step", "iges", "dxf", "obj", "ply", "stl", "csv").
   QAction* exportAction(const QString& format) const;
   QAction* solveAction() const { return solve_action_; }
   QAction* packAction() const { return pack_action_; }
   QAction* fitAction() const { return fit_action_; }
+  QAction* liveAction() const { return live_action_; }
 
   void setScriptMode(bool on) { script_mode_ = on; }
   // "both" (default), "plan" or "shell": which views the central area shows.
@@ -83,6 +94,8 @@ class MainWindow : public QMainWindow {
   void solveFinished(bool ok, const QString& message);
   void fitFinished(bool ok, const QString& message);
   void packingFinished(bool ok, const QString& message);
+  // The final (written) solve of a live update ended; ok false when it threw.
+  void liveSolveFinished(bool ok, const QString& message);
 
  protected:
   void closeEvent(QCloseEvent*) override;
@@ -115,6 +128,14 @@ class MainWindow : public QMainWindow {
   void finishedSignal(const QString& job, bool ok, const QString& message);
   void jobSucceeded();
   void resultSucceeded(bool fitted);
+  // Shows a written solve's or fit's outcome with its status lines; returns the report's message.
+  QString showResult(SolveOutcomePtr outcome, bool fitted, double seconds);
+  void liveFinished(bool final, bool ok);
+  bool liveAllowed() const;
+  bool newerThanShown(const SolveOutcome& outcome) const;
+  // True with a written result; else shows "Solve first" under `title` and returns false.
+  bool requireWrittenResult(const QString& title, const QString& what);
+  QString newResultDir(const QString& kind);
   void jobFailed(const QString& message);
   void jobCancelled();
   void jobProgress(const QString& stage, int iteration, double error);
@@ -131,6 +152,7 @@ class MainWindow : public QMainWindow {
   BackgroundJob* job_;
   BlocksController* blocks_;
   PlanEditor* editor_;
+  LiveUpdate* live_;
   QLabel* status_label_;
   QMenu* recent_menu_ = nullptr;
   QMenu* export_menu_ = nullptr;
@@ -141,6 +163,7 @@ class MainWindow : public QMainWindow {
   QAction* corners_action_ = nullptr;
   QAction* pack_action_ = nullptr;
   QAction* fit_action_ = nullptr;
+  QAction* live_action_ = nullptr;
   QAction* height_colour_action_ = nullptr;
   QAction* deviation_colour_action_ = nullptr;
   QString after_plan_;  // "solve" or "fit" waiting for the plan editor, or empty

@@ -11,6 +11,8 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRadioButton>
+#include <QSignalBlocker>
+#include <QSlider>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
@@ -66,6 +68,13 @@ QGroupBox* ParametersPanel::buildShellGroup() {
   hrow->addWidget(h_custom_);
   hrow->addWidget(h_factor_, 1);
   form->addRow(tr("H"), hrow);
+  h_slider_ = new QSlider(Qt::Horizontal, shell);
+  h_slider_->setObjectName("h_slider");
+  h_slider_->setRange(qRound(h_factor_->minimum() * 1000), qRound(h_factor_->maximum() * 1000));
+  h_slider_->setPageStep(10);
+  h_slider_->setValue(1000);
+  h_slider_->setToolTip(tr("Drag to change H × auto in steps of 0.001: the shell follows while you drag."));
+  form->addRow(QString(), h_slider_);
   h_auto_label_ = new QLabel(shell);
   h_value_label_ = new QLabel(shell);
   h_value_label_->setObjectName("h_value");
@@ -114,10 +123,12 @@ void ParametersPanel::connectShellGroup() {
   connect(h_auto_, &QRadioButton::toggled, this, [this](bool on) {
     if (updating_ || !on) return;
     undo_->push(SetParameterCommand::setH(doc_, std::nullopt));
+    emit liveRelease();
   });
   connect(h_custom_, &QRadioButton::toggled, this, [this](bool on) {
     if (updating_ || !on) return;
     pushH();
+    emit liveRelease();
   });
   connect(h_factor_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
     if (updating_) return;
@@ -127,9 +138,19 @@ void ParametersPanel::connectShellGroup() {
       updating_ = false;
     }
     pushH();
+    const QSignalBlocker block(h_slider_);
+    h_slider_->setValue(qRound(h_factor_->value() * 1000));
+    emit liveEdit(h_slider_->isSliderDown());
   });
+  connect(h_factor_, &QDoubleSpinBox::editingFinished, this, &ParametersPanel::liveRelease);
+  connect(h_slider_, &QSlider::valueChanged, this, [this](int value) {
+    if (!updating_) h_factor_->setValue(value / 1000.0);  // pushes H, as typing it does
+  });
+  connect(h_slider_, &QSlider::sliderReleased, this, &ParametersPanel::liveRelease);
   connect(rise_on_, &QCheckBox::toggled, this, [this] {
-    if (!updating_) pushRise();
+    if (updating_) return;
+    pushRise();
+    emit liveRelease();
   });
   connect(rise_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
     if (updating_) return;
@@ -139,7 +160,9 @@ void ParametersPanel::connectShellGroup() {
       updating_ = false;
     }
     pushRise();
+    emit liveEdit(false);
   });
+  connect(rise_, &QDoubleSpinBox::editingFinished, this, &ParametersPanel::liveRelease);
   connect(sag_on_, &QCheckBox::toggled, this, [this] {
     if (!updating_) pushSag();
   });
@@ -260,6 +283,7 @@ void ParametersPanel::refresh() {
   h_custom_->setChecked(H.has_value());
   if (H && a > 0) h_factor_->setValue(*H / a);
   else if (!H) h_factor_->setValue(1.0);
+  h_slider_->setValue(qRound(h_factor_->value() * 1000));
   const double used = H ? *H : a;
   h_value_label_->setText(have ? tr("%1 1/%2%3").arg(formatNumber(used, 5), unit,
                                                      H && a > 0 ? tr("  (%1 × auto)").arg(*H / a, 0, 'f', 4) : tr("  (auto)"))

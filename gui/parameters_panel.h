@@ -3,6 +3,10 @@
 // rise, method, the free edges' sag, all with units), the edit tools (and "Corners only") of the plan view with their settings, and the
 // Solve / Cancel buttons with the progress bar. Parameter edits become undoable commands; the
 // panel follows the document (undo, open) through its signals.
+// Live update (live_update.h): the H slider (the spin box's range in steps of 0.001), the H spin box
+// and the rise emit liveEdit(held) after each edit they push (held while the slider is down) and
+// liveRelease() when the slider is released or their editing is finished; the auto/custom H and
+// the rise's check box, single steps, emit liveRelease() alone.
 #include <QWidget>
 
 class QButtonGroup;
@@ -14,6 +18,7 @@ class QLabel;
 class QProgressBar;
 class QPushButton;
 class QRadioButton;
+class QSlider;
 class QUndoStack;
 
 namespace ffgui {
@@ -31,6 +36,8 @@ class ParametersPanel : public QWidget {
   QPushButton* cancelButton() const { return cancel_; }
   QProgressBar* progressBar() const { return progress_; }
   QDoubleSpinBox* hFactorBox() const { return h_factor_; }
+  QSlider* hSlider() const { return h_slider_; }
+  QDoubleSpinBox* riseBox() const { return rise_; }
 
  public slots:
   void refresh();  // reads every value from the document
@@ -42,6 +49,8 @@ class ParametersPanel : public QWidget {
   void solveRequested();
   void cancelRequested();
   void cornersOnlyRequested();
+  void liveEdit(bool held);
+  void liveRelease();
 
  private:
   // The three groups of the panel (they set the member widgets below).
@@ -61,6 +70,7 @@ class ParametersPanel : public QWidget {
   QRadioButton* h_auto_;
   QRadioButton* h_custom_;
   QDoubleSpinBox* h_factor_;
+  QSlider* h_slider_;
   QLabel* h_auto_label_;
   QLabel* h_value_label_;
   QCheckBox* rise_on_;

@@ -395,10 +395,16 @@ void PlanView::mousePressEvent(QMouseEvent* e) {
   const bool shift = e->modifiers() & Qt::ShiftModifier;
   if (tool_ == Tool::Supports) {
     const int v = vertexAt(e->position());
-    if (v >= 0 && editor_) editor_->toggleSupport(v);  // a refusal is the editor's signal
+    if (v >= 0 && editor_) {
+      editor_->toggleSupport(v);  // a refusal is the editor's signal
+      emit liveRelease();
+    }
   } else if (tool_ == Tool::PointLoad) {
     const int v = vertexAt(e->position());
-    if (v >= 0) clickPointLoad(v, shift);
+    if (v >= 0) {
+      clickPointLoad(v, shift);
+      emit liveRelease();
+    }
   } else if (tool_ == Tool::Brush) {
     stroking_ = true;
     stroke_was_painted_ = doc_->loadsPainted();
@@ -498,6 +504,7 @@ void PlanView::paintDab(const QPointF& screen, bool subtract) {
   if (vs.empty()) return;
   doc_->setLoadsPainted(true);
   doc_->setDistributedLoads(vs, values);
+  emit liveEdit(true);
 }
 
 void PlanView::finishStroke() {
@@ -511,6 +518,7 @@ void PlanView::finishStroke() {
                                       stroke_was_painted_));
   stroke_vertices_.clear();
   stroke_before_.clear();
+  emit liveRelease();  // once the stroke is an undo step
 }
 
 void PlanView::clickPointLoad(int v, bool remove) {

@@ -14,6 +14,8 @@
 //              vertex's point loads.
 // Every edit is pushed on the QUndoStack given to setUndoStack(); support clicks go through the
 // PlanEditor given to setPlanEditor() (a support can re-arch the plan: plan_editor.h).
+// Live update (live_update.h): each brush dab emits liveEdit(true) (held: the stroke's end
+// follows), the end of a stroke, a support click and a point-load click emit liveRelease().
 #include <QImage>
 #include <QWidget>
 
@@ -64,6 +66,8 @@ class PlanView : public QWidget {
 
  signals:
   void statusMessage(const QString& text);
+  void liveEdit(bool held);
+  void liveRelease();
 
  protected:
   void paintEvent(QPaintEvent*) override;

@@ -703,6 +703,29 @@ class GuiTest : public QObject {
     expectResultMatchesColdCli(w, FF_SOURCE_DIR "/projects/dome");
   }
 
+  // Stepping the rise (a spin box: no release signal) re-solves live and, kSettleMs after the last
+  // step, once written: warm (a rise-only change keeps the weights), the shell at the new rise.
+  void liveRiseSettles() {
+    const QString project = FF_SOURCE_DIR "/projects/cross_vault/project.json";
+    MainWindow w;
+    QVERIFY(showAndOpen(w, project));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    LiveSolver* live = w.liveUpdate()->solver();
+    QDoubleSpinBox* rise = w.parametersPanel()->riseBox();
+    QSignalSpy final(&w, &MainWindow::liveSolveFinished);
+    for (double r : {3.1, 3.2, 3.3}) rise->setValue(r);
+    QVERIFY(final.wait(300000));
+    QVERIFY2(final.at(0).at(0).toBool(), qPrintable(final.at(0).at(1).toString()));
+    QCOMPARE(final.count(), 1);
+    QVERIFY(live->lastWasFinal() && live->lastWasWarm());
+    QCOMPARE(*w.document()->rise(), 3.3);
+    QVERIFY(w.outcome()->written());
+    QVERIFY(std::abs(w.outcome()->result.report["max_height"].get<double>() - 3.3) < 1e-9);
+    QTest::qWait(2 * LiveUpdate::kSettleMs);
+    QCOMPARE(final.count(), 1);  // one final for the three steps
+  }
+
   // A connectivity change (the sag of projects/cross_vault re-meshes the outline) resets the live
   // session: the first solve of the drag after it is cold with its own factors, the next warm, and
   // the final result equals a cold `formfind solve` of the new plan.

@@ -22,7 +22,7 @@ if(TARGET ffgui AND Qt6Test_FOUND)
             cancelAndResponsiveness newProjectsAndRecent exportEveryFormat packingMatchesCli blocksViewAndExport
             cornersOnlyAndSagMatchCli toggleFreeEdgeSupportAndSag forceDiagramClosesFreeEdges
             sagRebuildOffGuiThread loadTargetAndUndo fitDomeMatchesCli liveDragH liveBrushStroke liveRiseSettles
-            liveAfterPlanChangeStartsCold)
+            liveFailureKeepsLastShell liveAfterPlanChangeStartsCold)
     add_test(NAME gui.${t} COMMAND ${_display} $<TARGET_FILE:gui_tests> ${t})
     set_tests_properties(gui.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
   endforeach()

@@ -726,6 +726,36 @@ class GuiTest : public QObject {
     QCOMPARE(final.count(), 1);  // one final for the three steps
   }
 
+  // A live solve that fails (H below its feasible bound on the dome: ff::Error) keeps the last good
+  // shell and shows the library's line in the status bar; its final solve fails too, writing nothing.
+  void liveFailureKeepsLastShell() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w));
+    QString message;
+    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    const SolveOutcomePtr good = w.outcome();
+    const QDir results = QFileInfo(w.resultFolder()).dir();
+    const int folders = static_cast<int>(results.entryList(QDir::Dirs | QDir::NoDotAndDotDot).size());
+    LiveSolver* live = w.liveUpdate()->solver();
+    QSignalSpy solved(live, &LiveSolver::finished);
+    QSlider* slider = w.parametersPanel()->hSlider();
+    slider->setSliderDown(true);
+    slider->setValue(950);  // H = 0.95 auto: the free cells would need more than the plan's area
+    QVERIFY(solved.wait(120000));
+    QVERIFY(!solved.at(0).at(1).toBool());
+    QVERIFY2(live->lastError().contains("infeasible"), qPrintable(live->lastError()));
+    QVERIFY(w.outcome() == good);
+    QVERIFY(w.shellView()->outcome() == good);
+    const QString status = w.findChild<QLabel*>("status_label")->text();
+    QVERIFY2(status.contains(live->lastError()), qPrintable(status));
+    QSignalSpy final(&w, &MainWindow::liveSolveFinished);
+    slider->setSliderDown(false);
+    QVERIFY(final.wait(120000));
+    QVERIFY(!final.at(0).at(0).toBool());
+    QVERIFY(w.outcome() == good);
+    QCOMPARE(static_cast<int>(results.entryList(QDir::Dirs | QDir::NoDotAndDotDot).size()), folders);
+  }
+
   // A connectivity change (the sag of projects/cross_vault re-meshes the outline) resets the live
   // session: the first solve of the drag after it is cold with its own factors, the next warm, and
   // the final result equals a cold `formfind solve` of the new plan.

@@ -94,7 +94,8 @@ class MainWindow : public QMainWindow {
   void solveFinished(bool ok, const QString& message);
   void fitFinished(bool ok, const QString& message);
   void packingFinished(bool ok, const QString& message);
-  // The final (written) solve of a live update ended; ok false when it threw.
+  // The final (written) solve of a live update ended (ok false when it threw: the message); not
+  // emitted for a final dropped by a new document or plan (LiveSolver::resetSession).
   void liveSolveFinished(bool ok, const QString& message);
 
  protected:

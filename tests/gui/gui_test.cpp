@@ -83,6 +83,15 @@ bool solveAndWait(MainWindow& w, QString* message = nullptr, int timeout_ms = 30
   return spy.at(0).at(0).toBool();
 }
 
+// showAndOpen, then solveAndWait; *message says which step failed or the solve's message.
+bool showOpenAndSolve(MainWindow& w, const QString& project, QString* message) {
+  if (!showAndOpen(w, project)) {
+    *message = "could not open " + project;
+    return false;
+  }
+  return solveAndWait(w, message);
+}
+
 QString labelText(MainWindow& w, const QString& key) {
   auto* label = w.resultsPanel()->findChild<QLabel*>("result_" + key);
   return label ? label->text() : QString("<no label result_%1>").arg(key);
@@ -612,9 +621,8 @@ class GuiTest : public QObject {
   void liveDragH() {
     const QString project = qEnvironmentVariable("FF_LIVE_PROJECT", kDome);
     MainWindow w;
-    QVERIFY(showAndOpen(w, project));
     QString message;
-    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY2(showOpenAndSolve(w, project, &message), qPrintable(message));
     const QDir results = QFileInfo(w.resultFolder()).dir();
     const int folders = static_cast<int>(results.entryList(QDir::Dirs | QDir::NoDotAndDotDot).size());
     LiveSolver* live = w.liveUpdate()->solver();
@@ -713,9 +721,8 @@ class GuiTest : public QObject {
   void liveRiseSettles() {
     const QString project = FF_SOURCE_DIR "/projects/cross_vault/project.json";
     MainWindow w;
-    QVERIFY(showAndOpen(w, project));
     QString message;
-    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY2(showOpenAndSolve(w, project, &message), qPrintable(message));
     LiveSolver* live = w.liveUpdate()->solver();
     QDoubleSpinBox* rise = w.parametersPanel()->riseBox();
     QSignalSpy final(&w, &MainWindow::liveSolveFinished);
@@ -767,9 +774,8 @@ class GuiTest : public QObject {
   void liveAfterPlanChangeStartsCold() {
     const QString project = FF_SOURCE_DIR "/projects/cross_vault/project.json";
     MainWindow w;
-    QVERIFY(showAndOpen(w, project));
     QString message;
-    QVERIFY2(solveAndWait(w, &message), qPrintable(message));
+    QVERIFY2(showOpenAndSolve(w, project, &message), qPrintable(message));
     LiveSolver* live = w.liveUpdate()->solver();
     dragH(w, 3, 3, 30);
     QTRY_VERIFY_WITH_TIMEOUT(!live->isBusy(), 120000);

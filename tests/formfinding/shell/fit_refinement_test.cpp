@@ -17,17 +17,11 @@
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/supports.h"
 #include "support/disk_dome.h"
+#include "support/target_heights.h"
 
 namespace {
 
-Eigen::VectorXd paraboloid(const ff::TriMesh& plan, double radius, double rise) {
-  Eigen::VectorXd z(plan.n_vertices());
-  for (auto v : plan.vertices()) {
-    const auto& p = plan.point(v);
-    z[v.idx()] = rise * std::max(0.0, 1 - (p[0] * p[0] + p[1] * p[1]) / (radius * radius));
-  }
-  return z;
-}
+using fftest::paraboloid;
 
 // Smooth weights with every dual length positive (small, around w = 0 on a Delaunay plan).
 Eigen::VectorXd smallWeights(int n) {

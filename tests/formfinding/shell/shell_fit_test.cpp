@@ -15,30 +15,16 @@
 #include "formfinding/shell/shell_fit.h"
 #include "formfinding/shell/supports.h"
 #include "support/disk_dome.h"
+#include "support/target_heights.h"
 #include "support/test_files.h"
 
 namespace {
 
+using fftest::hemisphere;
+using fftest::paraboloid;
+
 using ff::FitProblem;
 using ff::FitResult;
-
-Eigen::VectorXd hemisphere(const ff::TriMesh& plan, double radius) {
-  Eigen::VectorXd z(plan.n_vertices());
-  for (auto v : plan.vertices()) {
-    const auto& p = plan.point(v);
-    z[v.idx()] = std::sqrt(std::max(0.0, radius * radius - p[0] * p[0] - p[1] * p[1]));
-  }
-  return z;
-}
-
-Eigen::VectorXd paraboloid(const ff::TriMesh& plan, double radius, double rise) {
-  Eigen::VectorXd z(plan.n_vertices());
-  for (auto v : plan.vertices()) {
-    const auto& p = plan.point(v);
-    z[v.idx()] = rise * std::max(0.0, 1 - (p[0] * p[0] + p[1] * p[1]) / (radius * radius));
-  }
-  return z;
-}
 
 double rmsDeviation(const ff::TriMesh& plan, const Eigen::VectorXd& z, const Eigen::VectorXd& target) {
   const Eigen::VectorXd a = ff::vertexAreaShares(plan);

@@ -271,12 +271,21 @@ PYBIND11_MODULE(formfinding, m) {
       "pack",
       [](const py::object& mesh, const py::object& options, const py::object& reference) {
         const ff::TriMesh M = meshFrom(mesh);
-        const ff::TriMesh R = reference.is_none() ? M : meshFrom(reference);
         const ff::PackingOptions o = packingOptions(options);
+        // A solve result packed on itself is packed as formfind pack --project packs it: its supports
+        // pinned or sliding, its free edges moving as a whole (reequilibrate.h, packSolvedShell).
+        const bool solved_shell = reference.is_none() && py::isinstance<py::dict>(mesh) && mesh.cast<py::dict>().contains("support");
+        ff::SelfSupportingResult shell;
+        if (solved_shell) {
+          shell.shell = M;
+          const auto flags = mesh.cast<py::dict>()["support"].cast<py::array_t<bool>>();
+          shell.support.assign(flags.data(), flags.data() + flags.size());
+        }
+        const ff::TriMesh R = reference.is_none() ? M : meshFrom(reference);
         ff::PackingResult r;
         {
           py::gil_scoped_release release;
-          r = ff::packMesh(M, R, o);
+          r = solved_shell ? ff::packSolvedShell(shell, o) : ff::packMesh(M, R, o);
         }
         py::dict d;
         d["positions"] = ff::vertexMatrix(r.mesh);
@@ -290,7 +299,8 @@ PYBIND11_MODULE(formfinding, m) {
       },
       py::arg("mesh"), py::arg("options") = py::none(), py::arg("reference") = py::none(),
       "Sphere packing (§6.3) of a mesh (solve result dict or (V, F)) on a reference surface (default: the mesh "
-      "itself). options (the names of a project file's \"packing\" section): method, weighting, solver, weight_update, "
+      "itself; a solve result on itself is packed as formfind pack --project packs it: supports kept, free edges "
+      "moving as a whole). options (the names of a project file's \"packing\" section): method, weighting, solver, weight_update, "
       "iterations, inner_iterations, tolerance, max_seconds, sliver_angle_deg, boundary, pins. report: the packing "
       "report of formfind pack, plus cancelled.");
 

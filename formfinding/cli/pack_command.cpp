@@ -62,6 +62,8 @@ int packSolvedProject(const PackArgs& a, const ff::SelfSupportingResult& initial
   std::printf("pack: %s, tangency_max %.3e, hausdorff %.3e, min angle %.2f deg, %d folded, %d outer, %.2f s -> %s\n",
               r.converged ? "packed" : "NOT packed", r.tangency_max, r.hausdorff, r.min_angle_deg, r.folded_faces,
               r.iterations, r.seconds, a.out.c_str());
+  if (r.free_edges > 0)
+    std::printf("pack: %d free edge(s) moved as a whole, by up to %.4g in plan\n", r.free_edges, r.free_edge_offset);
   return packVerdict(r.converged, r.message);
 }
 

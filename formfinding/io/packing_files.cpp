@@ -15,7 +15,7 @@ nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {
     history.push_back({{"outer", it.outer}, {"evaluations", it.evaluations}, {"energy", it.energy},
                        {"tangency_max", it.tangency_max}, {"seconds", it.seconds}});
   const bool degoes = o.method == PackingMethod::DeGoes;
-  return {{"method", toString(o.method)},
+  nlohmann::json report = {{"method", toString(o.method)},
           {"weighting", degoes ? toString(o.weighting) : "none"},
           {"weight_update", degoes ? toString(o.weight_update) : "none"},
           {"solver", toString(o.inner_solver)},
@@ -35,6 +35,12 @@ nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {
           {"converged", r.converged},
           {"message", r.message},
           {"history", history}};
+  if (r.free_edges > 0) {  // the free edges move as a whole (free_edge_shape.h)
+    report["free_edges"] = r.free_edges;
+    report["free_edge_shape"] = r.free_edge_shape;
+    report["free_edge_offset"] = r.free_edge_offset;
+  }
+  return report;
 }
 
 nlohmann::json reequilibrateReport(const ReequilibrateResult& r, const ReequilibrateOptions& o) {

@@ -73,15 +73,29 @@ PackingUnknowns packingUnknowns(const SurfaceRetraction& retraction, const MeshT
 }
 
 PackingResiduals::PackingResiduals(const MeshTopology& topology, const IncircleEnergy* energy,
-                                   const PackingUnknowns& unknowns, double h, double scale)
-    : topo_(topology), energy_(energy), unknowns_(unknowns), h_(h), sq_(std::sqrt(scale)) {}
+                                   const PackingUnknowns& unknowns, double h, double scale, const FreeEdgeShape* shape)
+    : topo_(topology),
+      energy_(energy),
+      unknowns_(unknowns),
+      shape_(shape),
+      energy_blocks_(energy ? static_cast<int>(topology.faces.rows()) : static_cast<int>(topology.interior_quads.size())),
+      h_(h),
+      sq_(std::sqrt(scale)) {}
 
-int PackingResiduals::numBlocks() const {
-  return energy_ ? static_cast<int>(topo_.faces.rows()) : static_cast<int>(topo_.interior_quads.size());
-}
+int PackingResiduals::numBlocks() const { return energy_blocks_ + (shape_ ? shape_->numRows() : 0); }
 
 int PackingResiduals::blockUnknowns(int e, int* idx) const {
   int nl = 0;
+  if (e >= energy_blocks_) {
+    int vs[2];
+    const int n = shape_->rowVertices(e - energy_blocks_, vs);
+    for (int i = 0; i < n; ++i) {
+      const int v = vs[i];
+      if (unknowns_.freedom[v] != VertexFreedom::Fixed) idx[nl++] = unknowns_.coordinate[v];
+      if (unknowns_.freedom[v] == VertexFreedom::Surface) idx[nl++] = unknowns_.coordinate[v] + 1;
+    }
+    return nl;
+  }
   const int corners = energy_ ? 3 : 4;
   for (int c = 0; c < corners; ++c) {
     const int v = energy_ ? topo_.faces(e, c) : topo_.interior_quads[e][c];
@@ -94,6 +108,10 @@ int PackingResiduals::blockUnknowns(int e, int* idx) const {
 
 bool PackingResiduals::block(int e, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& T1, const Eigen::MatrixX3d& T2,
                              const Eigen::VectorXd& w, ResidualBlock& out) const {
+  if (e >= energy_blocks_) {
+    shape_->row(e - energy_blocks_, X, T1, T2, unknowns_.freedom, unknowns_.coordinate, out);
+    return true;
+  }
   return energy_ ? incircleBlock(e, X, T1, T2, w, out) : schiftnerBlock(e, X, T1, T2, out);
 }
 

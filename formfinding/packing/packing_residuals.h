@@ -9,11 +9,14 @@
 // at x_v + h (z_a t1_v + z_b t2_v)), then (de Goes) the weights of all vertices but the first of
 // each connected component (their weight is 0, which fixes w's constant per component).
 // Blocks are scaled by sqrt(scale), so that sum |r|^2 is the normalised energy of PackingResult.
+// With a FreeEdgeShape (free_edge_shape.h), its rows follow as blocks numBlocks() - shape rows ...
+// numBlocks() - 1, unscaled (one row each).
 // A degenerate face (zero area) or a zero-length quad edge has no residual: false is returned.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
 
+#include "formfinding/packing/free_edge_shape.h"
 #include "formfinding/packing/incircle_energy.h"
 #include "formfinding/packing/normal_equations_assembly.h"
 #include "formfinding/packing/surface_retraction.h"
@@ -43,8 +46,9 @@ PackingUnknowns packingUnknowns(const SurfaceRetraction& retraction, const MeshT
 // `energy` null). h: the length unit of the tangential coordinates.
 class PackingResiduals {
  public:
+  // `shape` (may be null) must outlive this object.
   PackingResiduals(const MeshTopology& topology, const IncircleEnergy* energy, const PackingUnknowns& unknowns,
-                   double h, double scale);
+                   double h, double scale, const FreeEdgeShape* shape = nullptr);
   int numBlocks() const;
   // The unknowns of block e, in the order of its Jacobian columns (NormalEquationsAssembly).
   int blockUnknowns(int e, int* idx) const;
@@ -60,6 +64,8 @@ class PackingResiduals {
   const MeshTopology& topo_;
   const IncircleEnergy* energy_;
   const PackingUnknowns& unknowns_;
+  const FreeEdgeShape* shape_;
+  int energy_blocks_;
   double h_;
   double sq_;  // sqrt(scale)
 };

@@ -50,11 +50,20 @@ void PackingOptions::validate() const {
   if (!(max_reference_distance > 0)) throw Error("packing: max reference distance must be positive");
   if (center == TriangleCenter::Barycenter && method != PackingMethod::DeGoes)
     throw Error("packing: well-centring (barycentres) needs the degoes method");
+  if (!free_edges.empty() && inner_solver != InnerSolver::GaussNewton)
+    throw Error("packing: free edges are packed by the gauss-newton position step, not lbfgs; drop the lbfgs solver");
 }
 
 double minimumAngleDeg(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F) { return minimumAngleDegrees(X, F); }
 
 namespace {
+
+// Every vertex of the free edges (supports at their ends included: pins win over them).
+std::vector<int> freeEdgeVertices(const std::vector<FreeEdgeChain>& chains) {
+  std::vector<int> vertices;
+  for (const FreeEdgeChain& c : chains) vertices.insert(vertices.end(), c.vertices.begin(), c.vertices.end());
+  return vertices;
+}
 
 // A normalised energy (see PackingResult::energy) this small is zero to rounding.
 constexpr double kZeroEnergy = 1e-24;
@@ -102,6 +111,7 @@ class Packer {
  private:
   double elapsed() const { return watch_.seconds(); }
   void setUpGaussNewton();
+  void extendBeyondFreeBoundary();
   void beginRound();
   InnerRound lbfgsRound(int outer);
   InnerRound gaussNewtonRound(int outer);
@@ -119,7 +129,7 @@ class Packer {
   const MeshTopology topo_;
   const Eigen::MatrixX3i& F_;
   const int nv_, nf_;
-  const SurfaceProjector projector_;
+  SurfaceProjector projector_;  // extended beyond free boundary vertices in the constructor
   const SurfaceRetraction retraction_;
   const bool degoes_;
   ReferenceLinearization lin_;  // describes X_ when lin_valid_
@@ -139,6 +149,7 @@ class Packer {
   int stall_ = 0;
   bool gauss_newton_ = false;
   PackingUnknowns unknowns_;
+  std::optional<FreeEdgeShape> shape_;
   std::optional<PackingResiduals> residuals_;
   std::optional<NormalEquationsAssembly> assembly_;
   std::optional<LevenbergMarquardt> lm_;
@@ -156,7 +167,8 @@ Packer::Packer(const TriMesh& mesh, const TriMesh& reference, const PackingOptio
       nv_(static_cast<int>(X_.rows())),
       nf_(static_cast<int>(F_.rows())),
       projector_(reference),
-      retraction_(projector_, vertexFreedoms(topo_.boundary_vertex, options.boundary, options.fixed_vertices)),
+      retraction_(projector_, vertexFreedoms(topo_.boundary_vertex, options.boundary, options.fixed_vertices,
+                                             freeEdgeVertices(options.free_edges))),
       degoes_(options.method == PackingMethod::DeGoes),
       w_(Eigen::VectorXd::Zero(nv_)) {
   // The reference must cover the mesh. The closest points found here are also the initial
@@ -169,6 +181,8 @@ Packer::Packer(const TriMesh& mesh, const TriMesh& reference, const PackingOptio
   X_ = X_projected;
 
   h_ = measureTangency(X_, F_).mean_edge_length;
+  extendBeyondFreeBoundary();
+  if (!o_.free_edges.empty()) shape_.emplace(o_.free_edges, X_, F_, retraction_.freedoms(), h_);
   const Eigen::VectorXd areas0 = checkedFaceAreas(X_, F_);
   Eigen::VectorXd beta;
   if (o_.weighting == TriangleWeighting::Fixed) beta = areas0;
@@ -182,11 +196,22 @@ Packer::Packer(const TriMesh& mesh, const TriMesh& reference, const PackingOptio
   if (gauss_newton_) setUpGaussNewton();
 }
 
+// The skirt beyond the reference boundary near boundary vertices that move on the surface, so
+// that they can move outward in its tangent plane (sphere_packing.h).
+void Packer::extendBeyondFreeBoundary() {
+  constexpr double kReach = 1.5, kWidth = 2.0;  // in mean edge lengths
+  std::vector<Eigen::Vector3d> free_boundary;
+  for (int v = 0; v < nv_; ++v)
+    if (topo_.boundary_vertex[v] && retraction_.freedom(v) == VertexFreedom::Surface)
+      free_boundary.push_back(X_.row(v).transpose());
+  if (!free_boundary.empty() && projector_.hasBoundary()) projector_.extendNear(free_boundary, kReach * h_, kWidth * h_);
+}
+
 // Gauss-Newton unknowns (tangential coordinates, then the de Goes weights), residual blocks (a face
 // for de Goes, an interior quad for Schiftner) and the fixed pattern of J^T J.
 void Packer::setUpGaussNewton() {
   unknowns_ = packingUnknowns(retraction_, topo_, degoes_);
-  residuals_.emplace(topo_, degoes_ ? &*energy_ : nullptr, unknowns_, h_, scale_);
+  residuals_.emplace(topo_, degoes_ ? &*energy_ : nullptr, unknowns_, h_, scale_, shape_ ? &*shape_ : nullptr);
   const PackingResiduals& residuals = *residuals_;
   assembly_.emplace(unknowns_.size, residuals.numBlocks(),
                     [&residuals](int e, int* idx) { return residuals.blockUnknowns(e, idx); });
@@ -282,6 +307,11 @@ InnerRound Packer::gaussNewtonRound(int outer) {
     throw Error("the packing energy is not finite on the start mesh (degenerate triangles); re-mesh the input");
   LevenbergMarquardtOptions lo;
   lo.max_iterations = o_.max_inner_iterations;
+  // Free edges: the first round holds them where they are (anchor rows), later rounds let them move
+  // as far as the packing needs (free_edge_shape.h).
+  constexpr int kAnchoredIterations = 30;
+  if (shape_) shape_->setAnchorWeight(outer == 1 ? 1.0 : 0.0);
+  if (shape_ && outer == 1) lo.max_iterations = std::min(lo.max_iterations, kAnchoredIterations);
   // Normalised residual at which a step can gain nothing (well-centring: S_b is then zero to
   // rounding; incircles: tangency far below the tolerance).
   lo.value_tolerance = o_.center == TriangleCenter::Incenter ? 1e-6 * o_.tolerance * o_.tolerance : kZeroEnergy;
@@ -382,8 +412,11 @@ PackingResult Packer::finish() {
   }
   result.weights = w_;
   double hd = 0;
-  for (int v = 0; v < nv_; ++v) hd = std::max(hd, projector_.closestPoint(X_.row(v).transpose()).distance);
+  for (int v = 0; v < nv_; ++v) hd = std::max(hd, projector_.closestReferencePoint(X_.row(v).transpose()).distance);
   result.hausdorff = hd / projector_.boundingBoxDiagonal();
+  result.free_edges = static_cast<int>(o_.free_edges.size());
+  result.free_edge_shape = shape_ ? shape_->maxResidual(X_) : 0.0;
+  result.free_edge_offset = shape_ ? shape_->maxOffset(X_) : 0.0;
   result.min_angle_deg = minimumAngleDeg(X_, F_);
   for (int f = 0; f < nf_; ++f)
     if (!(ref_sign_ * faceNormal(X_, F_, f).dot(referenceNormalAt(X_, f)) > 0)) ++result.folded_faces;

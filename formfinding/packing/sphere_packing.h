@@ -20,7 +20,11 @@
 // Shape retention (both methods): vertices move in the tangent plane of their closest reference
 // face (interior), along the tangent of their closest reference boundary segment (boundary), or
 // not at all (fixed), and are projected back onto the reference surface / boundary curves (CGAL
-// AABB trees). L-BFGS: each outer iteration linearises at the current vertices, minimises over
+// AABB trees). A boundary vertex that moves on the surface (BoundaryMode::Free, the vertices of
+// free_edges) may leave the reference outward: the reference is extended beyond the
+// boundary segments within 1.5 mean edge lengths of such vertices by a skirt 2 mean edge lengths
+// wide in the planes of their faces (surface_projector.h), and `hausdorff` measures the distance to
+// the reference itself. L-BFGS: each outer iteration linearises at the current vertices, minimises over
 // those tangential coordinates, then projects. Gauss-Newton: every trial step is projected and
 // its residual evaluated on the reference, and an accepted step re-linearises where the vertices
 // landed, so a round converges to a packing on the reference itself. Its J^T J is assembled into a
@@ -49,6 +53,7 @@
 #include <vector>
 
 #include "formfinding/mesh/mesh.h"
+#include "formfinding/packing/free_edge_shape.h"
 #include "formfinding/packing/incircle_energy.h"
 #include "formfinding/packing/surface_retraction.h"
 
@@ -77,6 +82,9 @@ struct PackingOptions {
   std::vector<int> fixed_vertices;  // pins: never move (boundary supports that may slide along the
                                     // boundary curve: leave them out and use BoundaryMode::Slide)
   BoundaryMode boundary = BoundaryMode::Slide;  // boundary vertices slide on the reference boundary
+  std::vector<FreeEdgeChain> free_edges;  // a shell's free edges: their vertices move on the surface
+                                          // whatever `boundary` says (pins win), each edge only as a
+                                          // whole (free_edge_shape.h); needs InnerSolver::GaussNewton
   double sliver_angle_deg = 1.0;    // a result with a smaller angle is a failure
   double max_seconds = 0;           // wall-clock limit (0: none); hitting it is reported, not thrown
   double max_reference_distance = 1e-2;  // input check, fraction of the reference's bbox diagonal
@@ -108,6 +116,9 @@ struct PackingResult {
   double energy = 0;            // S/(h^2 mean beta) (DeGoes) or sum r^2 / h^2 (Schiftner); h = mean edge length
   double tangency_max = 0, tangency_rms = 0;
   double hausdorff = 0;         // max vertex distance to the reference / reference bbox diagonal
+  int free_edges = 0;           // chains in PackingOptions::free_edges
+  double free_edge_shape = 0;   // largest free-edge shape row |r| (free_edge_shape.h; 0 without free edges)
+  double free_edge_offset = 0;  // how far the free edges moved in plan, the largest |o_v| (a length)
   double min_angle_deg = 0;
   int folded_faces = 0;         // faces whose orientation flipped against the reference
   double seconds = 0;

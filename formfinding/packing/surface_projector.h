@@ -5,8 +5,13 @@
 // vertices sliding along the boundary curves.
 // The reference may be open or closed, any genus; it is copied (the projector owns its geometry).
 // Construction throws ff::Error for an empty reference or non-finite coordinates.
+// A surface that ends at a free edge can be extended beyond chosen boundary segments by a skirt
+// (extendNear): closestPoint then also finds points on it, so a vertex on a free edge may move
+// outward in the surface's tangent plane instead of being clamped to the edge. The boundary curves
+// and closestReferencePoint stay those of the reference itself.
 #include <Eigen/Core>
 #include <memory>
+#include <vector>
 
 #include "formfinding/mesh/mesh.h"
 
@@ -28,12 +33,24 @@ class SurfaceProjector {
   struct CurveHit {
     Eigen::Vector3d point;    // closest point on the boundary polylines
     Eigen::Vector3d tangent;  // unit direction of the boundary segment containing it
+    Eigen::Vector3d outward;  // unit, in the plane of the segment's face, away from that face
     int segment = -1;         // index of the reference boundary edge
     double distance = 0;
   };
 
+  // On the reference or its skirt (extendNear).
   SurfaceHit closestPoint(const Eigen::Vector3d& p) const;
+  // On the reference itself (the skirt ignored).
+  SurfaceHit closestReferencePoint(const Eigen::Vector3d& p) const;
   bool hasBoundary() const;
+  int numBoundarySegments() const;
+  // Adds a skirt beyond every boundary segment within `radius` (a length) of one of `points`: the
+  // quad from the segment outward by `width` (a length > 0) in the plane of the reference face on
+  // that segment, the outward direction at a segment end averaged over the chosen segments there so
+  // that neighbouring quads join. Skirt hits have face = -1 and their quad's normal. Replaces an
+  // earlier skirt; no point, no skirt. Throws ff::Error for width <= 0 or a reference without boundary
+  // when points are given.
+  void extendNear(const std::vector<Eigen::Vector3d>& points, double radius, double width);
   // Throws ff::Error when the reference has no boundary.
   CurveHit closestBoundaryPoint(const Eigen::Vector3d& p) const;
 
@@ -45,6 +62,7 @@ class SurfaceProjector {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  std::vector<int> segmentsNear(const std::vector<Eigen::Vector3d>& points, double radius) const;
 };
 
 }  // namespace ff

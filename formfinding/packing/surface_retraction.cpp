@@ -22,7 +22,7 @@ const char* toString(BoundaryMode m) {
 }
 
 std::vector<VertexFreedom> vertexFreedoms(const std::vector<bool>& boundary_vertex, BoundaryMode boundary,
-                                          const std::vector<int>& pins) {
+                                          const std::vector<int>& pins, const std::vector<int>& surface) {
   const int nv = static_cast<int>(boundary_vertex.size());
   std::vector<VertexFreedom> freedom(nv, VertexFreedom::Surface);
   for (int v = 0; v < nv; ++v)
@@ -30,10 +30,17 @@ std::vector<VertexFreedom> vertexFreedoms(const std::vector<bool>& boundary_vert
       if (boundary == BoundaryMode::Slide) freedom[v] = VertexFreedom::Curve;
       if (boundary == BoundaryMode::Fixed) freedom[v] = VertexFreedom::Fixed;
     }
-  for (int v : pins) {
+  const auto check = [nv](int v, const char* what) {
     if (v < 0 || v >= nv)
-      throw Error("pinned vertex id " + std::to_string(v) + " is out of range (the mesh has " + std::to_string(nv) +
-                  " vertices, ids from 0)");
+      throw Error(std::string(what) + " vertex id " + std::to_string(v) + " is out of range (the mesh has " +
+                  std::to_string(nv) + " vertices, ids from 0)");
+  };
+  for (int v : surface) {
+    check(v, "free-edge");
+    freedom[v] = VertexFreedom::Surface;
+  }
+  for (int v : pins) {
+    check(v, "pinned");
     freedom[v] = VertexFreedom::Fixed;
   }
   return freedom;

@@ -26,9 +26,11 @@ enum class VertexFreedom { Surface, Curve, Fixed };
 
 // Per vertex: Curve for boundary vertices under BoundaryMode::Slide, Fixed for boundary vertices
 // under BoundaryMode::Fixed and for every pin, Surface otherwise (BoundaryMode::Free: boundary
-// vertices move on the surface like interior ones). Throws ff::Error naming a pin outside 0..#V-1.
+// vertices move on the surface like interior ones). `surface` lists boundary vertices that are
+// Surface whatever the mode (a shell's free edges); a pin wins over it. Throws ff::Error naming a
+// pin or surface vertex outside 0..#V-1.
 std::vector<VertexFreedom> vertexFreedoms(const std::vector<bool>& boundary_vertex, BoundaryMode boundary,
-                                          const std::vector<int>& pins);
+                                          const std::vector<int>& pins, const std::vector<int>& surface = {});
 
 // An orthonormal basis (t1, t2) of the plane with unit normal n, t2 = n x t1.
 void tangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d& t1, Eigen::Vector3d& t2);
@@ -53,6 +55,7 @@ class SurfaceRetraction {
 
   int numVertices() const { return static_cast<int>(freedom_.size()); }
   VertexFreedom freedom(int v) const { return freedom_[v]; }
+  const std::vector<VertexFreedom>& freedoms() const { return freedom_; }
   int firstCoordinate(int v) const { return first_[v]; }
   int numCoordinates() const { return coordinates_; }  // 2 per Surface vertex + 1 per Curve vertex
   int numFixed() const;

@@ -15,6 +15,7 @@
 #include "formfinding/shell/supports.h"
 #include "formfinding/packing/tangency.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/free_chains.h"
 
 namespace ff {
 
@@ -40,19 +41,31 @@ std::vector<int> solvedShellPins(const SelfSupportingResult& result, double corn
   const TriMesh& shell = result.shell;
   std::vector<int> pins;
   const std::vector<bool> boundary = boundaryVertices(shell);
+  const auto supported = [&](int v) { return v < static_cast<int>(result.support.size()) && result.support[v]; };
   for (size_t i = 0; i < result.support.size() && i < boundary.size(); ++i)
     if (result.support[i] && !boundary[i]) pins.push_back(static_cast<int>(i));
   const double cos_limit = std::cos(corner_angle_deg * M_PI / 180.0);
   for (auto h : shell.halfedges()) {
-    if (!shell.is_boundary(h)) continue;  // h runs along the boundary into to_vertex(h)
+    if (!shell.is_boundary(h)) continue;  // h runs along the boundary into b = to_vertex(h)
     const auto next = shell.next_halfedge_handle(h);
-    const Eigen::Vector3d a = toEigen(shell.point(shell.from_vertex_handle(h)));
-    const Eigen::Vector3d b = toEigen(shell.point(shell.to_vertex_handle(h)));
-    const Eigen::Vector3d c = toEigen(shell.point(shell.to_vertex_handle(next)));
+    const int ia = shell.from_vertex_handle(h).idx(), ib = shell.to_vertex_handle(h).idx();
+    const int ic = shell.to_vertex_handle(next).idx();
+    if (!supported(ib)) continue;  // a free-edge vertex moves on the surface (packingFreeEdges)
+    const Eigen::Vector3d a = toEigen(shell.point(shell.vertex_handle(ia)));
+    const Eigen::Vector3d b = toEigen(shell.point(shell.vertex_handle(ib)));
+    const Eigen::Vector3d c = toEigen(shell.point(shell.vertex_handle(ic)));
     const Eigen::Vector3d u = (b - a).normalized(), w = (c - b).normalized();
-    if (u.dot(w) < cos_limit) pins.push_back(shell.to_vertex_handle(h).idx());  // a corner of the boundary
+    const bool corner = u.dot(w) < cos_limit;
+    const bool chain_end = !supported(ia) || !supported(ic);  // a support where a free edge begins
+    if (corner || chain_end) pins.push_back(ib);
   }
   return pins;
+}
+
+std::vector<FreeEdgeChain> packingFreeEdges(const SelfSupportingResult& result) {
+  std::vector<FreeEdgeChain> chains;
+  for (const FreeChain& c : findFreeChains(result.shell, result.support)) chains.push_back({c.vertices, c.closed});
+  return chains;
 }
 
 PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions options,
@@ -63,6 +76,8 @@ PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions
                 std::to_string(shell.n_vertices()) + " vertices");
   const std::vector<int> pins = solvedShellPins(result);
   options.fixed_vertices.insert(options.fixed_vertices.end(), pins.begin(), pins.end());
+  const std::vector<FreeEdgeChain> free_edges = packingFreeEdges(result);
+  options.free_edges.insert(options.free_edges.end(), free_edges.begin(), free_edges.end());
   options.boundary = BoundaryMode::Slide;
   return packMesh(shell, shell, options, progress);
 }

@@ -5,7 +5,9 @@
 // packSolvedShell: packs result.shell on itself as reference (sphere_packing.h). Supports stay
 // supports: boundary supports slide along the shell's boundary (BoundaryMode::Slide), interior
 // supports (pillars) are fixed_vertices (appended to options.fixed_vertices), and so are boundary
-// corners (solvedShellPins), which would otherwise slide around the corner onto the next side.
+// corners and the supports at the ends of free edges (solvedShellPins), which would otherwise slide
+// around the corner onto the next side. The vertices of free edges move on the shell
+// (packingFreeEdges, appended to options.free_edges).
 //
 // packAndReequilibrate, method capacity (default): round k packs S_k, takes the packed x, y as the
 // new plan (same faces), recomputes the loads on it (`loads_on_plan`) and re-solves weights and
@@ -40,9 +42,15 @@
 
 namespace ff {
 
-// The vertices a solved shell's packing keeps fixed: interior supports, and boundary vertices where
-// the boundary turns by more than corner_angle_deg (3D angle between consecutive boundary edges).
+// The vertices a solved shell's packing keeps fixed: interior supports, and boundary supports where
+// the boundary turns by more than corner_angle_deg (3D angle between consecutive boundary edges)
+// or where a free edge begins.
 std::vector<int> solvedShellPins(const SelfSupportingResult& result, double corner_angle_deg = 30);
+// The shell's free edges and openings for the packing (PackingOptions::free_edges), found from the
+// shell and its support flags (free_chains.h; only those two fields of `result` are read): their
+// vertices move on the shell, which the packing extends beyond them, each edge as a whole
+// (free_edge_shape.h).
+std::vector<FreeEdgeChain> packingFreeEdges(const SelfSupportingResult& result);
 PackingResult packSolvedShell(const SelfSupportingResult& result, PackingOptions options,
                               const PackingProgress& progress = {});
 

@@ -11,7 +11,10 @@
 #   4. the force diagram in DXF (formfind export --force-diagram) read back here without dxflib: one LINE
 #      per edge on the FORCE_* layers, one POINT per chain at report.json's dual_point, every closing line
 #      ending at one of them;
-#   5. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
+#   5. formfind pack --project on the cross vault and the oculus: packed (exit 0, tangency <= 1e-8), the
+#      free edges moved as a whole (report.json free_edges, free_edge_shape <= 1e-9, free_edge_offset),
+#      the corners where they were; with --reequilibrate the vault is packed and self-supporting;
+#   6. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
 #      "free_edges", also with method ipopt and flips), a sag outside (0, 0.5), "segments" on a mesh plan.
 # Usage: bash free_edges_cli.sh /path/to/formfind /path/to/source
 set -uo pipefail
@@ -114,6 +117,32 @@ refuse() {  # name project-json words...
   [ "$(md5sum "$WORK/vault/report.json")" = "$before" ] || fail "$name: the earlier result changed"
   ok "$name refused: $(cat "$WORK/$name.err")"
 }
+for p in cross_vault oculus; do
+  "$FF" pack --project "$SRC/projects/$p/project.json" -o "$WORK/pack-$p" -q > "$WORK/pack-$p.out" 2>&1 \
+    || fail "pack $p: exit $? $(cat "$WORK/pack-$p.out")"
+  grep -q "free edge(s) moved as a whole" "$WORK/pack-$p.out" || fail "pack $p: no free-edge line: $(cat "$WORK/pack-$p.out")"
+  "$PY" - "$WORK/pack-$p" "$p" <<'PY' || fail "pack $p: report"
+import json, sys
+folder, name = sys.argv[1], sys.argv[2]
+r = json.load(open(folder + "/report.json"))
+assert r["converged"] and r["tangency_max"] <= 1e-8, r["message"]
+assert r["free_edges"] == (4 if name == "cross_vault" else 1), r["free_edges"]
+assert r["free_edge_shape"] <= 1e-9 and r["free_edge_offset"] > 0, (r["free_edge_shape"], r["free_edge_offset"])
+def verts(path):
+    return [tuple(map(float, l.split()[1:4])) for l in open(path) if l.startswith("v ")]
+shell, packed = verts(folder + "/shell.obj"), verts(folder + "/packed.obj")
+if name == "cross_vault":  # the four corners (supports) did not move; the edges moved by less than a mm
+    corners = [i for i, p in enumerate(shell) if p[0] in (0.0, 10.0) and p[1] in (0.0, 10.0)]
+    assert len(corners) == 4 and all(shell[i] == packed[i] for i in corners), corners
+    assert r["free_edge_offset"] < 1e-3, r["free_edge_offset"]
+print(f"ok: pack {name}: tangency {r['tangency_max']:.2e}, free edges moved by up to {r['free_edge_offset']:.3g}")
+PY
+done
+"$FF" pack --project "$SRC/projects/cross_vault/project.json" --reequilibrate -o "$WORK/pack-re" -q > "$WORK/pack-re.out" 2>&1 \
+  || fail "pack --reequilibrate cross_vault: exit $? $(tail -2 "$WORK/pack-re.out")"
+grep -q "packed and self-supporting" "$WORK/pack-re.out" || fail "pack --reequilibrate: $(tail -1 "$WORK/pack-re.out")"
+ok "pack --reequilibrate cross_vault: $(tail -1 "$WORK/pack-re.out")"
+
 plan='"plan": {"outline": "outline.json", "max_edge": 0.8}, "supports": {"corners": true}'
 refuse straight "{$plan}" "is straight in plan" '"free_edges": {"sag": 0.1}'
 refuse sag "{$plan, \"free_edges\": {\"sag\": 0.7}}" "free_edges.sag = 0.7" "(0, 0.5)"

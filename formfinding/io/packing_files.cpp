@@ -19,7 +19,7 @@ nlohmann::json packingReport(const PackingResult& r, const PackingOptions& o) {
           {"weighting", degoes ? toString(o.weighting) : "none"},
           {"weight_update", degoes ? toString(o.weight_update) : "none"},
           {"solver", toString(o.inner_solver)},
-          {"pinned", o.fixed_vertices.size()},
+          {"pinned", r.pinned},
           {"iterations", r.iterations},
           {"evaluations", r.evaluations},
           {"energy", r.energy},

@@ -414,6 +414,7 @@ PackingResult Packer::finish() {
   double hd = 0;
   for (int v = 0; v < nv_; ++v) hd = std::max(hd, projector_.closestReferencePoint(X_.row(v).transpose()).distance);
   result.hausdorff = hd / projector_.boundingBoxDiagonal();
+  result.pinned = retraction_.numFixed();
   result.free_edges = static_cast<int>(o_.free_edges.size());
   result.free_edge_shape = shape_ ? shape_->maxResidual(X_) : 0.0;
   result.free_edge_offset = shape_ ? shape_->maxOffset(X_) : 0.0;

@@ -116,6 +116,7 @@ struct PackingResult {
   double energy = 0;            // S/(h^2 mean beta) (DeGoes) or sum r^2 / h^2 (Schiftner); h = mean edge length
   double tangency_max = 0, tangency_rms = 0;
   double hausdorff = 0;         // max vertex distance to the reference / reference bbox diagonal
+  int pinned = 0;               // vertices that did not move (pins, and the boundary under BoundaryMode::Fixed)
   int free_edges = 0;           // chains in PackingOptions::free_edges
   double free_edge_shape = 0;   // largest free-edge shape row |r| (free_edge_shape.h; 0 without free edges)
   double free_edge_offset = 0;  // how far the free edges moved in plan, the largest |o_v| (a length)

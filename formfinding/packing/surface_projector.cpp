@@ -84,13 +84,13 @@ SurfaceProjector::SurfaceProjector(const TriMesh& reference) : impl_(std::make_u
   for (auto v : reference.vertices()) m.points.push_back(toEigen(reference.point(v)));
   for (auto e : reference.edges()) {
     if (!reference.is_boundary(e)) continue;
-    auto h = reference.halfedge_handle(e, 0);
-    if (reference.is_boundary(h)) h = reference.opposite_halfedge_handle(h);  // h: the face's side
+    const auto h = reference.halfedge_handle(e, 0);
     const int ia = reference.from_vertex_handle(h).idx(), ib = reference.to_vertex_handle(h).idx();
     const Eigen::Vector3d a = m.points[ia], b = m.points[ib];
     if ((b - a).norm() == 0) continue;
-    const int f = reference.face_handle(h).idx();
-    const Eigen::Vector3d c = m.points[reference.to_vertex_handle(reference.next_halfedge_handle(h)).idx()];
+    const auto inner = reference.is_boundary(h) ? reference.opposite_halfedge_handle(h) : h;  // the face's side
+    const int f = reference.face_handle(inner).idx();
+    const Eigen::Vector3d c = m.points[reference.to_vertex_handle(reference.next_halfedge_handle(inner)).idx()];
     Eigen::Vector3d out = m.normals[f].cross(b - a);
     if (out.dot(c - a) > 0) out = -out;
     m.segments.emplace_back(toPoint(a), toPoint(b));

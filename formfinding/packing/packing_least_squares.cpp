@@ -64,9 +64,11 @@ bool PackingLeastSquares::acceptTrial(double relative_decrease) {
   std::swap(frames_, frames_t_);
   w_.swap(wt_);
   unitFaceNormals(P_, F_, n_step_);
+  if (relative_decrease < stall_decrease_) return true;
   // The iterate lies on the reference: once its tangency meets the tolerance the round (and the
   // packing) is done, whatever F's own stopping level.
-  if (center_ == TriangleCenter::Incenter) return measureTangency(P_, F_).max <= tolerance_;
+  if (center_ == TriangleCenter::Incenter)
+    return measureTangency(P_, F_).max <= tolerance_ && (!shape_ || shape_->maxResidual(P_) <= tolerance_);
   return relative_decrease < 1e-12;
 }
 

@@ -9,7 +9,8 @@
 // A trial is rejected when a face folds: its normal turns by 90 degrees or more within the step
 // (n . n_current <= 1e-12 h^2), or it is guarded by the round's FoldBarrier and turned against the
 // reference; or when a residual block is degenerate.
-// Solved (acceptTrial true): incircles, when the tangency of P (tangency.h) is <= tolerance;
+// Solved (acceptTrial true): incircles, when the tangency of P (tangency.h) is <= tolerance (and
+// the free edges' shape rows, free_edge_shape.h, when checkFreeEdges was given them);
 // well-centring (barycentres), when a step lowers F by less than 1e-12 of it.
 #include <Eigen/Core>
 #include <functional>
@@ -43,6 +44,11 @@ class PackingLeastSquares : public LeastSquaresProblem {
   const Eigen::MatrixX3d& positions() const { return P_; }
   const TangentFrames& frames() const { return frames_; }
   const Eigen::VectorXd& weights() const { return w_; }
+  // An accepted step that lowers F by less than this fraction also ends the round (0: never; the
+  // anchored first round of a packing with free edges packs only as well as it can, sphere_packing.cpp).
+  void stopAtDecreaseBelow(double fraction) { stall_decrease_ = fraction; }
+  // With free edges (may be null): solved also needs their shape rows within the tolerance.
+  void checkFreeEdges(const FreeEdgeShape* shape) { shape_ = shape; }
 
  private:
   bool evaluate(const Eigen::MatrixX3d& Q, const TangentFrames& R, const Eigen::VectorXd& w, NormalEquations& out);
@@ -55,6 +61,8 @@ class PackingLeastSquares : public LeastSquaresProblem {
   double h_;
   TriangleCenter center_;
   double tolerance_;
+  double stall_decrease_ = 0;
+  const FreeEdgeShape* shape_ = nullptr;
   int& evaluations_;
   std::function<bool(double)> proceed_;
   FoldBarrier barrier_;

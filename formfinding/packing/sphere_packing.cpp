@@ -309,9 +309,15 @@ InnerRound Packer::gaussNewtonRound(int outer) {
   lo.max_iterations = o_.max_inner_iterations;
   // Free edges: the first round holds them where they are (anchor rows), later rounds let them move
   // as far as the packing needs (free_edge_shape.h).
+  // The anchored round ends at 30 steps or at a step that gains less than 5%.
   constexpr int kAnchoredIterations = 30;
+  constexpr double kAnchoredStall = 0.05;
   if (shape_) shape_->setAnchorWeight(outer == 1 ? 1.0 : 0.0);
-  if (shape_ && outer == 1) lo.max_iterations = std::min(lo.max_iterations, kAnchoredIterations);
+  if (shape_ && outer == 1) {
+    lo.max_iterations = std::min(lo.max_iterations, kAnchoredIterations);
+    problem.stopAtDecreaseBelow(kAnchoredStall);
+  }
+  problem.checkFreeEdges(shape_ ? &*shape_ : nullptr);
   // Normalised residual at which a step can gain nothing (well-centring: S_b is then zero to
   // rounding; incircles: tangency far below the tolerance).
   lo.value_tolerance = o_.center == TriangleCenter::Incenter ? 1e-6 * o_.tolerance * o_.tolerance : kZeroEnergy;
@@ -369,7 +375,7 @@ bool Packer::endRound(int outer, const InnerRound& inner) {
     return true;
   }
   if (o_.center == TriangleCenter::Incenter) {
-    if (tm.max <= o_.tolerance) {
+    if (tm.max <= o_.tolerance && (!shape_ || shape_->maxResidual(X_) <= o_.tolerance)) {
       stop_.reached = true;
       return true;
     }

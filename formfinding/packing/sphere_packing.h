@@ -35,8 +35,9 @@
 // corners) or make one degenerate return +inf / are rejected.
 // Outer iterations stop when tangency_max <= tolerance (tangency.h), on stall, or at the limit.
 //
-// Success (converged = true) requires tangency_max <= tolerance, no folded face (orientation
-// flipped against the reference) and no sliver (minimum angle >= sliver_angle_deg). Otherwise
+// Success (converged = true) requires tangency_max <= tolerance (and free_edge_shape <= tolerance
+// with free edges), no folded face (orientation flipped against the reference) and no sliver
+// (minimum angle >= sliver_angle_deg). Otherwise
 // converged = false and `message` says why in one line (pinned vertices, folds, stall).
 // Bad input throws ff::Error (one line): non-finite coordinates, unused vertices, a reference that
 // does not cover the mesh (a vertex farther than max_reference_distance * reference diagonal),

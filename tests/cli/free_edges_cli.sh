@@ -12,7 +12,7 @@
 #      per edge on the FORCE_* layers, one POINT per chain at report.json's dual_point, every closing line
 #      ending at one of them;
 #   5. formfind pack --project on the cross vault and the oculus: packed (exit 0, tangency <= 1e-8), the
-#      free edges moved as a whole (report.json free_edges, free_edge_shape <= 1e-9, free_edge_offset),
+#      free edges moved as a whole (report.json free_edges, free_edge_shape <= the tolerance, free_edge_offset),
 #      the corners where they were; with --reequilibrate the vault is packed and self-supporting;
 #   6. refusals, exit 1 with one line and the folder untouched: a straight free edge (corners without
 #      "free_edges", also with method ipopt and flips), a sag outside (0, 0.5), "segments" on a mesh plan.
@@ -127,7 +127,7 @@ folder, name = sys.argv[1], sys.argv[2]
 r = json.load(open(folder + "/report.json"))
 assert r["converged"] and r["tangency_max"] <= 1e-8, r["message"]
 assert r["free_edges"] == (4 if name == "cross_vault" else 1), r["free_edges"]
-assert r["free_edge_shape"] <= 1e-9 and r["free_edge_offset"] > 0, (r["free_edge_shape"], r["free_edge_offset"])
+assert r["free_edge_shape"] <= 1e-8 and r["free_edge_offset"] > 0, (r["free_edge_shape"], r["free_edge_offset"])
 def verts(path):
     return [tuple(map(float, l.split()[1:4])) for l in open(path) if l.startswith("v ")]
 shell, packed = verts(folder + "/shell.obj"), verts(folder + "/packed.obj")

@@ -49,7 +49,7 @@ void expectPackedWithItsSupportsAndEdges(const ff::SelfSupportingResult& shell, 
   EXPECT_EQ(r.folded_faces, 0);
   EXPECT_GT(r.min_angle_deg, 15.0);
   EXPECT_EQ(r.free_edges, static_cast<int>(shell.free_edges.size()));
-  EXPECT_LE(r.free_edge_shape, 1e-9) << "every free edge moved as a whole";
+  EXPECT_LE(r.free_edge_shape, 1e-8) << "every free edge moved as a whole (to the packing's tolerance)";
   EXPECT_GT(r.free_edge_offset, 0) << "and it did move";
   for (int v : ff::solvedShellPins(shell))
     EXPECT_EQ((ff::toEigen(r.mesh.point(r.mesh.vertex_handle(v))) - ff::toEigen(shell.shell.point(shell.shell.vertex_handle(v)))).norm(), 0.0)

@@ -8,6 +8,14 @@ ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatri
                                                         const SparseCholesky& preconditioner, const Eigen::VectorXd& b,
                                                         double tolerance, int max_iterations, Eigen::VectorXd& x,
                                                         bool give_up_when_slow) {
+  const Preconditioner solve = [&preconditioner](const Eigen::VectorXd& r) { return preconditioner.solve(r); };
+  return preconditionedConjugateGradient(A, solve, b, tolerance, max_iterations, x, give_up_when_slow);
+}
+
+ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatrix<double>& A,
+                                                        const Preconditioner& preconditioner, const Eigen::VectorXd& b,
+                                                        double tolerance, int max_iterations, Eigen::VectorXd& x,
+                                                        bool give_up_when_slow) {
   ConjugateGradientResult result;
   const double bn = b.norm();
   x.setZero(b.size());
@@ -15,12 +23,15 @@ ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatri
     result.converged = true;
     return result;
   }
-  Eigen::VectorXd r = b, z = preconditioner.solve(r), p = z, Ap(b.size());
+  Eigen::VectorXd r = b, z = preconditioner(r), p = z, Ap(b.size());
   double rz = r.dot(z);
   for (int it = 0; it < max_iterations; ++it) {
     Ap.noalias() = A.selfadjointView<Eigen::Lower>() * p;
     const double pAp = p.dot(Ap);
-    if (!(pAp > 0)) return result;
+    if (!(pAp > 0)) {
+      result.indefinite = true;
+      return result;
+    }
     const double alpha = rz / pAp;
     x += alpha * p;
     r -= alpha * Ap;
@@ -34,7 +45,7 @@ ConjugateGradientResult preconditionedConjugateGradient(const Eigen::SparseMatri
       const double rate = std::pow(relative, 1.0 / result.iterations);  // mean reduction per iteration
       if (relative * std::pow(rate, max_iterations - result.iterations) > tolerance) return result;
     }
-    z = preconditioner.solve(r);
+    z = preconditioner(r);
     const double rz_new = r.dot(z);
     p = z + (rz_new / rz) * p;
     rz = rz_new;

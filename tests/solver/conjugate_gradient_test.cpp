@@ -118,4 +118,49 @@ TEST(ConjugateGradient, GivesUpEarlyWhenItsRateCannotReachTheTolerance) {
   EXPECT_EQ(x, y);
 }
 
+TEST(ConjugateGradient, TakesAPreconditionerGivenAsAFunction) {
+  // Jacobi on a matrix with a varying diagonal; the same iterates as the factor-preconditioned CG
+  // when the function is that factor's solve.
+  const int n = 80;
+  Eigen::SparseMatrix<double> A = tridiagonalLower(n, 3.0);
+  for (int i = 0; i < n; ++i) A.coeffRef(i, i) += 0.1 * i;
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -2.0, 1.0);
+  const Eigen::VectorXd inverse_diagonal = A.diagonal().cwiseInverse();
+  const ff::Preconditioner jacobi = [&](const Eigen::VectorXd& r) -> Eigen::VectorXd {
+    return inverse_diagonal.cwiseProduct(r);
+  };
+  Eigen::VectorXd x;
+  const ff::ConjugateGradientResult r = ff::preconditionedConjugateGradient(A, jacobi, b, 1e-12, 200, x);
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.indefinite);
+  EXPECT_LE(residual(A, x, b).norm(), 1e-12 * b.norm());
+  ff::SparseCholesky nearby;
+  nearby.analyze(tridiagonalLower(n, 3.5));
+  ASSERT_TRUE(nearby.factorize(tridiagonalLower(n, 3.5)));
+  const ff::Preconditioner solve = [&nearby](const Eigen::VectorXd& r) -> Eigen::VectorXd { return nearby.solve(r); };
+  Eigen::VectorXd y, z;
+  const ff::ConjugateGradientResult by_function = ff::preconditionedConjugateGradient(A, solve, b, 1e-12, 50, y);
+  const ff::ConjugateGradientResult by_factor = ff::preconditionedConjugateGradient(A, nearby, b, 1e-12, 50, z);
+  EXPECT_EQ(by_function.iterations, by_factor.iterations);
+  EXPECT_EQ(y, z);
+}
+
+TEST(ConjugateGradient, AnIndefiniteMatrixStopsAtItsCurvatureCheck) {
+  // diag 1 with -1 beside it: eigenvalues 1 - 2 cos(k pi / (n + 1)), some negative.
+  const int n = 50;
+  const Eigen::SparseMatrix<double> A = tridiagonalLower(n, 1.0);
+  const ff::Preconditioner identity = [](const Eigen::VectorXd& r) -> Eigen::VectorXd { return r; };
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  Eigen::VectorXd x;
+  const ff::ConjugateGradientResult r = ff::preconditionedConjugateGradient(A, identity, b, 1e-12, 200, x);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.indefinite);
+  EXPECT_LT(r.iterations, 200);
+  // Not converging within the limit on an SPD matrix is not indefiniteness.
+  const ff::ConjugateGradientResult slow =
+      ff::preconditionedConjugateGradient(tridiagonalLower(400, 2.001), identity, Eigen::VectorXd::Ones(400), 1e-14, 5, x);
+  EXPECT_FALSE(slow.converged);
+  EXPECT_FALSE(slow.indefinite);
+}
+
 }  // namespace

@@ -1,9 +1,21 @@
 find_package(benchmark QUIET)
 file(GLOB _bench CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+# amg_bench measures hypre's BoomerAMG, which the project does not depend on: built only where
+# Debian's libhypre-dev (and its MPI) is installed.
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
+find_library(HYPRE_LIBRARY HYPRE)
+find_package(MPI QUIET COMPONENTS C)
+if(NOT (HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_C_FOUND))
+  list(FILTER _bench EXCLUDE REGEX "/amg_bench\\.cpp$")
+endif()
 if(benchmark_FOUND AND _bench)
   foreach(b ${_bench})
     get_filename_component(name ${b} NAME_WE)
     add_executable(${name} ${b})
     target_link_libraries(${name} PRIVATE formfinding benchmark::benchmark CGAL::CGAL)  # CGAL: randomPointDisk
+    if(name STREQUAL "amg_bench")
+      target_include_directories(${name} PRIVATE ${HYPRE_INCLUDE_DIR})
+      target_link_libraries(${name} PRIVATE ${HYPRE_LIBRARY} MPI::MPI_C)
+    endif()
   endforeach()
 endif()

@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "bench/bench_support.h"
+#include "bench/boomer_amg.h"
 #include "formfinding/mesh/laplacian.h"
 #include "formfinding/shell/self_supporting.h"
-#include "solver/boomer_amg.h"
 #include "solver/conjugate_gradient.h"
 #include "solver/sparse_cholesky.h"
 
@@ -140,11 +140,11 @@ Solved solveCholmod(const SpMat& A, const Eigen::VectorXd& b) {
   return out;
 }
 
-Solved solveAmg(const SpMat& A, const Eigen::VectorXd& b, const ff::BoomerAmgOptions& options, double tolerance,
+Solved solveAmg(const SpMat& A, const Eigen::VectorXd& b, const ffbench::BoomerAmgOptions& options, double tolerance,
                 int* levels) {
   Solved out;
   const auto t = Clock::now();
-  ff::BoomerAmg amg;
+  ffbench::BoomerAmg amg;
   if (!amg.setup(A, options)) {
     out.status = "setup failed";
     return out;
@@ -182,16 +182,16 @@ int solve(int argc, char** argv) {
   int levels = 0;
   if (method != "cholmod") {
     const auto t_init = Clock::now();
-    ff::BoomerAmg::initialize();  // not counted: once per process
+    ffbench::BoomerAmg::initialize();  // not counted: once per process
     std::fprintf(stderr, "MPI + hypre initialised in %.3f s\n", since(t_init));
   }
   const double cpu_before = ffbench::cpuSeconds();
   if (method == "cholmod") {
     s = solveCholmod(A, b);
   } else {
-    ff::BoomerAmgOptions o;
-    if (argc > 4) o.coarsening = std::string(argv[4]) == "pmis" ? ff::BoomerAmgOptions::Coarsening::PMIS
-                                                                : ff::BoomerAmgOptions::Coarsening::HMIS;
+    ffbench::BoomerAmgOptions o;
+    if (argc > 4) o.coarsening = std::string(argv[4]) == "pmis" ? ffbench::BoomerAmgOptions::Coarsening::PMIS
+                                                                : ffbench::BoomerAmgOptions::Coarsening::HMIS;
     if (argc > 5) o.strong_threshold = std::atof(argv[5]);
     if (argc > 6) o.aggressive_levels = std::atoi(argv[6]);
     if (argc > 7) o.interpolation = std::atoi(argv[7]);
@@ -199,7 +199,7 @@ int solve(int argc, char** argv) {
     const double tolerance = argc > 9 ? std::atof(argv[9]) : 1e-14;
     char buf[160];
     std::snprintf(buf, sizeof buf, "amg %s theta %g agg %d interp %d pmax %d tol %g",
-                  o.coarsening == ff::BoomerAmgOptions::Coarsening::PMIS ? "pmis" : "hmis", o.strong_threshold,
+                  o.coarsening == ffbench::BoomerAmgOptions::Coarsening::PMIS ? "pmis" : "hmis", o.strong_threshold,
                   o.aggressive_levels, o.interpolation, o.max_interpolation_elements, tolerance);
     label = buf;
     s = solveAmg(A, b, o, tolerance, &levels);

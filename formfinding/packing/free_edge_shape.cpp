@@ -77,6 +77,31 @@ double FreeEdgeShape::maxDeviation(const Local& L, const std::vector<Eigen::Vect
   return worst;
 }
 
+// Per chain vertex, the edge near it as it was: the one circle through the whole chain when every
+// vertex is within kCircular h of it, else the circle fitted to the vertex and two neighbours on
+// each side.
+std::vector<FreeEdgeShape::Local> FreeEdgeShape::edgeAsItWas(const std::vector<Eigen::Vector2d>& p,
+                                                             const std::vector<Eigen::Vector2d>& outward, bool closed,
+                                                             double length, double h) {
+  const int n = static_cast<int>(p.size());
+  std::vector<Local> local(n);
+  const Local whole = fittedEdge(p, outward[n / 2], p[n / 2], length);
+  if (maxDeviation(whole, p) <= kCircular * h) {
+    for (int i = 0; i < n; ++i) local[i] = withSign(whole, outward[i], p[i]);
+    return local;
+  }
+  std::vector<Eigen::Vector2d> near;
+  for (int i = 0; i < n; ++i) {
+    near.clear();
+    for (int d = -2; d <= 2; ++d) {
+      const int j = closed ? (i + d + n) % n : i + d;
+      if (j >= 0 && j < n) near.push_back(p[j]);
+    }
+    local[i] = fittedEdge(near, outward[i], p[i], length);
+  }
+  return local;
+}
+
 FreeEdgeShape::FreeEdgeShape(const std::vector<FreeEdgeChain>& chains, const Eigen::MatrixX3d& X,
                              const Eigen::MatrixX3i& faces, const std::vector<VertexFreedom>& freedom, double h)
     : member_(X.rows()), h_(h) {
@@ -106,28 +131,11 @@ FreeEdgeShape::FreeEdgeShape(const std::vector<FreeEdgeChain>& chains, const Eig
       outward[i] += m;
       outward[j] += m;
     }
-    double length = 0;
-    for (int i = 1; i < n; ++i) length += (p[i] - p[i - 1]).norm();
-    std::vector<Local> local(n);
-    std::vector<Eigen::Vector2d> all(p);
-    const Local whole = fittedEdge(all, outward[n / 2], p[n / 2], length);
-    if (maxDeviation(whole, p) <= kCircular * h) {
-      for (int i = 0; i < n; ++i) local[i] = withSign(whole, outward[i], p[i]);
-    } else {
-      for (int i = 0; i < n; ++i) {  // the circle through the vertex and two neighbours on each side
-        std::vector<Eigen::Vector2d> near;
-        for (int d = -2; d <= 2; ++d) {
-          const int j = closed ? (i + d + n) % n : i + d;
-          if (j >= 0 && j < n) near.push_back(p[j]);
-        }
-        local[i] = fittedEdge(near, outward[i], p[i], length);
-      }
-    }
-    local_.push_back(std::move(local));
-    closed_.push_back(closed);
-    at_.push_back(p);
     std::vector<double> arc(n, 0.0);  // arc length along the chain
     for (int i = 1; i < n; ++i) arc[i] = arc[i - 1] + (p[i] - p[i - 1]).norm();
+    local_.push_back(edgeAsItWas(p, outward, closed, arc.back(), h));
+    closed_.push_back(closed);
+    at_.push_back(p);
     arc_.push_back(std::move(arc));
     for (int i = 0; i < n; ++i) member_[c[i]] = {static_cast<int>(ci), i};
     const int n_pairs = closed ? n : n - 1;

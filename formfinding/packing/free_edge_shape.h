@@ -71,6 +71,8 @@ class FreeEdgeShape {
                           const Eigen::Vector2d& at, double length);
   static Local withSign(Local L, const Eigen::Vector2d& outward, const Eigen::Vector2d& at);
   static double maxDeviation(const Local& L, const std::vector<Eigen::Vector2d>& points);
+  static std::vector<Local> edgeAsItWas(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& outward,
+                                        bool closed, double length, double h);
   // A chain vertex's offset o and profile phi at X, with their gradients in its position.
   struct Place {
     double o = 0, phi = 1;

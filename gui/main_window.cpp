@@ -501,8 +501,13 @@ void MainWindow::solve() {
 }
 
 QString MainWindow::newResultDir(const QString& kind) {
-  if (!temp_dir_) temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
-  return QDir(temp_dir_->path()).filePath(QString("%1-%2").arg(kind).arg(++solve_count_));
+  if (!temp_dir_ || !temp_dir_->isValid())
+    temp_dir_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath("formfind-gui-XXXXXX"));
+  const QString name = QString("%1-%2").arg(kind).arg(++solve_count_);
+  // Without a temporary folder (the system's temp folder unwritable) the result goes to a named
+  // folder there, so the write fails with the library's one line naming it, not into the working folder.
+  if (!temp_dir_->isValid()) return QDir::temp().filePath("formfind-gui-" + name);
+  return QDir(temp_dir_->path()).filePath(name);
 }
 
 bool MainWindow::deferWhilePlanRebuilds(const QString& what) {

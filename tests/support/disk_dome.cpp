@@ -8,7 +8,7 @@
 
 namespace fftest {
 
-ff::ShellProblem diskDome(double max_edge, ff::CompressionMethod method) {
+ff::ShellProblem diskDome(double max_edge, ff::CompressionMethod method, bool lattice_seed) {
   ff::Outline outline;
   const int n = 48;
   for (int i = 0; i < n; ++i) {
@@ -17,6 +17,7 @@ ff::ShellProblem diskDome(double max_edge, ff::CompressionMethod method) {
   }
   ff::PlanMeshOptions mo;
   mo.max_edge = max_edge;
+  mo.lattice_seed = lattice_seed;
   ff::ShellProblem p;
   p.plan = ff::meshPlan(outline, mo).mesh;
   p.loads = ff::uniformVertexLoads(p.plan, 1.0);

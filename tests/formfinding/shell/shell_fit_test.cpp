@@ -175,19 +175,7 @@ TEST(ShellFit, IsInvariantUnderScalingPlanAndTarget) {
 
 // The 48-gon of radius 5 meshed without the lattice seed at 0.8 (331 vertices): two neighbours
 // cocircular at w = 0 (l*_e(0) = 1e-16 on one edge with a free endpoint), like the bench disks.
-ff::ShellProblem cocircularDisk() {
-  ff::Outline outline;
-  for (int i = 0; i < 48; ++i) outline.outer.emplace_back(5 * std::cos(2 * M_PI * i / 48), 5 * std::sin(2 * M_PI * i / 48));
-  ff::PlanMeshOptions mo;
-  mo.max_edge = 0.8;
-  mo.lattice_seed = false;
-  ff::ShellProblem p;
-  p.plan = ff::meshPlan(outline, mo).mesh;
-  p.loads = ff::uniformVertexLoads(p.plan, 1.0);
-  p.support = ff::boundaryVertices(p.plan);
-  p.support_height = Eigen::VectorXd::Zero(p.plan.n_vertices());
-  return p;
-}
+ff::ShellProblem cocircularDisk() { return fftest::diskDome(0.8, ff::CompressionMethod::Newton, false); }
 
 TEST(ShellFit, TakesTheBarrierOnACocircularPlanAndBeatsTheLimitedMemoryPath) {
   const ff::ShellProblem p = cocircularDisk();

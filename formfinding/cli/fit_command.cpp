@@ -75,6 +75,9 @@ ff::cli::CommandRegistrar registrar(
         if (options.refine) printStep("refined", r.refined, r.diameter);
         std::printf("  target %s self-supporting (residual %.3e under compression-only weights)\n",
                     r.target_self_supporting ? "is" : "is not", r.target_residual);
+        if (problem.free_support_heights)
+          std::printf("  support heights fitted: within %.3e of the target's at every support\n",
+                      r.support_max_deviation);
         std::printf("  equilibrium residual %.3e, tension edges %d, stress scale %.6g; %.3f s\n",
                     r.shell.equilibrium_residual, r.shell.tension_edges, r.shell.stress_scale, r.seconds);
         ff::AtomicFileSet files;

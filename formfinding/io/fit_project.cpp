@@ -37,14 +37,13 @@ FitProblem buildFitProblem(const Project& project) {
   const TargetSpec target = projectTarget(project);
   if (fit.plan == FitPlan::Free)
     throw Error("fit.plan = \"free\" (interior plan vertices moving horizontally) is not supported yet; use \"fixed\"");
-  if (fit.supports == FitSupports::FreeHeights)
-    throw Error("fit.supports = \"free_heights\" (fitted support heights) is not supported yet; use \"fixed\"");
   if (target.kind == TargetSpec::Kind::None)
     throw Error("the project has no \"target\": add \"target\": {\"mesh\": FILE} | {\"image\": PNG, \"min\": a, "
                 "\"max\": b} | {\"csv\": FILE} to fit it");
   FitProblem problem;
   problem.shell = buildShellProblem(project);
   problem.target = targetHeights(problem.shell.plan, target);
+  problem.free_support_heights = fit.supports == FitSupports::FreeHeights;
   return problem;
 }
 
@@ -58,7 +57,8 @@ nlohmann::json fitReport(const FitResult& r, const Project& project) {
   j["deviation"] = {{"max", r.max_deviation},
                     {"rms", r.rms_deviation},
                     {"max_relative", r.max_deviation / r.diameter},
-                    {"rms_relative", r.rms_deviation / r.diameter}};
+                    {"rms_relative", r.rms_deviation / r.diameter},
+                    {"support_max", r.support_max_deviation}};
   j["target_self_supporting"] = r.target_self_supporting;
   j["target_residual"] = r.target_residual;
   j["target_tension_edges"] = r.target_tension_edges;

@@ -5,8 +5,10 @@
 //
 // Result folder: the solve's four files (result_folder.h) with, in vertices.csv, the columns
 // target_z (zbar_i) and deviation (z_i - zbar_i) after the solve's, and in report.json the solve's
-// keys ("method" "ipopt", "H" 0) plus "fit": {target (mesh | image | csv), supports, deviation
-// {max, rms, max_relative, rms_relative} (relative: divided by the plan's diameter), diameter,
+// keys ("method" "ipopt", "H" 0) plus "fit": {target (mesh | image | csv), supports (fixed |
+// free_heights: then vertices.csv's z at the supports are the fitted heights), deviation
+// {max, rms, max_relative, rms_relative, support_max} (relative: divided by the plan's diameter;
+// support_max the largest |z - zbar| at a support), diameter,
 // target_self_supporting, target_residual, target_tension_edges, first_step and refined
 // {max_deviation, rms_deviation, objective, iterations, seconds, tension_edges}, refined_kept,
 // refine_from_zero_weights,
@@ -14,8 +16,7 @@
 // when not run), iterations (of both steps), self_weight_iterations, seconds}.
 //
 // Failure behaviour: ff::Error (one line) for a project without "target", "fit": {"plan": "free"}
-// or {"supports": "free_heights"} (not supported yet), and every error of buildShellProblem and
-// targetHeights.
+// (not supported yet), and every error of buildShellProblem and targetHeights.
 #include <string>
 
 #include <nlohmann/json.hpp>

@@ -10,8 +10,9 @@
 //                                                     over the plan's bounding box, bilinear)
 //             {"csv": "heights.csv"}                  heights per plan vertex, header "id,z"
 //   "fit": {"supports": "fixed" | "free_heights",     default "fixed": the supports keep the project's
-//           "plan": "fixed" | "free"}                 heights; "plan": "free" (interior vertices moving
-//                                                     horizontally) is reserved
+//           "plan": "fixed" | "free"}                 heights; "free_heights": they are fitted too (from
+//                                                     the target's); "plan": "free" (interior vertices
+//                                                     moving horizontally) is reserved
 // Paths are relative to the project file's folder.
 //
 // Vertical projection: for each plan vertex (x, y), the vertical line through it is intersected

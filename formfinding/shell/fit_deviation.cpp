@@ -9,8 +9,13 @@
 namespace ff {
 
 FitDeviation::FitDeviation(const TriMesh& plan, const std::vector<bool>& support, const Eigen::VectorXd& loads,
-                           const Eigen::VectorXd& support_height, const Eigen::VectorXd& target)
-    : support_(support), loads_(loads), support_height_(support_height), target_(target) {
+                           const Eigen::VectorXd& support_height, const Eigen::VectorXd& target,
+                           bool free_support_heights)
+    : support_(support),
+      free_support_heights_(free_support_heights),
+      loads_(loads),
+      support_height_(support_height),
+      target_(target) {
   const int nv = static_cast<int>(plan.n_vertices());
   if (support.size() != plan.n_vertices() || loads.size() != nv || support_height.size() != nv || target.size() != nv)
     throw Error("fit: support flags, loads, support heights and target heights need one entry per plan vertex (" +
@@ -20,8 +25,7 @@ FitDeviation::FitDeviation(const TriMesh& plan, const std::vector<bool>& support
   lengths_ = wt.edgeLengths();
   areas_ = vertexAreaShares(plan);
   l0_ = wt.dualLengths(Eigen::VectorXd::Zero(nv));
-  for (int v = 0; v < nv; ++v)
-    if (!support[v]) free_.push_back(v);
+  for (int v = 0; v < nv; ++v) (support[v] ? supports_ : free_).push_back(v);
   std::vector<Eigen::Triplet<double>> p;
   p.reserve(free_.size());
   for (int r = 0; r < numFree(); ++r) p.emplace_back(free_[r], r, 1.0);
@@ -43,21 +47,38 @@ Eigen::VectorXd FitDeviation::gather(const Eigen::VectorXd& w) const {
   return wf;
 }
 
+Eigen::VectorXd FitDeviation::supportHeightsAtSupports() const {
+  Eigen::VectorXd z(numSupports());
+  for (int k = 0; k < numSupports(); ++k) z[k] = support_height_[supports_[k]];
+  return z;
+}
+
+void FitDeviation::setSupportHeights(const Eigen::VectorXd& z_supports) {
+  if (!free_support_heights_) throw Error("fit: the support heights are fixed");
+  if (z_supports.size() != numSupports())
+    throw Error("fit: " + std::to_string(z_supports.size()) + " support heights for " + std::to_string(numSupports()) +
+                " supports");
+  for (int k = 0; k < numSupports(); ++k) support_height_[supports_[k]] = z_supports[k];
+  evaluated_ = false;
+}
+
 Eigen::VectorXd FitDeviation::dualLengths(const Eigen::VectorXd& w_free) const { return l0_ + J_free_ * w_free; }
 
 double FitDeviation::evaluate(const Eigen::VectorXd& w_free, double t) {
   if (w_free.size() != numFree()) throw Error("fit: " + std::to_string(w_free.size()) + " free weights for " +
                                               std::to_string(numFree()) + " free vertices");
-  const Eigen::VectorXd stars = dualLengths(w_free).cwiseQuotient(lengths_);
-  lifter_->factorize(stars);
+  stars_ = dualLengths(w_free).cwiseQuotient(lengths_);
+  lifter_->factorize(stars_);
   z_ = lifter_->solve(t * loads_, support_height_);
   evaluated_ = true;
   double f = 0;
   for (int v : free_) f += areas_[v] * (z_[v] - target_[v]) * (z_[v] - target_[v]);
+  if (free_support_heights_)
+    for (int v : supports_) f += areas_[v] * (z_[v] - target_[v]) * (z_[v] - target_[v]);
   return 0.5 * f;
 }
 
-void FitDeviation::gradient(Eigen::VectorXd& g_w, double& g_t) const {
+void FitDeviation::gradient(Eigen::VectorXd& g_w, double& g_t, Eigen::VectorXd* g_support) const {
   if (!evaluated_) throw Error("fit: the deviation's gradient needs an evaluation first");
   const int nv = static_cast<int>(support_.size());
   Eigen::VectorXd r = Eigen::VectorXd::Zero(nv);
@@ -72,6 +93,20 @@ void FitDeviation::gradient(Eigen::VectorXd& g_w, double& g_t) const {
     edge_term[e] = (lambda[i] - lambda[j]) * (z_[i] - z_[j]) / lengths_[e];
   }
   g_w = -(J_free_.transpose() * edge_term);
+  if (!g_support) return;
+  if (!free_support_heights_) throw Error("fit: the support heights are fixed");
+  // df/dz_b = a_b d_b - (L_FB^T lambda)_b, L_ib = -star_ib (lambda is 0 at supports).
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(nv);
+  for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
+    const int i = edges_(e, 0), j = edges_(e, 1);
+    if (support_[i]) g[i] += stars_[e] * lambda[j];
+    if (support_[j]) g[j] += stars_[e] * lambda[i];
+  }
+  g_support->resize(numSupports());
+  for (int k = 0; k < numSupports(); ++k) {
+    const int b = supports_[k];
+    (*g_support)[k] = areas_[b] * (z_[b] - target_[b]) + g[b];
+  }
 }
 
 }  // namespace ff

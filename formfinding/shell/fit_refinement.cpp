@@ -23,6 +23,8 @@ FitReducedProblem::FitReducedProblem(FitDeviation& dev, double s0, double f0) : 
   const int nf = dev.numFree();
   free_index_.assign(dev.support().size(), -1);
   for (int r = 0; r < nf; ++r) free_index_[static_cast<size_t>(dev.freeVertices()[r])] = r;
+  support_index_.assign(dev.support().size(), -1);
+  for (int k = 0; k < dev.numSupports(); ++k) support_index_[static_cast<size_t>(dev.supportVertices()[k])] = k;
   Jl_ = dev.dualLengthJacobianFree();
   const Eigen::MatrixX2i& E = dev.edges();
   std::vector<Eigen::Triplet<double>> tr;
@@ -33,7 +35,7 @@ FitReducedProblem::FitReducedProblem(FitDeviation& dev, double s0, double f0) : 
     tr.emplace_back(row, nf, dev.dualLengthsAtZero()[e] / ell_);
     ++row;
   }
-  K_.resize(row, nf + 1);
+  K_.resize(row, numVariables());
   K_.setFromTriplets(tr.begin(), tr.end());
 }
 
@@ -41,6 +43,7 @@ Eigen::VectorXd FitReducedProblem::pack(const Eigen::VectorXd& w_free, double s)
   Eigen::VectorXd x(numVariables());
   x.head(dev_.numFree()) = w_free * (s / (s0_ * ell2_));
   x[dev_.numFree()] = s / s0_;
+  if (numHeightVariables()) x.tail(numHeightVariables()) = dev_.supportHeightsAtSupports() / ell_;
   return x;
 }
 
@@ -48,6 +51,7 @@ Eigen::VectorXd FitReducedProblem::packAtScale(const Eigen::VectorXd& w_free, do
   Eigen::VectorXd x(numVariables());
   x.head(dev_.numFree()) = w_free * (xs / ell2_);
   x[dev_.numFree()] = xs;
+  if (numHeightVariables()) x.tail(numHeightVariables()) = dev_.supportHeightsAtSupports() / ell_;
   return x;
 }
 
@@ -55,9 +59,14 @@ Eigen::VectorXd FitReducedProblem::weights(const Eigen::VectorXd& x) const {
   return x.head(dev_.numFree()) * (ell2_ / x[dev_.numFree()]);
 }
 
+Eigen::VectorXd FitReducedProblem::supportHeights(const Eigen::VectorXd& x) const {
+  return x.tail(numHeightVariables()) * ell_;
+}
+
 bool FitReducedProblem::evaluate(const Eigen::VectorXd& x) {
   if (!x.allFinite() || !(x[dev_.numFree()] > 0)) return false;
   try {
+    if (numHeightVariables()) dev_.setSupportHeights(supportHeights(x));
     f_ = dev_.evaluate(weights(x), inverseStressScale(x)) / f0_;
   } catch (const Error&) {
     return false;
@@ -70,14 +79,15 @@ bool FitReducedProblem::evaluate(const Eigen::VectorXd& x) {
 
 Eigen::VectorXd FitReducedProblem::deviationGradient() const {
   // Chain rule from (w, t) = (x_u ell^2 / x_s, 1 / (s0 x_s)).
-  Eigen::VectorXd gw;
+  Eigen::VectorXd gw, gz;
   double gt = 0;
-  dev_.gradient(gw, gt);
-  const int nf = dev_.numFree();
+  const int nf = dev_.numFree(), nz = numHeightVariables();
+  dev_.gradient(gw, gt, nz ? &gz : nullptr);
   const double xs = x_[nf];
-  Eigen::VectorXd g(nf + 1);
+  Eigen::VectorXd g(numVariables());
   g.head(nf) = gw * (ell2_ / xs / f0_);
   g[nf] = (-gw.dot(x_.head(nf)) * ell2_ / (xs * xs) - gt / (s0_ * xs * xs)) / f0_;
+  if (nz) g.tail(nz) = gz * (ell_ / f0_);
   return g;
 }
 
@@ -86,8 +96,9 @@ Eigen::SparseMatrix<double> FitReducedProblem::equilibriumJacobian() const {
   const Eigen::VectorXd& l = dev_.planEdgeLengths();
   const Eigen::VectorXd& z = dev_.heights();
   const int nf = dev_.numFree();
+  const bool heights = numHeightVariables() > 0;
   std::vector<Eigen::Triplet<double>> tr;
-  tr.reserve(static_cast<size_t>(2 * Jl_.nonZeros() + 2 * E.rows()));
+  tr.reserve(static_cast<size_t>(2 * Jl_.nonZeros() + 3 * E.rows()));
   for (Eigen::Index e = 0; e < E.rows(); ++e) {
     const int fa = free_index_[E(e, 0)], fb = free_index_[E(e, 1)];
     if (fa < 0 && fb < 0) continue;
@@ -98,8 +109,12 @@ Eigen::SparseMatrix<double> FitReducedProblem::equilibriumJacobian() const {
       for (RowIterator it(Jl_, e); it; ++it) tr.emplace_back(f, it.col(), sign * d * ell2_ * it.value());
       tr.emplace_back(f, nf, sign * d * dev_.dualLengthsAtZero()[e]);
     }
+    if (heights && (fa < 0 || fb < 0)) {  // d(sum_j q_ij (z_i - z_j)) / dz_b = -q_ib at the free end
+      const int b = support_index_[E(e, fa < 0 ? 0 : 1)];
+      tr.emplace_back(fa < 0 ? fb : fa, nf + 1 + b, -q_[e] * ell_);
+    }
   }
-  Eigen::SparseMatrix<double> G(nf, nf + 1);
+  Eigen::SparseMatrix<double> G(nf, numVariables());
   G.setFromTriplets(tr.begin(), tr.end());
   return G;
 }
@@ -123,6 +138,23 @@ Eigen::SparseMatrix<double> FitReducedProblem::laplacian() const {
   return L;
 }
 
+Eigen::VectorXd FitReducedProblem::directHessianDiagonal() const {
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(numVariables());
+  const int nz = numHeightVariables(), first = dev_.numFree() + 1;
+  for (int k = 0; k < nz; ++k) h[first + k] = dev_.vertexAreas()[dev_.supportVertices()[k]] * ell2_ / f0_;
+  return h;
+}
+
+Eigen::VectorXd FitReducedProblem::directGradient() const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(numVariables());
+  const int nz = numHeightVariables(), first = dev_.numFree() + 1;
+  for (int k = 0; k < nz; ++k) {
+    const int b = dev_.supportVertices()[k];
+    g[first + k] = dev_.vertexAreas()[b] * (heights()[b] - dev_.target()[b]) * ell_ / f0_;
+  }
+  return g;
+}
+
 Eigen::VectorXd FitReducedProblem::residualWeights() const {
   Eigen::VectorXd a(dev_.numFree());
   for (int r = 0; r < dev_.numFree(); ++r) a[r] = dev_.vertexAreas()[dev_.freeVertices()[r]] / f0_;
@@ -136,6 +168,7 @@ Eigen::SparseMatrix<double> stepSystem(const FitReducedProblem& P, const Eigen::
                                        const Eigen::SparseMatrix<double>& G, const Eigen::SparseMatrix<double>& L) {
   const Eigen::SparseMatrix<double>& K = P.barrierJacobian();
   const Eigen::SparseMatrix<double> B = K.transpose() * (d.asDiagonal() * K);
+  const Eigen::VectorXd h = P.directHessianDiagonal();  // the supports' own term (free support heights)
   const Eigen::SparseMatrix<double> S = L * (P.residualWeights().cwiseInverse().asDiagonal() * L);
   const int n1 = P.numVariables(), n2 = static_cast<int>(G.rows());
   double diag = 0;
@@ -145,7 +178,7 @@ Eigen::SparseMatrix<double> stepSystem(const FitReducedProblem& P, const Eigen::
   tr.reserve(static_cast<size_t>(B.nonZeros() + S.nonZeros() + 2 * G.nonZeros() + n1));
   for (int k = 0; k < B.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(B, k); it; ++it) tr.emplace_back(it.row(), it.col(), it.value());
-  for (int k = 0; k < n1; ++k) tr.emplace_back(k, k, delta);
+  for (int k = 0; k < n1; ++k) tr.emplace_back(k, k, delta + h[k]);
   for (int k = 0; k < S.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(S, k); it; ++it)
       tr.emplace_back(n1 + it.row(), n1 + it.col(), -it.value());
@@ -175,8 +208,9 @@ double fractionToBoundary(const Eigen::VectorXd& rows, const Eigen::VectorXd& dr
 // barrier row is at least 1% of its value there (a start on the boundary, e.g. step 1's, would stall
 // the barrier).
 Eigen::VectorXd interiorStart(const FitReducedProblem& P, Eigen::VectorXd x, const Eigen::VectorXd& w_open) {
-  const Eigen::Index nf = x.size() - 1;
+  const Eigen::Index nf = x.size() - 1 - P.numHeightVariables();
   Eigen::VectorXd x0 = P.packAtScale(w_open, x[nf]);
+  x0.tail(P.numHeightVariables()) = x.tail(P.numHeightVariables());  // no barrier row: kept
   const Eigen::VectorXd r = P.barrierRows(x), r0 = P.barrierRows(x0);
   constexpr double kappa = 0.01;
   double theta = 1;
@@ -254,7 +288,7 @@ Eigen::VectorXd stepRhs(const FitReducedProblem& P, const FitDeviation& dev, con
     d_free[r] = P.heights()[v] - dev.target()[v];
   }
   Eigen::VectorXd rhs(P.numVariables() + L.rows());
-  rhs << -g_barrier, L * d_free;
+  rhs << -g_barrier - P.directGradient(), L * d_free;
   return rhs;
 }
 
@@ -326,6 +360,7 @@ FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, doubl
   }
   out.w_free = P.weights(x);
   out.t = P.inverseStressScale(x);
+  out.z_support = P.supportHeights(x);
   return out;
 }
 

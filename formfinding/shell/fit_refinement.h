@@ -26,7 +26,11 @@
 // (Why not the full space (u, z, s) with Ipopt and its exact Hessian: bench/README.md, "Fit to a
 // target", tried and dropped.)
 //
-// Sizes: free #free, p #free + 1. Units: as fit_deviation.h (u force x length, s force/length).
+// Free support heights (dev.freeSupportHeights()): p = (u_F, s, z_B) with the supports' heights
+// too (scaled x_z = z_B / ell; no barrier row), G gains the columns d/dz_B = -q_ib ell, and the
+// supports' own term 1/2 sum_b a_b (z_b - zbar_b)^2 adds a_B ell^2 / f0 to the (1,1) block's
+// diagonal and -a_B (z_B - zbar_B) ell / f0 to its right-hand side.
+// Sizes: free #free, p #free + 1 (+ #supports with free support heights). Units: as fit_deviation.h (u force x length, s force/length).
 // Interior start: the barrier needs every q_e > 0, and plans with cocircular neighbours (the bench
 // disks' rims: l*_e(0) = 2e-16) or a non-Delaunay plan have rows at or below 0 for w = 0. The
 // opening weights w_o (openingWeights) are 0 when every l*_e(0) >= 1e-6 ell; else the least-norm
@@ -52,13 +56,16 @@ namespace ff {
 class FitReducedProblem {
  public:
   FitReducedProblem(FitDeviation& dev, double s0, double f0);
-  int numVariables() const { return dev_.numFree() + 1; }
+  int numVariables() const { return dev_.numFree() + 1 + numHeightVariables(); }
+  int numHeightVariables() const { return dev_.freeSupportHeights() ? dev_.numSupports() : 0; }
   int numBarrierRows() const { return static_cast<int>(K_.rows()); }
 
+  // x from free weights and s (x_z from the deviation's current support heights).
   Eigen::VectorXd pack(const Eigen::VectorXd& w_free, double s) const;
   Eigen::VectorXd packAtScale(const Eigen::VectorXd& w_free, double xs) const;  // x with x_s = xs
   Eigen::VectorXd weights(const Eigen::VectorXd& x) const;  // w_F = u / s
-  double inverseStressScale(const Eigen::VectorXd& x) const { return 1.0 / (x[x.size() - 1] * s0_); }
+  Eigen::VectorXd supportHeights(const Eigen::VectorXd& x) const;  // z_B (empty when fixed)
+  double inverseStressScale(const Eigen::VectorXd& x) const { return 1.0 / (x[dev_.numFree()] * s0_); }
   // q_e l_e / (s0 ell) per barrier row (linear in x: K x).
   Eigen::VectorXd barrierRows(const Eigen::VectorXd& x) const { return K_ * x; }
   const Eigen::SparseMatrix<double>& barrierJacobian() const { return K_; }
@@ -72,11 +79,15 @@ class FitReducedProblem {
   Eigen::SparseMatrix<double> equilibriumJacobian() const;
   Eigen::SparseMatrix<double> laplacian() const;
   Eigen::VectorXd residualWeights() const;       // a_F / f0
+  // The supports' own term (free support heights; zero elsewhere): its Gauss-Newton diagonal
+  // a_B ell^2 / f0 and its gradient a_B (z_B - zbar_B) ell / f0, both of size numVariables().
+  Eigen::VectorXd directHessianDiagonal() const;
+  Eigen::VectorXd directGradient() const;
 
  private:
   FitDeviation& dev_;
   double s0_, f0_, ell_, ell2_;
-  std::vector<int> free_index_;
+  std::vector<int> free_index_, support_index_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> Jl_;
   Eigen::SparseMatrix<double> K_;
   Eigen::VectorXd x_, q_;
@@ -86,6 +97,7 @@ class FitReducedProblem {
 struct FitRefinement {
   Eigen::VectorXd w_free;  // #free weights of the last iterate
   double t = 0;            // its inverse stress scale 1 / s
+  Eigen::VectorXd z_support;  // #supports: its support heights (free support heights; else empty)
   int iterations = 0;      // Gauss-Newton steps (= factorisations of the step's system)
   int lifts = 0;           // height lifts (factorisations of L_FF), line search included
   bool converged = false;  // mu m <= tolerance and the last step's decrement small
@@ -104,7 +116,7 @@ std::optional<Eigen::VectorXd> openingWeights(const FitDeviation& dev);
 // openingWeights(dev) has a value.
 bool refineFitApplies(const FitDeviation& dev);
 
-// From (w_start, t_start); tolerance on mu x (barrier rows), at most max_iterations steps.
+// From (w_start, t_start) and, with free support heights, dev's current support heights; tolerance on mu x (barrier rows), at most max_iterations steps.
 FitRefinement refineFit(FitDeviation& dev, const Eigen::VectorXd& w_start, double t_start, int max_iterations,
                         double tolerance, const FitStepCallback& progress = {});
 

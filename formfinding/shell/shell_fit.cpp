@@ -70,9 +70,11 @@ void checkFitProblem(const FitProblem& problem) {
                   " is not a support; free edges are not supported by fit yet: support the whole boundary");
 }
 
-// The heights the first step balances: the target at free vertices, the fixed support heights.
+// The heights the first step balances: the target at free vertices, the fixed support heights (the
+// target's too when they are free: the start of the fitted ones).
 Eigen::VectorXd balancedHeights(const FitProblem& problem) {
   Eigen::VectorXd z = problem.target;
+  if (problem.free_support_heights) return z;
   for (Eigen::Index v = 0; v < z.size(); ++v)
     if (problem.shell.support[v]) z[v] = problem.shell.support_height[v];
   return z;
@@ -88,19 +90,18 @@ TriMesh withHeights(const TriMesh& plan, const Eigen::VectorXd& z) {
   return m;
 }
 
-// t of the w = 0 shell with the target's rise over the lowest support (a start and a scale for t).
-double startingT(FitDeviation& dev, const FitProblem& problem, const Eigen::VectorXd& zbar) {
-  double low = std::numeric_limits<double>::infinity();
-  for (Eigen::Index v = 0; v < zbar.size(); ++v)
-    if (problem.shell.support[v]) low = std::min(low, zbar[v]);
-  double rise = 0;
-  for (int v : dev.freeVertices()) rise = std::max(rise, zbar[v] - low);
-  if (!(rise > 0))
-    throw Error("fit: the target does not rise above the lowest support (rise " + formatNumber(rise) +
-                "); a compression shell under downward loads must");
+// t of the w = 0 shell with the target's rise (a start and a scale for t): the rise of both over the
+// w = 0 lift of the support heights alone (t = 0; 0 for supports at one height), so a linear term
+// added to the target and its supports changes nothing.
+double startingT(FitDeviation& dev, const Eigen::VectorXd& zbar) {
   const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(dev.numFree());
   dev.evaluate(w0, 0.0);
   const Eigen::VectorXd z_supports = dev.heights();
+  double rise = 0;
+  for (int v : dev.freeVertices()) rise = std::max(rise, zbar[v] - z_supports[v]);
+  if (!(rise > 0))
+    throw Error("fit: the target does not rise above the lowest support (rise " + formatNumber(rise) +
+                " over the supports); a compression shell under downward loads must");
   dev.evaluate(w0, 1.0);
   const double unit_rise = (dev.heights() - z_supports).maxCoeff();
   return unit_rise > 0 ? rise / unit_rise : 1.0;
@@ -123,11 +124,30 @@ Candidate lifted(FitDeviation& dev, const Eigen::VectorXd& w_free, double t) {
   return c;
 }
 
-// min f(w, t) / f_start over x = (w_F / ell^2, t / t_scale), the gradient by the adjoint.
+// min f(w, t) / f_start over x = (w_F / ell^2, t / t_scale, z_B / ell with free support heights), the
+// gradient by the adjoint.
 class RefineObjective : public IpoptGradientObjective {
  public:
-  RefineObjective(FitDeviation& dev, double ell2, double t_scale, double f_scale)
-      : dev_(dev), ell2_(ell2), t_scale_(t_scale), f_scale_(f_scale) {}
+  RefineObjective(FitDeviation& dev, double ell, double t_scale, double f_scale)
+      : dev_(dev), ell_(ell), ell2_(ell * ell), t_scale_(t_scale), f_scale_(f_scale) {}
+  int numHeights() const { return dev_.freeSupportHeights() ? dev_.numSupports() : 0; }
+  int size() const { return dev_.numFree() + 1 + numHeights(); }
+  // x of free weights, t and the deviation's current support heights.
+  Eigen::VectorXd pack(const Eigen::VectorXd& w_free, double t) const {
+    Eigen::VectorXd x(size());
+    x << w_free / ell2_, t / t_scale_, dev_.supportHeightsAtSupports().head(numHeights()) / ell_;
+    return x;
+  }
+  // Lifts the shell of x (f = inf when it cannot be lifted).
+  Candidate lift(const Eigen::VectorXd& x) {
+    const int nf = dev_.numFree();
+    try {
+      if (numHeights()) dev_.setSupportHeights(x.tail(numHeights()) * ell_);
+      return lifted(dev_, x.head(nf) * ell2_, x[nf] * t_scale_);
+    } catch (const Error&) {
+      return {};
+    }
+  }
   double value(const Eigen::VectorXd& x) override {
     if (!load(x)) return std::numeric_limits<double>::quiet_NaN();
     return f_ / f_scale_;
@@ -135,19 +155,22 @@ class RefineObjective : public IpoptGradientObjective {
   void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override {
     g.setConstant(x.size(), std::numeric_limits<double>::quiet_NaN());
     if (!load(x)) return;
-    Eigen::VectorXd gw;
+    Eigen::VectorXd gw, gz;
     double gt = 0;
-    dev_.gradient(gw, gt);
+    dev_.gradient(gw, gt, numHeights() ? &gz : nullptr);
     g.head(gw.size()) = gw * (ell2_ / f_scale_);
     g[gw.size()] = gt * t_scale_ / f_scale_;
+    if (numHeights()) g.tail(numHeights()) = gz * (ell_ / f_scale_);
   }
 
  private:
   bool load(const Eigen::VectorXd& x) {
     if (ok_ && x.size() == x_.size() && x == x_) return true;
     x_ = x;
+    const int nf = dev_.numFree();
     try {
-      f_ = dev_.evaluate(x.head(x.size() - 1) * ell2_, x[x.size() - 1] * t_scale_);
+      if (numHeights()) dev_.setSupportHeights(x.tail(numHeights()) * ell_);
+      f_ = dev_.evaluate(x.head(nf) * ell2_, x[nf] * t_scale_);
       ok_ = std::isfinite(f_);
     } catch (const Error&) {
       ok_ = false;  // a singular L_FF: Ipopt backs off
@@ -155,7 +178,7 @@ class RefineObjective : public IpoptGradientObjective {
     return ok_;
   }
   FitDeviation& dev_;
-  double ell2_, t_scale_, f_scale_;
+  double ell_, ell2_, t_scale_, f_scale_;
   Eigen::VectorXd x_;
   double f_ = 0;
   bool ok_ = false;
@@ -167,8 +190,8 @@ Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const F
                               const FitCallback& progress, IpoptResult& ir) {
   const int nf = dev.numFree();
   const double ell = dev.planEdgeLengths().mean();
-  const double ell2 = ell * ell, t_scale = start.t;
-  RefineObjective objective(dev, ell2, t_scale, start.f);
+  RefineObjective objective(dev, ell, start.t, start.f);
+  const int nx = objective.size();
   // l*_e / ell = (l0_e + J_F w) / ell >= 0 on every edge with a free endpoint: rows of ell J_F.
   std::vector<int> rows;
   const Eigen::MatrixX2i& E = dev.edges();
@@ -186,16 +209,14 @@ Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const F
     for (Eigen::SparseMatrix<double>::InnerIterator it(J, k); it; ++it)
       if (row_of[it.row()] >= 0) tr.emplace_back(row_of[it.row()], it.col(), it.value() * ell);
   LinearConstraints lc;
-  lc.A.resize(static_cast<Eigen::Index>(rows.size()), nf + 1);
+  lc.A.resize(static_cast<Eigen::Index>(rows.size()), nx);
   lc.A.setFromTriplets(tr.begin(), tr.end());
   lc.lower.resize(static_cast<Eigen::Index>(rows.size()));
   lc.upper = Eigen::VectorXd::Constant(lc.lower.size(), std::numeric_limits<double>::infinity());
   for (size_t k = 0; k < rows.size(); ++k) lc.lower[static_cast<Eigen::Index>(k)] = -dev.dualLengthsAtZero()[rows[k]] / ell;
-  Eigen::VectorXd x0(nf + 1);
-  x0.head(nf) = start.w_free / ell2;
-  x0[nf] = 1.0;
-  Eigen::VectorXd xl = Eigen::VectorXd::Constant(nf + 1, -std::numeric_limits<double>::infinity());
-  Eigen::VectorXd xu = Eigen::VectorXd::Constant(nf + 1, std::numeric_limits<double>::infinity());
+  const Eigen::VectorXd x0 = objective.pack(start.w_free, start.t);
+  Eigen::VectorXd xl = Eigen::VectorXd::Constant(nx, -std::numeric_limits<double>::infinity());
+  const Eigen::VectorXd xu = Eigen::VectorXd::Constant(nx, std::numeric_limits<double>::infinity());
   xl[nf] = 1e-8;
   IpoptOptions io;
   io.tolerance = options.refine_tolerance;
@@ -206,12 +227,8 @@ Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const F
     return reportRefinement(progress, dev, it.iteration, it.value * f_start);
   };
   ir = solveWithIpoptLimitedMemory(objective, lc, x0, xl, xu, io, step);
-  if (ir.x.size() != nf + 1 || !ir.x.allFinite()) return {};
-  try {
-    return lifted(dev, ir.x.head(nf) * ell2, ir.x[nf] * t_scale);
-  } catch (const Error&) {
-    return {};
-  }
+  if (ir.x.size() != nx || !ir.x.allFinite()) return {};
+  return objective.lift(ir.x);
 }
 
 // Step 2 by Gauss-Newton steps on a log barrier (fit_refinement.h); returns the lifted last iterate
@@ -221,6 +238,7 @@ Candidate refineBarrier(FitDeviation& dev, const Candidate& start, const FitOpti
   const FitStepCallback step = [&](int k, double f) { return reportRefinement(progress, dev, k, f); };
   r = refineFit(dev, start.w_free, start.t, options.max_refine_iterations, options.refine_tolerance, step);
   try {
+    if (dev.freeSupportHeights()) dev.setSupportHeights(r.z_support);
     return lifted(dev, r.w_free, r.t);
   } catch (const Error&) {
     return {};
@@ -248,8 +266,8 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
                   const FitCallback& progress, FitResult& R) {
   const ShellProblem& sp = problem.shell;
   const Eigen::VectorXd zbar = balancedHeights(problem);
-  FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target);
-  const double t0 = startingT(dev, problem, problem.target);
+  FitDeviation dev(sp.plan, sp.support, loads, zbar, problem.target, problem.free_support_heights);
+  const double t0 = startingT(dev, problem.target);
 
   IpoptOptions qp;  // a start for step 2: its last digits cost Ipopt 100-270 iterations at round-off
   qp.tolerance = 1e-8;
@@ -366,6 +384,7 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
   R.shell.self_weight_iterations = R.self_weight_iterations;
   R.deviation = best.z - problem.target;
   R.max_deviation = R.deviation.cwiseAbs().maxCoeff();
+  for (int b : dev.supportVertices()) R.support_max_deviation = std::max(R.support_max_deviation, std::abs(R.deviation[b]));
   const Eigen::VectorXd& a = dev.vertexAreas();
   R.rms_deviation = std::sqrt(a.dot(R.deviation.cwiseProduct(R.deviation)) / a.sum());
   R.converged = R.shell.converged && settled;

@@ -3,7 +3,9 @@
 // solved in weighted triangulations, de Goes et al. 2014 §6.1): the unknowns are the free vertices'
 // weights w and the stress scale s (q = s star); the heights are ALWAYS the exact lift
 // Delta^w z = rho / s at free vertices, z_b = the project's support height at supports (Eq. 25),
-// never the target's. Two steps:
+// never the target's. With free support heights (FitProblem::free_support_heights, "fit":
+// {"supports": "free_heights"}) the support heights z_B are unknowns too: they start at the target's
+// heights there, and f below also sums the supports' deviations. Two steps:
 //
 //   1. first step (convex, fit_first_step.h): for the target heights zbar, Delta^w zbar is affine
 //      in w, so the weights and s that best balance zbar, min |s Delta^w zbar - rho|^2 on the free
@@ -25,7 +27,7 @@
 // compression-only weights (step 1's figures: equilibrium residual of the target under those
 // weights <= options.target_tolerance, no tension edge).
 //
-// Scope: supports "fixed" (heights as the project gives them). Plans with free boundary vertices
+// Scope: supports fixed (heights as the project gives them) or free heights. Plans with free boundary vertices
 // (free edges) are refused: ff::Error "fit: ... free edges are not supported by fit yet".
 // Units: as the solve (shell_problem.h): lengths, loads force, s force/length.
 // Progress and cancel: progress (optional) is called per Ipopt iteration of step 1 and per
@@ -71,6 +73,7 @@ using FitCallback = std::function<bool(const FitProgress&)>;  // false: cancel (
 struct FitProblem {
   ShellProblem shell;       // plan, loads, supports, support heights, self weight (H, rise, method unused)
   Eigen::VectorXd target;   // #V target heights zbar (finite)
+  bool free_support_heights = false;  // z_B fitted too (shell.support_height then unused)
 };
 
 struct FitOptions {
@@ -103,6 +106,7 @@ struct FitResult {
   Eigen::VectorXd deviation;            // #V z - zbar
   double diameter = 0;                  // of the plan
   double max_deviation = 0, rms_deviation = 0;  // of the result (length)
+  double support_max_deviation = 0;     // max |z_b - zbar_b| over the supports (length)
   FitDeviationFigures first_step, refined;      // refined: all zero when not run
   bool refined_kept = false;            // the result is step 2's
   bool refine_from_zero_weights = false;  // step 2 started from the w = 0 shell with the target's rise

@@ -6,6 +6,8 @@
 #   2. projects/fit_dome: converged, equilibrium recomputed here from vertices.csv and edges.csv
 #      (3D, relative to the largest load) <= 1e-12, every edge with a free end in compression, the
 #      vertices.csv columns target_z and deviation agree with z, report.json's fit figures;
+#   1b. "fit": {"supports": "free_heights"}: the solved shell tilted and raised is recovered (the
+#      supports move to its heights), with fixed supports it is not;
 #   3. refusals, exit 1 with one line on stderr and the output folder bit-for-bit untouched: no
 #      target, a target that does not cover the plan, a fold, NaN heights (mesh and CSV), an image
 #      target without min/max, a CSV with the wrong vertex count, "plan": "free".
@@ -52,6 +54,42 @@ print("recovered: max deviation %.3e of the diameter" % f["deviation"]["max_rela
 PY
   ok "a solved shell is recovered from a $kind target"
 done
+
+# --- 1b. free support heights: the solved shell tilted and raised (still self-supporting, its supports
+# now at other heights than the project's 0) is recovered with "supports": "free_heights" ---
+"$PY" - <<'PY' || fail "could not write the tilted CSV target"
+import csv
+rows = list(csv.DictReader(open("solved/vertices.csv")))
+with open("tilted.csv", "w") as f:
+    f.write("id,z\n")
+    for r in rows:
+        f.write("%s,%.17g\n" % (r["id"], float(r["z"]) + 0.1 * float(r["x"]) - 0.05 * float(r["y"]) + 0.4))
+PY
+for supports in free_heights fixed; do
+  cat > fit_$supports.json <<JSON
+{"plan": {"outline": "outline.json", "max_edge": 1.0}, "loads": {"uniform": 1.5}, "target": {"csv": "tilted.csv"},
+ "fit": {"supports": "$supports"}}
+JSON
+  "$FF" fit fit_$supports.json -o fit_$supports > fit_$supports.log 2>&1 || { cat fit_$supports.log; fail "fit with supports $supports exit $?"; }
+done
+grep -q "support heights fitted" fit_free_heights.log || fail "no support-height line: $(cat fit_free_heights.log)"
+"$PY" - fit_free_heights fit_fixed <<'PY' || fail "free support heights"
+import csv, json, sys
+free, fixed = (json.load(open(d + "/report.json")) for d in sys.argv[1:3])
+f = free["fit"]
+assert free["converged"] and f["supports"] == "free_heights", free["message"]
+assert f["deviation"]["max_relative"] <= 1e-8 and f["deviation"]["support_max"] <= 1e-8 * f["diameter"], f["deviation"]
+assert free["equilibrium_residual"] <= 1e-12 and free["tension_edges"] == 0, free
+for v in csv.DictReader(open(sys.argv[1] + "/vertices.csv")):
+    if v["support"] == "1":
+        assert abs(float(v["z"]) - float(v["target_z"])) <= 1e-8 * f["diameter"], v
+g = fixed["fit"]
+assert g["supports"] == "fixed" and g["deviation"]["support_max"] > 0.1, g["deviation"]
+assert g["deviation"]["rms"] > 1e3 * max(f["deviation"]["rms"], 1e-12), (g["deviation"], f["deviation"])
+print("tilted target: free support heights max deviation %.3e of the diameter; fixed supports RMS %.3e"
+      % (f["deviation"]["max_relative"], g["deviation"]["rms"]))
+PY
+ok "free support heights follow a tilted, raised self-supporting target; fixed supports cannot"
 
 # --- 2. the bundled project ---
 "$FF" fit "$SRC/projects/fit_dome/project.json" -o dome > dome.log 2>&1 || { cat dome.log; fail "projects/fit_dome exit $?"; }

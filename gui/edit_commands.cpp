@@ -78,6 +78,14 @@ SetTargetCommand::SetTargetCommand(ProjectDocument* doc, ff::TargetSpec after, c
 void SetTargetCommand::redo() { doc_->setTarget(after_); }
 void SetTargetCommand::undo() { doc_->setTarget(before_); }
 
+SetFitSettingsCommand::SetFitSettingsCommand(ProjectDocument* doc, ff::FitSettings after, const QString& text)
+    : doc_(doc), before_(doc->fitSettings()), after_(after) {
+  setText(text);
+}
+
+void SetFitSettingsCommand::redo() { doc_->setFitSettings(after_); }
+void SetFitSettingsCommand::undo() { doc_->setFitSettings(before_); }
+
 SetParameterCommand::SetParameterCommand(ProjectDocument* doc, Kind kind) : doc_(doc), kind_(kind) {}
 
 SetParameterCommand* SetParameterCommand::setH(ProjectDocument* doc, std::optional<double> value) {

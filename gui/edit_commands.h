@@ -89,6 +89,18 @@ class SetTargetCommand : public QUndoCommand {
   ff::TargetSpec before_, after_;
 };
 
+// The fit's options (ProjectDocument::setFitSettings): before and after.
+class SetFitSettingsCommand : public QUndoCommand {
+ public:
+  SetFitSettingsCommand(ProjectDocument* doc, ff::FitSettings after, const QString& text);
+  void redo() override;
+  void undo() override;
+
+ private:
+  ProjectDocument* doc_;
+  ff::FitSettings before_, after_;
+};
+
 // H, rise and method. Consecutive changes of the same parameter merge into one undo step (a
 // spin box being stepped is one edit).
 class SetParameterCommand : public QUndoCommand {

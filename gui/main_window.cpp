@@ -14,6 +14,7 @@
 #include <QMessageBox>
 #include <QScrollArea>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QToolBar>
@@ -307,6 +308,27 @@ void MainWindow::buildSolveMenu() {
   fit_action_->setShortcut(Qt::Key_F6);
   fit_action_->setObjectName("fit_action");
   fit_action_->setToolTip(tr("The self-supporting shell nearest to the project's target (formfind fit)"));
+  fit_supports_action_ = solve->addAction(tr("Fit the support &heights too"));
+  fit_supports_action_->setObjectName("fit_support_heights_action");
+  fit_supports_action_->setCheckable(true);
+  fit_supports_action_->setToolTip(tr("The fit moves the supports up or down too, starting from the target's heights "
+                                      "(\"fit\": {\"supports\": \"free_heights\"}); off: they keep the project's"));
+  connect(fit_supports_action_, &QAction::triggered, this, [this](bool on) {
+    ff::FitSettings fit = doc_->fitSettings();
+    if ((fit.supports == ff::FitSupports::FreeHeights) == on) return;
+    fit.supports = on ? ff::FitSupports::FreeHeights : ff::FitSupports::Fixed;
+    undo_->push(new SetFitSettingsCommand(doc_, fit, on ? tr("fit the support heights") : tr("fixed support heights")));
+  });
+  auto sync_fit_supports = [this] {
+    const QSignalBlocker block(fit_supports_action_);
+    try {
+      fit_supports_action_->setChecked(doc_->fitSettings().supports == ff::FitSupports::FreeHeights);
+    } catch (const ff::Error&) {
+      fit_supports_action_->setChecked(false);  // a bad "fit" section: the fit reports it
+    }
+  };
+  connect(doc_, &ProjectDocument::targetChanged, this, sync_fit_supports);
+  connect(doc_, &ProjectDocument::reset, this, sync_fit_supports);
   live_action_ = solve->addAction(tr("&Live update while dragging"));
   live_action_->setObjectName("live_action");
   live_action_->setCheckable(true);

@@ -1,6 +1,6 @@
 #pragma once
 // The main window of formfind-gui: menus (File with recent files and the fit target, Edit with
-// undo/redo, View, Solve with Fit, Export), the plan view and the 3D shell view side by side, the
+// undo/redo, View, Solve with Fit and whether it fits the support heights too, Export), the plan view and the 3D shell view side by side, the
 // parameters panel on the left and the results panel on the right, the status bar.
 // Solve and Fit pressed while a plan edit is being rebuilt (plan_editor.h) run once the new plan
 // is committed, and not at all when the edit is refused (solveFinished / fitFinished false).
@@ -64,6 +64,7 @@ class MainWindow : public QMainWindow {
   QAction* solveAction() const { return solve_action_; }
   QAction* packAction() const { return pack_action_; }
   QAction* fitAction() const { return fit_action_; }
+  QAction* fitSupportHeightsAction() const { return fit_supports_action_; }
   QAction* liveAction() const { return live_action_; }
 
   void setScriptMode(bool on) { script_mode_ = on; }
@@ -160,6 +161,7 @@ class MainWindow : public QMainWindow {
   QAction* undo_action_ = nullptr;
   QAction* redo_action_ = nullptr;
   QAction* solve_action_ = nullptr;
+  QAction* fit_supports_action_ = nullptr;  // checked: "fit": {"supports": "free_heights"}
   QAction* cancel_action_ = nullptr;
   QAction* corners_action_ = nullptr;
   QAction* pack_action_ = nullptr;

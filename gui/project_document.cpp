@@ -309,6 +309,17 @@ void ProjectDocument::setTarget(const ff::TargetSpec& target) {
   emit targetChanged();
 }
 
+ff::FitSettings ProjectDocument::fitSettings() const { return ff::projectFitSettings(project_); }
+
+void ProjectDocument::setFitSettings(const ff::FitSettings& fit) {
+  if (!project_.raw.is_object()) project_.raw = nlohmann::json::object();
+  if (fit.supports == ff::FitSupports::Fixed && fit.plan == ff::FitPlan::Fixed) project_.raw.erase("fit");
+  else project_.raw["fit"] = ff::fitToJson(fit);
+  setModified(true);
+  ++revision_;
+  emit targetChanged();
+}
+
 Eigen::VectorXd ProjectDocument::loadIntensity() const {
   Eigen::VectorXd q(distributed_.size());
   for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = area_shares_[i] > 0 ? distributed_[i] / area_shares_[i] : 0.0;

@@ -126,6 +126,10 @@ class ProjectDocument : public QObject {
   // (ff::targetToJson, paths relative to the project's folder), None removes it.
   ff::TargetSpec target() const;
   void setTarget(const ff::TargetSpec& target);
+  // The project's "fit" options (fit_target.h; defaults without the section); setFitSettings writes
+  // them (removes the section when they are the defaults) and emits targetChanged.
+  ff::FitSettings fitSettings() const;
+  void setFitSettings(const ff::FitSettings& fit);
 
   // --- loads --------------------------------------------------------------------------------
   const Eigen::VectorXd& distributedLoads() const { return distributed_; }

@@ -1167,6 +1167,30 @@ class GuiTest : public QObject {
     QVERIFY(doc->target().kind == ff::TargetSpec::Kind::None);
   }
 
+  // Solve > Fit the support heights too sets the project's "fit": {"supports": "free_heights"} (one
+  // undo step, saved with the project) and follows the document: a project opened with it checks it.
+  void fitSupportHeightsToggle() {
+    MainWindow w;
+    QVERIFY(showAndOpen(w));
+    ProjectDocument* doc = w.document();
+    QAction* a = w.fitSupportHeightsAction();
+    QVERIFY(a && a->isCheckable() && !a->isChecked());
+    a->trigger();
+    QVERIFY(a->isChecked());
+    QVERIFY(doc->fitSettings().supports == ff::FitSupports::FreeHeights);
+    QTemporaryDir dir;
+    const QString saved = dir.filePath("project.json");
+    QVERIFY(w.saveProjectAs(saved));
+    const nlohmann::json written = nlohmann::json::parse(fileBytes(saved).toStdString());
+    QCOMPARE(QString::fromStdString(written["fit"]["supports"].get<std::string>()), QString("free_heights"));
+    w.undoStack()->undo();
+    QVERIFY(!a->isChecked());
+    QVERIFY(doc->fitSettings().supports == ff::FitSupports::Fixed);
+    MainWindow reopened;
+    QVERIFY(reopened.openProject(saved));
+    QVERIFY(reopened.fitSupportHeightsAction()->isChecked());
+  }
+
   // Issue 15: Solve > Fit on projects/fit_dome runs off the GUI thread, colours the shell by its
   // deviation from the target (with a legend) and shows the target as a ghost layer that the
   // View menu toggles; the result files are `formfind fit`'s for the same project.

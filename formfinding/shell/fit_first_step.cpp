@@ -8,70 +8,88 @@
 #include "formfinding/base/stopwatch.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
 #include "formfinding/weights/tension_rule.h"
+#include "solver/inequality_least_squares.h"
 
 namespace ff {
 
 namespace {
 
-// 1/2 |M x - c|^2 with its constant Hessian M^T M (lower triangle).
-class LeastSquares : public IpoptObjective {
- public:
-  LeastSquares(Eigen::SparseMatrix<double> M, Eigen::VectorXd c) : M_(std::move(M)), c_(std::move(c)) {
-    H_ = Eigen::SparseMatrix<double>(M_.transpose() * M_).triangularView<Eigen::Lower>();
+// Ipopt's status word for the interior point's (FitFirstStep::status keeps Ipopt's vocabulary).
+IpoptStatus asIpoptStatus(InequalityLeastSquaresStatus s) {
+  switch (s) {
+    case InequalityLeastSquaresStatus::Converged: return IpoptStatus::SolveSucceeded;
+    case InequalityLeastSquaresStatus::MaximumIterations: return IpoptStatus::MaximumIterationsExceeded;
+    case InequalityLeastSquaresStatus::MaximumSeconds: return IpoptStatus::MaximumCpuTimeExceeded;
+    case InequalityLeastSquaresStatus::Cancelled: return IpoptStatus::UserRequestedStop;
+    case InequalityLeastSquaresStatus::FactorizationFailed: return IpoptStatus::ErrorInStepComputation;
+    case InequalityLeastSquaresStatus::Stalled: return IpoptStatus::SearchDirectionBecomesTooSmall;
   }
-  double value(const Eigen::VectorXd& x) override { return 0.5 * (M_ * x - c_).squaredNorm(); }
-  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override { g = M_.transpose() * (M_ * x - c_); }
-  void hessian(const Eigen::VectorXd&, Eigen::SparseMatrix<double>& H) override { H = H_; }
+  return IpoptStatus::Unknown;
+}
 
- private:
-  Eigen::SparseMatrix<double> M_, H_;
-  Eigen::VectorXd c_;
-};
+}  // namespace
 
-// Case 2: the QP in x = (u / (s0 ell^2), s / s0); returns (w_F, s) of its last finite iterate.
-IpoptResult leastSquaresQP(const ShellEquilibriumSystem& sys, const Eigen::VectorXd& rho_f, double s0,
-                           const IpoptOptions& ipopt, const IpoptProgress& progress, Eigen::VectorXd& w_free,
-                           double& s) {
+FitFirstStepQP fitFirstStepQP(const ShellEquilibriumSystem& sys, const Eigen::VectorXd& rho_f, double s0) {
   const int nf = sys.numFree();
   const double ell = sys.planEdgeLengths().mean(), ell2 = ell * ell;
   const double rho_max = std::max(rho_f.cwiseAbs().maxCoeff(), 1e-300);
   const Eigen::SparseMatrix<double>& A = sys.matrix();
   const Eigen::VectorXd& g0 = sys.zeroWeightTerm();
+  FitFirstStepQP qp;
   std::vector<Eigen::Triplet<double>> tr;
   tr.reserve(static_cast<size_t>(A.nonZeros() + nf));
   for (int k = 0; k < A.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it)
       tr.emplace_back(it.row(), it.col(), it.value() * s0 * ell2 / rho_max);
   for (int r = 0; r < nf; ++r) tr.emplace_back(r, nf, g0[r] * s0 / rho_max);
-  Eigen::SparseMatrix<double> M(nf, nf + 1);
-  M.setFromTriplets(tr.begin(), tr.end());
-  LeastSquares objective(std::move(M), rho_f / rho_max);
+  qp.M.resize(nf, nf + 1);
+  qp.M.setFromTriplets(tr.begin(), tr.end());
+  qp.c = rho_f / rho_max;
 
   const std::vector<int>& ce = sys.constrainedEdges();
   const Eigen::SparseMatrix<double, Eigen::RowMajor> J = sys.dualLengthJacobianFree();
+  const int m = static_cast<int>(ce.size());
   tr.clear();
-  for (size_t k = 0; k < ce.size(); ++k) {
-    const int row = static_cast<int>(k);
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, ce[k]); it; ++it)
-      tr.emplace_back(row, it.col(), it.value() * ell2 / ell);
-    tr.emplace_back(row, nf, sys.dualLengthsAtZero()[ce[k]] / ell);
+  for (int k = 0; k < m; ++k) {
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, ce[static_cast<size_t>(k)]); it; ++it)
+      tr.emplace_back(k, it.col(), it.value() * ell2 / ell);
+    tr.emplace_back(k, nf, sys.dualLengthsAtZero()[ce[static_cast<size_t>(k)]] / ell);
   }
-  LinearConstraints lc;
-  lc.A.resize(static_cast<Eigen::Index>(ce.size()), nf + 1);
-  lc.A.setFromTriplets(tr.begin(), tr.end());
-  lc.lower = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ce.size()));
-  lc.upper = Eigen::VectorXd::Constant(lc.lower.size(), std::numeric_limits<double>::infinity());
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(nf + 1);
-  x0[nf] = 1;  // w = 0 at s = s0 (feasible on a Delaunay plan)
-  Eigen::VectorXd xl = Eigen::VectorXd::Constant(nf + 1, -std::numeric_limits<double>::infinity());
-  const Eigen::VectorXd xu = Eigen::VectorXd::Constant(nf + 1, std::numeric_limits<double>::infinity());
-  xl[nf] = 1e-8;
-  const IpoptResult ir = solveWithIpopt(objective, lc, x0, xl, xu, ipopt, progress);
-  if (ir.x.size() == nf + 1 && ir.x.allFinite() && ir.x[nf] > 0) {
-    s = ir.x[nf] * s0;
-    w_free = ir.x.head(nf) * (ell2 / ir.x[nf]);  // w = u / s
+  tr.emplace_back(m, nf, 1.0);  // s / s0 >= 1e-8
+  qp.K.resize(m + 1, nf + 1);
+  qp.K.setFromTriplets(tr.begin(), tr.end());
+  qp.b = Eigen::VectorXd::Zero(m + 1);
+  qp.b[m] = 1e-8;
+  qp.x0 = Eigen::VectorXd::Zero(nf + 1);
+  qp.x0[nf] = 1;  // w = 0 at s = s0 (feasible on a Delaunay plan)
+  qp.weight_scale = ell2;
+  return qp;
+}
+
+namespace {
+
+// Case 2: the QP by the interior point; (w_F, s) of its last finite iterate with s > 0.
+InequalityLeastSquaresResult leastSquaresQP(const ShellEquilibriumSystem& sys, const Eigen::VectorXd& rho_f, double s0,
+                                            const IpoptOptions& ipopt, const IpoptProgress& progress,
+                                            Eigen::VectorXd& w_free, double& s) {
+  const FitFirstStepQP qp = fitFirstStepQP(sys, rho_f, s0);
+  InequalityLeastSquaresOptions o;
+  o.tolerance = ipopt.tolerance;
+  o.primal_tolerance = ipopt.constraint_violation;
+  o.max_iterations = ipopt.max_iterations;
+  o.max_seconds = ipopt.max_seconds;
+  InequalityLeastSquaresProgress p;
+  if (progress)
+    p = [&](const InequalityLeastSquaresIterate& it) {
+      return progress({it.iteration, it.value, it.primal_infeasibility, it.dual_infeasibility});
+    };
+  const InequalityLeastSquaresResult r = solveInequalityLeastSquares(qp.M, qp.c, qp.K, qp.b, qp.x0, o, p);
+  const int nf = sys.numFree();
+  if (r.x.size() == nf + 1 && r.x.allFinite() && r.x[nf] > 0) {
+    s = r.x[nf] * s0;
+    w_free = r.x.head(nf) * (qp.weight_scale / r.x[nf]);  // w = u / s
   }
-  return ir;
+  return r;
 }
 
 }  // namespace
@@ -107,10 +125,10 @@ FitFirstStep fitFirstStep(const TriMesh& shell, const std::vector<bool>& support
   for (int r = 0; r < sys.numFree(); ++r) rho_f[r] = loads[sys.freeVertices()[r]];
   Eigen::VectorXd w_free = Eigen::VectorXd::Zero(sys.numFree());
   double s = s_start;
-  const IpoptResult ir = leastSquaresQP(sys, rho_f, s_start, ipopt, progress, w_free, s);
-  out.status = ir.status;
-  out.success = ir.success;
-  out.iterations = ir.iterations;
+  const InequalityLeastSquaresResult qp = leastSquaresQP(sys, rho_f, s_start, ipopt, progress, w_free, s);
+  out.status = asIpoptStatus(qp.status);
+  out.success = qp.success;
+  out.iterations = qp.iterations;
   out.weights = sys.scatter(w_free);
   out.stress_scale = s;
   out.target_residual = sys.residual(out.weights, loads, s);

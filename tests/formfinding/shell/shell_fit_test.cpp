@@ -231,10 +231,14 @@ TEST(ShellFit, ACallbackThatReturnsFalseCancels) {
   }
   // A callback that always returns true changes nothing.
   const FitResult plain = ff::fitShell(FitProblem{p, target});
-  int calls = 0;
-  const FitResult watched = ff::fitShell(FitProblem{p, target}, {}, [&](const ff::FitProgress&) { return ++calls > 0; });
+  int first_calls = 0, refine_calls = 0;
+  const FitResult watched = ff::fitShell(FitProblem{p, target}, {}, [&](const ff::FitProgress& it) {
+    return ++(it.stage == ff::FitStage::FirstStep ? first_calls : refine_calls) > 0;
+  });
   EXPECT_FALSE(watched.cancelled);
-  EXPECT_GT(calls, plain.refined.iterations);
+  EXPECT_EQ(first_calls, plain.first_step.iterations + 1);  // the start and every QP iteration
+  EXPECT_GT(refine_calls, 0);
+  EXPECT_LE(refine_calls, plain.refined.iterations);  // its steps that lower mu only do not report
   EXPECT_EQ(watched.rms_deviation, plain.rms_deviation);
 }
 

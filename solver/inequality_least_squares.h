@@ -1,6 +1,6 @@
 #pragma once
 // Linear least squares under linear inequality rows, by a primal-dual interior point (Mehrotra's
-// predictor-corrector):
+// predictor-corrector, with at most 2 of Gondzio's centrality correctors while the step is < 0.9):
 //
 //   min_x 1/2 |M x - c|^2   s.t.   K x >= b
 //

@@ -269,9 +269,8 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   FitDeviation dev(sp.plan, sp.support, loads, zbar, problem.target, problem.free_support_heights);
   const double t0 = startingT(dev, problem.target);
 
-  IpoptOptions qp;  // a start for step 2: its last digits cost Ipopt 100-270 iterations at round-off
+  IpoptOptions qp;  // step 1's interior point (fit_first_step.h) reads the tolerance: a start for step 2
   qp.tolerance = 1e-8;
-  qp.dual_infeasibility = 1e-6;
   const IpoptProgress qp_progress = [&](const IpoptIterate& it) {
     return !progress || progress({FitStage::FirstStep, it.iteration, it.value});
   };
@@ -293,7 +292,7 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   R.refine_converged.reset();
   R.refine_status.reset();
   R.refine_method.reset();
-  R.message = step.success ? "" : std::string("first step: Ipopt ended with ") + toString(*step.status) + "; ";
+  R.message = step.success ? "" : std::string("first step: its QP ended with ") + toString(*step.status) + "; ";
   if (R.cancelled || !options.refine || !(first.f > 0)) return first;
 
   // The refinement starts from the first step or, when that lifts farther from the target, from the

@@ -30,7 +30,7 @@
 // Scope: supports fixed (heights as the project gives them) or free heights. Plans with free boundary vertices
 // (free edges) are refused: ff::Error "fit: ... free edges are not supported by fit yet".
 // Units: as the solve (shell_problem.h): lengths, loads force, s force/length.
-// Progress and cancel: progress (optional) is called per Ipopt iteration of step 1 and per
+// Progress and cancel: progress (optional) is called per interior-point iteration of step 1 and per
 // iteration of step 2 (FitProgress); false stops the fit there: FitResult::cancelled, converged false,
 // and only `message`, `cancelled` and `seconds` are meaningful (write nothing).
 // Failure behaviour: bad input (sizes, a target height that is not finite, no free vertex, free
@@ -58,7 +58,7 @@ enum class FitRefineMethod { GaussNewtonBarrier, IpoptLimitedMemory };
 const char* toString(FitRefineMethod m);  // "gauss-newton barrier", "ipopt limited-memory"
 
 enum class FitStage {
-  FirstStep,   // an Ipopt iteration of step 1's QP; error = its objective 1/2 |(s Delta^w zbar - rho) / max rho|^2
+  FirstStep,   // an iteration of step 1's QP (fit_first_step.h); error = its objective 1/2 |(s Delta^w zbar - rho) / max rho|^2
   Refinement   // an iteration of step 2; error = the RMS deviation of the iterate's lifted shell (length)
 };
 const char* toString(FitStage s);  // "first step", "refinement"

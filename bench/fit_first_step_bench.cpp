@@ -23,6 +23,7 @@
 #include "formfinding/shell/fit_first_step.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
 #include "solver/inequality_least_squares.h"
+#include "solver/inequality_least_squares_ipopt.h"
 #include "solver/ipopt_problem.h"
 
 namespace {
@@ -65,20 +66,6 @@ Setup setup(const ff::TriMesh& plan) {
   return S;
 }
 
-class LeastSquares : public ff::IpoptObjective {
- public:
-  LeastSquares(const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& c) : M_(M), c_(c) {
-    H_ = Eigen::SparseMatrix<double>(M_.transpose() * M_).triangularView<Eigen::Lower>();
-  }
-  double value(const Eigen::VectorXd& x) override { return 0.5 * (M_ * x - c_).squaredNorm(); }
-  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override { g = M_.transpose() * (M_ * x - c_); }
-  void hessian(const Eigen::VectorXd&, Eigen::SparseMatrix<double>& H) override { H = H_; }
-
- private:
-  Eigen::SparseMatrix<double> M_, H_;
-  Eigen::VectorXd c_;
-};
-
 Eigen::VectorXd freeLoads(const ff::ShellEquilibriumSystem& sys, const Eigen::VectorXd& loads) {
   Eigen::VectorXd rho(sys.numFree());
   for (int r = 0; r < sys.numFree(); ++r) rho[r] = loads[sys.freeVertices()[r]];
@@ -89,7 +76,6 @@ Eigen::VectorXd freeLoads(const ff::ShellEquilibriumSystem& sys, const Eigen::Ve
 Row interiorPoint(const Setup& S) {
   ff::IpoptOptions o;
   o.tolerance = 1e-8;
-  o.dual_infeasibility = 1e-6;
   const double cpu0 = ffbench::cpuSeconds();
   const ff::FitFirstStep step = ff::fitFirstStep(S.shell, S.problem.support, S.problem.loads, S.s0, 1e-12, o);
   Row r;
@@ -117,22 +103,15 @@ Row ipopt(const Setup& S) {
   const double cpu0 = ffbench::cpuSeconds();
   const ff::ShellEquilibriumSystem sys(S.shell, S.problem.support);
   const ff::FitFirstStepQP qp = ff::fitFirstStepQP(sys, freeLoads(sys, S.problem.loads), S.s0);
-  LeastSquares f(qp.M, qp.c);
-  ff::LinearConstraints lc;
-  lc.A = qp.K;
-  lc.lower = qp.b;
-  lc.upper = Eigen::VectorXd::Constant(qp.b.size(), std::numeric_limits<double>::infinity());
-  const Eigen::Index n = qp.x0.size();
-  ff::IpoptOptions o;
+  ff::IpoptOptions o;  // the fit's options for it before the interior point
   o.tolerance = 1e-8;
   o.dual_infeasibility = 1e-6;
-  const ff::IpoptResult ir = ff::solveWithIpopt(f, lc, qp.x0, Eigen::VectorXd::Constant(n, -INFINITY),
-                                                Eigen::VectorXd::Constant(n, INFINITY), o);
+  const ff::IpoptResult ir = ff::solveInequalityLeastSquaresByIpopt(qp.M, qp.c, qp.K, qp.b, qp.x0, o);
   Row r;
   r.seconds = since(t);
   r.cpu = ffbench::cpuSeconds() - cpu0;
   r.iterations = ir.iterations;
-  r.value = f.value(ir.x);
+  r.value = 0.5 * (qp.M * ir.x - qp.c).squaredNorm();
   std::snprintf(r.status, sizeof r.status, "%s", ff::toString(ir.status));
   return r;
 }

@@ -11,6 +11,7 @@
 #include "formfinding/shell/fit_first_step.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
 #include "solver/inequality_least_squares.h"
+#include "solver/inequality_least_squares_ipopt.h"
 #include "solver/ipopt_problem.h"
 #include "support/disk_dome.h"
 #include "support/target_heights.h"
@@ -27,33 +28,11 @@ ff::TriMesh withHeights(const ff::TriMesh& plan, const Eigen::VectorXd& z) {
   return m;
 }
 
-class LeastSquares : public ff::IpoptObjective {
- public:
-  LeastSquares(const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& c) : M_(M), c_(c) {
-    H_ = Eigen::SparseMatrix<double>(M_.transpose() * M_).triangularView<Eigen::Lower>();
-  }
-  double value(const Eigen::VectorXd& x) override { return 0.5 * (M_ * x - c_).squaredNorm(); }
-  void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) override { g = M_.transpose() * (M_ * x - c_); }
-  void hessian(const Eigen::VectorXd&, Eigen::SparseMatrix<double>& H) override { H = H_; }
-
- private:
-  Eigen::SparseMatrix<double> M_, H_;
-  Eigen::VectorXd c_;
-};
-
 // The same QP by Ipopt at its default (tight) tolerances.
 double ipoptValue(const ff::FitFirstStepQP& qp) {
-  LeastSquares f(qp.M, qp.c);
-  ff::LinearConstraints lc;
-  lc.A = qp.K;
-  lc.lower = qp.b;
-  lc.upper = Eigen::VectorXd::Constant(qp.b.size(), std::numeric_limits<double>::infinity());
-  const Eigen::Index n = qp.x0.size();
-  const Eigen::VectorXd xl = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
-  const Eigen::VectorXd xu = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  const ff::IpoptResult r = ff::solveWithIpopt(f, lc, qp.x0, xl, xu);
+  const ff::IpoptResult r = ff::solveInequalityLeastSquaresByIpopt(qp.M, qp.c, qp.K, qp.b, qp.x0);
   EXPECT_TRUE(r.success) << ff::toString(r.status);
-  return f.value(r.x);
+  return 0.5 * (qp.M * r.x - qp.c).squaredNorm();
 }
 
 struct Case {

@@ -13,12 +13,14 @@
 #include "formfinding/shell/self_supporting.h"
 #include "formfinding/shell/shell_fit.h"
 #include "support/disk_dome.h"
+#include "support/fit_expectations.h"
 #include "support/target_heights.h"
 
 namespace {
 
 using ff::FitProblem;
 using ff::FitResult;
+using fftest::expectExactCompression;
 
 // A linear function over the plan: a x + b y + c.
 Eigen::VectorXd linear(const ff::TriMesh& plan, double a, double b, double c) {
@@ -34,12 +36,6 @@ FitProblem freeHeights(ff::ShellProblem p, const Eigen::VectorXd& target) {
   FitProblem fp{p, target};
   fp.free_support_heights = true;
   return fp;
-}
-
-void expectExactCompression(const FitResult& r) {
-  EXPECT_LE(r.shell.equilibrium_residual, 1e-12);
-  EXPECT_EQ(r.shell.tension_edges, 0);
-  EXPECT_TRUE(r.converged) << r.message;
 }
 
 TEST(FitDeviation, SupportHeightGradientMatchesFiniteDifferences) {

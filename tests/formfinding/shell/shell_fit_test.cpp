@@ -15,6 +15,7 @@
 #include "formfinding/shell/shell_fit.h"
 #include "formfinding/shell/supports.h"
 #include "support/disk_dome.h"
+#include "support/fit_expectations.h"
 #include "support/target_heights.h"
 #include "support/test_files.h"
 
@@ -25,6 +26,7 @@ using fftest::paraboloid;
 
 using ff::FitProblem;
 using ff::FitResult;
+using fftest::expectExactCompression;
 
 double rmsDeviation(const ff::TriMesh& plan, const Eigen::VectorXd& z, const Eigen::VectorXd& target) {
   const Eigen::VectorXd a = ff::vertexAreaShares(plan);
@@ -52,12 +54,6 @@ double bestSolveRms(const ff::ShellProblem& base, const Eigen::VectorXd& target)
     }
   }
   return best;
-}
-
-void expectExactCompression(const FitResult& r) {
-  EXPECT_LE(r.shell.equilibrium_residual, 1e-12);
-  EXPECT_EQ(r.shell.tension_edges, 0);
-  EXPECT_TRUE(r.converged) << r.message;
 }
 
 TEST(FitDeviation, AdjointGradientMatchesFiniteDifferences) {

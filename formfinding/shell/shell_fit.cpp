@@ -13,7 +13,9 @@
 #include "formfinding/shell/self_weight.h"
 #include "formfinding/shell/fit_first_step.h"
 #include "formfinding/shell/fit_refinement.h"
+#include "formfinding/shell/height_lift.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
+#include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/tension_rule.h"
 #include "solver/ipopt_limited_memory.h"
 
@@ -334,6 +336,18 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   return R.refined_kept ? second : first;
 }
 
+// The result's heights: the exact lift of its weights with the dual lengths its figures are computed
+// from (WeightedTriangulation's, shellResultFromWeights). The fit's own lifts use the affine form
+// l*(0) + J_F w, equal up to round-off times |w|: with members at 600x the loads (the 1e4-vertex
+// bench disk) that left the equilibrium residual at 5e-12 of the largest load. Supports keep z's.
+Eigen::VectorXd finalHeights(const ShellProblem& sp, const Eigen::VectorXd& weights, const Eigen::VectorXd& scaled_loads,
+                             const Eigen::VectorXd& z) {
+  const WeightedTriangulation wt(sp.plan);
+  Eigen::VectorXd l, a;
+  wt.dualLengthsAndAreas(weights, l, a);
+  return liftHeights(wt.edges(), l.cwiseQuotient(wt.edgeLengths()), scaled_loads, sp.support, z);
+}
+
 }  // namespace
 
 FitResult fitShell(const FitProblem& problem, const FitOptions& options, const FitCallback& progress) {
@@ -375,6 +389,7 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
 
   FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target);
   const Eigen::VectorXd weights = dev.scatter(best.w_free);
+  best.z = finalHeights(sp, weights, best.t * loads, best.z);
   SelfSupportingOptions so;
   so.equilibrium_tolerance = options.equilibrium_tolerance;
   R.shell = shellResultFromWeights(withHeights(sp.plan, best.z), sp.support, weights, loads, 1.0 / best.t, 0.0,

@@ -140,15 +140,12 @@ class RefineObjective : public IpoptGradientObjective {
     x << w_free / ell2_, t / t_scale_, dev_.supportHeightsAtSupports().head(numHeights()) / ell_;
     return x;
   }
-  // Lifts the shell of x (f = inf when it cannot be lifted).
+  // The lifted shell of x (f = inf when it cannot be lifted).
   Candidate lift(const Eigen::VectorXd& x) {
+    ok_ = false;  // lift anew: heights() must be x's
+    if (!load(x)) return {};
     const int nf = dev_.numFree();
-    try {
-      if (numHeights()) dev_.setSupportHeights(x.tail(numHeights()) * ell_);
-      return lifted(dev_, x.head(nf) * ell2_, x[nf] * t_scale_);
-    } catch (const Error&) {
-      return {};
-    }
+    return {x.head(nf) * ell2_, x[nf] * t_scale_, dev_.heights(), f_};
   }
   double value(const Eigen::VectorXd& x) override {
     if (!load(x)) return std::numeric_limits<double>::quiet_NaN();

@@ -216,7 +216,7 @@ int solve(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "dump" && argc == 5) return dump(argv[2], std::atol(argv[3]), argv[4]);
+  if (mode == "dump" && argc == 5) return dump(argv[2], ffbench::vertexCount(argv[3]), argv[4]);
   if (mode == "solve" && argc >= 4) return solve(argc, argv);
   std::fprintf(stderr,
                "usage: amg_bench dump quality|random N DIR\n"

@@ -6,7 +6,8 @@
 // - the irregular plan that users bring: the Delaunay triangulation of seeded random points in the
 //   same disk, with evenly spaced points on its rim (short edges and obtuse triangles);
 // - forkedRow: one measurement in a forked child process, so that its peak memory (getrusage) and CPU
-//   time are its own and a crash ends only the child.
+//   time are its own and a crash ends only the child;
+// - vertexCount: a size argument ("1201", "1e4", "2.5e5"), as the benches' usage lines write them.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +24,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -36,6 +38,26 @@
 namespace ffbench {
 
 using Clock = std::chrono::steady_clock;
+
+// A vertex count from a command-line argument: an integer or a number in e-notation ("1e5"), at least
+// 1. Anything else ends the bench with exit code 2 and one line naming the argument (std::atol read
+// "1e4" as 1 and benched the smallest disk).
+inline long vertexCount(const char* arg) {
+  char* end = nullptr;
+  const double v = std::strtod(arg, &end);
+  if (end == arg || *end != '\0' || !(v >= 1) || v > 1e9 || v != std::floor(v)) {
+    std::fprintf(stderr, "bench: '%s' is not a vertex count (write it as 1201 or 1e4)\n", arg);
+    std::exit(2);
+  }
+  return static_cast<long>(v);
+}
+
+// The vertex counts given as arguments argv[1..], or `defaults` when there are none.
+inline std::vector<long> vertexCounts(int argc, char** argv, std::vector<long> defaults) {
+  std::vector<long> sizes;
+  for (int a = 1; a < argc; ++a) sizes.push_back(vertexCount(argv[a]));
+  return sizes.empty() ? defaults : sizes;
+}
 inline double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 inline double peakMb() {

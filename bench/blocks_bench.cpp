@@ -120,9 +120,7 @@ void benchCase(long n, double rise, bool files, const std::string& work) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<long> sizes;
-  for (int a = 1; a < argc; ++a) sizes.push_back(std::atol(argv[a]));
-  if (sizes.empty()) sizes = {1000, 10000};
+  const std::vector<long> sizes = ffbench::vertexCounts(argc, argv, {1000, 10000});
   const std::string work = (fs::temp_directory_path() / ("blocks_bench_" + std::to_string(getpid()))).string();
   fs::create_directories(work);
   std::printf("| vertices | rise (max height) | blocks | cut s (wall / CPU) | angle max ° | angle p95 ° | over 30° | "

@@ -49,9 +49,7 @@ Row reference(const ff::TriMesh& plan) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<long> sizes;
-  for (int a = 1; a < argc; ++a) sizes.push_back(std::atol(argv[a]));
-  if (sizes.empty()) sizes = {1000, 10000, 100000};
+  const std::vector<long> sizes = ffbench::vertexCounts(argc, argv, {1000, 10000, 100000});
   std::printf("| vertices | reference s | solve s | fit s (CPU s) | fit / reference | fit / solve | first step s (it) | "
               "refine s (it) | RMS / diameter first, refined | kept | residual | tension | load average | status |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---:|---|---|\n");

@@ -119,9 +119,7 @@ Row ipopt(const Setup& S) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<long> sizes;
-  for (int a = 1; a < argc; ++a) sizes.push_back(std::atol(argv[a]));
-  if (sizes.empty()) sizes = {1000, 10000, 100000};
+  const std::vector<long> sizes = ffbench::vertexCounts(argc, argv, {1000, 10000, 100000});
   std::printf("| vertices | reference s | interior point s (CPU s) | QP alone s | it | Ipopt s (CPU s) | it | IP / reference | "
               "Ipopt / IP | objective IP | (f_IP - f_Ipopt) / f_Ipopt | load average | status IP, Ipopt |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n");

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[a]) == "random")
       random_points = true;
     else
-      sizes.push_back(std::atol(argv[a]));
+      sizes.push_back(ffbench::vertexCount(argv[a]));
   }
   if (sizes.empty()) sizes = {1000, 10000, 100000};
   std::printf("| plan | vertices | update | seconds (median) | Newton iterations | factorisations | / reference | updates/s | "

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     else if (s == "newton" || s == "ipopt" || s == "flips")
       methods.push_back(ff::parseCompressionMethod(s));
     else
-      sizes.push_back(std::atol(argv[a]));
+      sizes.push_back(ffbench::vertexCount(argv[a]));
   }
   if (sizes.empty()) sizes = {1000, 10000, 100000};
   if (methods.empty()) methods = {ff::CompressionMethod::Newton, ff::CompressionMethod::Flips, ff::CompressionMethod::Ipopt};

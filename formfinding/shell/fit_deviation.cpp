@@ -5,12 +5,14 @@
 #include "formfinding/base/error.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/shell/load_map.h"
+#include "formfinding/weights/free_chains.h"
 
 namespace ff {
 
 FitDeviation::FitDeviation(const TriMesh& plan, const std::vector<bool>& support, const Eigen::VectorXd& loads,
                            const Eigen::VectorXd& support_height, const Eigen::VectorXd& target,
-                           bool free_support_heights)
+                           bool free_support_heights, const ChainClosure* closure,
+                           const Eigen::VectorXd& reference_weights)
     : support_(support),
       free_support_heights_(free_support_heights),
       loads_(loads),
@@ -24,27 +26,33 @@ FitDeviation::FitDeviation(const TriMesh& plan, const std::vector<bool>& support
   edges_ = wt.edges();
   lengths_ = wt.edgeLengths();
   areas_ = vertexAreaShares(plan);
-  l0_ = wt.dualLengths(Eigen::VectorXd::Zero(nv));
   for (int v = 0; v < nv; ++v) (support[v] ? supports_ : free_).push_back(v);
-  std::vector<Eigen::Triplet<double>> p;
-  p.reserve(free_.size());
-  for (int r = 0; r < numFree(); ++r) p.emplace_back(free_[r], r, 1.0);
-  Eigen::SparseMatrix<double> P(nv, numFree());
-  P.setFromTriplets(p.begin(), p.end());
-  J_free_ = wt.dualLengthJacobian() * P;
+  if (closure && closure->hasChains()) {
+    if (reference_weights.size() != nv)
+      throw Error("fit: a plan with free edges needs reference weights, one per plan vertex (" + std::to_string(nv) + ")");
+    space_ = closure->space;
+    u_ref_ = space_.coordinates(reference_weights);
+    J_free_ = wt.dualLengthJacobian() * space_.basis + closure->ghost_jacobian;
+    l0_ = wt.dualLengths(space_.weights(u_ref_)) + closure->ghost(u_ref_);
+  } else {
+    space_ = WeightSpace::allBut(support);  // one column per free vertex, in vertex order: u = w_F
+    J_free_ = wt.dualLengthJacobian() * space_.basis;
+    l0_ = wt.dualLengths(Eigen::VectorXd::Zero(nv));
+  }
   lifter_ = std::make_unique<HeightLifter>(edges_, support_);
 }
 
+Eigen::VectorXd FitDeviation::spaceCoordinates(const Eigen::VectorXd& w_free) const {
+  return u_ref_.size() ? Eigen::VectorXd(u_ref_ + w_free) : w_free;
+}
+
 Eigen::VectorXd FitDeviation::scatter(const Eigen::VectorXd& w_free) const {
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(support_.size()));
-  for (int r = 0; r < numFree(); ++r) w[free_[r]] = w_free[r];
-  return w;
+  return space_.weights(spaceCoordinates(w_free));
 }
 
 Eigen::VectorXd FitDeviation::gather(const Eigen::VectorXd& w) const {
-  Eigen::VectorXd wf(numFree());
-  for (int r = 0; r < numFree(); ++r) wf[r] = w[free_[r]];
-  return wf;
+  const Eigen::VectorXd u = space_.coordinates(w);
+  return u_ref_.size() ? Eigen::VectorXd(u - u_ref_) : u;
 }
 
 Eigen::VectorXd FitDeviation::supportHeightsAtSupports() const {
@@ -65,8 +73,8 @@ void FitDeviation::setSupportHeights(const Eigen::VectorXd& z_supports) {
 Eigen::VectorXd FitDeviation::dualLengths(const Eigen::VectorXd& w_free) const { return l0_ + J_free_ * w_free; }
 
 double FitDeviation::evaluate(const Eigen::VectorXd& w_free, double t) {
-  if (w_free.size() != numFree()) throw Error("fit: " + std::to_string(w_free.size()) + " free weights for " +
-                                              std::to_string(numFree()) + " free vertices");
+  if (w_free.size() != numWeights())
+    throw Error("fit: " + std::to_string(w_free.size()) + " weights for " + std::to_string(numWeights()) + " unknowns");
   stars_ = dualLengths(w_free).cwiseQuotient(lengths_);
   lifter_->factorize(stars_);
   z_ = lifter_->solve(t * loads_, support_height_);

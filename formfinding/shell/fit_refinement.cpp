@@ -20,9 +20,9 @@ FitReducedProblem::FitReducedProblem(FitDeviation& dev, double s0, double f0) : 
   if (!(s0 > 0) || !(f0 > 0)) throw Error("fit: the refinement needs a positive stress scale and deviation to start");
   ell_ = dev.planEdgeLengths().mean();
   ell2_ = ell_ * ell_;
-  const int nf = dev.numFree();
+  const int nw = dev.numWeights();
   free_index_.assign(dev.support().size(), -1);
-  for (int r = 0; r < nf; ++r) free_index_[static_cast<size_t>(dev.freeVertices()[r])] = r;
+  for (int r = 0; r < dev.numFree(); ++r) free_index_[static_cast<size_t>(dev.freeVertices()[r])] = r;
   support_index_.assign(dev.support().size(), -1);
   for (int k = 0; k < dev.numSupports(); ++k) support_index_[static_cast<size_t>(dev.supportVertices()[k])] = k;
   Jl_ = dev.dualLengthJacobianFree();
@@ -32,7 +32,7 @@ FitReducedProblem::FitReducedProblem(FitDeviation& dev, double s0, double f0) : 
   for (Eigen::Index e = 0; e < E.rows(); ++e) {
     if (free_index_[E(e, 0)] < 0 && free_index_[E(e, 1)] < 0) continue;
     for (RowIterator it(Jl_, e); it; ++it) tr.emplace_back(row, it.col(), it.value() * ell_);
-    tr.emplace_back(row, nf, dev.dualLengthsAtZero()[e] / ell_);
+    tr.emplace_back(row, nw, dev.dualLengthsAtZero()[e] / ell_);
     ++row;
   }
   K_.resize(row, numVariables());
@@ -41,22 +41,22 @@ FitReducedProblem::FitReducedProblem(FitDeviation& dev, double s0, double f0) : 
 
 Eigen::VectorXd FitReducedProblem::pack(const Eigen::VectorXd& w_free, double s) const {
   Eigen::VectorXd x(numVariables());
-  x.head(dev_.numFree()) = w_free * (s / (s0_ * ell2_));
-  x[dev_.numFree()] = s / s0_;
+  x.head(dev_.numWeights()) = w_free * (s / (s0_ * ell2_));
+  x[dev_.numWeights()] = s / s0_;
   if (numHeightVariables()) x.tail(numHeightVariables()) = dev_.supportHeightsAtSupports() / ell_;
   return x;
 }
 
 Eigen::VectorXd FitReducedProblem::packAtScale(const Eigen::VectorXd& w_free, double xs) const {
   Eigen::VectorXd x(numVariables());
-  x.head(dev_.numFree()) = w_free * (xs / ell2_);
-  x[dev_.numFree()] = xs;
+  x.head(dev_.numWeights()) = w_free * (xs / ell2_);
+  x[dev_.numWeights()] = xs;
   if (numHeightVariables()) x.tail(numHeightVariables()) = dev_.supportHeightsAtSupports() / ell_;
   return x;
 }
 
 Eigen::VectorXd FitReducedProblem::weights(const Eigen::VectorXd& x) const {
-  return x.head(dev_.numFree()) * (ell2_ / x[dev_.numFree()]);
+  return x.head(dev_.numWeights()) * (ell2_ / x[dev_.numWeights()]);
 }
 
 Eigen::VectorXd FitReducedProblem::supportHeights(const Eigen::VectorXd& x) const {
@@ -64,7 +64,7 @@ Eigen::VectorXd FitReducedProblem::supportHeights(const Eigen::VectorXd& x) cons
 }
 
 bool FitReducedProblem::evaluate(const Eigen::VectorXd& x) {
-  if (!x.allFinite() || !(x[dev_.numFree()] > 0)) return false;
+  if (!x.allFinite() || !(x[dev_.numWeights()] > 0)) return false;
   try {
     if (numHeightVariables()) dev_.setSupportHeights(supportHeights(x));
     f_ = dev_.evaluate(weights(x), inverseStressScale(x)) / f0_;
@@ -72,8 +72,8 @@ bool FitReducedProblem::evaluate(const Eigen::VectorXd& x) {
     return false;
   }
   x_ = x;
-  const int nf = dev_.numFree();
-  q_ = (s0_ * (ell2_ * (Jl_ * x.head(nf)) + x[nf] * dev_.dualLengthsAtZero())).cwiseQuotient(dev_.planEdgeLengths());
+  const int nw = dev_.numWeights();
+  q_ = (s0_ * (ell2_ * (Jl_ * x.head(nw)) + x[nw] * dev_.dualLengthsAtZero())).cwiseQuotient(dev_.planEdgeLengths());
   return std::isfinite(f_);
 }
 
@@ -81,12 +81,12 @@ Eigen::VectorXd FitReducedProblem::deviationGradient() const {
   // Chain rule from (w, t) = (x_u ell^2 / x_s, 1 / (s0 x_s)).
   Eigen::VectorXd gw, gz;
   double gt = 0;
-  const int nf = dev_.numFree(), nz = numHeightVariables();
+  const int nw = dev_.numWeights(), nz = numHeightVariables();
   dev_.gradient(gw, gt, nz ? &gz : nullptr);
-  const double xs = x_[nf];
+  const double xs = x_[nw];
   Eigen::VectorXd g(numVariables());
-  g.head(nf) = gw * (ell2_ / xs / f0_);
-  g[nf] = (-gw.dot(x_.head(nf)) * ell2_ / (xs * xs) - gt / (s0_ * xs * xs)) / f0_;
+  g.head(nw) = gw * (ell2_ / xs / f0_);
+  g[nw] = (-gw.dot(x_.head(nw)) * ell2_ / (xs * xs) - gt / (s0_ * xs * xs)) / f0_;
   if (nz) g.tail(nz) = gz * (ell_ / f0_);
   return g;
 }
@@ -95,7 +95,7 @@ Eigen::SparseMatrix<double> FitReducedProblem::equilibriumJacobian() const {
   const Eigen::MatrixX2i& E = dev_.edges();
   const Eigen::VectorXd& l = dev_.planEdgeLengths();
   const Eigen::VectorXd& z = dev_.heights();
-  const int nf = dev_.numFree();
+  const int nf = dev_.numFree(), nw = dev_.numWeights();
   const bool heights = numHeightVariables() > 0;
   std::vector<Eigen::Triplet<double>> tr;
   tr.reserve(static_cast<size_t>(2 * Jl_.nonZeros() + 3 * E.rows()));
@@ -107,11 +107,11 @@ Eigen::SparseMatrix<double> FitReducedProblem::equilibriumJacobian() const {
       if (f < 0) continue;
       const double sign = f == fa ? 1.0 : -1.0;
       for (RowIterator it(Jl_, e); it; ++it) tr.emplace_back(f, it.col(), sign * d * ell2_ * it.value());
-      tr.emplace_back(f, nf, sign * d * dev_.dualLengthsAtZero()[e]);
+      tr.emplace_back(f, nw, sign * d * dev_.dualLengthsAtZero()[e]);
     }
     if (heights && (fa < 0 || fb < 0)) {  // d(sum_j q_ij (z_i - z_j)) / dz_b = -q_ib at the free end
       const int b = support_index_[E(e, fa < 0 ? 0 : 1)];
-      tr.emplace_back(fa < 0 ? fb : fa, nf + 1 + b, -q_[e] * ell_);
+      tr.emplace_back(fa < 0 ? fb : fa, nw + 1 + b, -q_[e] * ell_);
     }
   }
   Eigen::SparseMatrix<double> G(nf, numVariables());
@@ -140,14 +140,14 @@ Eigen::SparseMatrix<double> FitReducedProblem::laplacian() const {
 
 Eigen::VectorXd FitReducedProblem::directHessianDiagonal() const {
   Eigen::VectorXd h = Eigen::VectorXd::Zero(numVariables());
-  const int nz = numHeightVariables(), first = dev_.numFree() + 1;
+  const int nz = numHeightVariables(), first = dev_.numWeights() + 1;
   for (int k = 0; k < nz; ++k) h[first + k] = dev_.vertexAreas()[dev_.supportVertices()[k]] * ell2_ / f0_;
   return h;
 }
 
 Eigen::VectorXd FitReducedProblem::directGradient() const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(numVariables());
-  const int nz = numHeightVariables(), first = dev_.numFree() + 1;
+  const int nz = numHeightVariables(), first = dev_.numWeights() + 1;
   for (int k = 0; k < nz; ++k) {
     const int b = dev_.supportVertices()[k];
     g[first + k] = dev_.vertexAreas()[b] * (heights()[b] - dev_.target()[b]) * ell_ / f0_;
@@ -208,8 +208,8 @@ double fractionToBoundary(const Eigen::VectorXd& rows, const Eigen::VectorXd& dr
 // barrier row is at least 1% of its value there (a start on the boundary, e.g. step 1's, would stall
 // the barrier).
 Eigen::VectorXd interiorStart(const FitReducedProblem& P, Eigen::VectorXd x, const Eigen::VectorXd& w_open) {
-  const Eigen::Index nf = x.size() - 1 - P.numHeightVariables();
-  Eigen::VectorXd x0 = P.packAtScale(w_open, x[nf]);
+  const Eigen::Index nw = x.size() - 1 - P.numHeightVariables();
+  Eigen::VectorXd x0 = P.packAtScale(w_open, x[nw]);
   x0.tail(P.numHeightVariables()) = x.tail(P.numHeightVariables());  // no barrier row: kept
   const Eigen::VectorXd r = P.barrierRows(x), r0 = P.barrierRows(x0);
   constexpr double kappa = 0.01;
@@ -231,8 +231,8 @@ std::optional<Eigen::VectorXd> openingWeights(const FitDeviation& dev) {
     rows.push_back(static_cast<int>(e));
     if (l0[e] < floor) closed.push_back(static_cast<int>(e));
   }
-  const int nf = dev.numFree();
-  if (closed.empty()) return Eigen::VectorXd::Zero(nf);
+  const int nw = dev.numWeights();
+  if (closed.empty()) return Eigen::VectorXd::Zero(nw);
   // The least-norm d with l*_e(d) = kOpen l_e on the closed edges: d = J_C^T y, (J_C J_C^T) y = b.
   constexpr double kOpen = 0.01;
   const Eigen::SparseMatrix<double>& J = dev.dualLengthJacobianFree();
@@ -243,7 +243,7 @@ std::optional<Eigen::VectorXd> openingWeights(const FitDeviation& dev) {
     for (RowIterator it(Jr, closed[k]); it; ++it) tr.emplace_back(static_cast<int>(k), it.col(), it.value());
     b[static_cast<Eigen::Index>(k)] = kOpen * dev.planEdgeLengths()[closed[k]] - l0[closed[k]];
   }
-  Eigen::SparseMatrix<double> JC(static_cast<Eigen::Index>(closed.size()), nf);
+  Eigen::SparseMatrix<double> JC(static_cast<Eigen::Index>(closed.size()), nw);
   JC.setFromTriplets(tr.begin(), tr.end());
   Eigen::SparseMatrix<double> N = JC * JC.transpose();
   double diag = 0;

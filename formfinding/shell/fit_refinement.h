@@ -30,7 +30,9 @@
 // too (scaled x_z = z_B / ell; no barrier row), G gains the columns d/dz_B = -q_ib ell, and the
 // supports' own term 1/2 sum_b a_b (z_b - zbar_b)^2 adds a_B ell^2 / f0 to the (1,1) block's
 // diagonal and -a_B (z_B - zbar_B) ell / f0 to its right-hand side.
-// Sizes: free #free, p #free + 1 (+ #supports with free support heights). Units: as fit_deviation.h (u force x length, s force/length).
+// Free edges (dev with a chain closure, fit_deviation.h): u_F are the closure space's coordinates
+// (dev.numWeights() of them), the heights and the rows of G and L_FF every free vertex's.
+// Sizes: u_F #weights, p #weights + 1 (+ #supports with free support heights), G #free x p. Units: as fit_deviation.h (u force x length, s force/length).
 // Interior start: the barrier needs every q_e > 0, and plans with cocircular neighbours (the bench
 // disks' rims: l*_e(0) = 2e-16) or a non-Delaunay plan have rows at or below 0 for w = 0. The
 // opening weights w_o (openingWeights) are 0 when every l*_e(0) >= 1e-6 ell; else the least-norm
@@ -56,7 +58,7 @@ namespace ff {
 class FitReducedProblem {
  public:
   FitReducedProblem(FitDeviation& dev, double s0, double f0);
-  int numVariables() const { return dev_.numFree() + 1 + numHeightVariables(); }
+  int numVariables() const { return dev_.numWeights() + 1 + numHeightVariables(); }
   int numHeightVariables() const { return dev_.freeSupportHeights() ? dev_.numSupports() : 0; }
   int numBarrierRows() const { return static_cast<int>(K_.rows()); }
 
@@ -65,7 +67,7 @@ class FitReducedProblem {
   Eigen::VectorXd packAtScale(const Eigen::VectorXd& w_free, double xs) const;  // x with x_s = xs
   Eigen::VectorXd weights(const Eigen::VectorXd& x) const;  // w_F = u / s
   Eigen::VectorXd supportHeights(const Eigen::VectorXd& x) const;  // z_B (empty when fixed)
-  double inverseStressScale(const Eigen::VectorXd& x) const { return 1.0 / (x[dev_.numFree()] * s0_); }
+  double inverseStressScale(const Eigen::VectorXd& x) const { return 1.0 / (x[dev_.numWeights()] * s0_); }
   // q_e l_e / (s0 ell) per barrier row (linear in x: K x).
   Eigen::VectorXd barrierRows(const Eigen::VectorXd& x) const { return K_ * x; }
   const Eigen::SparseMatrix<double>& barrierJacobian() const { return K_; }

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "formfinding/base/error.h"
+#include "formfinding/weights/free_chains.h"
 #include "formfinding/base/error_translation.h"
 #include "formfinding/base/stopwatch.h"
 #include "formfinding/base/format_number.h"
@@ -312,7 +313,8 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
 SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vector<bool>& support,
                                             const Eigen::VectorXd& weights, const Eigen::VectorXd& loads,
                                             double s, double H, CompressionMethod method,
-                                            const SelfSupportingOptions& options, bool require_compression) {
+                                            const SelfSupportingOptions& options, bool require_compression,
+                                            const ChainClosure* closure) {
   const int nv = static_cast<int>(shell.n_vertices());
   if (support.size() != shell.n_vertices() || weights.size() != nv || loads.size() != nv)
     throw Error("shellResultFromWeights: sizes do not match the shell's " + std::to_string(nv) + " vertices");
@@ -330,7 +332,8 @@ SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vec
   R.targets = Eigen::VectorXd::Zero(nv);
   for (int v = 0; v < nv; ++v)
     if (!support[v] && H > 0) R.targets[v] = loads[v] / H;
-  computeShellFigures(wt, R);
+  if (closure && closure->hasChains()) R.closure_lengths = closure->ghost(closure->space.coordinates(weights));
+  computeShellFigures(wt, R, closure);
   const bool tension_fails = require_compression && R.tension_edges > 0;
   const bool balanced = R.equilibrium_residual <= options.equilibrium_tolerance;
   R.converged = balanced && !tension_fails;

@@ -48,6 +48,8 @@
 
 namespace ff {
 
+struct ChainClosure;
+
 struct ShellEquilibriumOptions {
   bool free_stress_scale = true;     // t = 1/s is an unknown (maximises min l*); false: t = 1/stress_scale
   bool enforce_compression = true;   // QP with l* >= 0 when the exact weights give tension
@@ -119,9 +121,12 @@ ShellEquilibriumWeights solveShellEquilibriumWeights(const TriMesh& shell, const
 // dual lengths, stars, q = s star, axial forces, reactions, tension edges, equilibrium residual,
 // capacity residual against targets = rho / H at free vertices). converged = residual <=
 // equilibrium_tolerance and, when require_compression, no tension edge (method is only recorded).
+// closure: the plan's free chains (free_chains.h; weights in its space): their closure lengths join
+// the dual lengths and the free edges' figures are filled; nullptr: every boundary vertex supported.
 SelfSupportingResult shellResultFromWeights(const TriMesh& shell, const std::vector<bool>& support,
                                             const Eigen::VectorXd& weights, const Eigen::VectorXd& loads,
                                             double stress_scale, double H, CompressionMethod method,
-                                            const SelfSupportingOptions& options, bool require_compression);
+                                            const SelfSupportingOptions& options, bool require_compression,
+                                            const ChainClosure* closure = nullptr);
 
 }  // namespace ff

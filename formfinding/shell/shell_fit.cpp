@@ -1,9 +1,12 @@
 #include "formfinding/shell/shell_fit.h"
 
+#include <Eigen/SparseCholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "formfinding/base/error.h"
@@ -16,6 +19,7 @@
 #include "formfinding/shell/height_lift.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
 #include "formfinding/mesh/weighted_triangulation.h"
+#include "formfinding/weights/free_chains.h"
 #include "formfinding/weights/tension_rule.h"
 #include "solver/ipopt_limited_memory.h"
 
@@ -66,10 +70,6 @@ void checkFitProblem(const FitProblem& problem) {
   for (int v = 0; v < nv; ++v)
     if (!std::isfinite(problem.target[v]))
       throw Error("fit: the target height of vertex " + std::to_string(v) + " is not a number; fix the target");
-  for (auto v : plan.vertices())
-    if (plan.is_boundary(v) && !problem.shell.support[v.idx()])
-      throw Error("fit: boundary vertex " + std::to_string(v.idx()) +
-                  " is not a support; free edges are not supported by fit yet: support the whole boundary");
 }
 
 // The heights the first step balances: the target at free vertices, the fixed support heights (the
@@ -96,7 +96,7 @@ TriMesh withHeights(const TriMesh& plan, const Eigen::VectorXd& z) {
 // w = 0 lift of the support heights alone (t = 0; 0 for supports at one height), so a linear term
 // added to the target and its supports changes nothing.
 double startingT(FitDeviation& dev, const Eigen::VectorXd& zbar) {
-  const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(dev.numFree());
+  const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(dev.numWeights());
   dev.evaluate(w0, 0.0);
   const Eigen::VectorXd z_supports = dev.heights();
   double rise = 0;
@@ -133,7 +133,7 @@ class RefineObjective : public IpoptGradientObjective {
   RefineObjective(FitDeviation& dev, double ell, double t_scale, double f_scale)
       : dev_(dev), ell_(ell), ell2_(ell * ell), t_scale_(t_scale), f_scale_(f_scale) {}
   int numHeights() const { return dev_.freeSupportHeights() ? dev_.numSupports() : 0; }
-  int size() const { return dev_.numFree() + 1 + numHeights(); }
+  int size() const { return dev_.numWeights() + 1 + numHeights(); }
   // x of free weights, t and the deviation's current support heights.
   Eigen::VectorXd pack(const Eigen::VectorXd& w_free, double t) const {
     Eigen::VectorXd x(size());
@@ -144,8 +144,8 @@ class RefineObjective : public IpoptGradientObjective {
   Candidate lift(const Eigen::VectorXd& x) {
     ok_ = false;  // lift anew: heights() must be x's
     if (!load(x)) return {};
-    const int nf = dev_.numFree();
-    return {x.head(nf) * ell2_, x[nf] * t_scale_, dev_.heights(), f_};
+    const int nw = dev_.numWeights();
+    return {x.head(nw) * ell2_, x[nw] * t_scale_, dev_.heights(), f_};
   }
   double value(const Eigen::VectorXd& x) override {
     if (!load(x)) return std::numeric_limits<double>::quiet_NaN();
@@ -166,10 +166,10 @@ class RefineObjective : public IpoptGradientObjective {
   bool load(const Eigen::VectorXd& x) {
     if (ok_ && x.size() == x_.size() && x == x_) return true;
     x_ = x;
-    const int nf = dev_.numFree();
+    const int nw = dev_.numWeights();
     try {
       if (numHeights()) dev_.setSupportHeights(x.tail(numHeights()) * ell_);
-      f_ = dev_.evaluate(x.head(nf) * ell2_, x[nf] * t_scale_);
+      f_ = dev_.evaluate(x.head(nw) * ell2_, x[nw] * t_scale_);
       ok_ = std::isfinite(f_);
     } catch (const Error&) {
       ok_ = false;  // a singular L_FF: Ipopt backs off
@@ -187,7 +187,7 @@ class RefineObjective : public IpoptGradientObjective {
 // interior start: refineFitApplies false); returns the lifted last iterate (f = inf when it cannot be lifted).
 Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const FitOptions& options,
                               const FitCallback& progress, IpoptResult& ir) {
-  const int nf = dev.numFree();
+  const int nw = dev.numWeights();
   const double ell = dev.planEdgeLengths().mean();
   RefineObjective objective(dev, ell, start.t, start.f);
   const int nx = objective.size();
@@ -216,7 +216,7 @@ Candidate refineLimitedMemory(FitDeviation& dev, const Candidate& start, const F
   const Eigen::VectorXd x0 = objective.pack(start.w_free, start.t);
   Eigen::VectorXd xl = Eigen::VectorXd::Constant(nx, -std::numeric_limits<double>::infinity());
   const Eigen::VectorXd xu = Eigen::VectorXd::Constant(nx, std::numeric_limits<double>::infinity());
-  xl[nf] = 1e-8;
+  xl[nw] = 1e-8;
   IpoptOptions io;
   io.tolerance = options.refine_tolerance;
   io.dual_infeasibility = 1e-6;
@@ -259,15 +259,79 @@ void deviationFigures(const FitDeviation& dev, const Candidate& c, const Eigen::
   fig.tension_edges = tensionCount(dev, c, support);
 }
 
-// Steps 1 and 2 for fixed loads; fills the figures of `R` that do not need the final shell.
-// R.cancelled when progress returned false (the candidate is then the last one lifted).
-Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const FitOptions& options,
-                  const FitCallback& progress, FitResult& R) {
-  const ShellProblem& sp = problem.shell;
-  const Eigen::VectorXd zbar = balancedHeights(problem);
-  FitDeviation dev(sp.plan, sp.support, loads, zbar, problem.target, problem.free_support_heights);
-  const double t0 = startingT(dev, problem.target);
+// A plan with free edges: its chains' closure (free_chains.h) and the weights the fit counts from
+// (u = 0, fit_deviation.h): a compression-only solve of the plan (method ipopt, H auto, the given
+// loads without self weight), whose chains are closed with every dual length >= 0.
+struct FreeEdgeStart {
+  ChainClosure closure;
+  Eigen::VectorXd weights;
+};
 
+std::optional<FreeEdgeStart> freeEdgeStart(const ShellProblem& sp) {
+  FreeEdgeStart start{closeFreeChains(sp.plan, sp.support), {}};  // ChainError: straight, crossing, outward
+  if (!start.closure.hasChains()) return std::nullopt;
+  ShellProblem p = sp;
+  p.H.reset();
+  p.rise.reset();
+  p.method = CompressionMethod::Ipopt;
+  p.self_weight = {};
+  const SelfSupportingResult r = solveSelfSupporting(p);
+  if (!r.converged || r.tension_edges > 0)
+    throw Error("fit: the plan with free edges has no compression-only solve to start from (" + r.message +
+                "); solve it first and fix what that reports");
+  start.weights = r.weights;
+  return start;
+}
+
+// Free edges: the target's own exact weights, when it is self-supporting (step 1's case 1 in the
+// chains' space): the least squares of sum_j (l*_ij(u) / l_ij)(zbar_i - zbar_j) = t rho_i at every
+// free vertex over (u, t), l* = l*(0) + J_F u (one sparse LDL^T of the normal equations, #weights + 1
+// square). Taken when its residual is <= tolerance x max rho, t > 0 and no member is in tension;
+// else nullopt (the refinement starts from the solve).
+std::optional<Candidate> exactChainWeights(FitDeviation& dev, const Eigen::VectorXd& zbar, double tolerance) {
+  const Eigen::MatrixX2i& E = dev.edges();
+  const int nf = dev.numFree(), nw = dev.numWeights();
+  std::vector<int> row(static_cast<size_t>(dev.numVertices()), -1);
+  for (int r = 0; r < nf; ++r) row[static_cast<size_t>(dev.freeVertices()[r])] = r;
+  std::vector<Eigen::Triplet<double>> tr;
+  for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    const double g = (zbar[E(e, 0)] - zbar[E(e, 1)]) / dev.planEdgeLengths()[e];
+    if (row[E(e, 0)] >= 0) tr.emplace_back(row[E(e, 0)], static_cast<int>(e), g);
+    if (row[E(e, 1)] >= 0) tr.emplace_back(row[E(e, 1)], static_cast<int>(e), -g);
+  }
+  Eigen::SparseMatrix<double> G(nf, E.rows());
+  G.setFromTriplets(tr.begin(), tr.end());
+  Eigen::SparseMatrix<double> A(nf, nw + 1);
+  Eigen::SparseMatrix<double> GJ = G * dev.dualLengthJacobianFree();
+  tr.clear();
+  for (int k = 0; k < GJ.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(GJ, k); it; ++it) tr.emplace_back(it.row(), it.col(), it.value());
+  double rho_max = 0;
+  for (int r = 0; r < nf; ++r) {
+    const double rho = dev.loads()[dev.freeVertices()[r]];
+    tr.emplace_back(r, nw, -rho);
+    rho_max = std::max(rho_max, std::abs(rho));
+  }
+  A.setFromTriplets(tr.begin(), tr.end());
+  const Eigen::VectorXd b = -(G * dev.dualLengthsAtZero());
+  Eigen::SparseMatrix<double> N = A.transpose() * A;
+  double diag = 0;
+  for (int k = 0; k < N.outerSize(); ++k) diag = std::max(diag, N.coeff(k, k));
+  for (int k = 0; k < N.outerSize(); ++k) N.coeffRef(k, k) += 1e-14 * diag;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::VectorXd x = ldlt.solve(A.transpose() * b);
+  const double t = x[nw];
+  if (!x.allFinite() || !(t > 0) || !((A * x - b).cwiseAbs().maxCoeff() <= tolerance * rho_max)) return std::nullopt;
+  Candidate c = lifted(dev, x.head(nw), t);
+  if (tensionCount(dev, c, dev.support()) > 0) return std::nullopt;
+  return c;
+}
+
+// Step 1 (fit_first_step.h) and its lifted candidate; fills R's step-1 figures.
+Candidate firstStep(const FitProblem& problem, FitDeviation& dev, const Eigen::VectorXd& zbar, const Eigen::VectorXd& loads,
+                    double t0, const FitOptions& options, const FitCallback& progress, FitResult& R) {
+  const ShellProblem& sp = problem.shell;
   IpoptOptions qp;  // step 1's interior point (fit_first_step.h) reads the tolerance: a start for step 2
   qp.tolerance = 1e-8;
   const IpoptProgress qp_progress = [&](const IpoptIterate& it) {
@@ -281,9 +345,29 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   R.target_tension_edges = step.exact_tension_edges;
   const Stopwatch lift_watch;
   const Candidate first = lifted(dev, dev.gather(step.weights), 1.0 / step.stress_scale);
-  R.first_step = {};
   R.first_step.iterations = step.iterations;
   R.first_step.seconds = step.seconds + lift_watch.seconds();
+  R.message = step.success ? "" : std::string("first step: its QP ended with ") + toString(*step.status) + "; ";
+  return first;
+}
+
+// Steps 1 and 2 for fixed loads; fills the figures of `R` that do not need the final shell.
+// R.cancelled when progress returned false (the candidate is then the last one lifted). With free
+// edges (`edges`) step 1 does not run: its candidate is the start's shell with the target's rise.
+Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const FitOptions& options,
+                  const FitCallback& progress, const FreeEdgeStart* edges, FitResult& R) {
+  const ShellProblem& sp = problem.shell;
+  const Eigen::VectorXd zbar = balancedHeights(problem);
+  FitDeviation dev(sp.plan, sp.support, loads, zbar, problem.target, problem.free_support_heights,
+                   edges ? &edges->closure : nullptr, edges ? edges->weights : Eigen::VectorXd());
+  const double t0 = startingT(dev, problem.target);
+  R.first_step = {};
+  R.message.clear();
+  std::optional<Candidate> exact;
+  if (edges) exact = exactChainWeights(dev, zbar, options.target_tolerance);
+  const Candidate first = exact   ? *exact
+                          : edges ? lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0)
+                                  : firstStep(problem, dev, zbar, loads, t0, options, progress, R);
   deviationFigures(dev, first, problem.target, sp.support, R.first_step);
   R.refined = {};
   R.refined_kept = false;
@@ -291,14 +375,13 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   R.refine_converged.reset();
   R.refine_status.reset();
   R.refine_method.reset();
-  R.message = step.success ? "" : std::string("first step: its QP ended with ") + toString(*step.status) + "; ";
-  if (R.cancelled || !options.refine || !(first.f > 0)) return first;
+  if (R.cancelled || !options.refine || !(first.f > 0) || exact) return first;  // exact: the target itself
 
   // The refinement starts from the first step or, when that lifts farther from the target, from the
   // w = 0 shell with the target's rise (when it is compression-only: a Delaunay plan).
   const Stopwatch refine_watch;
-  const Candidate zero = lifted(dev, Eigen::VectorXd::Zero(dev.numFree()), t0);
-  R.refine_from_zero_weights = zero.f < first.f && tensionCount(dev, zero, sp.support) == 0;
+  const Candidate zero = edges && !exact ? first : lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0);
+  R.refine_from_zero_weights = (edges && !exact) || (zero.f < first.f && tensionCount(dev, zero, sp.support) == 0);
   const Candidate& from = R.refine_from_zero_weights ? zero : first;
   Candidate second;
   std::string stopped;
@@ -337,12 +420,34 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
 // from (WeightedTriangulation's, shellResultFromWeights). The fit's own lifts use the affine form
 // l*(0) + J_F w, equal up to round-off times |w|: with members at 600x the loads (the 1e4-vertex
 // bench disk) that left the equilibrium residual at 5e-12 of the largest load. Supports keep z's.
-Eigen::VectorXd finalHeights(const ShellProblem& sp, const Eigen::VectorXd& weights, const Eigen::VectorXd& scaled_loads,
-                             const Eigen::VectorXd& z) {
+// closure: the free chains (nullptr without), whose closure lengths join l* as in the result's figures.
+Eigen::VectorXd finalHeights(const ShellProblem& sp, const Eigen::VectorXd& weights, const ChainClosure* closure,
+                             const Eigen::VectorXd& scaled_loads, const Eigen::VectorXd& z) {
   const WeightedTriangulation wt(sp.plan);
   Eigen::VectorXd l, a;
   wt.dualLengthsAndAreas(weights, l, a);
+  if (closure) l += closure->ghost(closure->space.coordinates(weights));
   return liftHeights(wt.edges(), l.cwiseQuotient(wt.edgeLengths()), scaled_loads, sp.support, z);
+}
+
+// The target's own equilibrium residual under the fitted network (the measure of
+// target_residual: max_free |sum_j q_ij (zbar_i - zbar_j) - rho_i| / max_free rho), for plans
+// with free edges, where step 1 does not run to measure it.
+double targetResidual(const SelfSupportingResult& shell, const Eigen::VectorXd& zbar) {
+  Eigen::VectorXd r = -shell.loads;
+  for (Eigen::Index e = 0; e < shell.edges.rows(); ++e) {
+    const int i = shell.edges(e, 0), j = shell.edges(e, 1);
+    const double f = shell.force_densities[e] * (zbar[i] - zbar[j]);
+    r[i] += f;
+    r[j] -= f;
+  }
+  double worst = 0, rho = 0;
+  for (Eigen::Index v = 0; v < r.size(); ++v)
+    if (!shell.support[static_cast<size_t>(v)]) {
+      worst = std::max(worst, std::abs(r[v]));
+      rho = std::max(rho, std::abs(shell.loads[v]));
+    }
+  return rho > 0 ? worst / rho : worst;
 }
 
 }  // namespace
@@ -360,12 +465,15 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
   for (size_t v = 0; v < sp.support.size(); ++v)
     if (sp.support[v]) lowest_support = std::min(lowest_support, sp.support_height[static_cast<Eigen::Index>(v)]);
   const Eigen::MatrixX3i F = faceMatrix(sp.plan);
+  const std::optional<FreeEdgeStart> edges = freeEdgeStart(sp);
+  const FreeEdgeStart* fe = edges ? &*edges : nullptr;
+  const ChainClosure* closure = fe ? &fe->closure : nullptr;
   Eigen::VectorXd loads = sp.loads, z_prev;
   Candidate best;
   bool settled = !self_weight;
   const int max_outer = self_weight ? options.max_self_weight_iterations : 1;
   for (int outer = 1; outer <= max_outer; ++outer) {
-    best = fitOnce(problem, loads, options, progress, R);
+    best = fitOnce(problem, loads, options, progress, fe, R);
     if (R.cancelled) {
       R.converged = false;
       R.message = "fit cancelled by the user";
@@ -384,13 +492,20 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
     loads = sp.loads + selfWeightLoads(X, F, sp.self_weight);
   }
 
-  FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target);
-  const Eigen::VectorXd weights = dev.scatter(best.w_free);
-  best.z = finalHeights(sp, weights, best.t * loads, best.z);
+  FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target, false, closure,
+                   fe ? fe->weights : Eigen::VectorXd());
+  Eigen::VectorXd weights = dev.scatter(best.w_free);
+  if (closure) weights = closure->consistentWeights(sp.plan, weights, dev.spaceCoordinates(best.w_free));
+  best.z = finalHeights(sp, weights, closure, best.t * loads, best.z);
   SelfSupportingOptions so;
   so.equilibrium_tolerance = options.equilibrium_tolerance;
   R.shell = shellResultFromWeights(withHeights(sp.plan, best.z), sp.support, weights, loads, 1.0 / best.t, 0.0,
-                                   CompressionMethod::Ipopt, so, true);
+                                   CompressionMethod::Ipopt, so, true, closure);
+  if (closure) {
+    R.target_residual = targetResidual(R.shell, problem.target);
+    R.target_self_supporting = R.target_residual <= options.target_tolerance && R.shell.tension_edges == 0;
+    R.target_tension_edges = -1;  // no exact weights of the target were sought (no step 1)
+  }
   R.shell.iterations = R.first_step.iterations + R.refined.iterations;
   R.shell.self_weight_iterations = R.self_weight_iterations;
   R.deviation = best.z - problem.target;

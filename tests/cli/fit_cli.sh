@@ -8,6 +8,9 @@
 #      vertices.csv columns target_z and deviation agree with z, report.json's fit figures;
 #   1b. "fit": {"supports": "free_heights"}: the solved shell tilted and raised is recovered (the
 #      supports move to its heights), with fixed supports it is not;
+#   1c. free edges: projects/cross_vault (four corners, arched free edges) solved with ipopt is
+#      recovered from its heights, and a dome target is fitted in exact equilibrium recomputed
+#      here from the files (the free chains' vertices included), every member in compression;
 #   3. refusals, exit 1 with one line on stderr and the output folder bit-for-bit untouched: no
 #      target, a target that does not cover the plan, a fold, NaN heights (mesh and CSV), an image
 #      target without min/max, a CSV with the wrong vertex count, "plan": "free".
@@ -90,6 +93,55 @@ print("tilted target: free support heights max deviation %.3e of the diameter; f
       % (f["deviation"]["max_relative"], g["deviation"]["rms"]))
 PY
 ok "free support heights follow a tilted, raised self-supporting target; fixed supports cannot"
+
+# --- 1c. free edges: the cross vault on its corners ---
+"$PY" - "$SRC/projects/cross_vault/project.json" <<'PY' || fail "could not write the cross-vault projects"
+import json, sys
+p = json.load(open(sys.argv[1]))
+p["plan"]["outline"] = sys.argv[1].rsplit("/", 1)[0] + "/outline.json"
+p["method"] = "ipopt"
+json.dump(p, open("vault.json", "w"))
+PY
+"$FF" solve vault.json -o vault_solved -q > /dev/null || fail "the solve of the cross vault did not converge"
+"$PY" - <<'PY' || fail "could not write the vault targets"
+import csv, json
+rows = list(csv.DictReader(open("vault_solved/vertices.csv")))
+with open("vault_heights.csv", "w") as f, open("vault_dome.csv", "w") as g:
+    f.write("id,z\n")
+    g.write("id,z\n")
+    for r in rows:
+        x, y = float(r["x"]), float(r["y"])
+        f.write("%s,%s\n" % (r["id"], r["z"]))
+        g.write("%s,%.17g\n" % (r["id"], 3.0 * (1 - ((x - 5) ** 2 + (y - 5) ** 2) / 50)))
+p = json.load(open("vault.json"))
+for name in ("heights", "dome"):
+    p["target"] = {"csv": "vault_%s.csv" % name}
+    json.dump(p, open("fit_vault_%s.json" % name, "w"))
+PY
+for name in heights dome; do
+  "$FF" fit fit_vault_$name.json -o fit_vault_$name > fit_vault_$name.log 2>&1 ||
+    { cat fit_vault_$name.log; fail "fit of the cross vault ($name) exit $?"; }
+done
+"$PY" - fit_vault_heights fit_vault_dome "$SRC" <<'PY' || fail "free edges"
+import json, sys
+sys.path.insert(0, sys.argv[3] + "/tests/cli")
+import result_equilibrium
+rec, dome = (json.load(open(d + "/report.json")) for d in sys.argv[1:3])
+assert rec["converged"] and rec["fit"]["target_self_supporting"], rec["message"]
+assert rec["fit"]["deviation"]["max_relative"] <= 1e-8, rec["fit"]["deviation"]
+f = dome["fit"]
+assert dome["converged"] and not f["target_self_supporting"], dome["message"]
+assert dome["tension_edges"] == 0 and dome["equilibrium_residual"] <= 1e-12, dome
+worst, V, E = result_equilibrium.residual(sys.argv[2])
+assert worst <= 1e-12, worst
+for e in E:
+    if V[int(e["i"])]["support"] == "0" or V[int(e["j"])]["support"] == "0":
+        assert float(e["force_density"]) >= 0, e
+assert sum(v["support"] == "1" for v in V) == 4
+print("cross vault: recovered to %.3e of the diameter; dome target RMS %.3e m (max %.3e), residual %.3e"
+      % (rec["fit"]["deviation"]["max_relative"], f["deviation"]["rms"], f["deviation"]["max"], worst))
+PY
+ok "a vault on its corners with free edges is recovered, and a dome fitted to it in exact compression"
 
 # --- 2. the bundled project ---
 "$FF" fit "$SRC/projects/fit_dome/project.json" -o dome > dome.log 2>&1 || { cat dome.log; fail "projects/fit_dome exit $?"; }

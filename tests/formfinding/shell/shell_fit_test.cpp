@@ -250,9 +250,8 @@ TEST(ShellFit, RefusesBadProblems) {
   int first_boundary = -1;
   for (auto v : p.plan.vertices())
     if (p.plan.is_boundary(v) && first_boundary < 0) first_boundary = v.idx();
-  free_edges.support[first_boundary] = false;
-  fftest::expectError([&] { ff::fitShell(FitProblem{free_edges, target}); },
-                      {"boundary vertex " + std::to_string(first_boundary), "not supported by fit yet"});
+  free_edges.support[first_boundary] = false;  // a free chain along the convex rim: it bulges outward
+  fftest::expectError([&] { ff::fitShell(FitProblem{free_edges, target}); }, {"free chain", "outward"});
 }
 
 }  // namespace

@@ -71,10 +71,11 @@ ff::cli::CommandRegistrar registrar(
           return true;
         };
         const ff::FitResult r = ff::fitShell(problem, options, progress);
-        printStep("first step", r.first_step, r.diameter);
+        const bool free_edges = !r.shell.free_edges.empty();  // no step 1: the start is a solve (shell_fit.h)
+        printStep(free_edges ? "start" : "first step", r.first_step, r.diameter);
         if (options.refine) printStep("refined", r.refined, r.diameter);
-        std::printf("  target %s self-supporting (residual %.3e under compression-only weights)\n",
-                    r.target_self_supporting ? "is" : "is not", r.target_residual);
+        std::printf("  target %s self-supporting (residual %.3e under %s)\n", r.target_self_supporting ? "is" : "is not",
+                    r.target_residual, free_edges ? "the fitted network" : "compression-only weights");
         if (problem.free_support_heights)
           std::printf("  support heights fitted: within %.3e of the target's at every support\n",
                       r.support_max_deviation);

@@ -27,8 +27,20 @@
 // compression-only weights (step 1's figures: equilibrium residual of the target under those
 // weights <= options.target_tolerance, no tension edge).
 //
-// Scope: supports fixed (heights as the project gives them) or free heights. Plans with free boundary vertices
-// (free edges) are refused: ff::Error "fit: ... free edges are not supported by fit yet".
+// Scope: supports fixed (heights as the project gives them) or free heights.
+// Free edges (boundary vertices that are not supports: vaults on corners, open arches, oculi;
+// free_chains.h): the chains are closed as in the solve, and the unknowns are the coordinates of
+// their weight space counted from a compression-only solve of the plan (method ipopt, H auto, the
+// given loads; fit_deviation.h), so every iterate keeps the chains' cells closed: their vertices are
+// in horizontal and vertical equilibrium with no reaction, lifted and fitted like interior ones, and
+// the chains' edges join the compression rows. Step 1 (vertex weights, fit_first_step.h) does not
+// run; instead the target's own exact weights in that space are tried (the least squares of its
+// equilibrium over (u, t): taken when its residual is <= target_tolerance and no member is in
+// tension, i.e. the target is self-supporting, and then final), else the refinement starts from
+// the solve with the target's rise (refine_from_zero_weights true). target_residual is then the
+// target's residual under the fitted network, and target_tension_edges -1. A chain that cannot be
+// closed (straight, crossing, bulging outward) throws the solve's ff::ChainError with its fix; a plan
+// whose solve is not compression-only throws ff::Error naming what the solve reported.
 // Units: as the solve (shell_problem.h): lengths, loads force, s force/length.
 // Progress and cancel: progress (optional) is called per interior-point iteration of step 1 and per
 // iteration of step 2 (FitProgress); false stops the fit there: FitResult::cancelled, converged false,

@@ -3,7 +3,7 @@
 #   1. a shell made by `formfind solve` (method ipopt, H auto, rise 2) is the target, as its
 #      shell.obj and as a CSV of its heights: both are recovered to 1e-8 of the diameter, exactly
 #      balanced and compression-only, and the target is reported self-supporting;
-#   2. projects/fit_dome: converged, equilibrium recomputed here from vertices.csv and edges.csv
+#   2. projects/fit_dome and projects/fit_vault (corners, free edges): converged, equilibrium recomputed here from vertices.csv and edges.csv
 #      (3D, relative to the largest load) <= 1e-12, every edge with a free end in compression, the
 #      vertices.csv columns target_z and deviation agree with z, report.json's fit figures;
 #   1b. "fit": {"supports": "free_heights"}: the solved shell tilted and raised is recovered (the
@@ -143,9 +143,10 @@ print("cross vault: recovered to %.3e of the diameter; dome target RMS %.3e m (m
 PY
 ok "a vault on its corners with free edges is recovered, and a dome fitted to it in exact compression"
 
-# --- 2. the bundled project ---
-"$FF" fit "$SRC/projects/fit_dome/project.json" -o dome > dome.log 2>&1 || { cat dome.log; fail "projects/fit_dome exit $?"; }
-"$PY" - dome "$SRC" <<'PY' || fail "projects/fit_dome's result"
+# --- 2. the bundled projects (fit_vault: on four corners, with free edges) ---
+for name in fit_dome fit_vault; do
+"$FF" fit "$SRC/projects/$name/project.json" -o $name > $name.log 2>&1 || { cat $name.log; fail "projects/$name exit $?"; }
+"$PY" - $name "$SRC" <<'PY' || fail "projects/$name's result"
 import json, sys
 d = sys.argv[1]
 sys.path.insert(0, sys.argv[2] + "/tests/cli")
@@ -156,6 +157,7 @@ assert r["converged"] and f["converged"], r["message"]
 assert r["tension_edges"] == 0 and r["equilibrium_residual"] <= 1e-12, r
 assert f["target"] == "mesh" and f["supports"] == "fixed" and f["plan"] == "fixed", f
 assert not f["target_self_supporting"], f
+assert len(r.get("free_edges", [])) == (4 if d == "fit_vault" else 0), r.get("free_edges")
 dev = f["deviation"]
 assert 0 < dev["rms"] <= dev["max"] and abs(dev["rms_relative"] * f["diameter"] - dev["rms"]) <= 1e-15 * dev["rms"] * 10, dev
 worst, V, E = result_equilibrium.residual(d)
@@ -166,10 +168,11 @@ for e in E:
     if V[int(e["i"])]["support"] == "0" or V[int(e["j"])]["support"] == "0":
         assert float(e["force_density"]) >= 0, e
 assert worst <= 1e-12, worst
-print("fit_dome: %d vertices, deviation RMS %.3e (%.3e of the diameter), max %.3e, residual %.3e, %d iterations"
-      % (len(V), dev["rms"], dev["rms_relative"], dev["max"], worst, f["iterations"]))
+print("%s: %d vertices, deviation RMS %.3e (%.3e of the diameter), max %.3e, residual %.3e, %d iterations"
+      % (d, len(V), dev["rms"], dev["rms_relative"], dev["max"], worst, f["iterations"]))
 PY
-ok "projects/fit_dome fits in exact compression-only equilibrium"
+ok "projects/$name fits in exact compression-only equilibrium"
+done
 
 # --- 3. refusals ---
 cp -r fit_mesh earlier

@@ -1194,6 +1194,35 @@ class GuiTest : public QObject {
   // Issue 15: Solve > Fit on projects/fit_dome runs off the GUI thread, colours the shell by its
   // deviation from the target (with a legend) and shows the target as a ghost layer that the
   // View menu toggles; the result files are `formfind fit`'s for the same project.
+  // Issue 15 on free edges: Solve > Fit on projects/fit_vault (four corners, arched free edges) gives
+  // the CLI's shell, coloured by deviation, with the free edges' figures in the results panel.
+  void fitVaultWithFreeEdges() {
+    const QString project = FF_SOURCE_DIR "/projects/fit_vault/project.json";
+    QTemporaryDir out;
+    QProcess cli;
+    cli.start(FF_FORMFIND, {"fit", project, "-o", out.path()});
+    MainWindow w;
+    QVERIFY(showAndOpen(w, project));
+    QSignalSpy fitted(&w, &MainWindow::fitFinished);
+    w.fitAction()->trigger();
+    QVERIFY(fitted.wait(600000));
+    QVERIFY2(fitted.at(0).at(0).toBool(), qPrintable(fitted.at(0).at(1).toString()));
+    if (cli.state() != QProcess::NotRunning) QVERIFY(cli.waitForFinished(600000));
+    QCOMPARE(cli.exitCode(), 0);
+    const std::vector<double> gui = csvHeights(w.resultFolder()), ref = csvHeights(out.path());
+    QCOMPARE(gui.size(), ref.size());
+    for (size_t i = 0; i < gui.size(); ++i) QVERIFY2(std::abs(gui[i] - ref[i]) <= 1e-12, qPrintable(QString("vertex %1").arg(i)));
+    const nlohmann::json& report = w.outcome()->result.report;
+    QVERIFY(report["converged"].get<bool>());
+    QCOMPARE(report["free_edges"].size(), size_t(4));
+    QCOMPARE(report["tension_edges"].get<int>(), 0);
+    QVERIFY(w.shellView()->colourBy() == ShellView::ColourBy::Deviation);
+    QLabel* header = w.resultsPanel()->findChild<QLabel*>("free_edges_header");
+    QVERIFY(header && header->isVisible());
+    QTest::qWait(100);
+    keepScreenshot(w.grab().toImage(), "fit_vault_window.png");
+  }
+
   void fitDomeMatchesCli() {
     const QString project = FF_SOURCE_DIR "/projects/fit_dome/project.json";
     QTemporaryDir out;

@@ -117,8 +117,8 @@ TEST(ShellFitFreeEdges, RecoversAVaultSolvedOnThePlan) {
   EXPECT_FALSE(b.target_self_supporting);
   EXPECT_LT(b.max_deviation, 1e-3);
   EXPECT_LT(b.max_deviation, 1e-2 * b.first_step.max_abs);
-  std::printf("recovered: %.2e of the diameter; bumped by 1e-3: max deviation %.2e (start %.2e) in %d steps\n",
-              r.max_deviation / r.diameter, b.max_deviation, b.first_step.max_abs, b.refined.iterations);
+  std::printf("%zu vertices recovered: %.2e of the diameter; bumped by 1e-3: max deviation %.2e (start %.2e) in %d steps\n",
+              p.plan.n_vertices(), r.max_deviation / r.diameter, b.max_deviation, b.first_step.max_abs, b.refined.iterations);
 }
 
 TEST(ShellFitFreeEdges, FitsADomeInExactCompressionWithClosedChains) {
@@ -140,9 +140,29 @@ TEST(ShellFitFreeEdges, FitsADomeInExactCompressionWithClosedChains) {
       if (!p.support[v]) chain_dev = std::max(chain_dev, std::abs(r.deviation[v]));
   EXPECT_GT(chain_dev, 0);
   EXPECT_LE(chain_dev, r.max_deviation);
-  std::printf("dome on corners: RMS %.4f (start %.4f), max %.4f, %d steps, residual %.1e, horizontal %.1e\n",
-              r.rms_deviation, r.first_step.rms, r.max_deviation, r.refined.iterations, r.shell.equilibrium_residual,
+  std::printf("dome on corners, %zu vertices: RMS %.4f (start %.4f), max %.4f, %d steps, residual %.1e, horizontal %.1e\n",
+              p.plan.n_vertices(), r.rms_deviation, r.first_step.rms, r.max_deviation, r.refined.iterations, r.shell.equilibrium_residual,
               r.shell.horizontal_residual);
+}
+
+TEST(ShellFitFreeEdges, FitsADomeWithAnOculus) {
+  // A closed chain (the oculus ring, 3 columns of the space) and a supported rim.
+  const ff::TriMesh plan = fftest::diskWithOculus(5, 1, 0.6);
+  std::vector<bool> support(plan.n_vertices(), false);
+  for (auto v : plan.vertices())
+    if (plan.is_boundary(v) && plan.point(v).norm() > 3) support[v.idx()] = true;
+  const ff::ShellProblem p = fftest::uniformProblemOn(plan, support);
+  Eigen::VectorXd target(static_cast<Eigen::Index>(plan.n_vertices()));
+  for (auto v : plan.vertices()) target[v.idx()] = 0.6 * (25 - plan.point(v).sqrnorm()) / 5;  // 2.88 at the ring
+  const FitResult r = ff::fitShell(FitProblem{p, target});
+  fftest::expectExactCompression(r);
+  EXPECT_LE(r.shell.horizontal_residual, 1e-12);
+  ASSERT_EQ(r.shell.free_edges.size(), 1u);
+  EXPECT_TRUE(r.shell.free_edges[0].closed);
+  EXPECT_LE(r.rms_deviation, r.first_step.rms);
+  std::printf("oculus, %zu vertices: RMS %.4f (start %.4f), max %.4f, %d steps\n", plan.n_vertices(), r.rms_deviation,
+              r.first_step.rms,
+              r.max_deviation, r.refined.iterations);
 }
 
 TEST(ShellFitFreeEdges, IsInvariantUnderScalingThePlanAndTheTarget) {

@@ -301,18 +301,15 @@ std::optional<Candidate> exactChainWeights(FitDeviation& dev, const Eigen::Vecto
   }
   Eigen::SparseMatrix<double> G(nf, E.rows());
   G.setFromTriplets(tr.begin(), tr.end());
-  Eigen::SparseMatrix<double> A(nf, nw + 1);
-  Eigen::SparseMatrix<double> GJ = G * dev.dualLengthJacobianFree();
-  tr.clear();
-  for (int k = 0; k < GJ.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(GJ, k); it; ++it) tr.emplace_back(it.row(), it.col(), it.value());
+  Eigen::SparseMatrix<double> A = G * dev.dualLengthJacobianFree();  // then the column of t: -rho_F
+  A.conservativeResize(nf, nw + 1);
   double rho_max = 0;
   for (int r = 0; r < nf; ++r) {
     const double rho = dev.loads()[dev.freeVertices()[r]];
-    tr.emplace_back(r, nw, -rho);
+    if (rho != 0) A.insert(r, nw) = -rho;
     rho_max = std::max(rho_max, std::abs(rho));
   }
-  A.setFromTriplets(tr.begin(), tr.end());
+  A.makeCompressed();
   const Eigen::VectorXd b = -(G * dev.dualLengthsAtZero());
   Eigen::SparseMatrix<double> N = A.transpose() * A;
   double diag = 0;
@@ -378,10 +375,11 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   if (R.cancelled || !options.refine || !(first.f > 0) || exact) return first;  // exact: the target itself
 
   // The refinement starts from the first step or, when that lifts farther from the target, from the
-  // w = 0 shell with the target's rise (when it is compression-only: a Delaunay plan).
+  // w = 0 shell with the target's rise (when it is compression-only: a Delaunay plan); with free
+  // edges from the solve's shell (u = 0) with the target's rise.
   const Stopwatch refine_watch;
-  const Candidate zero = edges && !exact ? first : lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0);
-  R.refine_from_zero_weights = (edges && !exact) || (zero.f < first.f && tensionCount(dev, zero, sp.support) == 0);
+  const Candidate zero = edges ? first : lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0);
+  R.refine_from_zero_weights = edges || (zero.f < first.f && tensionCount(dev, zero, sp.support) == 0);
   const Candidate& from = R.refine_from_zero_weights ? zero : first;
   Candidate second;
   std::string stopped;

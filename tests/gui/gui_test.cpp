@@ -1191,9 +1191,6 @@ class GuiTest : public QObject {
     QVERIFY(reopened.fitSupportHeightsAction()->isChecked());
   }
 
-  // Issue 15: Solve > Fit on projects/fit_dome runs off the GUI thread, colours the shell by its
-  // deviation from the target (with a legend) and shows the target as a ghost layer that the
-  // View menu toggles; the result files are `formfind fit`'s for the same project.
   // Issue 15 on free edges: Solve > Fit on projects/fit_vault (four corners, arched free edges) gives
   // the CLI's shell, coloured by deviation, with the free edges' figures in the results panel.
   void fitVaultWithFreeEdges() {
@@ -1223,6 +1220,9 @@ class GuiTest : public QObject {
     keepScreenshot(w.grab().toImage(), "fit_vault_window.png");
   }
 
+  // Issue 15: Solve > Fit on projects/fit_dome runs off the GUI thread, colours the shell by its
+  // deviation from the target (with a legend) and shows the target as a ghost layer that the
+  // View menu toggles; the result files are `formfind fit`'s for the same project.
   void fitDomeMatchesCli() {
     const QString project = FF_SOURCE_DIR "/projects/fit_dome/project.json";
     QTemporaryDir out;

@@ -167,7 +167,8 @@ Eigen::VectorXd targetHeights(const TriMesh& plan, const TargetSpec& target) {
   const int nv = static_cast<int>(plan.n_vertices());
   switch (target.kind) {
     case TargetSpec::Kind::None: break;
-    case TargetSpec::Kind::Mesh: return projectVertically(plan, readTriangleSoup(target.path), "target.mesh " + target.path);
+    case TargetSpec::Kind::Mesh: return projectVertically(plan, readTriangleSoup(target.path, Polygons::Fan),
+                                                       "target.mesh " + target.path);
     case TargetSpec::Kind::Csv: return readVertexValues(target.path, "z", nv, true);
     case TargetSpec::Kind::Image: {
       double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;

@@ -3,8 +3,10 @@
 // (checked by project.cpp's parseProject, which keeps them in Project::raw) and the target heights
 // zbar_i over the plan's vertices.
 //
-//   "target": {"mesh": "shape.obj"}                   a 3D triangle mesh (OBJ/OFF/PLY/STL, mesh_io.h),
-//                                                     projected vertically onto the plan's vertices
+//   "target": {"mesh": "shape.obj"}                   a 3D mesh (OBJ/OFF/PLY/STL, mesh_io.h), projected
+//                                                     vertically onto the plan's vertices; quads and
+//                                                     other polygons (a modelling program's export)
+//                                                     are split into fans (Polygons::Fan)
 //             {"image": "h.png", "min": a, "max": b}  a height-field PNG: z = a + (b - a) * grey,
 //                                                     sampled like a load map (load_map.h: stretched
 //                                                     over the plan's bounding box, bilinear)

@@ -154,15 +154,15 @@ const std::vector<std::string>& supportedMeshExtensions() {
   return extensions;
 }
 
-TriangleSoup readTriangleSoup(const std::string& path) {
+TriangleSoup readTriangleSoup(const std::string& path, Polygons polygons) {
   const std::string ext = lowerExtension(path);
   if (std::find(supportedMeshExtensions().begin(), supportedMeshExtensions().end(), ext) ==
       supportedMeshExtensions().end())
     throw Error("cannot read mesh " + path + ": unknown file type '" + ext + "' (supported: " + extensionList() + ")");
   const std::string data = mesh_text::readWholeFile(path);
-  if (ext == ".obj") return readObj(path, data);
-  if (ext == ".off") return readOff(path, data);
-  if (ext == ".ply") return readPly(path, data);
+  if (ext == ".obj") return readObj(path, data, polygons);
+  if (ext == ".off") return readOff(path, data, polygons);
+  if (ext == ".ply") return readPly(path, data, polygons);
   return readStl(path, data);
 }
 

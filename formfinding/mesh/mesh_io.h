@@ -24,8 +24,9 @@ const std::vector<std::string>& supportedMeshExtensions();
 
 // Reads a mesh file chosen by its extension (case-insensitive): .obj, .off, .ply, .stl.
 // OBJ: "v" and "f" lines (v, v/vt, v/vt/vn, v//vn, negative indices); other lines ignored;
-//      polygons with more than 3 vertices are an error (triangulate first).
-// OFF: plain "OFF" header, triangles only.
+//      polygons with more than 3 vertices are an error (triangulate first), or with
+//      Polygons::Fan (a target surface) split into their fans (triangle_soup.h), as in OFF and PLY.
+// OFF: plain "OFF" header, triangles only (or fans).
 // PLY: ascii, binary_little_endian, binary_big_endian; vertex x, y, z of any numeric type (other
 //      properties skipped); face list "vertex_indices" or "vertex_index" (any count/index type).
 // STL: ascii or binary; exactly equal coordinates are welded into one vertex, vertices numbered
@@ -33,7 +34,7 @@ const std::vector<std::string>& supportedMeshExtensions();
 // Throws ff::Error for a missing, empty, truncated or malformed file, non-finite coordinates,
 // face indices out of range, or an unknown extension. Does not check manifoldness
 // (validateTriangles, mesh_validation.h, does).
-TriangleSoup readTriangleSoup(const std::string& path);
+TriangleSoup readTriangleSoup(const std::string& path, Polygons polygons = Polygons::Refuse);
 
 // validateTriangles + buildMesh: vertex i and face f of the soup are vertex i and face f of the mesh.
 TriMesh meshFromSoup(const TriangleSoup& soup);

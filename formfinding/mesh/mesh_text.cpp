@@ -111,6 +111,14 @@ std::string polygonMessage(long long face, double count) {
          " vertices: only triangles are supported (triangulate it first)";
 }
 
+void fanLastPolygon(std::vector<int>& faces, size_t count) {
+  if (count <= 3) return;
+  thread_local std::vector<int> corners;
+  corners.assign(faces.end() - static_cast<std::ptrdiff_t>(count), faces.end());
+  faces.resize(faces.size() - count);
+  for (size_t i = 1; i + 1 < count; ++i) faces.insert(faces.end(), {corners[0], corners[i], corners[i + 1]});
+}
+
 void checkFinite(const std::string& path, int line, const double (&p)[3], long long vertex) {
   for (double c : p)
     if (!std::isfinite(c))

@@ -55,6 +55,10 @@ std::string readWholeFile(const std::string& path);
 // first)". `count` is a double: a PLY list length is read as one and may exceed any integer type.
 std::string polygonMessage(long long face, double count);
 
+// Replaces the last `count` (> 3) entries of `faces`, one polygon's corners, by its fan triangles
+// (triangle_soup.h's Polygons::Fan); nothing for count <= 3.
+void fanLastPolygon(std::vector<int>& faces, size_t count);
+
 // Fails naming the vertex when a coordinate is inf or nan.
 void checkFinite(const std::string& path, int line, const double (&p)[3], long long vertex);
 

@@ -48,7 +48,7 @@ int objCorner(const std::string& path, int line, std::string_view t, long long f
 
 }  // namespace
 
-TriangleSoup readObj(const std::string& path, const std::string& data) {
+TriangleSoup readObj(const std::string& path, const std::string& data, Polygons polygons) {
   std::vector<double> coords;
   std::vector<int> faces;
   std::vector<int> face_lines;
@@ -71,10 +71,12 @@ TriangleSoup readObj(const std::string& path, const std::string& data) {
     } else if (key == "f") {
       const long long face = static_cast<long long>(faces.size() / 3);
       const size_t count = tokens.size() - 1;
-      if (count != 3) fail(path, reader.line(), polygonMessage(face, static_cast<double>(count)));
+      if (count < 3 || (count > 3 && polygons == Polygons::Refuse))
+        fail(path, reader.line(), polygonMessage(face, static_cast<double>(count)));
       const long long nv = static_cast<long long>(coords.size() / 3);
-      for (size_t c = 1; c <= 3; ++c) faces.push_back(objCorner(path, reader.line(), tokens[c], face, nv));
-      face_lines.push_back(reader.line());
+      for (size_t c = 1; c <= count; ++c) faces.push_back(objCorner(path, reader.line(), tokens[c], face, nv));
+      fanLastPolygon(faces, count);
+      face_lines.insert(face_lines.end(), count - 2, reader.line());
     } else if (!isKnownObjKeyword(key)) {
       fail(path, reader.line(), "'" + printable(key) + "' is not an OBJ statement (is this an OBJ file?)");
     }

@@ -5,14 +5,15 @@
 //
 // `data` is the whole file, `path` names it in messages. Throws ff::Error "PATH:LINE: ..." for a
 // statement that is not OBJ, a 'v' line without 3 numbers, a non-finite coordinate, a face with
-// other than 3 vertices (triangulate first), an index that is not an integer, is 0, is out of
-// range or (relative) reaches before the first vertex, or a file without vertices.
+// other than 3 vertices (triangulate first; with Polygons::Fan, one of more than 3 is split into
+// its fan), an index that is not an integer, is 0, is out of range or (relative) reaches before the
+// first vertex, or a file without vertices.
 #include <string>
 
 #include "formfinding/mesh/triangle_soup.h"
 
 namespace ff {
 
-TriangleSoup readObj(const std::string& path, const std::string& data);
+TriangleSoup readObj(const std::string& path, const std::string& data, Polygons polygons = Polygons::Refuse);
 
 }  // namespace ff

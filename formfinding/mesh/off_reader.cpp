@@ -74,7 +74,7 @@ std::vector<double> readOffVertices(const std::string& path, OffLines& lines, lo
   return coords;
 }
 
-std::vector<int> readOffFaces(const std::string& path, OffLines& lines, long long nv, long long nf) {
+std::vector<int> readOffFaces(const std::string& path, OffLines& lines, long long nv, long long nf, Polygons polygons) {
   std::vector<int> faces;
   faces.reserve(static_cast<size_t>(3 * nf));
   for (long long f = 0; f < nf; ++f) {
@@ -83,9 +83,11 @@ std::vector<int> readOffFaces(const std::string& path, OffLines& lines, long lon
     long long count = 0;
     if (!parseInteger(tokens[0], count) || count < 0)
       fail(path, lines.line(), "'" + printable(tokens[0]) + "' is not a vertex count of face " + std::to_string(f));
-    if (count != 3) fail(path, lines.line(), polygonMessage(f, static_cast<double>(count)));
-    if (tokens.size() < 4) fail(path, lines.line(), "face " + std::to_string(f) + " lists fewer than 3 vertices");
-    for (size_t c = 1; c <= 3; ++c) {
+    if (count < 3 || (count > 3 && polygons == Polygons::Refuse))
+      fail(path, lines.line(), polygonMessage(f, static_cast<double>(count)));
+    if (tokens.size() < static_cast<size_t>(count) + 1)
+      fail(path, lines.line(), "face " + std::to_string(f) + " lists fewer than " + std::to_string(count) + " vertices");
+    for (size_t c = 1; c <= static_cast<size_t>(count); ++c) {
       long long index = 0;
       if (!parseInteger(tokens[c], index))
         fail(path, lines.line(), "'" + printable(tokens[c]) + "' is not a vertex index");
@@ -94,18 +96,19 @@ std::vector<int> readOffFaces(const std::string& path, OffLines& lines, long lon
                                      " but the file has " + std::to_string(nv) + " vertices");
       faces.push_back(static_cast<int>(index));
     }
+    fanLastPolygon(faces, static_cast<size_t>(count));
   }
   return faces;
 }
 
 }  // namespace
 
-TriangleSoup readOff(const std::string& path, const std::string& data) {
+TriangleSoup readOff(const std::string& path, const std::string& data, Polygons polygons) {
   OffLines lines(data);
   long long nv = 0, nf = 0;
   readOffCounts(path, data, lines, nv, nf);
   const std::vector<double> coords = readOffVertices(path, lines, nv);
-  const std::vector<int> faces = readOffFaces(path, lines, nv, nf);
+  const std::vector<int> faces = readOffFaces(path, lines, nv, nf, polygons);
   return makeSoup(coords, faces);
 }
 

@@ -5,13 +5,14 @@
 //
 // `data` is the whole file, `path` names it in messages. Throws ff::Error "PATH:LINE: ..." for a
 // missing header or counts, counts larger than the file can hold, a truncated file, a coordinate
-// that is not a finite number, a face with other than 3 vertices, or an index out of range.
+// that is not a finite number, a face with other than 3 vertices (with Polygons::Fan: fewer than
+// 3; more are split into their fan), or an index out of range.
 #include <string>
 
 #include "formfinding/mesh/triangle_soup.h"
 
 namespace ff {
 
-TriangleSoup readOff(const std::string& path, const std::string& data);
+TriangleSoup readOff(const std::string& path, const std::string& data, Polygons polygons = Polygons::Refuse);
 
 }  // namespace ff

@@ -266,10 +266,11 @@ void checkPlyCounts(const std::string& path, const PlyHeader& header, const PlyB
 // any conversion to an integer type (an ascii file may hold 1e300 where an index belongs), and
 // printed as the doubles they are.
 void readPlyList(const std::string& path, PlyBody& body, const PlyElement& e, long long i, const PlyProperty& prop,
-                 bool indices, long long num_vertices, std::vector<int>& faces) {
+                 bool indices, long long num_vertices, Polygons polygons, std::vector<int>& faces) {
   const double count_value = body.read(prop.count_type, e.name, i, e.count);
   if (count_value < 0) fail(path, body.line(), "negative list length in " + e.name + " " + std::to_string(i));
-  if (indices && count_value != 3) fail(path, body.line(), polygonMessage(i, count_value));
+  if (indices && (count_value < 3 || (count_value > 3 && polygons == Polygons::Refuse)))
+    fail(path, body.line(), polygonMessage(i, count_value));
   if (count_value > static_cast<double>(body.remaining()))
     fail(path, body.line(), "truncated: " + e.name + " " + std::to_string(i) + " has a list of " +
                                 exactNumber(count_value) + " values, more than the file holds");
@@ -282,10 +283,12 @@ void readPlyList(const std::string& path, PlyBody& body, const PlyElement& e, lo
                                   " but the file has " + std::to_string(num_vertices) + " vertices");
     faces.push_back(static_cast<int>(value));
   }
+  if (indices) fanLastPolygon(faces, static_cast<size_t>(count));
 }
 
 // Reads every element in header order, keeping the vertex coordinates and the face indices.
-TriangleSoup readPlyBody(const std::string& path, const PlyHeader& header, const PlyLayout& layout, PlyBody& body) {
+TriangleSoup readPlyBody(const std::string& path, const PlyHeader& header, const PlyLayout& layout, PlyBody& body,
+                         Polygons polygons) {
   std::vector<double> coords;
   std::vector<int> faces;
   coords.reserve(static_cast<size_t>(3 * layout.vertex->count));
@@ -298,7 +301,7 @@ TriangleSoup readPlyBody(const std::string& path, const PlyHeader& header, const
         const auto& prop = e.properties[k];
         if (prop.is_list) {
           const bool indices = is_face && static_cast<int>(k) == layout.index_list;
-          readPlyList(path, body, e, i, prop, indices, layout.vertex->count, faces);
+          readPlyList(path, body, e, i, prop, indices, layout.vertex->count, polygons, faces);
           continue;
         }
         const double value = body.read(prop.type, e.name, i, e.count);
@@ -318,12 +321,12 @@ TriangleSoup readPlyBody(const std::string& path, const PlyHeader& header, const
 
 }  // namespace
 
-TriangleSoup readPly(const std::string& path, const std::string& data) {
+TriangleSoup readPly(const std::string& path, const std::string& data, Polygons polygons) {
   const PlyHeader header = parsePlyHeader(path, data);
   const PlyLayout layout = locatePlyData(path, header);
   PlyBody body(path, data, header.body_start, header.body_line, header.format);
   checkPlyCounts(path, header, body);
-  return readPlyBody(path, header, layout, body);
+  return readPlyBody(path, header, layout, body, polygons);
 }
 
 }  // namespace ff

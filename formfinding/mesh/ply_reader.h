@@ -8,7 +8,8 @@
 // bad or incomplete header (no format, no end_header, unknown types, no vertex element or x/y/z,
 // float face indices), a body shorter than the header promises, a value that is not a number (or
 // not an integer where the type is one), extra values on an ascii line, a non-finite coordinate,
-// a negative list length, a face with other than 3 vertices, or an index out of range. List
+// a negative list length, a face with other than 3 vertices (with Polygons::Fan: fewer than 3;
+// more are split into their fan), or an index out of range. List
 // lengths and indices are range-checked as doubles before any conversion to an integer type.
 #include <string>
 
@@ -16,6 +17,6 @@
 
 namespace ff {
 
-TriangleSoup readPly(const std::string& path, const std::string& data);
+TriangleSoup readPly(const std::string& path, const std::string& data, Polygons polygons = Polygons::Refuse);
 
 }  // namespace ff

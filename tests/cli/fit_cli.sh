@@ -10,7 +10,8 @@
 #      supports move to its heights), with fixed supports it is not;
 #   1c. free edges: projects/cross_vault (four corners, arched free edges) solved with ipopt is
 #      recovered from its heights, and a dome target is fitted in exact equilibrium recomputed
-#      here from the files (the free chains' vertices included), every member in compression;
+#      here from the files (the free chains' vertices included), every member in compression; the
+#      same dome as a quad OBJ (split into fans) fits as closely;
 #   3. refusals, exit 1 with one line on stderr and the output folder bit-for-bit untouched: no
 #      target, a target that does not cover the plan, a fold, NaN heights (mesh and CSV), an image
 #      target without min/max, a CSV with the wrong vertex count, "plan": "free".
@@ -113,12 +114,22 @@ with open("vault_heights.csv", "w") as f, open("vault_dome.csv", "w") as g:
         x, y = float(r["x"]), float(r["y"])
         f.write("%s,%s\n" % (r["id"], r["z"]))
         g.write("%s,%.17g\n" % (r["id"], 3.0 * (1 - ((x - 5) ** 2 + (y - 5) ** 2) / 50)))
+n = 30  # the same dome as a quad mesh, as modelling programs export it
+with open("vault_quads.obj", "w") as f:
+    for j in range(n + 1):
+        for i in range(n + 1):
+            x, y = -0.25 + 10.5 * i / n, -0.25 + 10.5 * j / n
+            f.write("v %.12g %.12g %.12g\n" % (x, y, 3.0 * (1 - ((x - 5) ** 2 + (y - 5) ** 2) / 50)))
+    for j in range(n):
+        for i in range(n):
+            a = 1 + j * (n + 1) + i
+            f.write("f %d %d %d %d\n" % (a, a + 1, a + n + 2, a + n + 1))
 p = json.load(open("vault.json"))
-for name in ("heights", "dome"):
-    p["target"] = {"csv": "vault_%s.csv" % name}
+for name in ("heights", "dome", "quads"):
+    p["target"] = {"mesh": "vault_quads.obj"} if name == "quads" else {"csv": "vault_%s.csv" % name}
     json.dump(p, open("fit_vault_%s.json" % name, "w"))
 PY
-for name in heights dome; do
+for name in heights dome quads; do
   "$FF" fit fit_vault_$name.json -o fit_vault_$name > fit_vault_$name.log 2>&1 ||
     { cat fit_vault_$name.log; fail "fit of the cross vault ($name) exit $?"; }
 done
@@ -138,8 +149,12 @@ for e in E:
     if V[int(e["i"])]["support"] == "0" or V[int(e["j"])]["support"] == "0":
         assert float(e["force_density"]) >= 0, e
 assert sum(v["support"] == "1" for v in V) == 4
-print("cross vault: recovered to %.3e of the diameter; dome target RMS %.3e m (max %.3e), residual %.3e"
-      % (rec["fit"]["deviation"]["max_relative"], f["deviation"]["rms"], f["deviation"]["max"], worst))
+q = json.load(open("fit_vault_quads/report.json"))
+assert q["converged"] and q["fit"]["target"] == "mesh", q["message"]
+assert abs(q["fit"]["deviation"]["rms"] - f["deviation"]["rms"]) <= 0.01 * f["deviation"]["rms"], (q["fit"], f)
+print("cross vault: recovered to %.3e of the diameter; dome target RMS %.3e m (max %.3e), residual %.3e; "
+      "as quads RMS %.3e m" % (rec["fit"]["deviation"]["max_relative"], f["deviation"]["rms"], f["deviation"]["max"],
+                               worst, q["fit"]["deviation"]["rms"]))
 PY
 ok "a vault on its corners with free edges is recovered, and a dome fitted to it in exact compression"
 

@@ -434,6 +434,33 @@ TEST(MeshIoErrors, BadIndicesAndPolygons) {
                   {":7:", "only triangles"});
 }
 
+// Polygons::Fan (a target surface): quads and n-gons become their fans, in file order, for OBJ, OFF and
+// PLY; a face of fewer than 3 vertices is still refused; Refuse (the default) is unchanged above.
+TEST(MeshIoRead, PolygonsBecomeFansWhenAsked) {
+  const std::string dir = freshDir();
+  const std::string pentagon = "v 0 0 0\nv 2 0 0\nv 3 1 1\nv 1 2 1\nv -1 1 0\nv 5 5 5\n";
+  const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 6\nproperty double x\nproperty double y\n"
+                               "property double z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                               "0 0 0\n2 0 0\n3 1 1\n1 2 1\n-1 1 0\n5 5 5\n";
+  const std::vector<std::string> files = {
+      writeTestFile(dir, "p.obj", pentagon + "f 1 2 3 4 5\nf 2/1 6/1 3/1\n"),
+      writeTestFile(dir, "p.off", "OFF\n6 2 0\n0 0 0\n2 0 0\n3 1 1\n1 2 1\n-1 1 0\n5 5 5\n5 0 1 2 3 4\n3 1 5 2\n"),
+      writeTestFile(dir, "p.ply", ply_head + "5 0 1 2 3 4\n3 1 5 2\n")};
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    const ff::TriangleSoup s = ff::readTriangleSoup(f, ff::Polygons::Fan);
+    ASSERT_EQ(s.V.rows(), 6);
+    ASSERT_EQ(s.F.rows(), 4);
+    Eigen::MatrixX3i expected(4, 3);
+    expected << 0, 1, 2, 0, 2, 3, 0, 3, 4, 1, 5, 2;
+    EXPECT_EQ(s.F, expected);
+    expectReadError(f, {"face 0 has 5 vertices", "triangulate"});  // the default refuses
+  }
+  const std::string square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+  EXPECT_THROW(ff::readTriangleSoup(writeTestFile(dir, "l.obj", square + "f 1 2\n"), ff::Polygons::Fan), ff::Error);
+  EXPECT_THROW(ff::readTriangleSoup(writeTestFile(dir, "o.obj", square + "f 1 2 3 9\n"), ff::Polygons::Fan), ff::Error);
+}
+
 // ---------------------------------------------------------------------------------------------
 // validateTriangles through the readers (the checks themselves: mesh_validation_test.cpp)
 

@@ -21,6 +21,7 @@
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/free_chains.h"
 #include "formfinding/weights/tension_rule.h"
+#include "solver/anderson_acceleration.h"
 #include "solver/ipopt_limited_memory.h"
 
 namespace ff {
@@ -51,6 +52,12 @@ double planDiameter(const TriMesh& plan) {
 }
 
 namespace {
+
+// With self weight, the fits around the loads of the last fitted surface stop once their RMS deviation
+// changes by at most this (relative) from one to the next: the refinement determines the heights only
+// to its tolerance (the optimum is flat: ~1e-5 of the heights move at the same RMS to 7 digits), so a
+// height test at self_weight_tolerance is met only by an exact (self-supporting) target.
+constexpr double kFitSettled = 1e-6;
 
 // One lifted candidate: free weights, t = 1/s, heights and the objective f.
 struct Candidate {
@@ -463,13 +470,19 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
   for (size_t v = 0; v < sp.support.size(); ++v)
     if (sp.support[v]) lowest_support = std::min(lowest_support, sp.support_height[static_cast<Eigen::Index>(v)]);
   const Eigen::MatrixX3i F = faceMatrix(sp.plan);
+  const auto surfaceLoads = [&](const Eigen::VectorXd& z) {  // the given loads + the self weight of heights z
+    Eigen::MatrixX3d X = vertexMatrix(sp.plan);
+    X.col(2) = z;
+    return Eigen::VectorXd(sp.loads + selfWeightLoads(X, F, sp.self_weight));
+  };
   const std::optional<FreeEdgeStart> edges = freeEdgeStart(sp);
   const FreeEdgeStart* fe = edges ? &*edges : nullptr;
   const ChainClosure* closure = fe ? &fe->closure : nullptr;
   Eigen::VectorXd loads = sp.loads, z_prev;
   Candidate best;
-  bool settled = !self_weight;
+  bool fits_settled = !self_weight;
   const int max_outer = self_weight ? options.max_self_weight_iterations : 1;
+  double rms_prev = 0;
   for (int outer = 1; outer <= max_outer; ++outer) {
     best = fitOnce(problem, loads, options, progress, fe, R);
     if (R.cancelled) {
@@ -480,14 +493,15 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
     }
     if (!self_weight) break;
     R.self_weight_iterations = outer;
-    if (z_prev.size() && heightChange(best.z, z_prev, lowest_support).settled(options.self_weight_tolerance)) {
-      settled = true;
+    const double rms = R.refined_kept ? R.refined.rms : R.first_step.rms;
+    if (z_prev.size() && (heightChange(best.z, z_prev, lowest_support).settled(options.self_weight_tolerance) ||
+                          std::abs(rms - rms_prev) <= kFitSettled * rms_prev)) {
+      fits_settled = true;
       break;
     }
     z_prev = best.z;
-    Eigen::MatrixX3d X = vertexMatrix(sp.plan);
-    X.col(2) = best.z;
-    loads = sp.loads + selfWeightLoads(X, F, sp.self_weight);
+    rms_prev = rms;
+    loads = surfaceLoads(best.z);
   }
 
   FitDeviation dev(sp.plan, sp.support, loads, sp.support_height, problem.target, false, closure,
@@ -495,6 +509,24 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
   Eigen::VectorXd weights = dev.scatter(best.w_free);
   if (closure) weights = closure->consistentWeights(sp.plan, weights, dev.spaceCoordinates(best.w_free));
   best.z = finalHeights(sp, weights, closure, best.t * loads, best.z);
+  bool settled = fits_settled;
+  if (self_weight) {
+    // The loads of this very surface: z = lift(t (given + self weight of z)) with the fitted weights,
+    // Anderson-accelerated (at a fixed stress scale its slow mode contracts by only ~0.8 a lift, where
+    // the solve's rise rescales it away). The result is the last exact lift, of loads of heights that
+    // moved by at most self_weight_tolerance.
+    settled = false;
+    AndersonAcceleration aa;
+    Eigen::VectorXd z = best.z;
+    for (int k = 0; k < options.max_self_weight_iterations && !settled; ++k) {
+      loads = surfaceLoads(z);
+      const Eigen::VectorXd lifted_z = finalHeights(sp, weights, closure, best.t * loads, z);
+      settled = heightChange(lifted_z, z, lowest_support).settled(options.self_weight_tolerance);
+      best.z = lifted_z;
+      z = aa.next(z, lifted_z);
+    }
+    settled = settled && fits_settled;
+  }
   SelfSupportingOptions so;
   so.equilibrium_tolerance = options.equilibrium_tolerance;
   R.shell = shellResultFromWeights(withHeights(sp.plan, best.z), sp.support, weights, loads, 1.0 / best.t, 0.0,

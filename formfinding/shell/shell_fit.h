@@ -19,7 +19,12 @@
 //      compression-only and nearer the target (f smaller).
 // The result is the better of the two lifted shells by f (FitResult::refined_kept says which).
 // With self weight the loads follow the fitted shell: loads = given + self weight of the fitted
-// surface, fitted again until the heights settle (self_weight.h's heightChange).
+// surface, fitted again until the heights settle (self_weight.h's heightChange) or, for a target that
+// is not self-supporting (the refinement fixes its heights only to ~1e-5 at a flat optimum), until
+// the RMS deviation changes by <= 1e-6 relative from one fit to the next; then the fitted weights are
+// lifted again under the self weight of their own surface (Anderson-accelerated,
+// solver/anderson_acceleration.h) until the heights settle, so the result's loads are those of its
+// own surface. self_weight_iterations counts the fits.
 //
 // Deviation figures: d_i = z_i - zbar_i at every vertex; max |d|, and RMS = sqrt(sum a_i d_i^2 /
 // sum a_i) (a_i: vertexAreaShares); relative figures divide by the plan's diameter (the largest
@@ -99,7 +104,7 @@ struct FitOptions {
   double equilibrium_tolerance = 1e-12; // converged needs the result's equilibrium residual <= this
   double target_tolerance = 1e-10;      // target_self_supporting: its residual under step 1's weights
   double self_weight_tolerance = 1e-10; // heights settled: max |dz| <= tol * max |z - z_min|
-  int max_self_weight_iterations = 50;
+  int max_self_weight_iterations = 50;  // fits around the self weight, and lifts of the last one
   void validate() const;                // throws ff::Error naming the bad option
 };
 

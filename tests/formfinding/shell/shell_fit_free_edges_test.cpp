@@ -12,6 +12,7 @@
 
 #include "formfinding/shell/fit_deviation.h"
 #include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/self_weight.h"
 #include "formfinding/shell/shell_fit.h"
 #include "formfinding/shell/supports.h"
 #include "formfinding/weights/free_chains.h"
@@ -163,6 +164,19 @@ TEST(ShellFitFreeEdges, FitsADomeWithAnOculus) {
   std::printf("oculus, %zu vertices: RMS %.4f (start %.4f), max %.4f, %d steps\n", plan.n_vertices(), r.rms_deviation,
               r.first_step.rms,
               r.max_deviation, r.refined.iterations);
+}
+
+TEST(ShellFitFreeEdges, SettlesItsSelfWeight) {
+  ff::ShellProblem p = cornerVault(1.0);
+  p.self_weight = {24.0, 0.1};
+  const FitResult r = ff::fitShell(FitProblem{p, domeTarget(p.plan, 3)});
+  fftest::expectExactCompression(r);
+  EXPECT_LE(r.shell.horizontal_residual, 1e-12);
+  Eigen::MatrixX3d X = ff::vertexMatrix(p.plan);
+  X.col(2) = r.shell.heights;
+  const Eigen::VectorXd own = p.loads + ff::selfWeightLoads(X, ff::faceMatrix(p.plan), p.self_weight);
+  EXPECT_LE((r.shell.loads - own).cwiseAbs().maxCoeff(), 1e-9 * own.maxCoeff());
+  std::printf("vault under its self weight: RMS %.4f after %d fits\n", r.rms_deviation, r.self_weight_iterations);
 }
 
 TEST(ShellFitFreeEdges, IsInvariantUnderScalingThePlanAndTheTarget) {

@@ -12,6 +12,7 @@
 #include "formfinding/plan/plan_mesher.h"
 #include "formfinding/shell/load_map.h"
 #include "formfinding/shell/self_supporting.h"
+#include "formfinding/shell/self_weight.h"
 #include "formfinding/shell/shell_fit.h"
 #include "formfinding/shell/supports.h"
 #include "support/disk_dome.h"
@@ -115,6 +116,27 @@ TEST(ShellFit, RecoversASolvedShellUnderItsSelfWeight) {
   EXPECT_LE((r.shell.loads - solved.loads).cwiseAbs().maxCoeff(), 1e-8 * solved.loads.maxCoeff());
   std::printf("self weight recovery: max deviation %.3e of the diameter, %d self-weight iterations\n",
               r.max_deviation / r.diameter, r.self_weight_iterations);
+}
+
+TEST(ShellFit, SettlesItsSelfWeightOnATargetThatIsNotSelfSupporting) {
+  // The hemisphere cannot be balanced: each fit around the last surface's self weight moves the
+  // heights by ~1e-5 at the same RMS, so the fits stop when the RMS settles and the fitted weights are
+  // lifted again under the self weight of their own surface until that settles (Anderson-accelerated).
+  ff::ShellProblem p = fftest::diskDome(1.0, ff::CompressionMethod::Ipopt);
+  p.self_weight = {24.0, 0.1};
+  const Eigen::VectorXd target = fftest::hemisphere(p.plan, 5);
+  const FitResult r = ff::fitShell(FitProblem{p, target});
+  expectExactCompression(r);
+  EXPECT_GE(r.self_weight_iterations, 2);
+  EXPECT_LT(r.self_weight_iterations, 50);
+  // The result's loads are the given ones plus the self weight of its own surface.
+  Eigen::MatrixX3d X = ff::vertexMatrix(p.plan);
+  X.col(2) = r.shell.heights;
+  const Eigen::VectorXd own = p.loads + ff::selfWeightLoads(X, ff::faceMatrix(p.plan), p.self_weight);
+  EXPECT_LE((r.shell.loads - own).cwiseAbs().maxCoeff(), 1e-9 * own.maxCoeff());
+  EXPECT_GT(r.shell.total_load, 2 * p.loads.sum());  // the self weight is most of the load
+  std::printf("self weight on a hemisphere: RMS %.4f after %d fits, load %.1f (given %.1f)\n", r.rms_deviation,
+              r.self_weight_iterations, r.shell.total_load, p.loads.sum());
 }
 
 struct TargetCase {

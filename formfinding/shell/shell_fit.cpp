@@ -17,6 +17,7 @@
 #include "formfinding/shell/fit_first_step.h"
 #include "formfinding/shell/fit_refinement.h"
 #include "formfinding/shell/height_lift.h"
+#include "formfinding/shell/load_map.h"
 #include "formfinding/shell/shell_equilibrium_weights.h"
 #include "formfinding/mesh/weighted_triangulation.h"
 #include "formfinding/weights/free_chains.h"
@@ -116,8 +117,9 @@ double startingT(FitDeviation& dev, const Eigen::VectorXd& zbar) {
   return unit_rise > 0 ? rise / unit_rise : 1.0;
 }
 
-// The RMS deviation (length) of a lifted shell with f = 1/2 sum a_i d_i^2.
-double rmsOf(const FitDeviation& dev, double f) { return std::sqrt(2 * f / dev.vertexAreas().sum()); }
+// The RMS deviation (length) of a lifted shell with f = 1/2 sum a_i d_i^2 over the area `area` = sum a_i.
+double rmsOf(double area, double f) { return std::sqrt(2 * f / area); }
+double rmsOf(const FitDeviation& dev, double f) { return rmsOf(dev.vertexAreas().sum(), f); }
 
 // Step 2's progress as FitProgress (Refinement); always true without a callback.
 bool reportRefinement(const FitCallback& progress, const FitDeviation& dev, int iteration, double f) {
@@ -358,24 +360,34 @@ Candidate firstStep(const FitProblem& problem, FitDeviation& dev, const Eigen::V
 // Steps 1 and 2 for fixed loads; fills the figures of `R` that do not need the final shell.
 // R.cancelled when progress returned false (the candidate is then the last one lifted). With free
 // edges (`edges`) step 1 does not run: its candidate is the start's shell with the target's rise.
+// warm (the self weight's later fits): no step 1 either, the refinement starts from these weights
+// (the last fit's) under the new loads, so that every fit stays in one local minimum (from scratch,
+// fit_dome alternated between two, RMS 0.141906 and 0.141915, fit after fit); R's step-1 figures
+// stay those of the first fit.
 Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const FitOptions& options,
-                  const FitCallback& progress, const FreeEdgeStart* edges, FitResult& R) {
+                  const FitCallback& progress, const FreeEdgeStart* edges, const Candidate* warm, FitResult& R) {
   const ShellProblem& sp = problem.shell;
   const Eigen::VectorXd zbar = balancedHeights(problem);
   FitDeviation dev(sp.plan, sp.support, loads, zbar, problem.target, problem.free_support_heights,
                    edges ? &edges->closure : nullptr, edges ? edges->weights : Eigen::VectorXd());
   const double t0 = startingT(dev, problem.target);
-  R.first_step = {};
   R.message.clear();
   std::optional<Candidate> exact;
-  if (edges) exact = exactChainWeights(dev, zbar, options.target_tolerance);
-  const Candidate first = exact   ? *exact
+  if (edges && !warm) exact = exactChainWeights(dev, zbar, options.target_tolerance);
+  if (warm && dev.freeSupportHeights()) {
+    Eigen::VectorXd zb(dev.numSupports());
+    for (int k = 0; k < dev.numSupports(); ++k) zb[k] = warm->z[dev.supportVertices()[k]];
+    dev.setSupportHeights(zb);
+  }
+  if (!warm) R.first_step = {};
+  const Candidate first = warm    ? lifted(dev, warm->w_free, warm->t)
+                          : exact ? *exact
                           : edges ? lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0)
                                   : firstStep(problem, dev, zbar, loads, t0, options, progress, R);
-  deviationFigures(dev, first, problem.target, sp.support, R.first_step);
+  if (!warm) deviationFigures(dev, first, problem.target, sp.support, R.first_step);
   R.refined = {};
   R.refined_kept = false;
-  R.refine_from_zero_weights = false;
+  if (!warm) R.refine_from_zero_weights = false;
   R.refine_converged.reset();
   R.refine_status.reset();
   R.refine_method.reset();
@@ -385,9 +397,9 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
   // w = 0 shell with the target's rise (when it is compression-only: a Delaunay plan); with free
   // edges from the solve's shell (u = 0) with the target's rise.
   const Stopwatch refine_watch;
-  const Candidate zero = edges ? first : lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0);
-  R.refine_from_zero_weights = edges || (zero.f < first.f && tensionCount(dev, zero, sp.support) == 0);
-  const Candidate& from = R.refine_from_zero_weights ? zero : first;
+  const Candidate zero = edges || warm ? first : lifted(dev, Eigen::VectorXd::Zero(dev.numWeights()), t0);
+  if (!warm) R.refine_from_zero_weights = edges || (zero.f < first.f && tensionCount(dev, zero, sp.support) == 0);
+  const Candidate& from = R.refine_from_zero_weights || warm ? zero : first;
   Candidate second;
   std::string stopped;
   const bool barrier = options.refine_method ? *options.refine_method == FitRefineMethod::GaussNewtonBarrier
@@ -411,13 +423,14 @@ Candidate fitOnce(const FitProblem& problem, const Eigen::VectorXd& loads, const
     if (!ir.success) stopped = std::string("refinement ended with Ipopt ") + toString(ir.status) + "; ";
   }
   R.refined.seconds = refine_watch.seconds();
+  if (warm && !(second.f < first.f)) second = first;  // the last fit's weights stay the better: still refined
   if (!std::isfinite(second.f)) {
     R.message += "refinement gave no liftable weights; first step kept; ";
     return first;
   }
   deviationFigures(dev, second, problem.target, sp.support, R.refined);
   R.message += stopped;
-  R.refined_kept = second.f < first.f && R.refined.tension_edges <= R.first_step.tension_edges;
+  R.refined_kept = warm || (second.f < first.f && R.refined.tension_edges <= R.first_step.tension_edges);
   return R.refined_kept ? second : first;
 }
 
@@ -478,13 +491,16 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
   const std::optional<FreeEdgeStart> edges = freeEdgeStart(sp);
   const FreeEdgeStart* fe = edges ? &*edges : nullptr;
   const ChainClosure* closure = fe ? &fe->closure : nullptr;
-  Eigen::VectorXd loads = sp.loads, z_prev;
+  // The first fit's self weight is the target surface's own, the nearest guess of the fitted one's.
+  Eigen::VectorXd loads = self_weight ? surfaceLoads(problem.target) : sp.loads, z_prev;
   Candidate best;
   bool fits_settled = !self_weight;
+  const double area = vertexAreaShares(sp.plan).sum();
   const int max_outer = self_weight ? options.max_self_weight_iterations : 1;
   double rms_prev = 0;
   for (int outer = 1; outer <= max_outer; ++outer) {
-    best = fitOnce(problem, loads, options, progress, fe, R);
+    const bool warm = outer > 1 && !R.target_self_supporting;
+    best = fitOnce(problem, loads, options, progress, fe, warm ? &best : nullptr, R);
     if (R.cancelled) {
       R.converged = false;
       R.message = "fit cancelled by the user";
@@ -493,7 +509,7 @@ FitResult fitShell(const FitProblem& problem, const FitOptions& options, const F
     }
     if (!self_weight) break;
     R.self_weight_iterations = outer;
-    const double rms = R.refined_kept ? R.refined.rms : R.first_step.rms;
+    const double rms = rmsOf(area, best.f);
     if (z_prev.size() && (heightChange(best.z, z_prev, lowest_support).settled(options.self_weight_tolerance) ||
                           std::abs(rms - rms_prev) <= kFitSettled * rms_prev)) {
       fits_settled = true;

@@ -19,12 +19,14 @@
 //      compression-only and nearer the target (f smaller).
 // The result is the better of the two lifted shells by f (FitResult::refined_kept says which).
 // With self weight the loads follow the fitted shell: loads = given + self weight of the fitted
-// surface, fitted again until the heights settle (self_weight.h's heightChange) or, for a target that
-// is not self-supporting (the refinement fixes its heights only to ~1e-5 at a flat optimum), until
-// the RMS deviation changes by <= 1e-6 relative from one fit to the next; then the fitted weights are
-// lifted again under the self weight of their own surface (Anderson-accelerated,
-// solver/anderson_acceleration.h) until the heights settle, so the result's loads are those of its
-// own surface. self_weight_iterations counts the fits.
+// surface (for the first fit the target surface's), fitted again, each later fit refining the last
+// one's weights (no step 1: one local minimum throughout), until the heights settle
+// (self_weight.h's heightChange) or, for a target that is not self-supporting (the refinement fixes
+// its heights only to ~1e-5 at a flat optimum), until the RMS deviation changes by <= 1e-6 relative
+// from one fit to the next; then the fitted weights are lifted again under the self weight of their
+// own surface (Anderson-accelerated, solver/anderson_acceleration.h) until the heights settle, so the
+// result's loads are those of its own surface. self_weight_iterations counts the fits; the step-1
+// figures are the first fit's.
 //
 // Deviation figures: d_i = z_i - zbar_i at every vertex; max |d|, and RMS = sqrt(sum a_i d_i^2 /
 // sum a_i) (a_i: vertexAreaShares); relative figures divide by the plan's diameter (the largest
